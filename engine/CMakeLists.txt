@@ -5,4 +5,3 @@ file(GLOB_RECURSE PSPLAB_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE
 add_library(psplab_engine STATIC ${PSPLAB_ENGINE_SOURCES})
 target_include_directories(psplab_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(psplab_engine PUBLIC Eigen3::Eigen PRIVATE psplab_warnings)
-target_compile_definitions(psplab_engine PUBLIC EIGEN_NO_DEBUG_SMALL_PRODUCTS)

@@ -1,6 +1,7 @@
 #pragma once
 // Fixed-size Eigen types shared by the whole engine.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace psplab {
 

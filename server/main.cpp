@@ -1,7 +1,11 @@
-// psplab command-line entry point; the commands live in server/cli.cpp.
-#include <cstdio>
+// psplab entry point: hands the command line to run_cli (server/cli.cpp).
+#include <iostream>
+#include <string>
+#include <vector>
 
-int main() {
-  std::puts("psplab: commands are being added (fk, ik, dynamics, run)");
-  return 0;
+#include "server/cli.hpp"
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  return psplab::run_cli(args, std::cout, std::cerr);
 }

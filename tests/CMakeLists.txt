@@ -8,9 +8,11 @@ target_link_libraries(engine_tests PRIVATE psplab_engine GTest::gtest_main pspla
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB_RECURSE PSPLAB_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp)
+if(PSPLAB_SERVER_TESTS)
 add_executable(server_tests ${PSPLAB_SERVER_TESTS})
 target_link_libraries(server_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
 target_compile_definitions(server_tests PRIVATE
   PSPLAB_BINARY="$<TARGET_FILE:psplab>" PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(server_tests psplab)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,65 @@
+// Per-call cost of the robot model: FK, tool IK, dynamics terms, one RK4 step.
+// Run: ./build/release/bench/psplab_bench --benchmark_filter='Fk|ToolIk|Dynamics|Rk4'
+#include <benchmark/benchmark.h>
+
+#include "engine/integrator.hpp"
+
+namespace psplab {
+namespace {
+
+const RobotModel& model() {
+  static const RobotModel m;
+  return m;
+}
+
+/// A tilted pose and a small perturbation that varies per iteration (no constant folding).
+Vec3 pose_d(std::size_t i) {
+  const double w = 1e-4 * static_cast<double>(i % 64);
+  return Vec3(0.25 + w, 0.27 - w, 0.22 + 0.5 * w);
+}
+
+void BM_ForwardKinematics(benchmark::State& state) {
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(forward_kinematics(model(), pose_d(i++)));
+}
+BENCHMARK(BM_ForwardKinematics);
+
+void BM_ToolIkNearStart(benchmark::State& state) {
+  const Vec3 target = forward_kinematics(model(), pose_d(0)).tool;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Vec3 start = pose_d(0) + Vec3::Constant(1e-4 * static_cast<double>(1 + i++ % 8));
+    benchmark::DoNotOptimize(tool_inverse_kinematics(model(), target, start));
+  }
+}
+BENCHMARK(BM_ToolIkNearStart);
+
+void BM_DynamicsTerms(benchmark::State& state) {
+  const Vec3 dd(0.01, -0.02, 0.015);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(evaluate_dynamics(model(), pose_d(i++), dd, 0.5).terms);
+}
+BENCHMARK(BM_DynamicsTerms);
+
+void BM_ForwardDynamics(benchmark::State& state) {
+  const Vec3 dd(0.01, -0.02, 0.015);
+  PlantInputs in = nominal_inputs(model());
+  in.motor_torque = Vec3::Constant(0.017);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(forward_dynamics(model(), pose_d(i++), dd, in));
+}
+BENCHMARK(BM_ForwardDynamics);
+
+void BM_Rk4Step(benchmark::State& state) {
+  PlantInputs in = nominal_inputs(model());
+  in.motor_torque = Vec3::Constant(0.0167);
+  RobotState s = state_at_rest(pose_d(0));
+  for (auto _ : state) {
+    integrate(model(), s, in, 0.25e-3);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_Rk4Step);
+
+}  // namespace
+}  // namespace psplab

@@ -1,0 +1,79 @@
+#include "engine/integrator.hpp"
+
+#include <cmath>
+
+namespace psplab {
+namespace {
+
+bool finite(const PlantInputs& in) {
+  return in.motor_torque.allFinite() && in.fault_factor.allFinite() && in.torque_disturbance.allFinite() &&
+         in.platform_force.allFinite() && in.platform_moment.allFinite() && in.tool_force.allFinite() &&
+         std::isfinite(in.payload_mass) && std::isfinite(in.friction.viscous) &&
+         std::isfinite(in.friction.coulomb) && std::isfinite(in.friction.smoothing);
+}
+
+RobotState rk4(const RobotModel& model, const RobotState& s, const PlantInputs& in, double h) {
+  const Vec3 a1 = forward_dynamics(model, s.position, s.velocity, in);
+  const Vec3 v1 = s.velocity;
+  const Vec3 v2 = s.velocity + 0.5 * h * a1;
+  const Vec3 a2 = forward_dynamics(model, s.position + 0.5 * h * v1, v2, in);
+  const Vec3 v3 = s.velocity + 0.5 * h * a2;
+  const Vec3 a3 = forward_dynamics(model, s.position + 0.5 * h * v2, v3, in);
+  const Vec3 v4 = s.velocity + h * a3;
+  const Vec3 a4 = forward_dynamics(model, s.position + h * v3, v4, in);
+  RobotState next;
+  next.position = s.position + (h / 6.0) * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+  next.velocity = s.velocity + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+  next.time = s.time + h;
+  return next;
+}
+
+RobotState semi_implicit_euler(const RobotModel& model, const RobotState& s, const PlantInputs& in, double h) {
+  RobotState next;
+  next.velocity = s.velocity + h * forward_dynamics(model, s.position, s.velocity, in);
+  next.position = s.position + h * next.velocity;
+  next.time = s.time + h;
+  return next;
+}
+
+}  // namespace
+
+RobotState state_at_rest(const Vec3& d) { return RobotState{d, Vec3::Zero(), 0.0}; }
+
+const char* to_string(Fault f) {
+  switch (f) {
+    case Fault::none: return "none";
+    case Fault::non_finite: return "non-finite state or input";
+    case Fault::out_of_workspace: return "state left the workspace";
+  }
+  return "unknown";
+}
+
+StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h,
+                     Integrator method) {
+  StepReport report;
+  if (!finite(in) || !state.position.allFinite() || !state.velocity.allFinite() || !std::isfinite(h)) {
+    report.fault = Fault::non_finite;
+    return report;
+  }
+  const RobotState next = method == Integrator::rk4 ? rk4(model, state, in, h)
+                                                    : semi_implicit_euler(model, state, in, h);
+  if (!next.position.allFinite() || !next.velocity.allFinite()) {
+    report.fault = Fault::non_finite;
+    return report;
+  }
+  const RobotParams& p = model.params();
+  const PlatformPose pose = forward_kinematics(model, next.position);
+  for (int i = 0; i < 3; ++i) {
+    const double d = next.position[i];
+    report.at_stop[i] = d > p.stroke_max || d < p.stroke_min;
+    if (d > p.stroke_max + kStopPenetrationLimit || d < p.stroke_min - kStopPenetrationLimit)
+      report.fault = Fault::out_of_workspace;
+    if (!(pose.slide[i] >= p.slide_min && pose.slide[i] <= p.arm_length)) report.fault = Fault::out_of_workspace;
+  }
+  if (!(pose.tilt <= p.tilt_max)) report.fault = Fault::out_of_workspace;
+  if (report.fault == Fault::none) state = next;
+  return report;
+}
+
+}  // namespace psplab

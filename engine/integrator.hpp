@@ -1,0 +1,46 @@
+#pragma once
+// Fixed-step time integration of the robot's rigid-body state (spec §6).
+#include <array>
+
+#include "engine/dynamics.hpp"
+
+namespace psplab {
+
+/// Mutable mechanical state of the robot (the model lives apart, in RobotModel).
+struct RobotState {
+  Vec3 position = Vec3::Zero();  ///< d [m]: actuator positions (spherical-joint heights).
+  Vec3 velocity = Vec3::Zero();  ///< ḋ [m/s].
+  double time = 0;               ///< simulated time [s].
+};
+
+/// A robot at rest at actuator positions d [m].
+RobotState state_at_rest(const Vec3& d);
+
+enum class Integrator {
+  rk4,                  ///< classic 4th-order Runge–Kutta (default)
+  semi_implicit_euler,  ///< symplectic Euler: v += a·h, then q += v·h (cheap)
+};
+
+/// Why a step was refused; the state is left as it was before the step.
+enum class Fault {
+  none,
+  non_finite,        ///< a NaN/inf appeared in the state or the inputs
+  out_of_workspace,  ///< tilt or slide limit exceeded, or a stroke stop penetrated too deep
+};
+const char* to_string(Fault f);
+
+/// What happened during one integration step.
+struct StepReport {
+  Fault fault = Fault::none;
+  std::array<bool, 3> at_stop{};  ///< actuator i was beyond its stroke (a hard-stop contact).
+};
+
+/// Penetration beyond a stroke end [m] after which the stop is taken as broken (a fault).
+inline constexpr double kStopPenetrationLimit = 0.01;
+
+/// Advances `state` by h [s] under constant inputs (zero-order hold). On a fault the state is
+/// unchanged and the report says why.
+StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h,
+                     Integrator method = Integrator::rk4);
+
+}  // namespace psplab

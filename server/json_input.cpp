@@ -1,0 +1,83 @@
+#include "server/json_input.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace psplab {
+
+std::string join_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+double read_number(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_number()) throw InputError(path, "must be a number, got " + value.dump());
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) throw InputError(path, "must be finite");
+  return x;
+}
+
+double read_number(const nlohmann::json& value, const std::string& path, double lo, double hi) {
+  const double x = read_number(value, path);
+  if (x < lo || x > hi) {
+    std::ostringstream os;
+    os << "must be in [" << lo << ", " << hi << "], got " << x;
+    throw InputError(path, os.str());
+  }
+  return x;
+}
+
+Vec3 read_vec3(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_array() || value.size() != 3)
+    throw InputError(path, "must be an array of 3 numbers, got " + value.dump());
+  return Vec3(read_number(value[0], path + "[0]"), read_number(value[1], path + "[1]"),
+              read_number(value[2], path + "[2]"));
+}
+
+std::string read_string(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_string()) throw InputError(path, "must be a string, got " + value.dump());
+  return value.get<std::string>();
+}
+
+bool read_bool(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_boolean()) throw InputError(path, "must be true or false, got " + value.dump());
+  return value.get<bool>();
+}
+
+void require_keys(const nlohmann::json& object, const std::string& path,
+                  std::initializer_list<std::string_view> allowed) {
+  if (!object.is_object()) throw InputError(path, "must be an object, got " + object.dump());
+  for (const auto& [key, _] : object.items()) {
+    bool known = false;
+    for (std::string_view a : allowed) known = known || a == key;
+    if (!known) {
+      std::string list;
+      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw InputError(join_path(path, key), "unknown field (allowed: " + list + ")");
+    }
+  }
+}
+
+Vec3 parse_vec3_argument(const std::string& text, const std::string& option) {
+  Vec3 v;
+  const char* p = text.data();
+  const char* end = text.data() + text.size();
+  for (int i = 0; i < 3; ++i) {
+    double x = 0;
+    const auto [next, ec] = std::from_chars(p, end, x);
+    if (ec != std::errc() || !std::isfinite(x))
+      throw InputError(option, "expects three finite numbers a,b,c, got '" + text + "'");
+    v[i] = x;
+    p = next;
+    if (i < 2) {
+      if (p == end || *p != ',') throw InputError(option, "expects three comma-separated numbers, got '" + text + "'");
+      ++p;
+    }
+  }
+  if (p != end) throw InputError(option, "expects exactly three numbers, got '" + text + "'");
+  return v;
+}
+
+nlohmann::json to_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace psplab

@@ -1,0 +1,45 @@
+#pragma once
+// Validation helpers for JSON read at the boundary (CLI arguments, scenario files, later the
+// REST API). Every failure throws InputError naming the field path, the value and the limit.
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "engine/types.hpp"
+
+namespace psplab {
+
+/// Bad user input: `field()` is the JSON path ("controller.gains.k1"), what() the full message.
+class InputError : public std::invalid_argument {
+ public:
+  InputError(std::string field, const std::string& message)
+      : std::invalid_argument(field.empty() ? message : field + ": " + message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// Joins a parent path and a key: "a" + "b" → "a.b".
+std::string join_path(const std::string& parent, const std::string& key);
+
+/// A finite number at `path`; throws InputError otherwise.
+double read_number(const nlohmann::json& value, const std::string& path);
+/// A finite number in [lo, hi].
+double read_number(const nlohmann::json& value, const std::string& path, double lo, double hi);
+/// Three finite numbers ([x, y, z]).
+Vec3 read_vec3(const nlohmann::json& value, const std::string& path);
+/// A string at `path`.
+std::string read_string(const nlohmann::json& value, const std::string& path);
+/// A boolean at `path`.
+bool read_bool(const nlohmann::json& value, const std::string& path);
+/// Throws if `object` is not an object or holds a key not in `allowed` (typos must not pass silently).
+void require_keys(const nlohmann::json& object, const std::string& path,
+                  std::initializer_list<std::string_view> allowed);
+
+/// Parses "a,b,c" (a command-line vector) into three finite numbers.
+Vec3 parse_vec3_argument(const std::string& text, const std::string& option);
+
+nlohmann::json to_json(const Vec3& v);
+
+}  // namespace psplab
