@@ -1,0 +1,128 @@
+#include "engine/integrator.hpp"
+
+#include <gtest/gtest.h>
+
+namespace psplab {
+namespace {
+
+/// No friction, gravity as given: a conservative robot.
+RobotModel conservative_model(double gravity) {
+  RobotParams p;
+  p.viscous_friction = 0;
+  p.coulomb_friction = 0;
+  p.gravity = gravity;
+  return RobotModel(p);
+}
+
+PlantInputs free_inputs(const RobotModel& model) {
+  PlantInputs in = nominal_inputs(model);
+  in.friction = {0.0, 0.0, 0.5};
+  return in;
+}
+
+double total_energy(const RobotModel& model, const RobotState& s, double payload) {
+  const DynamicsEvaluation ev = evaluate_dynamics(model, s.position, s.velocity, payload);
+  return kinetic_energy(ev, s.velocity) + potential_energy(model, s.position, ev.pose, payload);
+}
+
+/// Tilted start (≈ 9°) with a velocity in no special direction.
+RobotState tilted_moving_start() {
+  RobotState s = state_at_rest(Vec3(0.22, 0.28, 0.24));
+  s.velocity = Vec3(0.031, -0.017, 0.022);
+  return s;
+}
+
+struct DriftRun { double max_relative_drift; double min_d; double travel; };
+
+DriftRun run_energy(const RobotModel& model, RobotState s, double duration, double h) {
+  const PlantInputs in = free_inputs(model);
+  const double e0 = total_energy(model, s, in.payload_mass);
+  DriftRun r{0.0, 1.0, 0.0};
+  const Vec3 start = s.position;
+  const int steps = static_cast<int>(std::lround(duration / h));
+  for (int k = 0; k < steps; ++k) {
+    const StepReport rep = integrate(model, s, in, h);
+    EXPECT_EQ(rep.fault, Fault::none);
+    for (bool b : rep.at_stop) EXPECT_FALSE(b) << "the window must stay inside the stroke";
+    r.max_relative_drift = std::max(r.max_relative_drift, std::abs(total_energy(model, s, in.payload_mass) - e0) / std::abs(e0));
+    r.min_d = std::min(r.min_d, s.position.minCoeff());
+    r.travel = std::max(r.travel, (s.position - start).norm());
+  }
+  return r;
+}
+
+TEST(Integrator, Rk4ConservesEnergyWithoutGravity) {
+  const RobotModel model = conservative_model(0.0);
+  const DriftRun r = run_energy(model, tilted_moving_start(), 2.0, 0.25e-3);
+  EXPECT_LT(r.max_relative_drift, 1e-7);
+  EXPECT_GT(r.travel, 0.05) << "the robot must actually move";
+}
+
+TEST(Integrator, Rk4ConservesEnergyWithGravity) {
+  // Free fall from the tilted start; 0.45 s keeps every actuator above the lower stroke end.
+  const RobotModel model = conservative_model(9.81);
+  const DriftRun r = run_energy(model, tilted_moving_start(), 0.45, 0.25e-3);
+  EXPECT_LT(r.max_relative_drift, 1e-7);
+  EXPECT_GT(r.min_d, model.params().stroke_min);
+  EXPECT_LT(r.min_d, 0.17) << "gravity must have pulled the platform down";
+}
+
+TEST(Integrator, SemiImplicitEulerKeepsEnergyBounded) {
+  const RobotModel model = conservative_model(0.0);
+  RobotState s = tilted_moving_start();
+  const PlantInputs in = free_inputs(model);
+  const double e0 = total_energy(model, s, in.payload_mass);
+  for (int k = 0; k < 2000; ++k) ASSERT_EQ(integrate(model, s, in, 0.25e-3, Integrator::semi_implicit_euler).fault, Fault::none);
+  EXPECT_LT(std::abs(total_energy(model, s, in.payload_mass) - e0) / e0, 1e-3);
+  EXPECT_NEAR(s.time, 0.5, 1e-12);
+}
+
+TEST(Integrator, HoldTorqueHoldsTheHomePose) {
+  const RobotModel model;
+  PlantInputs in = nominal_inputs(model);
+  in.motor_torque = evaluate_dynamics(model, Vec3::Constant(0.25), Vec3::Zero(), 0.5).terms.gravity / model.screw_ratio();
+  RobotState s = state_at_rest(Vec3::Constant(0.25));
+  for (int k = 0; k < 4000; ++k) integrate(model, s, in, 0.25e-3);
+  EXPECT_LE((s.position - Vec3::Constant(0.25)).norm(), 1e-12);
+}
+
+TEST(Integrator, HardStopReportsContactAndHolds) {
+  const RobotModel model;
+  PlantInputs in = nominal_inputs(model);  // no torque: the platform falls onto the lower stops
+  RobotState s = state_at_rest(Vec3::Constant(0.10));
+  bool contact = false;
+  for (int k = 0; k < 8000; ++k) {
+    const StepReport rep = integrate(model, s, in, 0.25e-3);
+    ASSERT_EQ(rep.fault, Fault::none) << "at step " << k;
+    contact = contact || rep.at_stop[0];
+  }
+  EXPECT_TRUE(contact);
+  EXPECT_NEAR(s.position[0], model.params().stroke_min, 1e-4);  // rests on the stop, slightly in
+  EXPECT_LT(s.velocity.norm(), 1e-3);
+}
+
+TEST(Integrator, NonFiniteInputIsRefusedAndStateKept) {
+  const RobotModel model;
+  PlantInputs in = nominal_inputs(model);
+  in.motor_torque[1] = std::nan("");
+  RobotState s = tilted_moving_start();
+  const RobotState before = s;
+  EXPECT_EQ(integrate(model, s, in, 0.25e-3).fault, Fault::non_finite);
+  EXPECT_EQ(s.position, before.position);
+  EXPECT_EQ(s.velocity, before.velocity);
+  EXPECT_EQ(s.time, before.time);
+}
+
+TEST(Integrator, LeavingTheWorkspaceIsAFault) {
+  const RobotModel model;
+  PlantInputs in = nominal_inputs(model);
+  in.motor_torque = Vec3(0.5, -0.5, 0.0);  // full opposite torques: the platform tilts fast
+  RobotState s = state_at_rest(Vec3::Constant(0.25));
+  Fault fault = Fault::none;
+  for (int k = 0; k < 40000 && fault == Fault::none; ++k) fault = integrate(model, s, in, 0.25e-3).fault;
+  EXPECT_EQ(fault, Fault::out_of_workspace);
+  EXPECT_LE(forward_kinematics(model, s.position).tilt, model.params().tilt_max);
+}
+
+}  // namespace
+}  // namespace psplab
