@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs the prerequisites (idempotent) and builds psplab with the `release` CMake preset.
+# Used by start.sh, test.sh and the Dockerfile, so all three build the same way.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$(nproc)"
