@@ -1,0 +1,328 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace psplab {
+namespace {
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+
+void require(bool ok, const std::string& field, const std::string& message) {
+  if (!ok) throw SimulationError(field, message);
+}
+
+bool in_range(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
+
+void validate_config(const SimulationConfig& c) {
+  require(in_range(c.control_period, 1e-4, 0.1), "control_period", "must be in [0.0001, 0.1] s");
+  require(c.substeps >= 1 && c.substeps <= 100, "substeps", "must be an integer in [1, 100]");
+  require(in_range(c.loop_time_base, 0.0, 1.0), "loop_time_base", "must be in [0, 1] s");
+  require(in_range(c.loop_time_per_rule, 0.0, 1.0), "loop_time_per_rule", "must be in [0, 1] s");
+}
+
+void require_reachable(const RobotModel& model, const Trajectory* trajectory) {
+  require(trajectory != nullptr, "trajectory", "is missing");
+  if (const auto bad = find_unreachable(model, *trajectory)) {
+    std::ostringstream os;
+    os << "leaves the workspace at t = " << bad->time << " s, tool point (" << bad->point.x() << ", "
+       << bad->point.y() << ", " << bad->point.z() << ") m: " << to_string(bad->reason);
+    throw SimulationError("trajectory", os.str());
+  }
+}
+
+std::string vec_text(const Vec3& v) {
+  std::ostringstream os;
+  os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+Simulation::Simulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config,
+                       std::shared_ptr<const Trajectory> trajectory, const std::string& controller_kind)
+    : model_(std::move(model)), config_(config), trajectory_(std::move(trajectory)),
+      references_(*model_), conditions_(nominal_conditions(*model_)), noise_(config.noise_seed) {
+  validate_config(config_);
+  require_reachable(*model_, trajectory_.get());
+  for (auto& c : controllers_) {
+    c = make_controller(controller_kind);
+    c->set_param("torque_max", model_->params().torque_max);
+  }
+  place_at_trajectory_start();
+}
+
+void Simulation::place_at_trajectory_start() {
+  const Vec3 start = trajectory_->sample(0.0).position;
+  const ToolIkResult ik = tool_inverse_kinematics(*model_, start, Vec3::Constant(model_->params().home));
+  state_ = state_at_rest(ik.d);  // reachable: checked with the trajectory
+  pose_ = forward_kinematics(*model_, state_.position);
+  references_.seed(ik.d);
+  trajectory_origin_ = 0.0;
+}
+
+void Simulation::reset() {
+  place_at_trajectory_start();
+  for (auto& c : controllers_) c->reset();
+  conditions_ = nominal_conditions(*model_);
+  disturbances_.clear();
+  noise_.reseed(config_.noise_seed);
+  command_.setZero();
+  fault_.reset();
+  steps_ = 0;
+  last_compute_time_ = 0;
+  sample_ = {};
+  events_.clear();
+  change_log_.push_back({0, 0.0, "reset"});
+}
+
+void Simulation::validate(const Change& change) const {
+  std::visit(Overloaded{
+                 [&](const SetTrajectory& c) { require_reachable(*model_, c.trajectory.get()); },
+                 [&](const SetController& c) { make_controller(c.kind); },
+                 [&](const SetControllerParam& c) {
+                   require(c.joint >= -1 && c.joint <= 2, "joint", "must be -1 (all) or 0..2");
+                   controllers_[std::max(0, c.joint)]->clone()->set_param(c.name, c.value);
+                 },
+                 [&](const LoadRules& c) {
+                   for (int j = 0; j < 3; ++j) controllers_[j]->clone()->load_rules(c.rules[j]);
+                 },
+                 [&](const AddDisturbance& c) {
+                   const Disturbance& d = c.disturbance;
+                   require(std::isfinite(d.start), "disturbance.start", "must be finite");
+                   require(d.duration > 0 && !std::isnan(d.duration), "disturbance.duration", "must be > 0 s");
+                   require(d.force.allFinite() && d.moment.allFinite(), "disturbance.force", "must be finite");
+                   require(d.profile != DisturbanceProfile::sine || in_range(d.frequency, 1e-3, 500.0),
+                           "disturbance.frequency", "must be in [0.001, 500] Hz");
+                 },
+                 [&](const ClearDisturbances&) {},
+                 [&](const SetPayload& c) { require(in_range(c.mass, 0.0, 20.0), "payload", "must be in [0, 20] kg"); },
+                 [&](const SetFriction& c) {
+                   require(in_range(c.viscous, 0.0, 1.0), "friction.viscous", "must be in [0, 1] N·m·s/rad");
+                   require(in_range(c.coulomb, 0.0, 1.0), "friction.coulomb", "must be in [0, 1] N·m");
+                 },
+                 [&](const SetFault& c) {
+                   for (int i = 0; i < 3; ++i) require(in_range(c.factor[i], 0.0, 1.0), "fault", "each factor must be in [0, 1]");
+                 },
+                 [&](const SetSensorNoise& c) {
+                   require(in_range(c.noise.angle_std, 0.0, 10.0), "noise.angle_std", "must be in [0, 10] rad");
+                   require(in_range(c.noise.rate_std, 0.0, 1000.0), "noise.rate_std", "must be in [0, 1000] rad/s");
+                 },
+             },
+             change);
+}
+
+std::string Simulation::describe_and_apply(const Change& change) {
+  std::ostringstream os;
+  std::visit(Overloaded{
+                 [&](const SetTrajectory& c) {
+                   trajectory_ = c.trajectory;
+                   trajectory_origin_ = state_.time;
+                   os << "trajectory " << trajectory_->kind();
+                 },
+                 [&](const SetController& c) {
+                   for (auto& ctl : controllers_) {
+                     ctl = make_controller(c.kind);
+                     ctl->set_param("torque_max", model_->params().torque_max);
+                   }
+                   os << "controller " << c.kind;
+                 },
+                 [&](const SetControllerParam& c) {
+                   for (int j = 0; j < 3; ++j)
+                     if (c.joint < 0 || c.joint == j) controllers_[j]->set_param(c.name, c.value);
+                   os << "param " << c.name << " = " << c.value << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
+                 },
+                 [&](const LoadRules& c) {
+                   for (int j = 0; j < 3; ++j) controllers_[j]->load_rules(c.rules[j]);
+                   os << "warm start with " << c.rules[0].rules.size() << "/" << c.rules[1].rules.size() << "/"
+                      << c.rules[2].rules.size() << " rules";
+                 },
+                 [&](const AddDisturbance& c) {
+                   Disturbance d = c.disturbance;
+                   d.start = std::max(d.start, state_.time);
+                   disturbances_.push_back(d);
+                   os << "disturbance " << to_string(d.channel) << " " << to_string(d.profile) << " "
+                      << vec_text(d.force) << " for " << d.duration << " s";
+                 },
+                 [&](const ClearDisturbances&) {
+                   disturbances_.clear();
+                   os << "disturbances cleared";
+                 },
+                 [&](const SetPayload& c) {
+                   conditions_.payload_mass = c.mass;
+                   os << "payload " << c.mass << " kg";
+                 },
+                 [&](const SetFriction& c) {
+                   conditions_.friction.viscous = c.viscous;
+                   conditions_.friction.coulomb = c.coulomb;
+                   os << "friction viscous " << c.viscous << ", coulomb " << c.coulomb;
+                 },
+                 [&](const SetFault& c) {
+                   conditions_.fault_factor = c.factor;
+                   os << "fault factor " << vec_text(c.factor);
+                 },
+                 [&](const SetSensorNoise& c) {
+                   conditions_.noise = c.noise;
+                   os << "sensor noise angle " << c.noise.angle_std << " rad, rate " << c.noise.rate_std << " rad/s";
+                 },
+             },
+             change);
+  return os.str();
+}
+
+void Simulation::apply(const Change& change) {
+  validate(change);
+  change_log_.push_back({steps_, state_.time, describe_and_apply(change)});
+}
+
+void Simulation::schedule(double time, Change change) {
+  const auto pos = std::upper_bound(timeline_.begin(), timeline_.end(), time,
+                                    [](double t, const auto& entry) { return t < entry.first; });
+  timeline_.insert(pos, {time, std::move(change)});
+}
+
+void Simulation::apply_due_changes() {
+  const double now = state_.time + 1e-9 * config_.control_period;
+  std::size_t due = 0;
+  while (due < timeline_.size() && timeline_[due].first <= now) ++due;
+  for (std::size_t i = 0; i < due; ++i) {
+    try {
+      apply(timeline_[i].second);
+    } catch (const std::invalid_argument& e) {  // a scheduled change is validated only now
+      change_log_.push_back({steps_, state_.time, std::string("refused: ") + e.what()});
+    }
+  }
+  timeline_.erase(timeline_.begin(), timeline_.begin() + static_cast<std::ptrdiff_t>(due));
+}
+
+Simulation::Measurement Simulation::sense() {
+  const double k = model_->screw_ratio();
+  Measurement m{k * state_.position, k * state_.velocity};
+  const SensorNoise& n = conditions_.noise;
+  if (n.angle_std > 0 || n.rate_std > 0)
+    for (int i = 0; i < 3; ++i) {
+      m.angle[i] += n.angle_std * noise_.next();
+      m.rate[i] += n.rate_std * noise_.next();
+    }
+  return m;
+}
+
+const JointReference& Simulation::reference() {
+  return references_.update(trajectory_->sample(state_.time - trajectory_origin_));
+}
+
+void Simulation::control(const Measurement& measured, const JointReference& ref) {
+  int total_rules = 0;
+  for (const auto& c : controllers_) total_rules += static_cast<int>(c->rules().size());
+  const double loop_time = config_.loop_timing == LoopTiming::modelled
+                               ? config_.loop_time_base + config_.loop_time_per_rule * total_rules
+                               : last_compute_time_;
+  sample_.loop_time = loop_time;
+  for (int j = 0; j < 3; ++j) {
+    const JointSignals in{ref.angle[j], ref.rate[j], ref.angular_acceleration[j], measured.angle[j],
+                          measured.rate[j], config_.control_period, loop_time};
+    const ControlOutput out = controllers_[j]->update(in);
+    command_[j] = saturate_torque(*model_, out.torque);  // the drive's own limit
+    sample_.torque[j] = command_[j];
+    sample_.u_fnn[j] = out.u_fnn;
+    sample_.u_smc[j] = out.u_smc;
+    sample_.surface[j] = out.s;
+    sample_.saturated[j] = out.saturated || command_[j] != out.torque;
+    sample_.rules[j] = static_cast<int>(controllers_[j]->rules().size());
+    for (const ControllerEvent& e : controllers_[j]->events()) events_.push_back({state_.time, j, e});
+  }
+}
+
+PlantInputs Simulation::plant_inputs(double t) const {
+  PlantInputs in;
+  in.motor_torque = command_;
+  in.fault_factor = conditions_.fault_factor;
+  in.payload_mass = conditions_.payload_mass;
+  in.friction = conditions_.friction;
+  for (const Disturbance& d : disturbances_) {
+    const double f = d.factor(t);
+    if (f == 0.0) continue;
+    switch (d.channel) {
+      case DisturbanceChannel::platform_wrench:
+        in.platform_force += f * d.force;
+        in.platform_moment += f * d.moment;
+        break;
+      case DisturbanceChannel::tool_force: in.tool_force += f * d.force; break;
+      case DisturbanceChannel::motor_torque: in.torque_disturbance += f * d.force; break;
+    }
+  }
+  return in;
+}
+
+std::uint32_t Simulation::disturbance_flags(double t) const {
+  std::uint32_t flags = 0;
+  for (const Disturbance& d : disturbances_)
+    if (d.active(t)) flags |= 1u << static_cast<int>(d.channel);
+  const PlantConditions nominal = nominal_conditions(*model_);
+  if (conditions_.payload_mass != nominal.payload_mass) flags |= kFlagPayload;
+  if (conditions_.friction.viscous != nominal.friction.viscous || conditions_.friction.coulomb != nominal.friction.coulomb)
+    flags |= kFlagFriction;
+  if (conditions_.fault_factor.minCoeff() < 1.0) flags |= kFlagFault;
+  if (conditions_.noise.angle_std > 0 || conditions_.noise.rate_std > 0) flags |= kFlagNoise;
+  return flags;
+}
+
+StepReport Simulation::integrate_period() {
+  const RobotState start = state_;
+  const double h = config_.control_period / config_.substeps;
+  StepReport total;
+  for (int k = 0; k < config_.substeps; ++k) {
+    const StepReport r = integrate(*model_, state_, plant_inputs(state_.time), h, config_.integrator);
+    for (int i = 0; i < 3; ++i) total.at_stop[i] = total.at_stop[i] || r.at_stop[i];
+    if (r.fault != Fault::none) {
+      state_ = start;
+      total.fault = r.fault;
+      return total;
+    }
+  }
+  state_.time = static_cast<double>(steps_ + 1) * config_.control_period;  // no drift from summing h
+  return total;
+}
+
+void Simulation::record(const JointReference& ref) {
+  const double k = model_->screw_ratio();
+  sample_.step = steps_;
+  sample_.time = state_.time;
+  sample_.tool_desired = ref.tool.position;
+  sample_.tool_actual = pose_.tool;
+  sample_.tool_error = (ref.tool.position - pose_.tool).norm();
+  sample_.angle_desired = ref.angle;
+  sample_.angle_actual = k * state_.position;
+  sample_.angle_error = ref.angle - sample_.angle_actual;
+  sample_.rate_error = ref.rate - k * state_.velocity;
+  sample_.disturbances = disturbance_flags(state_.time);
+}
+
+bool Simulation::step() {
+  if (fault_) return false;
+  apply_due_changes();
+  events_.clear();
+  const auto begin = std::chrono::steady_clock::now();
+  const Measurement measured = sense();
+  const JointReference& ref = reference();
+  control(measured, ref);
+  last_compute_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  sample_.compute_time = last_compute_time_;
+  record(ref);
+  const StepReport report = integrate_period();
+  sample_.at_stop = report.at_stop;
+  if (report.fault != Fault::none) {
+    fault_ = report.fault;
+    return false;
+  }
+  ++steps_;
+  pose_ = forward_kinematics(*model_, state_.position);
+  return true;
+}
+
+}  // namespace psplab

@@ -1,0 +1,187 @@
+#pragma once
+// The closed loop (spec §5–6): robot state, trajectory, three joint controllers, disturbances
+// and time in one object. step() advances one control period in named stages:
+//   apply_due_changes → sense → reference → control (the one point where the controllers write
+//   the motor command) → integrate (RK4 substeps, command held: zero-order hold) → record.
+// Given the same configuration, seed and change timeline, two runs are bit-identical (with the
+// default modelled loop time; only Sample::compute_time is wall-clock).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/controller.hpp"
+#include "engine/disturbance.hpp"
+#include "engine/integrator.hpp"
+#include "engine/joint_reference.hpp"
+
+namespace psplab {
+
+/// How Δt, the control-loop run time in DGFNC's C_t, is obtained.
+enum class LoopTiming {
+  modelled,  ///< base + per_rule·(rules of all joints): deterministic (default, headless runs)
+  measured,  ///< steady-clock time of the previous step's reference + control stages (live server)
+};
+
+/// Timing and numerics of a run (spec §6 defaults).
+struct SimulationConfig {
+  double control_period = 1e-3;      ///< [s], controller rate 1 kHz.
+  int substeps = 4;                  ///< RK4 substeps per control period.
+  Integrator integrator = Integrator::rk4;
+  LoopTiming loop_timing = LoopTiming::modelled;
+  double loop_time_base = 2e-6;      ///< modelled Δt at R = 0 [s].
+  double loop_time_per_rule = 0.1e-6;///< modelled Δt per rule of all joints [s].
+  std::uint64_t noise_seed = 1;      ///< seed of the sensor noise.
+};
+
+/// Thrown when a change or configuration cannot be applied; the simulation is unchanged.
+class SimulationError : public std::invalid_argument {
+ public:
+  SimulationError(std::string field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+// --- changes between steps -----------------------------------------------------------------
+struct SetTrajectory { std::shared_ptr<const Trajectory> trajectory; };  ///< starts now, from where the robot is
+struct SetController { std::string kind; };                 ///< fresh controllers of this kind on all joints
+struct SetControllerParam { std::string name; double value; int joint = -1; };  ///< joint −1: all three
+struct LoadRules { std::array<RuleSet, 3> rules; };          ///< warm start of each joint
+struct AddDisturbance { Disturbance disturbance; };          ///< start < now means: from now
+struct ClearDisturbances {};
+struct SetPayload { double mass; };                          ///< m_t [kg], in [0, 20]
+struct SetFriction { double viscous; double coulomb; };      ///< b_m [N·m·s/rad], τ_c [N·m]
+struct SetFault { Vec3 factor; };                            ///< each in [0, 1]
+struct SetSensorNoise { SensorNoise noise; };
+using Change = std::variant<SetTrajectory, SetController, SetControllerParam, LoadRules, AddDisturbance,
+                            ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
+
+/// One line of the change log: what was applied, at which step.
+struct ChangeRecord {
+  std::int64_t step;  ///< index of the first step that ran with the change
+  double time;        ///< simulated time of that step [s]
+  std::string what;   ///< human-readable description
+};
+
+/// Bits of Sample::disturbances.
+enum DisturbanceFlag : std::uint32_t {
+  kFlagPlatformWrench = 1u << 0,
+  kFlagToolForce = 1u << 1,
+  kFlagMotorTorque = 1u << 2,
+  kFlagPayload = 1u << 3,   ///< payload differs from the model's nominal
+  kFlagFriction = 1u << 4,  ///< friction differs from the model's nominal
+  kFlagFault = 1u << 5,     ///< some fault factor below 1
+  kFlagNoise = 1u << 6,     ///< sensor noise on
+};
+
+/// What one step recorded, at the step's start time t (state at t, command issued at t).
+struct Sample {
+  std::int64_t step = 0;
+  double time = 0;                      ///< t [s]
+  Vec3 tool_desired = Vec3::Zero();     ///< [m], {B}
+  Vec3 tool_actual = Vec3::Zero();      ///< [m], {B} (true state, no noise)
+  double tool_error = 0;                ///< |desired − actual| [m]
+  Vec3 angle_desired = Vec3::Zero();    ///< Θ_ref [rad]
+  Vec3 angle_actual = Vec3::Zero();     ///< Θ [rad], true
+  Vec3 angle_error = Vec3::Zero();      ///< Θ_ref − Θ [rad], true
+  Vec3 rate_error = Vec3::Zero();       ///< Θ̇_ref − Θ̇ [rad/s], true
+  Vec3 torque = Vec3::Zero();           ///< commanded, saturated [N·m]
+  Vec3 u_fnn = Vec3::Zero();            ///< FNN part [N·m]
+  Vec3 u_smc = Vec3::Zero();            ///< supervisory / linear part [N·m]
+  Vec3 surface = Vec3::Zero();          ///< s [rad/s]
+  std::array<int, 3> rules{};           ///< R per joint
+  std::array<bool, 3> saturated{};      ///< command clipped at ±τ_max
+  std::array<bool, 3> at_stop{};        ///< actuator on a stroke hard stop during the step
+  std::uint32_t disturbances = 0;       ///< DisturbanceFlag bits active at t
+  double loop_time = 0;                 ///< Δt given to C_t this step [s]
+  double compute_time = 0;              ///< wall-clock of reference + control this step [s]
+};
+
+/// A controller event with the joint and time it happened.
+struct SimulationEvent {
+  double time;
+  int joint;
+  ControllerEvent event;
+};
+
+/// The closed-loop simulation. The model is shared and immutable; everything else is owned.
+class Simulation {
+ public:
+  /// Starts at rest at the trajectory's start point with `controller_kind` on all joints.
+  /// Throws SimulationError if the trajectory is unreachable or the configuration invalid.
+  Simulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config,
+             std::shared_ptr<const Trajectory> trajectory, const std::string& controller_kind = "dgfnc");
+
+  /// Applies a change now: it takes effect at the next step and is logged with it. Validates
+  /// first and throws SimulationError (or the controller's ParamError) leaving everything as it was.
+  void apply(const Change& change);
+  /// Queues a change for the first step whose time is ≥ `time` (validated when it is applied;
+  /// use apply() for immediate validation).
+  void schedule(double time, Change change);
+
+  /// Advances one control period. Returns false (and does nothing) once a fault has stopped it.
+  bool step();
+
+  /// Back to the start: robot at rest at the trajectory's start, t = 0, controllers reset to their
+  /// initial (or warm-start) state, disturbances cleared, conditions nominal. Parameters are kept.
+  void reset();
+
+  const Sample& last_sample() const { return sample_; }
+  const std::vector<SimulationEvent>& last_events() const { return events_; }
+  const std::vector<ChangeRecord>& change_log() const { return change_log_; }
+  std::optional<Fault> fault() const { return fault_; }
+
+  const RobotModel& model() const { return *model_; }
+  const SimulationConfig& config() const { return config_; }
+  const RobotState& state() const { return state_; }
+  const PlatformPose& pose() const { return pose_; }
+  const Trajectory& trajectory() const { return *trajectory_; }
+  const JointController& controller(int joint) const { return *controllers_[joint]; }
+  const PlantConditions& conditions() const { return conditions_; }
+  const std::vector<Disturbance>& disturbances() const { return disturbances_; }
+  double time() const { return state_.time; }
+  std::int64_t steps() const { return steps_; }
+
+ private:
+  struct Measurement { Vec3 angle, rate; };
+
+  void validate(const Change& change) const;
+  std::string describe_and_apply(const Change& change);
+  void apply_due_changes();
+  Measurement sense();
+  const JointReference& reference();
+  void control(const Measurement& measured, const JointReference& ref);
+  StepReport integrate_period();
+  void record(const JointReference& ref);
+  PlantInputs plant_inputs(double t) const;
+  std::uint32_t disturbance_flags(double t) const;
+  void place_at_trajectory_start();
+
+  std::shared_ptr<const RobotModel> model_;
+  SimulationConfig config_;
+  std::shared_ptr<const Trajectory> trajectory_;
+  double trajectory_origin_ = 0;  ///< simulated time at which the trajectory's t = 0 is
+  std::array<std::unique_ptr<JointController>, 3> controllers_;
+  ReferenceGenerator references_;
+  RobotState state_;
+  PlatformPose pose_;
+  PlantConditions conditions_;
+  std::vector<Disturbance> disturbances_;
+  GaussianNoise noise_;
+  std::vector<std::pair<double, Change>> timeline_;  ///< pending, sorted by time (stable)
+  std::vector<ChangeRecord> change_log_;
+  std::vector<SimulationEvent> events_;
+  Vec3 command_ = Vec3::Zero();  ///< the motor torques held during the period (ZOH)
+  Sample sample_;
+  std::optional<Fault> fault_;
+  std::int64_t steps_ = 0;
+  double last_compute_time_ = 0;
+};
+
+}  // namespace psplab
