@@ -1,0 +1,271 @@
+#include "engine/trajectory.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "engine/min_jerk.hpp"
+
+namespace psplab {
+namespace {
+
+constexpr double kMaxRadius = 0.2;         // [m] circle radius, figure-eight amplitudes
+constexpr double kMinPeriod = 0.1;         // [s]
+constexpr double kMaxDuration = 3600.0;    // [s] periods, segment durations, dwells, ramp time
+constexpr double kMaxHelixRise = 0.4;      // [m], either direction
+constexpr double kMaxHelixTurns = 1000.0;
+
+constexpr std::array<std::string_view, 5> kKinds{Circle::kKind, Helix::kKind, Point::kKind,
+                                                 Waypoints::kKind, FigureEight::kKind};
+
+std::string field_name(std::string_view kind, std::string_view name) {
+  return std::string(kind) + "." + std::string(name);
+}
+
+/// An interval for a scalar parameter; an open end excludes its bound.
+struct Range {
+  double lo;
+  double hi;
+  bool lo_open;
+  std::string_view unit;  // appended after the interval, e.g. "m"; empty for dimensionless
+};
+
+void require_in(const std::string& field, double value, const Range& range) {
+  const bool above_lo = range.lo_open ? value > range.lo : value >= range.lo;
+  if (std::isfinite(value) && above_lo && value <= range.hi) return;
+  std::ostringstream os;
+  os << "must be in " << (range.lo_open ? "(" : "[") << range.lo << ", " << range.hi << "]";
+  if (!range.unit.empty()) os << " " << range.unit;
+  os << ", got " << value;
+  throw TrajectoryError(field, os.str());
+}
+
+/// A position or coordinate [m]: any finite value (reachability is checked elsewhere).
+template <int N>
+void require_finite(const std::string& field, const Eigen::Matrix<double, N, 1>& value) {
+  if (value.allFinite()) return;
+  std::ostringstream os;
+  os << "must be finite, got ";
+  if (N > 1) os << "(";
+  for (int i = 0; i < N; ++i) os << (i > 0 ? ", " : "") << value[i];
+  os << (N > 1 ? ") m" : " m");
+  throw TrajectoryError(field, os.str());
+}
+
+void require_finite(const std::string& field, double coordinate) {
+  require_finite(field, Eigen::Matrix<double, 1, 1>(coordinate));
+}
+
+/// Radius, period and start angle, shared by the circle and the helix.
+void validate_circle(std::string_view kind, double radius, double period, double phase) {
+  require_in(field_name(kind, "radius"), radius, {0.0, kMaxRadius, true, "m"});
+  require_in(field_name(kind, "period"), period, {kMinPeriod, kMaxDuration, false, "s"});
+  require_in(field_name(kind, "phase"), phase, {-2.0 * kPi, 2.0 * kPi, false, "rad"});
+}
+
+/// Time within the current repetition of a motion of the given period, in [0, period).
+double time_in_period(double t, double period) {
+  return t - period * std::floor(t / period);
+}
+
+/// Uniform horizontal circular motion about `centre` (whose z is kept): the shared core of the
+/// circle and the helix.
+ToolSample circle_motion(const Vec3& centre, double radius, double period, double phase,
+                         bool clockwise, double t) {
+  const double omega = (clockwise ? -2.0 : 2.0) * kPi / period;  // signed angular rate [rad/s]
+  const double angle = phase + omega * time_in_period(t, period);
+  const Vec3 radial(std::cos(angle), std::sin(angle), 0.0);
+  const Vec3 tangential(-radial.y(), radial.x(), 0.0);
+  return {centre + radius * radial, radius * omega * tangential, -radius * omega * omega * radial};
+}
+
+}  // namespace
+
+std::span<const std::string_view> trajectory_kinds() { return kKinds; }
+
+std::unique_ptr<Trajectory> make_trajectory(std::string_view kind) {
+  if (kind == Circle::kKind) return std::make_unique<Circle>();
+  if (kind == Helix::kKind) return std::make_unique<Helix>();
+  if (kind == Point::kKind) return std::make_unique<Point>();
+  if (kind == Waypoints::kKind) return std::make_unique<Waypoints>();
+  if (kind == FigureEight::kKind) return std::make_unique<FigureEight>();
+  std::ostringstream os;
+  os << "must be one of";
+  for (std::size_t i = 0; i < kKinds.size(); ++i) os << (i > 0 ? ", " : " ") << kKinds[i];
+  os << ", got \"" << kind << "\"";
+  throw TrajectoryError("kind", os.str());
+}
+
+// --- Circle ---------------------------------------------------------------------------------
+
+Circle::Circle(const CircleParams& params) : params_(params) {
+  require_finite(field_name(kKind, "centre"), params_.centre);
+  validate_circle(kKind, params_.radius, params_.period, params_.phase);
+}
+
+ToolSample Circle::sample(double t) const {
+  const CircleParams& p = params_;
+  return circle_motion(p.centre, p.radius, p.period, p.phase, p.clockwise, t);
+}
+
+std::unique_ptr<Trajectory> Circle::clone() const { return std::make_unique<Circle>(*this); }
+
+// --- Helix ----------------------------------------------------------------------------------
+
+Helix::Helix(const HelixParams& params) : params_(params) {
+  require_finite(field_name(kKind, "centre_xy"), params_.centre_xy);
+  validate_circle(kKind, params_.radius, params_.period, params_.phase);
+  require_finite(field_name(kKind, "z_start"), params_.z_start);
+  require_in(field_name(kKind, "rise"), params_.rise, {-kMaxHelixRise, kMaxHelixRise, false, "m"});
+  require_in(field_name(kKind, "turns"), params_.turns, {0.0, kMaxHelixTurns, true, ""});
+  const double half_turns = 2.0 * params_.turns;
+  if (params_.after == HelixEnd::kRepeat && std::abs(half_turns - std::round(half_turns)) > 1e-9) {
+    std::ostringstream os;
+    os << "must be a multiple of 0.5 when the helix repeats, got " << params_.turns;
+    throw TrajectoryError(field_name(kKind, "turns"), os.str());
+  }
+}
+
+ToolSample Helix::sample(double t) const {
+  const HelixParams& p = params_;
+  const Vec3 axis_start(p.centre_xy.x(), p.centre_xy.y(), p.z_start);
+  ToolSample s = circle_motion(axis_start, p.radius, p.period, p.phase, p.clockwise, t);
+  const double rise_rate = p.rise / rise_time();  // [m/s] while rising
+  if (p.after == HelixEnd::kHold) {
+    if (t < rise_time()) {
+      s.position.z() += rise_rate * t;
+      s.velocity.z() = rise_rate;
+    } else {
+      s.position.z() += p.rise;
+    }
+    return s;
+  }
+  const double cycle_time = time_in_period(t, 2.0 * rise_time());
+  if (cycle_time < rise_time()) {
+    s.position.z() += rise_rate * cycle_time;
+    s.velocity.z() = rise_rate;
+  } else {
+    s.position.z() += p.rise - rise_rate * (cycle_time - rise_time());
+    s.velocity.z() = -rise_rate;
+  }
+  return s;
+}
+
+double Helix::coverage_time() const {
+  return params_.after == HelixEnd::kRepeat ? 2.0 * rise_time() : rise_time() + params_.period;
+}
+
+std::unique_ptr<Trajectory> Helix::clone() const { return std::make_unique<Helix>(*this); }
+
+// --- Point ----------------------------------------------------------------------------------
+
+Point::Point(const PointParams& params) : params_(params) {
+  require_finite(field_name(kKind, "position"), params_.position);
+}
+
+ToolSample Point::sample(double /*t*/) const {
+  return {params_.position, Vec3::Zero(), Vec3::Zero()};
+}
+
+std::unique_ptr<Trajectory> Point::clone() const { return std::make_unique<Point>(*this); }
+
+// --- Waypoints ------------------------------------------------------------------------------
+
+Waypoints::Waypoints(WaypointsParams params) : params_(std::move(params)) {
+  require_finite(field_name(kKind, "start"), params_.start);
+  const std::size_t n = params_.points.size();
+  if (n == 0 || n > WaypointsParams::kMaxPoints) {
+    std::ostringstream os;
+    os << "must hold 1 to " << WaypointsParams::kMaxPoints << " points, got " << n;
+    throw TrajectoryError(field_name(kKind, "points"), os.str());
+  }
+  segment_starts_.reserve(n);
+  double t = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Waypoint& w = params_.points[k];
+    const std::string prefix = "points[" + std::to_string(k) + "].";
+    require_finite(field_name(kKind, prefix + "position"), w.position);
+    require_in(field_name(kKind, prefix + "duration"), w.duration, {0.0, kMaxDuration, true, "s"});
+    require_in(field_name(kKind, prefix + "dwell"), w.dwell, {0.0, kMaxDuration, false, "s"});
+    segment_starts_.push_back(t);
+    t += w.duration + w.dwell;
+  }
+}
+
+double Waypoints::arrival_time(std::size_t k) const {
+  return segment_starts_.at(k) + params_.points[k].duration;
+}
+
+double Waypoints::coverage_time() const { return arrival_time(params_.points.size() - 1); }
+
+ToolSample Waypoints::sample(double t) const {
+  // The last segment that has started by t (the first one for t before the start).
+  const auto next = std::upper_bound(segment_starts_.begin(), segment_starts_.end(), t);
+  const std::size_t k = next == segment_starts_.begin()
+                            ? 0
+                            : static_cast<std::size_t>(next - segment_starts_.begin()) - 1;
+  const Waypoint& target = params_.points[k];
+  const Vec3& from = k == 0 ? params_.start : params_.points[k - 1].position;
+  const Vec3 delta = target.position - from;
+  const double duration = target.duration;
+  const MinJerkSample s = min_jerk((t - segment_starts_[k]) / duration);
+  return {from + delta * s.value, delta * (s.first_derivative / duration),
+          delta * (s.second_derivative / (duration * duration))};
+}
+
+std::unique_ptr<Trajectory> Waypoints::clone() const { return std::make_unique<Waypoints>(*this); }
+
+// --- FigureEight ----------------------------------------------------------------------------
+
+FigureEight::FigureEight(const FigureEightParams& params) : params_(params) {
+  require_finite(field_name(kKind, "centre"), params_.centre);
+  require_in(field_name(kKind, "x_amplitude"), params_.x_amplitude, {0.0, kMaxRadius, true, "m"});
+  require_in(field_name(kKind, "y_amplitude"), params_.y_amplitude, {0.0, kMaxRadius, true, "m"});
+  require_in(field_name(kKind, "period"), params_.period, {kMinPeriod, kMaxDuration, false, "s"});
+}
+
+ToolSample FigureEight::sample(double t) const {
+  const FigureEightParams& p = params_;
+  const double omega = 2.0 * kPi / p.period;
+  const double angle = omega * time_in_period(t, p.period);
+  const double a = p.x_amplitude, b = p.y_amplitude;
+  const double s1 = std::sin(angle), c1 = std::cos(angle);
+  const double s2 = std::sin(2.0 * angle), c2 = std::cos(2.0 * angle);
+  return {p.centre + Vec3(a * s1, b * s2, 0.0),
+          omega * Vec3(a * c1, 2.0 * b * c2, 0.0),
+          -omega * omega * Vec3(a * s1, 4.0 * b * s2, 0.0)};
+}
+
+std::unique_ptr<Trajectory> FigureEight::clone() const {
+  return std::make_unique<FigureEight>(*this);
+}
+
+// --- RampIn ---------------------------------------------------------------------------------
+
+RampIn::RampIn(std::unique_ptr<Trajectory> inner, double ramp_time)
+    : inner_(std::move(inner)), ramp_time_(ramp_time) {
+  if (!inner_) throw TrajectoryError("ramp_in.inner", "must be a trajectory, got null");
+  require_in("ramp_in.ramp_time", ramp_time_, {0.0, kMaxDuration, true, "s"});
+}
+
+ToolSample RampIn::sample(double t) const {
+  const double T = ramp_time_;
+  const MinJerkSample s = min_jerk(t / T);
+  const double warped_time = T * s.integral;          // τ
+  const double warp_rate = s.value;                   // τ̇
+  const double warp_accel = s.first_derivative / T;   // τ̈
+  const ToolSample in = inner_->sample(warped_time);
+  return {in.position, in.velocity * warp_rate,
+          in.acceleration * (warp_rate * warp_rate) + in.velocity * warp_accel};
+}
+
+double RampIn::coverage_time() const {
+  return std::max(ramp_time_, inner_->coverage_time() + 0.5 * ramp_time_);
+}
+
+std::unique_ptr<Trajectory> RampIn::clone() const {
+  return std::make_unique<RampIn>(inner_->clone(), ramp_time_);
+}
+
+}  // namespace psplab

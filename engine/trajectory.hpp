@@ -1,0 +1,262 @@
+#pragma once
+// Tool-space trajectories (spec §4): the desired motion of the tool tip in the base frame {B}.
+// Every kind gives position, velocity and acceleration in closed form, so that the joint references
+// come from tool-space IK and the Jacobian, never from finite differences.
+//
+// Each kind has a params struct (defaults from spec §4) and a constructor that validates it and
+// throws TrajectoryError naming the field. Times t are measured from the trajectory's own start.
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/types.hpp"
+
+namespace psplab {
+
+/// Desired tool-tip motion at one instant, base frame {B}.
+struct ToolSample {
+  Vec3 position;      ///< tool tip [m], {B}.
+  Vec3 velocity;      ///< tool-tip velocity [m/s], {B}.
+  Vec3 acceleration;  ///< tool-tip acceleration [m/s²], {B}.
+};
+
+/// Thrown for an invalid trajectory parameter. what() reads
+/// "circle.radius: must be in (0, 0.2] m, got -1": field, allowed range (or rule), value.
+class TrajectoryError : public std::invalid_argument {
+ public:
+  TrajectoryError(std::string field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+  /// The offending parameter, prefixed by the kind: "circle.radius", "waypoints.points[2].duration".
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// A tool-tip trajectory. Implementations are immutable after construction; copy with clone().
+class Trajectory {
+ public:
+  virtual ~Trajectory() = default;
+  /// One of trajectory_kinds(): "circle", "helix", "point", "waypoints", "figure_eight".
+  virtual std::string_view kind() const = 0;
+  /// Position, velocity and acceleration at time t ≥ 0 [s] from the trajectory's start, all analytic.
+  virtual ToolSample sample(double t) const = 0;
+  /// A span [s] such that sampling [0, coverage_time()] visits every position the trajectory will
+  /// ever reach: one period for periodic kinds, the whole z cycle for a helix, the arrival at the
+  /// last point for waypoints. Used to check reachability before a run.
+  virtual double coverage_time() const = 0;
+  virtual std::unique_ptr<Trajectory> clone() const = 0;
+};
+
+/// Every kind name a Trajectory can report, in a fixed order.
+std::span<const std::string_view> trajectory_kinds();
+
+/// A trajectory of the named kind with its default parameters (spec §4).
+/// Throws TrajectoryError with field "kind" for an unknown name.
+std::unique_ptr<Trajectory> make_trajectory(std::string_view kind);
+
+// ---------------------------------------------------------------------------------------------
+
+/// Horizontal circle at constant speed.
+struct CircleParams {
+  Vec3 centre{0.0, 0.0, 0.40};  ///< centre of the circle [m], {B}; the circle lies at z = centre.z.
+  double radius = 0.03;         ///< [m], in (0, 0.2].
+  double period = 4.0;          ///< time of one revolution [s], in [0.1, 3600].
+  double phase = 0.0;           ///< start angle about the centre from base +x [rad], in [−2π, 2π].
+  bool clockwise = false;       ///< direction seen from above (+z of {B}); false = counter-clockwise.
+};
+
+/// Starts at centre + radius·(cos phase, sin phase, 0), already at full speed 2π·radius/period.
+class Circle final : public Trajectory {
+ public:
+  static constexpr std::string_view kKind = "circle";
+  explicit Circle(const CircleParams& params = {});
+  const CircleParams& params() const { return params_; }
+
+  std::string_view kind() const override { return kKind; }
+  ToolSample sample(double t) const override;
+  /// One period.
+  double coverage_time() const override { return params_.period; }
+  std::unique_ptr<Trajectory> clone() const override;
+
+ private:
+  CircleParams params_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+/// What a helix does once it has risen by `rise`.
+enum class HelixEnd {
+  /// Go back down at the same rate while circling on, then up again, forever: z is a triangle wave
+  /// of period 2·turns·period. Position is continuous; the vertical velocity flips sign at the top
+  /// and bottom (a step of 2·rise/(turns·period), 6.7 mm/s at the defaults).
+  kRepeat,
+  /// Keep circling at the top height z_start + rise. Position is continuous; the vertical velocity
+  /// steps from rise/(turns·period) to 0 at the end of the rise.
+  kHold,
+};
+
+/// The circle of CircleParams with z moving linearly with time.
+struct HelixParams {
+  Eigen::Vector2d centre_xy{0.0, 0.0};  ///< x, y of the helix axis [m], {B}.
+  double radius = 0.03;                 ///< [m], in (0, 0.2].
+  double period = 4.0;                  ///< time of one revolution [s], in [0.1, 3600].
+  double phase = 0.0;      ///< start angle about the axis from base +x [rad], in [−2π, 2π].
+  bool clockwise = false;  ///< direction seen from above (+z of {B}); false = counter-clockwise.
+  double z_start = 0.38;   ///< height of the start point [m], {B}.
+  double rise = 0.04;      ///< height gained during the rise [m], in [−0.4, 0.4]; negative descends.
+  /// Revolutions during the rise, in (0, 1000]. With kRepeat it must be a multiple of 0.5, so that
+  /// the motion is periodic and coverage_time() covers it.
+  double turns = 3.0;
+  HelixEnd after = HelixEnd::kRepeat;  ///< behaviour after the rise.
+};
+
+/// Starts at (centre_xy + radius·(cos phase, sin phase), z_start), rising at rise/(turns·period).
+class Helix final : public Trajectory {
+ public:
+  static constexpr std::string_view kKind = "helix";
+  explicit Helix(const HelixParams& params = {});
+  const HelixParams& params() const { return params_; }
+
+  std::string_view kind() const override { return kKind; }
+  ToolSample sample(double t) const override;
+  /// kRepeat: one up-and-down cycle, 2·turns·period. kHold: the rise plus one top circle,
+  /// (turns + 1)·period.
+  double coverage_time() const override;
+  std::unique_ptr<Trajectory> clone() const override;
+
+ private:
+  double rise_time() const { return params_.turns * params_.period; }
+  HelixParams params_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+/// One fixed tool position (a step command when it changes between runs).
+struct PointParams {
+  Vec3 position{0.0, 0.0, 0.40};  ///< [m], {B}; the default is the tool tip at the home pose.
+};
+
+/// Constant position, zero velocity and acceleration.
+class Point final : public Trajectory {
+ public:
+  static constexpr std::string_view kKind = "point";
+  explicit Point(const PointParams& params = {});
+  const PointParams& params() const { return params_; }
+
+  std::string_view kind() const override { return kKind; }
+  ToolSample sample(double t) const override;
+  /// Zero: the single position is visited at t = 0.
+  double coverage_time() const override { return 0.0; }
+  std::unique_ptr<Trajectory> clone() const override;
+
+ private:
+  PointParams params_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+/// One target of a waypoint path.
+struct Waypoint {
+  Vec3 position;        ///< target [m], {B}.
+  double duration;      ///< time of the straight segment from the previous point to here [s], in (0, 3600].
+  double dwell = 0.0;   ///< time to rest here after arriving [s], in [0, 3600].
+};
+
+/// Straight segments with minimum-jerk timing, at rest at every point.
+struct WaypointsParams {
+  static constexpr std::size_t kMaxPoints = 1000;
+  Vec3 start{0.0, 0.0, 0.40};  ///< where the path starts at t = 0 [m], {B}.
+  /// The targets in order, 1 to kMaxPoints of them. Default: a 30 mm square in the plane z = 0.40,
+  /// one second per side, back to the start.
+  std::vector<Waypoint> points{{Vec3(0.03, 0.0, 0.40), 1.0, 0.0},
+                               {Vec3(0.03, 0.03, 0.40), 1.0, 0.0},
+                               {Vec3(0.0, 0.03, 0.40), 1.0, 0.0},
+                               {Vec3(0.0, 0.0, 0.40), 1.0, 0.0}};
+};
+
+/// Segment k runs from the previous point to points[k] with p = from + (to − from)·s(τ),
+/// s(τ) = 10τ³ − 15τ⁴ + 6τ⁵, τ = (t − t_k)/duration_k: zero velocity and acceleration at both ends,
+/// so the path is continuous in position, velocity and acceleration. The tool then rests at
+/// points[k] for dwell_k before the next segment starts, and holds the last point for ever.
+class Waypoints final : public Trajectory {
+ public:
+  static constexpr std::string_view kKind = "waypoints";
+  explicit Waypoints(WaypointsParams params = {});
+  const WaypointsParams& params() const { return params_; }
+
+  std::string_view kind() const override { return kKind; }
+  ToolSample sample(double t) const override;
+  /// The arrival at the last point (its dwell and the hold after it add no new position).
+  double coverage_time() const override;
+  std::unique_ptr<Trajectory> clone() const override;
+
+  /// Time [s] at which the tool arrives at points[k] (cumulative durations and earlier dwells).
+  double arrival_time(std::size_t k) const;
+
+ private:
+  WaypointsParams params_;
+  std::vector<double> segment_starts_;  ///< start time of segment k [s], increasing.
+};
+
+// ---------------------------------------------------------------------------------------------
+
+/// Lissajous figure eight in a horizontal plane.
+struct FigureEightParams {
+  Vec3 centre{0.0, 0.0, 0.40};  ///< crossing point of the eight [m], {B}; the figure lies at z = centre.z.
+  double x_amplitude = 0.03;    ///< a [m], half the extent along base x, in (0, 0.2].
+  double y_amplitude = 0.015;   ///< b [m], half the extent along base y, in (0, 0.2].
+  double period = 6.0;          ///< time of one full eight [s], in [0.1, 3600]; ω = 2π/period.
+};
+
+/// x = cx + a·sin ωt, y = cy + b·sin 2ωt, z = cz. Starts at the centre at full speed.
+class FigureEight final : public Trajectory {
+ public:
+  static constexpr std::string_view kKind = "figure_eight";
+  explicit FigureEight(const FigureEightParams& params = {});
+  const FigureEightParams& params() const { return params_; }
+
+  std::string_view kind() const override { return kKind; }
+  ToolSample sample(double t) const override;
+  /// One period.
+  double coverage_time() const override { return params_.period; }
+  std::unique_ptr<Trajectory> clone() const override;
+
+ private:
+  FigureEightParams params_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+/// Wraps a trajectory so that it starts at rest and reaches the inner speed over ramp_time T.
+///
+/// Time warp τ(t) with τ̇ = s(t/T), the minimum-jerk blend: τ̇ rises smoothly from 0 to 1,
+/// τ(0) = 0, τ(T) = T/2, then τ = t − T/2. So p = inner.p(τ), v = inner.v(τ)·τ̇,
+/// a = inner.a(τ)·τ̇² + inner.v(τ)·τ̈, continuous in acceleration at t = 0 and t = T; after the
+/// ramp the output equals the inner trajectory delayed by T/2.
+class RampIn final : public Trajectory {
+ public:
+  /// `inner` must not be null; ramp_time [s] in (0, 3600].
+  RampIn(std::unique_ptr<Trajectory> inner, double ramp_time);
+
+  const Trajectory& inner() const { return *inner_; }
+  double ramp_time() const { return ramp_time_; }
+
+  /// The inner trajectory's kind: the ramp modifies the timing, not the shape.
+  std::string_view kind() const override { return inner_->kind(); }
+  ToolSample sample(double t) const override;
+  /// The time at which τ reaches the inner coverage time c: c + T/2, but at least T.
+  double coverage_time() const override;
+  std::unique_ptr<Trajectory> clone() const override;
+
+ private:
+  std::unique_ptr<Trajectory> inner_;
+  double ramp_time_;
+};
+
+}  // namespace psplab
