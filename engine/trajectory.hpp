@@ -44,7 +44,8 @@ class Trajectory {
   virtual ~Trajectory() = default;
   /// One of trajectory_kinds(): "circle", "helix", "point", "waypoints", "figure_eight".
   virtual std::string_view kind() const = 0;
-  /// Position, velocity and acceleration at time t ≥ 0 [s] from the trajectory's start, all analytic.
+  /// Position, velocity and acceleration at time t [s] from the trajectory's start, all analytic.
+  /// Precondition: t ≥ 0 and finite.
   virtual ToolSample sample(double t) const = 0;
   /// A span [s] such that sampling [0, coverage_time()] visits every position the trajectory will
   /// ever reach: one period for periodic kinds, the whole z cycle for a helix, the arrival at the
