@@ -1,0 +1,114 @@
+#include "engine/controller.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "engine/dgfnc.hpp"
+#include "engine/pid.hpp"
+#include "engine/sliding_mode.hpp"
+#include "engine/sofnn.hpp"
+
+namespace psplab {
+
+namespace {
+
+// Shortest round-trip text of a number, for error messages.
+std::string number_text(double value) {
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return {buffer.data(), result.ptr};
+}
+
+// "[0, 1000]", "(0, 1)" ...
+std::string range_text(const ParamSpec& spec) {
+  return (spec.min_exclusive ? "(" : "[") + number_text(spec.min) + ", " + number_text(spec.max) +
+         (spec.max_exclusive ? ")" : "]");
+}
+
+bool in_range(const ParamSpec& spec, double value) {
+  const bool above_min = spec.min_exclusive ? value > spec.min : value >= spec.min;
+  const bool below_max = spec.max_exclusive ? value < spec.max : value <= spec.max;
+  return above_min && below_max;
+}
+
+constexpr std::array<std::string_view, 4> kKinds{"dgfnc", "pid", "smc", "sofnn"};
+
+}  // namespace
+
+ParamError::ParamError(std::string field, const std::string& message)
+    : std::invalid_argument(message), field_(std::move(field)) {}
+
+ControlOutput JointController::update(const JointSignals& in) {
+  events_.clear();
+  ControlOutput out;
+  out.error = in.angle_ref - in.angle;
+  out.error_rate = in.rate_ref - in.rate;
+  integral_ += out.error * in.period;
+  control(in, out);
+  const double command = out.u_fnn + out.u_smc;
+  out.torque = std::clamp(command, -params_.torque_max, params_.torque_max);
+  out.saturated = std::abs(command) > params_.torque_max;
+  if (out.saturated) emit(ControllerEventKind::saturated, -1);
+  return out;
+}
+
+void JointController::reset() {
+  integral_ = initial_integral_;
+  events_.clear();
+}
+
+std::size_t JointController::index_of(std::string_view name) const {
+  const auto found = std::find_if(specs_.begin(), specs_.end(),
+                                  [name](const ParamSpec& spec) { return spec.name == name; });
+  if (found == specs_.end()) {
+    throw ParamError(std::string(name), "unknown parameter '" + std::string(name) +
+                                            "' for controller '" + std::string(kind()) + "'");
+  }
+  return static_cast<std::size_t>(found - specs_.begin());
+}
+
+double JointController::param(std::string_view name) const {
+  return params_.*members_[index_of(name)];
+}
+
+void JointController::set_param(std::string_view name, double value) {
+  const std::size_t index = index_of(name);
+  const ParamSpec& spec = specs_[index];
+  const std::string what = spec.integer ? "an integer" : "a number";
+  if (!std::isfinite(value) || !in_range(spec, value) || (spec.integer && std::trunc(value) != value)) {
+    throw ParamError(std::string(name), std::string(name) + ": must be " + what + " in " +
+                                            range_text(spec) + ", got " + number_text(value));
+  }
+  check_param(spec, value);
+  params_.*members_[index] = value;
+}
+
+void JointController::load_rules(const RuleSet& set) {
+  if (!set.rules.empty()) {
+    throw ParamError("rules", "rules: controller '" + std::string(kind()) + "' has no fuzzy rules, got " +
+                                  std::to_string(set.rules.size()));
+  }
+  load_integral(set.integral);
+}
+
+void JointController::load_integral(double integral) {
+  if (!std::isfinite(integral)) {
+    throw ParamError("integral", "integral: must be finite, got " + number_text(integral));
+  }
+  integral_ = initial_integral_ = integral;
+}
+
+std::unique_ptr<JointController> make_controller(std::string_view kind) {
+  if (kind == "dgfnc") return std::make_unique<Dgfnc>();
+  if (kind == "pid") return std::make_unique<Pid>();
+  if (kind == "smc") return std::make_unique<SlidingMode>();
+  if (kind == "sofnn") return std::make_unique<Sofnn>();
+  std::string known;
+  for (const std::string_view name : kKinds) known += (known.empty() ? "" : ", ") + std::string(name);
+  throw ParamError("kind", "kind: unknown controller '" + std::string(kind) + "' (known: " + known + ")");
+}
+
+std::span<const std::string_view> controller_kinds() { return kKinds; }
+
+}  // namespace psplab

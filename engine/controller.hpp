@@ -1,0 +1,241 @@
+#pragma once
+// The per-joint controller interface (spec §5): one MISO controller per motor, in motor-angle
+// space. The closed-loop simulation owns three JointController objects (one per motor), feeds
+// each a JointSignals every control period and applies the returned torque (zero-order hold).
+//
+// Every kind shares, in JointController::update():
+//   1. e = Θ_ref − Θ, ė = Θ̇_ref − Θ̇, and the integral I += e·period (updated first, then used);
+//   2. the kind's control law (control()), which reports its parts u_fnn and u_smc and s;
+//   3. torque = clamp(u_fnn + u_smc, ±torque_max), with a `saturated` event when it clips.
+// Parameters are a table of {ParamSpec, member of ControllerParams} per kind, so that
+// param_specs(), param() and set_param() all come from one place.
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace psplab {
+
+/// What one joint controller sees each control period (motor-angle space, one motor).
+struct JointSignals {
+  double angle_ref = 0;  ///< Θ_ref [rad]: reference motor angle.
+  double rate_ref = 0;   ///< Θ̇_ref [rad/s]: reference motor rate.
+  double accel_ref = 0;  ///< Θ̈_ref [rad/s²]: reference acceleration (available; no kind uses it).
+  double angle = 0;      ///< Θ [rad]: measured motor angle.
+  double rate = 0;       ///< Θ̇ [rad/s]: measured motor rate.
+  double period = 1e-3;  ///< control period [s]; the adaptation laws and ∫e dt use it (explicit Euler).
+  double loop_time = 0;  ///< Δt [s] for DGFNC's C_t: run time of the control loop, measured or modelled by the caller.
+};
+
+/// What one joint controller commands for one control period, and the terms it was built from.
+struct ControlOutput {
+  double torque = 0;      ///< command after saturation: clamp(u_fnn + u_smc, ±torque_max) [N·m].
+  double u_fnn = 0;       ///< fuzzy-neural part Σ ξ_k Γ_k / h [N·m] (0 for PID and SMC).
+  double u_smc = 0;       ///< supervisory part u_H / h (SMC: u_H; PID: the whole linear law) [N·m].
+  double s = 0;           ///< sliding surface ė + k1·e + k2·∫e dt [rad/s] (PID: ė + (kp/kd)·e + (ki/kd)·∫e dt).
+  double error = 0;       ///< e = Θ_ref − Θ [rad].
+  double error_rate = 0;  ///< ė = Θ̇_ref − Θ̇ [rad/s].
+  bool saturated = false; ///< |u_fnn + u_smc| > torque_max, so torque was clipped.
+};
+
+/// What happened to a controller's structure or output during one update.
+enum class ControllerEventKind {
+  rule_added,   ///< a rule was appended; `rule` is its index in rules() after the update.
+  rule_pruned,  ///< a rule was deleted (SOFNN); `rule` is its index in rules() before the update.
+  saturated,    ///< the torque was clipped at ±torque_max; `rule` is −1.
+};
+
+/// One event of the last update.
+struct ControllerEvent {
+  ControllerEventKind kind;  ///< what happened.
+  int rule;                  ///< the rule it concerns (see ControllerEventKind), −1 if none.
+};
+
+/// One Gaussian fuzzy rule over the inputs z = (e, ė).
+struct FuzzyRule {
+  std::array<double, 2> centre{};  ///< m_1k [rad], m_2k [rad/s]: centre of the membership functions.
+  std::array<double, 2> width{};   ///< σ_1k [rad], σ_2k [rad/s]: widths (> 0), not adapted.
+  double weight = 0;               ///< ξ_k [N·m]: consequent weight.
+  double firing = 0;               ///< Γ_k [-]: firing strength at the last update, in [0, 1].
+  double significance = 1;         ///< I_k [-]: SOFNN pruning index in (0, 1]; DGFNC neither reads nor changes it.
+};
+
+/// A controller's learned state: what export_rules() gives and load_rules() takes (warm start).
+struct RuleSet {
+  std::vector<FuzzyRule> rules;  ///< the rule base, in order (empty for PID and SMC).
+  double integral = 0;           ///< ∫e dt [rad·s] of the sliding surface / PID integral.
+};
+
+/// One tunable parameter of a controller kind, as a UI or a configuration file sees it.
+struct ParamSpec {
+  std::string_view name;        ///< identifier used by param()/set_param(), e.g. "k1".
+  std::string_view unit;        ///< SI unit, "-" if dimensionless.
+  double min = 0;               ///< lower limit of the range.
+  double max = 0;               ///< upper limit of the range.
+  double default_value = 0;     ///< value a new controller starts with.
+  std::string_view meaning;     ///< one line: what the parameter does.
+  bool integer = false;         ///< only whole numbers are accepted.
+  bool min_exclusive = false;   ///< the range is open at min: (min, …
+  bool max_exclusive = false;   ///< the range is open at max: …, max)
+};
+
+/// A parameter or argument a controller refuses. what() names the field and the limit, e.g.
+/// "k1: must be in (0, 10000], got 0" or "unknown parameter 'x' for controller 'dgfnc'".
+class ParamError : public std::invalid_argument {
+ public:
+  ParamError(std::string field, const std::string& message);
+  /// The offending field: a parameter name, "kind", "integral" or "rules[k].<member>".
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// Storage for every parameter of every controller kind. Each kind exposes, validates and uses
+/// only the subset listed in its parameter table; its values start at that table's defaults.
+/// Units, ranges and meanings are in the tables (the ParamSpec constants of each kind's header).
+struct ControllerParams {
+  double torque_max = 0;      ///< τ_max [N·m]: saturation of the command (all kinds).
+  // sliding surface and supervisor (SMC, DGFNC, SOFNN)
+  double k1 = 0;              ///< k1 [1/s]: weight of e in s.
+  double k2 = 0;              ///< k2 [1/s²]: weight of ∫e dt in s.
+  double d1 = 0;              ///< D1 [N·m]: supervisory gain.
+  double phi = 0;             ///< φ [rad/s]: boundary-layer width.
+  double boundary_layer = 0;  ///< 1: u_H = D1·sat(s/φ); 0: u_H = D1·sgn(s).
+  // PID
+  double kp = 0;              ///< K_p [N·m/rad].
+  double ki = 0;              ///< K_i [N·m/(rad·s)].
+  double kd = 0;              ///< K_d [N·m·s/rad].
+  // fuzzy-neural part (DGFNC, SOFNN)
+  double eta_xi = 0;          ///< η_ξ: learning rate of the weights ξ_k.
+  double eta_m = 0;           ///< η_m: learning rate of the centres m_ik.
+  double sigma_c = 0;         ///< σ_c: width of a new rule, both inputs.
+  double gamma_th = 0;        ///< Γ_th [-]: growth when max Γ_k is below it.
+  double e_th = 0;            ///< E_th [rad]: error scale of growth.
+  double r_max = 0;           ///< R_max [-]: most rules (integer).
+  double h = 0;               ///< h [-]: input gain of the plant model, u = (u_fnn + u_H)/h.
+  // DGFNC growth
+  double c_th = 0;            ///< C_th [-]: growth threshold on C_add.
+  double t_max = 0;           ///< t_max [s]: control-loop time budget of C_t.
+  // SOFNN pruning
+  double tau_p = 0;           ///< τ_p [-]: significance decay per step of a weakly firing rule.
+  double gamma_prune = 0;     ///< Γ_prune [-]: firing below which a rule's significance decays.
+  double i_th = 0;            ///< I_th [-]: a rule is deleted when its significance falls below it.
+};
+
+/// A parameter table row: the spec and where its value lives.
+struct ParamField {
+  ParamSpec spec;
+  double ControllerParams::*member;
+};
+
+/// A kind's parameter table, split into the two arrays JointController needs.
+template <std::size_t N>
+struct ParamTable {
+  std::array<ParamSpec, N> specs;
+  std::array<double ControllerParams::*, N> members;
+};
+
+/// Builds a ParamTable at compile time from its rows.
+template <class... Fields>
+constexpr ParamTable<sizeof...(Fields)> make_param_table(const Fields&... fields) {
+  return {{fields.spec...}, {fields.member...}};
+}
+
+/// τ_max, a parameter of every kind; the lead sets it from the robot model.
+inline constexpr ParamField kTorqueMaxParam{
+    {.name = "torque_max", .unit = "N·m", .min = 0, .max = 100, .default_value = 0.5,
+     .meaning = "motor torque limit: the command is clipped at ±torque_max",
+     .min_exclusive = true},
+    &ControllerParams::torque_max};
+
+/// One joint's controller. Not thread-safe; copyable only through clone().
+class JointController {
+ public:
+  virtual ~JointController() = default;
+
+  /// "dgfnc", "pid", "smc" or "sofnn".
+  virtual std::string_view kind() const = 0;
+
+  /// One control period: errors and integral, control law, saturation (see the file comment).
+  /// The events of this update replace those of the previous one.
+  ControlOutput update(const JointSignals& in);
+
+  /// Back to the initial state: the loaded warm-start set (rules and integral), or no rules and
+  /// integral 0 if none was loaded. Parameters are kept.
+  virtual void reset();
+
+  /// This kind's parameters, in table order.
+  std::span<const ParamSpec> param_specs() const { return specs_; }
+  /// Current value of a parameter; throws ParamError if `name` is not one of param_specs().
+  double param(std::string_view name) const;
+  /// Validates (known, finite, in range, integer where integer; r_max not below the rule count)
+  /// and stores; throws ParamError naming the field and the limit. Takes effect at the next update.
+  void set_param(std::string_view name, double value);
+
+  /// The rule base with Γ_k of the last update (empty for PID and SMC).
+  virtual std::span<const FuzzyRule> rules() const { return {}; }
+  /// Rules and integral, for a warm start or a snapshot.
+  virtual RuleSet export_rules() const { return {{}, integral_}; }
+  /// Warm start: validates the set (at most r_max rules, all numbers finite, widths > 0, firing in
+  /// [0, 1], significance in (0, 1]; no rules at all for PID and SMC), then makes it the current
+  /// state and what reset() returns to. Throws ParamError naming the first bad field, changing nothing.
+  virtual void load_rules(const RuleSet& set);
+
+  /// Events of the last update only.
+  std::span<const ControllerEvent> events() const { return events_; }
+
+  /// An independent copy with the same parameters and state.
+  virtual std::unique_ptr<JointController> clone() const = 0;
+
+ protected:
+  template <std::size_t N>
+  explicit JointController(const ParamTable<N>& table) : specs_(table.specs), members_(table.members) {
+    for (std::size_t i = 0; i < N; ++i) params_.*members_[i] = specs_[i].default_value;
+    events_.reserve(kReservedEvents);
+  }
+  JointController(const JointController&) = default;
+  JointController& operator=(const JointController&) = default;
+
+  /// The kind's control law. `out.error` and `out.error_rate` are set and integral() is already
+  /// updated for this step; fill u_fnn, u_smc and s. update() sums and saturates.
+  virtual void control(const JointSignals& in, ControlOutput& out) = 0;
+  /// Extra validation of a value that is already known, finite and in range (throw ParamError).
+  virtual void check_param(const ParamSpec& /*spec*/, double /*value*/) const {}
+
+  const ControllerParams& params() const { return params_; }
+  /// ∫e dt [rad·s], including this step's e during control().
+  double integral() const { return integral_; }
+  /// s = ė + k1·e + k2·∫e dt for this step.
+  double surface(const ControlOutput& out, double k1, double k2) const {
+    return out.error_rate + k1 * out.error + k2 * integral_;
+  }
+  /// Validates and sets the integral and its warm-start value (load_rules' common part).
+  void load_integral(double integral);
+  void emit(ControllerEventKind kind, int rule) { events_.push_back({kind, rule}); }
+
+ private:
+  static constexpr std::size_t kReservedEvents = 8;
+
+  std::size_t index_of(std::string_view name) const;
+
+  std::span<const ParamSpec> specs_;
+  std::span<double ControllerParams::* const> members_;
+  ControllerParams params_;
+  double integral_ = 0;
+  double initial_integral_ = 0;
+  std::vector<ControllerEvent> events_;
+};
+
+/// A new controller of `kind` ("dgfnc", "pid", "smc", "sofnn") with default parameters.
+/// Throws ParamError (field "kind") for any other name.
+std::unique_ptr<JointController> make_controller(std::string_view kind);
+
+/// Every name make_controller accepts, in alphabetical order.
+std::span<const std::string_view> controller_kinds();
+
+}  // namespace psplab

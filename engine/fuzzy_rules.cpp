@@ -1,0 +1,94 @@
+#include "engine/fuzzy_rules.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/sliding_mode.hpp"
+
+namespace psplab {
+
+namespace {
+
+// Throws ParamError naming rules[index].member unless `ok`.
+void require(bool ok, std::size_t index, std::string_view member, std::string_view condition) {
+  if (ok) return;
+  const std::string field = "rules[" + std::to_string(index) + "]." + std::string(member);
+  throw ParamError(field, field + ": must be " + std::string(condition));
+}
+
+bool all_finite(const std::array<double, 2>& values) {
+  return std::isfinite(values[0]) && std::isfinite(values[1]);
+}
+
+}  // namespace
+
+void FuzzyNeuralController::load_rules(const RuleSet& set) {
+  const auto r_max = static_cast<std::size_t>(params().r_max);
+  if (set.rules.size() > r_max) {
+    throw ParamError("rules", "rules: at most r_max = " + std::to_string(r_max) + " rules, got " +
+                                  std::to_string(set.rules.size()));
+  }
+  for (std::size_t k = 0; k < set.rules.size(); ++k) {
+    const FuzzyRule& rule = set.rules[k];
+    require(all_finite(rule.centre), k, "centre", "finite");
+    require(all_finite(rule.width) && rule.width[0] > 0 && rule.width[1] > 0, k, "width", "finite and > 0");
+    require(std::isfinite(rule.weight), k, "weight", "finite");
+    require(rule.firing >= 0 && rule.firing <= 1, k, "firing", "in [0, 1]");
+    require(rule.significance > 0 && rule.significance <= 1, k, "significance", "in (0, 1]");
+  }
+  load_integral(set.integral);
+  initial_rules_ = set.rules;
+  rules_ = set.rules;
+}
+
+void FuzzyNeuralController::reset() {
+  JointController::reset();
+  rules_ = initial_rules_;
+}
+
+void FuzzyNeuralController::check_param(const ParamSpec& spec, double value) const {
+  if (spec.name != kRMaxParam.spec.name) return;
+  const std::size_t needed = std::max(rules_.size(), initial_rules_.size());
+  if (value < static_cast<double>(needed)) {
+    throw ParamError(std::string(spec.name), std::string(spec.name) + ": must be >= " +
+                                                 std::to_string(needed) +
+                                                 ", the rules held (current or warm-start set)");
+  }
+}
+
+void FuzzyNeuralController::add_rule(const ControlOutput& out) {
+  rules_.reserve(static_cast<std::size_t>(params().r_max));  // no-op unless r_max grew or after a clone
+  const double sigma = params().sigma_c;
+  rules_.push_back({.centre = {out.error, out.error_rate}, .width = {sigma, sigma}, .weight = 0,
+                    .firing = 1, .significance = 1});
+  emit(ControllerEventKind::rule_added, static_cast<int>(rules_.size()) - 1);
+}
+
+void FuzzyNeuralController::control(const JointSignals& in, ControlOutput& out) {
+  const ControllerParams& p = params();
+  const std::array<double, 2> z{out.error, out.error_rate};
+  out.s = surface(out, p.k1, p.k2);
+  const double weight_rate = in.period * p.eta_xi * out.s;   // ξ_k += weight_rate·Γ_k
+  const double centre_rate = in.period * p.eta_m * out.s;    // m_ik += centre_rate·ξ_k·Γ_k·2(z_i−m_ik)/σ²
+  double u_fnn = 0;
+  double max_firing = 0;
+  for (FuzzyRule& rule : rules_) {
+    const std::array<double, 2> offset{z[0] - rule.centre[0], z[1] - rule.centre[1]};
+    const std::array<double, 2> scaled{offset[0] / (rule.width[0] * rule.width[0]),
+                                       offset[1] / (rule.width[1] * rule.width[1])};  // (z_i−m_ik)/σ_ik²
+    const double firing = std::exp(-(offset[0] * scaled[0] + offset[1] * scaled[1]));
+    rule.firing = firing;
+    u_fnn += rule.weight * firing;
+    max_firing = std::max(max_firing, firing);
+    const double centre_step = 2 * centre_rate * rule.weight * firing;  // pre-step ξ_k
+    rule.weight += weight_rate * firing;
+    rule.centre[0] += centre_step * scaled[0];
+    rule.centre[1] += centre_step * scaled[1];
+  }
+  out.u_fnn = u_fnn / p.h;
+  out.u_smc = hitting_control(out.s, p) / p.h;
+  learn_structure(in, out, max_firing);
+}
+
+}  // namespace psplab
