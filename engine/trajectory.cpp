@@ -23,13 +23,16 @@ std::string field_name(std::string_view kind, std::string_view name) {
   return std::string(kind) + "." + std::string(name);
 }
 
-/// An interval for a scalar parameter; an open end excludes its bound.
+/// The allowed interval of a scalar parameter: [lo, hi], or (lo, hi] when lo_open.
 struct Range {
   double lo;
   double hi;
   bool lo_open;
   std::string_view unit;  // appended after the interval, e.g. "m"; empty for dimensionless
 };
+
+constexpr Range closed(double lo, double hi, std::string_view unit) { return {lo, hi, false, unit}; }
+constexpr Range left_open(double lo, double hi, std::string_view unit) { return {lo, hi, true, unit}; }
 
 void require_in(const std::string& field, double value, const Range& range) {
   const bool above_lo = range.lo_open ? value > range.lo : value >= range.lo;
@@ -57,11 +60,16 @@ void require_finite(const std::string& field, double coordinate) {
   require_finite(field, Eigen::Matrix<double, 1, 1>(coordinate));
 }
 
+/// The repeat time of a periodic kind.
+void validate_period(std::string_view kind, double period) {
+  require_in(field_name(kind, "period"), period, closed(kMinPeriod, kMaxDuration, "s"));
+}
+
 /// Radius, period and start angle, shared by the circle and the helix.
 void validate_circle(std::string_view kind, double radius, double period, double phase) {
-  require_in(field_name(kind, "radius"), radius, {0.0, kMaxRadius, true, "m"});
-  require_in(field_name(kind, "period"), period, {kMinPeriod, kMaxDuration, false, "s"});
-  require_in(field_name(kind, "phase"), phase, {-2.0 * kPi, 2.0 * kPi, false, "rad"});
+  require_in(field_name(kind, "radius"), radius, left_open(0.0, kMaxRadius, "m"));
+  validate_period(kind, period);
+  require_in(field_name(kind, "phase"), phase, closed(-2.0 * kPi, 2.0 * kPi, "rad"));
 }
 
 /// Time within the current repetition of a motion of the given period, in [0, period).
@@ -117,8 +125,8 @@ Helix::Helix(const HelixParams& params) : params_(params) {
   require_finite(field_name(kKind, "centre_xy"), params_.centre_xy);
   validate_circle(kKind, params_.radius, params_.period, params_.phase);
   require_finite(field_name(kKind, "z_start"), params_.z_start);
-  require_in(field_name(kKind, "rise"), params_.rise, {-kMaxHelixRise, kMaxHelixRise, false, "m"});
-  require_in(field_name(kKind, "turns"), params_.turns, {0.0, kMaxHelixTurns, true, ""});
+  require_in(field_name(kKind, "rise"), params_.rise, closed(-kMaxHelixRise, kMaxHelixRise, "m"));
+  require_in(field_name(kKind, "turns"), params_.turns, left_open(0.0, kMaxHelixTurns, ""));
   const double half_turns = 2.0 * params_.turns;
   if (params_.after == HelixEnd::kRepeat && std::abs(half_turns - std::round(half_turns)) > 1e-9) {
     std::ostringstream os;
@@ -186,8 +194,8 @@ Waypoints::Waypoints(WaypointsParams params) : params_(std::move(params)) {
     const Waypoint& w = params_.points[k];
     const std::string prefix = "points[" + std::to_string(k) + "].";
     require_finite(field_name(kKind, prefix + "position"), w.position);
-    require_in(field_name(kKind, prefix + "duration"), w.duration, {0.0, kMaxDuration, true, "s"});
-    require_in(field_name(kKind, prefix + "dwell"), w.dwell, {0.0, kMaxDuration, false, "s"});
+    require_in(field_name(kKind, prefix + "duration"), w.duration, left_open(0.0, kMaxDuration, "s"));
+    require_in(field_name(kKind, prefix + "dwell"), w.dwell, closed(0.0, kMaxDuration, "s"));
     segment_starts_.push_back(t);
     t += w.duration + w.dwell;
   }
@@ -220,9 +228,9 @@ std::unique_ptr<Trajectory> Waypoints::clone() const { return std::make_unique<W
 
 FigureEight::FigureEight(const FigureEightParams& params) : params_(params) {
   require_finite(field_name(kKind, "centre"), params_.centre);
-  require_in(field_name(kKind, "x_amplitude"), params_.x_amplitude, {0.0, kMaxRadius, true, "m"});
-  require_in(field_name(kKind, "y_amplitude"), params_.y_amplitude, {0.0, kMaxRadius, true, "m"});
-  require_in(field_name(kKind, "period"), params_.period, {kMinPeriod, kMaxDuration, false, "s"});
+  require_in(field_name(kKind, "x_amplitude"), params_.x_amplitude, left_open(0.0, kMaxRadius, "m"));
+  require_in(field_name(kKind, "y_amplitude"), params_.y_amplitude, left_open(0.0, kMaxRadius, "m"));
+  validate_period(kKind, params_.period);
 }
 
 ToolSample FigureEight::sample(double t) const {
@@ -246,7 +254,7 @@ std::unique_ptr<Trajectory> FigureEight::clone() const {
 RampIn::RampIn(std::unique_ptr<Trajectory> inner, double ramp_time)
     : inner_(std::move(inner)), ramp_time_(ramp_time) {
   if (!inner_) throw TrajectoryError("ramp_in.inner", "must be a trajectory, got null");
-  require_in("ramp_in.ramp_time", ramp_time_, {0.0, kMaxDuration, true, "s"});
+  require_in("ramp_in.ramp_time", ramp_time_, left_open(0.0, kMaxDuration, "s"));
 }
 
 ToolSample RampIn::sample(double t) const {

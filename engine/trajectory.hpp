@@ -164,9 +164,10 @@ class Point final : public Trajectory {
 
 /// One target of a waypoint path.
 struct Waypoint {
-  Vec3 position;        ///< target [m], {B}.
-  double duration;      ///< time of the straight segment from the previous point to here [s], in (0, 3600].
-  double dwell = 0.0;   ///< time to rest here after arriving [s], in [0, 3600].
+  Vec3 position{0.0, 0.0, 0.40};  ///< target [m], {B}.
+  /// Time of the straight segment from the previous point (or the start) to here [s], in (0, 3600].
+  double duration = 1.0;
+  double dwell = 0.0;     ///< time to rest here after arriving [s], in [0, 3600].
 };
 
 /// Straight segments with minimum-jerk timing, at rest at every point.
@@ -209,7 +210,8 @@ class Waypoints final : public Trajectory {
 
 /// Lissajous figure eight in a horizontal plane.
 struct FigureEightParams {
-  Vec3 centre{0.0, 0.0, 0.40};  ///< crossing point of the eight [m], {B}; the figure lies at z = centre.z.
+  /// Crossing point of the eight [m], {B}; the figure lies in the plane z = centre.z.
+  Vec3 centre{0.0, 0.0, 0.40};
   double x_amplitude = 0.03;    ///< a [m], half the extent along base x, in (0, 0.2].
   double y_amplitude = 0.015;   ///< b [m], half the extent along base y, in (0, 0.2].
   double period = 6.0;          ///< time of one full eight [s], in [0.1, 3600]; ω = 2π/period.

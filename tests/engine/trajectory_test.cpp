@@ -70,7 +70,8 @@ CoverageGap coverage_gap(const Trajectory& trajectory, double covered, double ho
   for (double t : times_between(0.0, horizon, 2000)) {
     const Vec3 p = trajectory.sample(t).position;
     double nearest_squared = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : covered_set) nearest_squared = std::min(nearest_squared, (p - q).squaredNorm());
+    for (const Vec3& q : covered_set)
+      nearest_squared = std::min(nearest_squared, (p - q).squaredNorm());
     gap = std::max(gap, std::sqrt(nearest_squared));
   }
   return {gap, spacing};
@@ -380,7 +381,8 @@ TEST(RampIn, StartsAtRestAtTheInnerStart) {
 TEST(RampIn, MatchesTheInnerTrajectoryDelayedByHalfTheRampAfterIt) {
   const Circle circle;
   const RampIn ramp(circle.clone(), 2.0);
-  for (double t : times_between(2.0, 20.0, 100)) expect_same_sample(ramp.sample(t), circle.sample(t - 1.0), 1e-12);
+  for (double t : times_between(2.0, 20.0, 100))
+    expect_same_sample(ramp.sample(t), circle.sample(t - 1.0), 1e-12);
   const Waypoints path(three_point_path());
   const RampIn ramped_path(path.clone(), 0.6);
   for (double t : times_between(0.6, 8.0, 100))
