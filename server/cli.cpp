@@ -8,6 +8,7 @@
 #include "server/cli_options.hpp"
 #include "server/json_input.hpp"
 #include "server/robot_json.hpp"
+#include "server/scenario_run.hpp"
 
 namespace psplab {
 namespace {
@@ -134,6 +135,18 @@ int cmd_dynamics(std::span<const std::string> args, std::ostream& out) {
   return 0;
 }
 
+int cmd_run(std::span<const std::string> args, std::ostream& out) {
+  const CliOptions opts(args, {"out"});
+  if (opts.positional().size() != 1) throw InputError("SCENARIO.json", "run takes exactly one scenario file");
+  const Scenario scenario = load_scenario(opts.positional()[0]);
+  const auto dir = opts.get("out");
+  json summary = run_scenario(scenario, dir ? std::optional<std::filesystem::path>(*dir) : std::nullopt);
+  summary.erase("changes");
+  summary["rules"].erase("over_time");
+  out << summary.dump(2) << "\n";
+  return summary["completed"].get<bool>() ? 0 : kExitUnreachable;
+}
+
 }  // namespace
 
 int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
@@ -147,6 +160,7 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     if (command == "fk") return cmd_fk(rest, out);
     if (command == "ik") return cmd_ik(rest, out, err);
     if (command == "dynamics") return cmd_dynamics(rest, out);
+    if (command == "run") return cmd_run(rest, out);
     err << "psplab: unknown command '" << command << "'\n" << kUsage;
     return kExitInput;
   } catch (const InputError& e) {
