@@ -1,0 +1,43 @@
+#include "engine/joint_reference.hpp"
+
+#include <gtest/gtest.h>
+
+namespace psplab {
+namespace {
+
+TEST(JointReference, PositionsRatesAndAccelerationsAreConsistent) {
+  const RobotModel model;
+  const FigureEight eight;
+  ReferenceGenerator gen(model);
+  const double h = 1e-5;
+  for (double t = 0.1; t < 6.0; t += 0.37) {
+    ReferenceGenerator at_minus(model), at_plus(model);
+    const JointReference& ref = gen.update(eight.sample(t));
+    ASSERT_TRUE(gen.ok());
+    EXPECT_LE((forward_kinematics(model, ref.position).tool - eight.sample(t).position).norm(), 1e-12);
+    at_minus.seed(ref.position);
+    at_plus.seed(ref.position);
+    const JointReference minus = at_minus.update(eight.sample(t - h));
+    const JointReference plus = at_plus.update(eight.sample(t + h));
+    EXPECT_LE((ref.velocity - (plus.position - minus.position) / (2 * h)).norm(), 1e-6);
+    EXPECT_LE((ref.acceleration - (plus.velocity - minus.velocity) / (2 * h)).norm(), 1e-5);
+    EXPECT_LE((ref.angle - model.screw_ratio() * ref.position).norm(), 1e-12);
+  }
+}
+
+TEST(JointReference, FindsTheFirstUnreachableSample) {
+  const RobotModel model;
+  EXPECT_FALSE(find_unreachable(model, Circle{}).has_value());
+  WaypointsParams p;
+  p.start = Vec3(0, 0, 0.40);
+  p.points = {{Vec3(0, 0, 0.70), 1.0, 0.0}};  // rises above the stroke on the way
+  const auto bad = find_unreachable(model, Waypoints(p));
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_GT(bad->time, 0.0);
+  EXPECT_LT(bad->time, 1.0);
+  EXPECT_EQ(bad->reason, Reach::stroke);
+  EXPECT_GT(bad->point.z(), 0.5);
+}
+
+}  // namespace
+}  // namespace psplab
