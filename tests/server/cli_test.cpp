@@ -1,0 +1,91 @@
+// The CLI in-process (JSON shape, errors) and as a real process (exit codes).
+#include "server/cli.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace psplab {
+namespace {
+
+using nlohmann::json;
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun cli(std::initializer_list<std::string> args) {
+  const std::vector<std::string> v(args);
+  std::ostringstream out, err;
+  const int code = run_cli(v, out, err);
+  return {code, out.str(), err.str()};
+}
+
+TEST(Cli, ForwardKinematicsPrintsThePose) {
+  const CliRun r = cli({"fk", "--d", "0.25,0.25,0.25"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_NEAR(j["tool"][2].get<double>(), 0.40, 1e-12);
+  EXPECT_NEAR(j["platform"]["tilt"].get<double>(), 0.0, 1e-12);
+  EXPECT_EQ(j["platform"]["rotation"].size(), 3u);
+  EXPECT_EQ(j["workspace"], "ok");
+  EXPECT_NEAR(j["motor_angle"][0].get<double>(), 2 * 3.14159265358979 * 25, 1e-9);
+}
+
+TEST(Cli, InverseKinematicsSolvesAndReportsUnreachable) {
+  const CliRun ok = cli({"ik", "--tool", "0.01,-0.02,0.40", "--from", "0.25,0.25,0.25"});
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const json j = json::parse(ok.out);
+  const json back = json::parse(cli({"fk", "--d", std::to_string(j["d"][0].get<double>()) + "," +
+                                                    std::to_string(j["d"][1].get<double>()) + "," +
+                                                    std::to_string(j["d"][2].get<double>())}).out);
+  EXPECT_NEAR(back["tool"][0].get<double>(), 0.01, 1e-6);
+  const CliRun far = cli({"ik", "--tool", "0,0,0.9"});
+  EXPECT_EQ(far.code, 3);
+  EXPECT_EQ(json::parse(far.out)["error"], "unreachable");
+  EXPECT_NE(far.err.find("unreachable"), std::string::npos);
+}
+
+TEST(Cli, DynamicsReportsMassMatrixAndHoldTorque) {
+  const CliRun r = cli({"dynamics", "--d", "0.25,0.25,0.25", "--dd", "0,0,0", "--tau", "0.0167,0.0167,0.0167", "--payload", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_NEAR(j["mass_matrix"][0][0].get<double>(), 12.8, 0.1);
+  EXPECT_NEAR(j["hold_torque"][1].get<double>(), 0.017, 0.0005);
+  EXPECT_LT(std::abs(j["ddd"][2].get<double>()), 0.01);
+  EXPECT_GT(j["energy"]["total"].get<double>(), 0.0);
+  const json heavy = json::parse(cli({"dynamics", "--d", "0.25,0.25,0.25", "--payload", "1.5"}).out);
+  EXPECT_GT(heavy["hold_torque"][0].get<double>(), j["hold_torque"][0].get<double>());
+}
+
+TEST(Cli, BadInputGivesOneLineAndExitTwo) {
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"fk", "--d", "0.25,nan,0.2"}, {"fk"}, {"fk", "--d", "1,2"}, {"fk", "--q", "1,2,3"},
+           {"dynamics", "--d", "0.25,0.25,0.25", "--payload", "-1"}, {"warp"}, {"run", "/no/such.json"}}) {
+    std::ostringstream out, err;
+    EXPECT_EQ(run_cli(args, out, err), 2) << args[0];
+    const std::string e = err.str();
+    EXPECT_FALSE(e.empty());
+    if (args[0] != "warp") {
+      EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
+    }
+  }
+}
+
+TEST(Cli, TheBinaryExitsWithTheDocumentedCodes) {
+  auto exit_code = [](const std::string& args) {
+    const std::string cmd = std::string(PSPLAB_BINARY) + " " + args + " >/dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WEXITSTATUS(status);
+  };
+  EXPECT_EQ(exit_code("fk --d 0.25,0.27,0.22"), 0);
+  EXPECT_EQ(exit_code("fk --d 0.25"), 2);
+  EXPECT_EQ(exit_code("ik --tool 0,0,0.9"), 3);
+  EXPECT_EQ(exit_code(""), 2);
+}
+
+}  // namespace
+}  // namespace psplab
