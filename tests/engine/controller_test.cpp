@@ -1,0 +1,251 @@
+// The common interface: factory, parameter tables and validation, saturation, events,
+// determinism and cloning, for every kind.
+#include "engine/controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+
+#include "tests/engine/controller_testing.hpp"
+
+namespace psplab {
+namespace {
+
+using test_support::expect_bit_identical;
+using test_support::varied_signals;
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// The ParamError thrown by set_param(name, value).
+ParamError set_param_error(JointController& controller, std::string_view name, double value) {
+  try {
+    controller.set_param(name, value);
+  } catch (const ParamError& error) {
+    return error;
+  }
+  ADD_FAILURE() << controller.kind() << "." << name << " accepted " << value;
+  return ParamError("", "");
+}
+
+class ControllerKind : public ::testing::TestWithParam<std::string_view> {
+ protected:
+  std::unique_ptr<JointController> controller_ = make_controller(GetParam());
+};
+
+INSTANTIATE_TEST_SUITE_P(Controller, ControllerKind, ::testing::ValuesIn(controller_kinds()),
+                         [](const ::testing::TestParamInfo<std::string_view>& kind) {
+                           return std::string(kind.param);
+                         });
+
+TEST(ControllerFactory, MakesEveryListedKindAndNoOther) {
+  const std::vector<std::string_view> kinds(controller_kinds().begin(), controller_kinds().end());
+  EXPECT_EQ(kinds, (std::vector<std::string_view>{"dgfnc", "pid", "smc", "sofnn"}));
+  for (const std::string_view kind : kinds) EXPECT_EQ(make_controller(kind)->kind(), kind);
+  try {
+    make_controller("lqr");
+    FAIL() << "unknown kind accepted";
+  } catch (const ParamError& error) {
+    EXPECT_EQ(error.field(), "kind");
+    EXPECT_TRUE(contains(error.what(), "'lqr'")) << error.what();
+    EXPECT_TRUE(contains(error.what(), "dgfnc, pid, smc, sofnn")) << error.what();
+  }
+}
+
+TEST_P(ControllerKind, EverySpecIsDocumentedAndStartsAtItsDefault) {
+  std::set<std::string_view> names;
+  for (const ParamSpec& spec : controller_->param_specs()) {
+    SCOPED_TRACE(std::string(spec.name));
+    EXPECT_TRUE(names.insert(spec.name).second) << "duplicate name";
+    EXPECT_FALSE(spec.unit.empty());
+    EXPECT_FALSE(spec.meaning.empty());
+    EXPECT_LT(spec.min, spec.max);
+    EXPECT_TRUE(spec.min_exclusive ? spec.default_value > spec.min : spec.default_value >= spec.min);
+    EXPECT_TRUE(spec.max_exclusive ? spec.default_value < spec.max : spec.default_value <= spec.max);
+    if (spec.integer) {
+      EXPECT_EQ(std::trunc(spec.default_value), spec.default_value);
+    }
+    EXPECT_EQ(controller_->param(spec.name), spec.default_value);
+  }
+  EXPECT_TRUE(names.contains("torque_max"));
+  EXPECT_EQ(controller_->param("torque_max"), 0.5);
+}
+
+TEST_P(ControllerKind, SetParamStoresValuesInRange) {
+  for (const ParamSpec& spec : controller_->param_specs()) {
+    const double inside = spec.integer ? spec.max : 0.5 * (spec.min + spec.max);
+    controller_->set_param(spec.name, inside);
+    EXPECT_EQ(controller_->param(spec.name), inside) << spec.name;
+  }
+}
+
+TEST_P(ControllerKind, SetParamRejectsBadValuesNamingFieldAndLimit) {
+  for (const ParamSpec& spec : controller_->param_specs()) {
+    SCOPED_TRACE(std::string(spec.name));
+    const std::string name(spec.name);
+    const double before = controller_->param(spec.name);
+    const double span = spec.max - spec.min;
+    for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity(), spec.max + span,
+                             spec.min - span}) {
+      const ParamError error = set_param_error(*controller_, spec.name, bad);
+      EXPECT_EQ(error.field(), name);
+      EXPECT_TRUE(contains(error.what(), name + ": must be")) << error.what();
+      EXPECT_TRUE(contains(error.what(), ", got ")) << error.what();
+    }
+    if (spec.min_exclusive) {
+      const ParamError error = set_param_error(*controller_, spec.name, spec.min);
+      EXPECT_TRUE(contains(error.what(), "(")) << error.what();
+    }
+    EXPECT_EQ(controller_->param(spec.name), before) << "a refused value was stored";
+  }
+}
+
+TEST(ControllerParams, MessageStatesTheRange) {
+  const auto dgfnc = make_controller("dgfnc");
+  EXPECT_STREQ(set_param_error(*dgfnc, "k1", 0).what(), "k1: must be a number in (0, 10000], got 0");
+  EXPECT_STREQ(set_param_error(*dgfnc, "gamma_th", 1.5).what(), "gamma_th: must be a number in [0, 1], got 1.5");
+  EXPECT_STREQ(set_param_error(*dgfnc, "r_max", 2.5).what(), "r_max: must be an integer in [1, 200], got 2.5");
+  EXPECT_STREQ(set_param_error(*make_controller("sofnn"), "i_th", 1).what(), "i_th: must be a number in (0, 1), got 1");
+}
+
+TEST_P(ControllerKind, IntegerParamsRejectFractions) {
+  for (const ParamSpec& spec : controller_->param_specs()) {
+    if (!spec.integer) continue;
+    const ParamError error = set_param_error(*controller_, spec.name, spec.min + 0.5);
+    EXPECT_EQ(error.field(), spec.name);
+    EXPECT_TRUE(contains(error.what(), "integer")) << error.what();
+    controller_->set_param(spec.name, spec.min + 1);
+    EXPECT_EQ(controller_->param(spec.name), spec.min + 1);
+  }
+}
+
+TEST_P(ControllerKind, UnknownParamIsRefusedByName) {
+  const std::string expected = "unknown parameter 'gain' for controller '" + std::string(GetParam()) + "'";
+  try {
+    controller_->param("gain");
+    FAIL() << "param() of an unknown name returned";
+  } catch (const ParamError& error) {
+    EXPECT_EQ(error.field(), "gain");
+    EXPECT_EQ(error.what(), expected);
+  }
+  EXPECT_EQ(set_param_error(*controller_, "gain", 1).what(), expected);
+}
+
+TEST(ControllerParams, EachKindHasItsOwnTable) {
+  const auto names = [](std::string_view kind) {
+    std::vector<std::string_view> result;
+    for (const ParamSpec& spec : make_controller(kind)->param_specs()) result.push_back(spec.name);
+    return result;
+  };
+  using Names = std::vector<std::string_view>;
+  EXPECT_EQ(names("pid"), (Names{"kp", "ki", "kd", "torque_max"}));
+  EXPECT_EQ(names("smc"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "torque_max"}));
+  EXPECT_EQ(names("dgfnc"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "eta_xi", "eta_m", "sigma_c",
+                                   "gamma_th", "e_th", "c_th", "t_max", "r_max", "h", "torque_max"}));
+  EXPECT_EQ(names("sofnn"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "eta_xi", "eta_m", "sigma_c",
+                                   "gamma_th", "e_th", "r_max", "h", "tau_p", "gamma_prune", "i_th",
+                                   "torque_max"}));
+}
+
+TEST_P(ControllerKind, ReportsErrorsOfTheStep) {
+  const ControlOutput out = controller_->update(
+      {.angle_ref = 0.3, .rate_ref = -1.0, .angle = 0.1, .rate = 0.5, .period = 1e-3});
+  EXPECT_DOUBLE_EQ(out.error, 0.2);
+  EXPECT_DOUBLE_EQ(out.error_rate, -1.5);
+  EXPECT_DOUBLE_EQ(controller_->export_rules().integral, 0.2 * 1e-3);
+}
+
+TEST_P(ControllerKind, SaturatesAtTorqueMaxWithAnEvent) {
+  controller_->set_param("torque_max", 1e-3);
+  // A large positive error: every kind commands more than 1e-3 N·m.
+  const JointSignals far{.angle_ref = 5.0, .period = 1e-3};
+  const ControlOutput out = controller_->update(far);
+  EXPECT_TRUE(out.saturated);
+  EXPECT_EQ(out.torque, 1e-3);
+  EXPECT_GT(out.u_fnn + out.u_smc, 1e-3);
+  const auto events = controller_->events();
+  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const ControllerEvent& event) {
+    return event.kind == ControllerEventKind::saturated && event.rule == -1;
+  }));
+  const ControlOutput low = controller_->update({.angle_ref = -5.0, .period = 1e-3});
+  EXPECT_TRUE(low.saturated);
+  EXPECT_EQ(low.torque, -1e-3);
+}
+
+TEST_P(ControllerKind, EventsAreThoseOfTheLastUpdateOnly) {
+  controller_->set_param("torque_max", 1e-3);
+  controller_->update({.angle_ref = 5.0, .period = 1e-3});
+  EXPECT_FALSE(controller_->events().empty());
+  controller_->set_param("torque_max", 100);
+  const ControlOutput out = controller_->update({.angle_ref = 5.0, .angle = 5.0, .period = 1e-3});
+  EXPECT_FALSE(out.saturated);
+  EXPECT_TRUE(controller_->events().empty());
+}
+
+TEST_P(ControllerKind, SameInputsGiveBitIdenticalOutputs) {
+  const auto twin = make_controller(GetParam());
+  for (int i = 0; i < 3000; ++i) {
+    expect_bit_identical(controller_->update(varied_signals(i)), twin->update(varied_signals(i)));
+    if (::testing::Test::HasFailure()) FAIL() << "outputs differ at step " << i;
+  }
+}
+
+TEST_P(ControllerKind, CloneContinuesIdenticallyAndIndependently) {
+  for (int i = 0; i < 500; ++i) controller_->update(varied_signals(i));
+  const auto copy = controller_->clone();
+  EXPECT_EQ(copy->kind(), GetParam());
+  for (int i = 500; i < 1000; ++i) {
+    expect_bit_identical(controller_->update(varied_signals(i)), copy->update(varied_signals(i)));
+  }
+  copy->set_param("torque_max", 0.25);
+  EXPECT_EQ(controller_->param("torque_max"), 0.5);
+}
+
+TEST_P(ControllerKind, ResetRestartsFromTheInitialState) {
+  const auto fresh = make_controller(GetParam());
+  for (int i = 0; i < 800; ++i) controller_->update(varied_signals(i));
+  controller_->reset();
+  EXPECT_TRUE(controller_->events().empty());
+  EXPECT_TRUE(controller_->rules().empty());
+  EXPECT_EQ(controller_->export_rules().integral, 0);
+  for (int i = 0; i < 200; ++i) {
+    expect_bit_identical(controller_->update(varied_signals(i)), fresh->update(varied_signals(i)));
+  }
+}
+
+TEST_P(ControllerKind, WarmStartIntegralIsLoadedAndValidated) {
+  controller_->load_rules({.rules = {}, .integral = 0.25});
+  EXPECT_EQ(controller_->export_rules().integral, 0.25);
+  controller_->update({.angle_ref = 0.1, .period = 1e-3});
+  controller_->reset();
+  EXPECT_EQ(controller_->export_rules().integral, 0.25);
+  try {
+    controller_->load_rules({.rules = {}, .integral = std::nan("")});
+    FAIL() << "NaN integral accepted";
+  } catch (const ParamError& error) {
+    EXPECT_EQ(error.field(), "integral");
+  }
+  EXPECT_EQ(controller_->export_rules().integral, 0.25);
+}
+
+TEST(ControllerWarmStart, KindsWithoutRulesRefuseRules) {
+  for (const std::string_view kind : {"pid", "smc"}) {
+    const auto controller = make_controller(kind);
+    RuleSet set;
+    set.rules.push_back({.centre = {0, 0}, .width = {1, 1}});
+    try {
+      controller->load_rules(set);
+      FAIL() << kind << " accepted rules";
+    } catch (const ParamError& error) {
+      EXPECT_EQ(error.field(), "rules");
+    }
+    EXPECT_TRUE(controller->rules().empty());
+    EXPECT_TRUE(controller->export_rules().rules.empty());
+  }
+}
+
+}  // namespace
+}  // namespace psplab
