@@ -38,6 +38,7 @@ struct HoldResult {
   double final_error = 0;      ///< |e| [rad] at the end.
   double late_max_error = 0;   ///< max |e| [rad] over the last second.
   double max_error = 0;        ///< max |e| [rad] over the whole run.
+  double final_angle = 0;      ///< Θ [rad] at the end.
 };
 
 /// Starts the plant at rest at Θ = 0 and holds Θ_ref = angle_ref with `controller` for
@@ -54,6 +55,7 @@ inline HoldResult hold_point(JointController& controller, double angle_ref, doub
     result.max_error = std::max(result.max_error, error);
     if (step >= steps - 1000) result.late_max_error = std::max(result.late_max_error, error);
     result.final_error = error;
+    result.final_angle = plant.angle;
   }
   return result;
 }
