@@ -3,9 +3,9 @@
 // (spec §1–3). Built once from RobotParams, validated, then passed by const reference to
 // every kinematics and dynamics function, as MuJoCo passes mjModel.
 #include <array>
-#include <stdexcept>
 #include <string>
 
+#include "engine/field_error.hpp"
 #include "engine/types.hpp"
 
 namespace psplab {
@@ -44,15 +44,9 @@ struct RobotParams {
 };
 
 /// Thrown when a parameter is out of its range; what() names the field and the limit.
-class ModelError : public std::invalid_argument {
+class ModelError : public FieldError {
  public:
-  ModelError(std::string field, const std::string& message)
-      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
-  /// The offending parameter's name, as spelled in RobotParams.
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
+  using FieldError::FieldError;
 };
 
 /// Validated robot description plus constants derived once from it.

@@ -13,6 +13,7 @@
 #include <variant>
 #include <vector>
 
+#include "engine/field_error.hpp"
 #include "engine/controller.hpp"
 #include "engine/disturbance.hpp"
 #include "engine/integrator.hpp"
@@ -38,14 +39,9 @@ struct SimulationConfig {
 };
 
 /// Thrown when a change or configuration cannot be applied; the simulation is unchanged.
-class SimulationError : public std::invalid_argument {
+class SimulationError : public FieldError {
  public:
-  SimulationError(std::string field, const std::string& message)
-      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
+  using FieldError::FieldError;
 };
 
 // --- changes between steps -----------------------------------------------------------------

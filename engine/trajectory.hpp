@@ -7,13 +7,13 @@
 // throws TrajectoryError naming the field. Times t are measured from the trajectory's own start.
 #include <memory>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "engine/field_error.hpp"
 #include "engine/types.hpp"
 
 namespace psplab {
@@ -27,15 +27,9 @@ struct ToolSample {
 
 /// Thrown for an invalid trajectory parameter. what() reads
 /// "circle.radius: must be in (0, 0.2] m, got -1": field, allowed range (or rule), value.
-class TrajectoryError : public std::invalid_argument {
+class TrajectoryError : public FieldError {
  public:
-  TrajectoryError(std::string field, const std::string& message)
-      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
-  /// The offending parameter, prefixed by the kind: "circle.radius", "waypoints.points[2].duration".
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
+  using FieldError::FieldError;
 };
 
 /// A tool-tip trajectory. Implementations are immutable after construction; copy with clone().

@@ -2,22 +2,17 @@
 // Validation helpers for JSON read at the boundary (CLI arguments, scenario files, later the
 // REST API). Every failure throws InputError naming the field path, the value and the limit.
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <string>
 
+#include "engine/field_error.hpp"
 #include "engine/types.hpp"
 
 namespace psplab {
 
 /// Bad user input: `field()` is the JSON path ("controller.gains.k1"), what() the full message.
-class InputError : public std::invalid_argument {
+class InputError : public FieldError {
  public:
-  InputError(std::string field, const std::string& message)
-      : std::invalid_argument(field.empty() ? message : field + ": " + message), field_(std::move(field)) {}
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
+  using FieldError::FieldError;
 };
 
 /// Joins a parent path and a key: "a" + "b" → "a.b".

@@ -60,7 +60,7 @@ RobotModel robot_from_json(const nlohmann::json& overrides, const std::string& p
   try {
     return RobotModel(params);
   } catch (const ModelError& e) {
-    throw InputError(join_path(path, e.field()), std::string(e.what()).substr(e.field().size() + 2));
+    throw InputError(join_path(path, e.field()), e.reason());
   }
 }
 

@@ -29,8 +29,7 @@ std::shared_ptr<const Trajectory> build(const P& params, const std::string& path
   } catch (const TrajectoryError& e) {
     const std::string& field = e.field();
     const auto dot = field.find('.');
-    throw InputError(join_path(path, dot == std::string::npos ? field : field.substr(dot + 1)),
-                     std::string(e.what()).substr(field.size() + 2));
+    throw InputError(join_path(path, dot == std::string::npos ? field : field.substr(dot + 1)), e.reason());
   }
 }
 
