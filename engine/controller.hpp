@@ -129,15 +129,15 @@ struct ControllerParams {
 
 /// A parameter table row: the spec and where its value lives.
 struct ParamField {
-  ParamSpec spec;
-  double ControllerParams::*member;
+  ParamSpec spec;                    ///< name, unit, range, default, meaning.
+  double ControllerParams::*member;  ///< the field of ControllerParams that holds the value.
 };
 
 /// A kind's parameter table, split into the two arrays JointController needs.
 template <std::size_t N>
 struct ParamTable {
-  std::array<ParamSpec, N> specs;
-  std::array<double ControllerParams::*, N> members;
+  std::array<ParamSpec, N> specs;                     ///< what param_specs() returns.
+  std::array<double ControllerParams::*, N> members;  ///< members[i] holds the value of specs[i].
 };
 
 /// Builds a ParamTable at compile time from its rows.
