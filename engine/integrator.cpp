@@ -71,7 +71,7 @@ StepReport integrate(const RobotModel& model, RobotState& state, const PlantInpu
       report.fault = Fault::out_of_workspace;
     if (!(pose.slide[i] >= p.slide_min && pose.slide[i] <= p.arm_length)) report.fault = Fault::out_of_workspace;
   }
-  if (!(pose.tilt <= p.tilt_max)) report.fault = Fault::out_of_workspace;
+  if (!(pose.normal.z() >= model.cos_tilt_max())) report.fault = Fault::out_of_workspace;  // θ ≤ θ_max
   if (report.fault == Fault::none) state = next;
   return report;
 }

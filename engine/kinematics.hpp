@@ -1,7 +1,7 @@
 #pragma once
 // Position, velocity and acceleration kinematics of the 3-PSP robot (spec §1).
 // All quantities in the base frame {B} unless said otherwise; d are the actuator positions [m].
-#include <Eigen/LU>
+#include <cmath>
 
 #include "engine/robot_model.hpp"
 
@@ -12,12 +12,18 @@ struct PlatformPose {
   Vec3 centre;        ///< P [m], {B}: platform centre (and its centre of mass).
   Mat3 rotation;      ///< R: {T} → {B}. R = Rz(φ)·Ry(θ)·Rz(−φ) (zero torsion).
   Vec3 normal;        ///< n = R·e_z, unit, n_z > 0.
-  double tilt = 0;    ///< θ [rad] = acos(n_z), angle between platform normal and base z.
-  double azimuth = 0; ///< φ [rad] = atan2(n_y, n_x), direction the platform tilts toward (0 at θ = 0).
   Vec3 joint[3];      ///< S_i [m], {B}: spherical-joint centres (base point + d_i·e_z).
   Vec3 arm[3];        ///< w_i = R·u_i, unit: arm directions in {B}.
   Vec3 slide;         ///< s_i [m]: passive slide, S_i = P + s_i·w_i.
   Vec3 tool;          ///< tool tip [m], {B}: P + t_tool·n.
+
+  /// θ [rad] = acos(n_z), angle between platform normal and base z (computed from `normal`;
+  /// limit checks compare n_z with cos θ_max instead).
+  double tilt() const { return std::atan2(std::hypot(normal.x(), normal.y()), normal.z()); }
+  /// φ [rad] = atan2(n_y, n_x), direction the platform tilts toward (0 at θ = 0).
+  double azimuth() const {
+    return (normal.x() == 0.0 && normal.y() == 0.0) ? 0.0 : std::atan2(normal.y(), normal.x());
+  }
 };
 
 /// Closed-form forward kinematics d → pose (spec §1). Defined for any finite d.
@@ -56,15 +62,38 @@ ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target
 /// Velocity kinematics at one pose: Jacobians with respect to ḋ, analytic, from the leg
 /// constraints S_i − P − s_i·w_i = 0 projected on n and R·v_i (which removes ṡ_i):
 ///   n·Ṗ − s_i (R v_i)·ω = n_z ḋ_i,   (R v_i)·Ṗ + s_i n·ω = (R v_i)_z ḋ_i,   i.e. K·[Ṗ; ω] = L·ḋ.
+/// In the platform frame (Ṗ' = RᵀṖ, ω' = Rᵀω; n → e_z, R v_i → v_i) K splits into two 3×3
+/// systems: the normal rows [1, −s_i v_iᵀ] act on (Ṗ'_z, ω'_x, ω'_y) only, the in-plane rows
+/// [v_iᵀ, s_i] on (Ṗ'_x, Ṗ'_y, ω'_z) only.
+struct PlatformJacobians {
+  Mat3 centre;   ///< RᵀJ_P [m/m]: Ṗ' = Rᵀ·Ṗ, {T}.
+  Mat3 angular;  ///< RᵀJ_ω [rad/m]: ω' = Rᵀ·ω, {T}.
+  Mat3 tool;     ///< RᵀJ_t [m/m]: tool-tip velocity in {T}.
+  Mat3 normal_inverse;   ///< inverse of the normal rows (unknowns Ṗ'_z, ω'_x, ω'_y), reused for J̇·ḋ.
+  Mat3 inplane_inverse;  ///< inverse of the in-plane rows (unknowns Ṗ'_x, Ṗ'_y, ω'_z), reused for J̇·ḋ.
+};
+
+/// Jacobians in {B}, with their platform-frame factors.
 struct Jacobians {
   Mat3 centre;   ///< J_P [m/m]: Ṗ = J_P·ḋ, {B}.
   Mat3 angular;  ///< J_ω [rad/m]: ω = J_ω·ḋ, ω in {B}.
   Mat3 tool;     ///< J_t [m/m]: tool-tip velocity = J_t·ḋ, {B}.
-  Eigen::PartialPivLU<Mat6> constraint;  ///< factorised K, reused for the acceleration terms.
+  PlatformJacobians local;  ///< the same in {T} (J = R·J'), and the factorised constraint blocks.
 };
+
+/// Platform-frame Jacobians at `pose` (from forward_kinematics of the same d): the cheap part.
+PlatformJacobians platform_jacobians(const RobotModel& model, const PlatformPose& pose);
 
 /// Jacobians at `pose` (from forward_kinematics of the same d).
 Jacobians jacobians(const RobotModel& model, const PlatformPose& pose);
+
+/// J̇·ḋ in the platform frame {T}: each field is Rᵀ times the AccelerationBias field of that name.
+struct PlatformAccelerationBias {
+  Vec3 centre;   ///< Rᵀ·J̇_P·ḋ [m/s²].
+  Vec3 angular;  ///< Rᵀ·J̇_ω·ḋ [rad/s²].
+  Vec3 tool;     ///< Rᵀ·J̇_t·ḋ [m/s²].
+  Vec3 omega;    ///< ω' = Rᵀ·ω [rad/s].
+};
 
 /// Velocity-product accelerations J̇·ḋ: what P̈, ω̇ and the tool acceleration are when d̈ = 0.
 struct AccelerationBias {
@@ -72,7 +101,12 @@ struct AccelerationBias {
   Vec3 angular;  ///< J̇_ω·ḋ [rad/s²], {B}.
   Vec3 tool;     ///< J̇_t·ḋ [m/s²], {B} (includes ω × (ω × r)).
   Vec3 omega;    ///< ω = J_ω·ḋ [rad/s], {B} (a by-product, needed by the dynamics).
+  PlatformAccelerationBias local;  ///< the same in {T}.
 };
+
+/// J̇·ḋ in {T} for actuator velocity `dd` [m/s], from the twice-differentiated constraints.
+PlatformAccelerationBias platform_acceleration_bias(const RobotModel& model, const PlatformPose& pose,
+                                                    const PlatformJacobians& jac, const Vec3& dd);
 
 /// J̇·ḋ at `pose` for actuator velocity `dd` [m/s], from the twice-differentiated constraints.
 AccelerationBias acceleration_bias(const RobotModel& model, const PlatformPose& pose,

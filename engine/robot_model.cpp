@@ -75,6 +75,7 @@ RobotModel::RobotModel(const RobotParams& params) : params_(params) {
   }
   screw_ratio_ = 2.0 * kPi / params_.screw_lead;
   actuator_mass_ = params_.carriage_mass + params_.rotor_inertia * screw_ratio_ * screw_ratio_;
+  cos_tilt_max_ = std::cos(params_.tilt_max);
 }
 
 }  // namespace psplab

@@ -67,6 +67,8 @@ class RobotModel {
   double screw_ratio() const { return screw_ratio_; }
   /// Constant diagonal of M from carriage mass and reflected rotor inertia [kg].
   double actuator_mass() const { return actuator_mass_; }
+  /// cos θ_max: the tilt limit as a bound on the normal, θ ≤ θ_max ⇔ n_z ≥ cos θ_max.
+  double cos_tilt_max() const { return cos_tilt_max_; }
 
  private:
   RobotParams params_;
@@ -75,6 +77,7 @@ class RobotModel {
   std::array<Vec3, 3> arm_normals_;
   double screw_ratio_;
   double actuator_mass_;
+  double cos_tilt_max_;
 };
 
 }  // namespace psplab

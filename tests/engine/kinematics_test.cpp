@@ -40,7 +40,7 @@ void expect_close(const Vec3& a, const Vec3& b, double rel, const char* what) {
 TEST(Kinematics, HomePoseIsLevelAndCentred) {
   const RobotModel model;
   const PlatformPose pose = forward_kinematics(model, Vec3::Constant(0.25));
-  EXPECT_NEAR(pose.tilt, 0.0, 1e-15);
+  EXPECT_NEAR(pose.tilt(), 0.0, 1e-15);
   EXPECT_LE((pose.centre - Vec3(0, 0, 0.25)).norm(), 1e-15);
   EXPECT_LE((pose.tool - Vec3(0, 0, 0.40)).norm(), 1e-15);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(pose.slide[i], 0.20, 1e-15);
@@ -53,12 +53,12 @@ TEST(Kinematics, ForwardInverseRoundTripOver1000Poses) {
     const auto s = sampler.next();
     const PlatformPose pose = forward_kinematics(model, s.d);
     ASSERT_NEAR(pose.centre.z(), s.z, 1e-12) << "pose " << k;
-    ASSERT_NEAR(pose.tilt, s.tilt, 1e-12) << "pose " << k;
+    ASSERT_NEAR(pose.tilt(), s.tilt, 1e-12) << "pose " << k;
     const Vec3 n_expected(std::sin(s.tilt) * std::cos(s.azimuth), std::sin(s.tilt) * std::sin(s.azimuth),
                           std::cos(s.tilt));
     ASSERT_LE((pose.normal - n_expected).norm(), 1e-12) << "pose " << k;
     // and back: the platform IK of the FK pose gives the same d.
-    const Vec3 d_back = platform_inverse_kinematics(model, pose.centre.z(), pose.tilt, pose.azimuth);
+    const Vec3 d_back = platform_inverse_kinematics(model, pose.centre.z(), pose.tilt(), pose.azimuth());
     ASSERT_LE((d_back - s.d).norm(), 1e-12) << "pose " << k;
   }
 }
@@ -121,8 +121,8 @@ TEST(Kinematics, RotatedLegLayoutRoundTrips) {
   const RobotModel model(p);
   const Vec3 d = platform_inverse_kinematics(model, 0.27, 18 * kDeg, -2.1);
   const PlatformPose pose = forward_kinematics(model, d);
-  EXPECT_NEAR(pose.tilt, 18 * kDeg, 1e-12);
-  EXPECT_NEAR(pose.azimuth, -2.1, 1e-12);
+  EXPECT_NEAR(pose.tilt(), 18 * kDeg, 1e-12);
+  EXPECT_NEAR(pose.azimuth(), -2.1, 1e-12);
   EXPECT_NEAR(pose.centre.z(), 0.27, 1e-12);
 }
 
