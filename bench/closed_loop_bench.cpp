@@ -4,6 +4,8 @@
 // Run: ./build/release/bench/psplab_bench --benchmark_filter=ClosedLoop
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "engine/simulation.hpp"
 
 namespace psplab {
@@ -23,6 +25,27 @@ void BM_ClosedLoopCircleDgfnc(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()) * 1e-3, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedLoopCircleDgfnc);
+
+/// One DGFNC update with the rule set the circle run really learns (joint 3: R = 25, centres
+/// spread along ė by the start-up transient), fed steady-tracking inputs: the case the loop
+/// spends its time in, where most rules are silent.
+void BM_DgfncUpdateLearnedRules(benchmark::State& state) {
+  auto model = std::make_shared<const RobotModel>();
+  Simulation sim(model, {}, std::make_shared<const Circle>(), "dgfnc");
+  for (int k = 0; k < 3000; ++k) sim.step();
+  auto controller = sim.controller(2).clone();
+  controller->set_param("c_th", 1e9);  // keep R fixed
+  JointSignals in{.angle_ref = 0, .rate_ref = 0, .angle = 0, .rate = 0, .period = 1e-3};
+  double t = 0;
+  for (auto _ : state) {
+    t += 1e-3;
+    in.angle = 1e-3 * std::sin(31.0 * t);
+    in.rate = 0.03 * std::cos(31.0 * t);
+    benchmark::DoNotOptimize(controller->update(in));
+  }
+  state.counters["R"] = static_cast<double>(controller->rules().size());
+}
+BENCHMARK(BM_DgfncUpdateLearnedRules);
 
 }  // namespace
 }  // namespace psplab

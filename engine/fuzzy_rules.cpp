@@ -75,16 +75,22 @@ void FuzzyNeuralController::control(const JointSignals& in, ControlOutput& out) 
   double max_firing = 0;
   for (FuzzyRule& rule : rules_) {
     const std::array<double, 2> offset{z[0] - rule.centre[0], z[1] - rule.centre[1]};
-    const std::array<double, 2> scaled{offset[0] / (rule.width[0] * rule.width[0]),
-                                       offset[1] / (rule.width[1] * rule.width[1])};  // (z_i−m_ik)/σ_ik²
-    const double firing = std::exp(-(offset[0] * scaled[0] + offset[1] * scaled[1]));
+    const std::array<double, 2> width_sq{rule.width[0] * rule.width[0], rule.width[1] * rule.width[1]};
+    // Silence test without a division: Σ o_i²/σ_i² ≥ limit  ⇔  o_0²σ_1² + o_1²σ_0² ≥ limit·σ_0²σ_1².
+    const double weighted = offset[0] * offset[0] * width_sq[1] + offset[1] * offset[1] * width_sq[0];
+    const double product = width_sq[0] * width_sq[1];
+    if (weighted >= kSilentExponent * product) {
+      rule.firing = 0.0;  // a silent rule neither contributes nor adapts
+      continue;
+    }
+    const double firing = std::exp(-weighted / product);
     rule.firing = firing;
     u_fnn += rule.weight * firing;
     max_firing = std::max(max_firing, firing);
     const double centre_step = 2 * centre_rate * rule.weight * firing;  // pre-step ξ_k
     rule.weight += weight_rate * firing;
-    rule.centre[0] += centre_step * scaled[0];
-    rule.centre[1] += centre_step * scaled[1];
+    rule.centre[0] += centre_step * offset[0] / width_sq[0];  // ·(z_i − m_ik)/σ_ik²
+    rule.centre[1] += centre_step * offset[1] / width_sq[1];
   }
   out.u_fnn = u_fnn / p.h;
   out.u_smc = hitting_control(out.s, p) / p.h;

@@ -57,6 +57,12 @@ inline constexpr ParamField kHParam{
     &ControllerParams::h};
 
 /// Common part of DGFNC and SOFNN (see the file comment for the order of operations).
+/// Rules whose exponent Σ(z_i − m_ik)²/σ_ik² exceeds this fire with Γ < 2e-22: they are taken as
+/// silent (Γ = 0, no exp call, no adaptation). Their contribution to u would be below 1e-22 N·m, far
+/// below the round-off of a torque, so the control law is unchanged; the update cost then grows
+/// with the rules near z, not with R.
+inline constexpr double kSilentExponent = 50.0;
+
 class FuzzyNeuralController : public JointController {
  public:
   std::span<const FuzzyRule> rules() const final { return rules_; }
