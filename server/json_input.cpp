@@ -10,6 +10,12 @@ std::string join_path(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
+const nlohmann::json& required_field(const nlohmann::json& object, const std::string& key, const std::string& path) {
+  const auto it = object.find(key);
+  if (it == object.end()) throw InputError(join_path(path, key), "is required");
+  return *it;
+}
+
 double read_number(const nlohmann::json& value, const std::string& path) {
   if (!value.is_number()) throw InputError(path, "must be a number, got " + value.dump());
   const double x = value.get<double>();

@@ -32,6 +32,28 @@ bool read_bool(const nlohmann::json& value, const std::string& path);
 void require_keys(const nlohmann::json& object, const std::string& path,
                   std::initializer_list<std::string_view> allowed);
 
+/// The member `key` of `object`; throws InputError naming `path.key` when absent.
+const nlohmann::json& required_field(const nlohmann::json& object, const std::string& key, const std::string& path);
+
+/// Calls read(value, "path.key") when `object` has `key`.
+template <class Read>
+void optional_field(const nlohmann::json& object, const std::string& key, const std::string& path, Read read) {
+  if (const auto it = object.find(key); it != object.end()) read(*it, join_path(path, key));
+}
+
+/// One of a fixed set of names, mapped to its value; throws InputError listing the allowed names.
+template <class E>
+E read_enum(const nlohmann::json& value, const std::string& path,
+            std::initializer_list<std::pair<const char*, E>> names) {
+  const std::string s = read_string(value, path);
+  std::string list;
+  for (const auto& [name, e] : names) {
+    if (s == name) return e;
+    list += (list.empty() ? "" : ", ") + std::string(name);
+  }
+  throw InputError(path, "must be one of " + list + ", got \"" + s + "\"");
+}
+
 /// Parses "a,b,c" (a command-line vector) into three finite numbers.
 Vec3 parse_vec3_argument(const std::string& text, const std::string& option);
 

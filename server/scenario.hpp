@@ -57,12 +57,4 @@ Scenario parse_scenario(const nlohmann::json& j, const std::filesystem::path& ba
 /// Reads and parses a scenario file. Throws InputError.
 Scenario load_scenario(const std::filesystem::path& file);
 
-/// Trajectory from JSON ({"kind": …, params…, "ramp_in": s}); throws InputError naming the field.
-std::shared_ptr<const Trajectory> parse_trajectory(const nlohmann::json& j, const std::string& path);
-/// Disturbance from JSON; throws InputError.
-Disturbance parse_disturbance(const nlohmann::json& j, const std::string& path, double start);
-/// Rule sets of three joints from JSON (the format of rules.json); throws InputError.
-std::array<RuleSet, 3> parse_rule_sets(const nlohmann::json& j, const std::string& path);
-nlohmann::json rule_sets_to_json(const std::array<RuleSet, 3>& sets);
-
 }  // namespace psplab

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "server/json_input.hpp"
+#include "server/rules_json.hpp"
 
 namespace psplab {
 namespace {

@@ -1,6 +1,8 @@
 // The shipped scenarios against the bars (the same numbers `psplab run` reports).
 #include "server/scenario_run.hpp"
 
+#include "server/rules_json.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
