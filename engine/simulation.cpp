@@ -47,7 +47,7 @@ std::string vec_text(const Vec3& v) {
 Simulation::Simulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config,
                        std::shared_ptr<const Trajectory> trajectory, const std::string& controller_kind)
     : model_(std::move(model)), config_(config), trajectory_(std::move(trajectory)),
-      references_(*model_), conditions_(nominal_conditions(*model_)), noise_(config.noise_seed) {
+      references_(*model_), nominal_(nominal_conditions(*model_)), conditions_(nominal_), noise_(config.noise_seed) {
   validate_config(config_);
   require_reachable(*model_, trajectory_.get());
   for (auto& c : controllers_) {
@@ -69,7 +69,7 @@ void Simulation::place_at_trajectory_start() {
 void Simulation::reset() {
   place_at_trajectory_start();
   for (auto& c : controllers_) c->reset();
-  conditions_ = nominal_conditions(*model_);
+  conditions_ = nominal_;
   disturbances_.clear();
   noise_.reseed(config_.noise_seed);
   command_.setZero();
@@ -263,9 +263,8 @@ std::uint32_t Simulation::disturbance_flags(double t) const {
   std::uint32_t flags = 0;
   for (const Disturbance& d : disturbances_)
     if (d.active(t)) flags |= 1u << static_cast<int>(d.channel);
-  const PlantConditions nominal = nominal_conditions(*model_);
-  if (conditions_.payload_mass != nominal.payload_mass) flags |= kFlagPayload;
-  if (conditions_.friction.viscous != nominal.friction.viscous || conditions_.friction.coulomb != nominal.friction.coulomb)
+  if (conditions_.payload_mass != nominal_.payload_mass) flags |= kFlagPayload;
+  if (conditions_.friction.viscous != nominal_.friction.viscous || conditions_.friction.coulomb != nominal_.friction.coulomb)
     flags |= kFlagFriction;
   if (conditions_.fault_factor.minCoeff() < 1.0) flags |= kFlagFault;
   if (conditions_.noise.angle_std > 0 || conditions_.noise.rate_std > 0) flags |= kFlagNoise;

@@ -167,6 +167,7 @@ class Simulation {
   ReferenceGenerator references_;
   RobotState state_;
   PlatformPose pose_;
+  PlantConditions nominal_;      ///< the model's nominal conditions (flags compare against them)
   PlantConditions conditions_;
   std::vector<Disturbance> disturbances_;
   GaussianNoise noise_;
