@@ -82,6 +82,13 @@ TEST_F(Scenarios, SofnnPrunesRules) {
   EXPECT_EQ(dgfnc_pruned, 0);
 }
 
+TEST_F(Scenarios, RampInLetsDgfncTrackTheHelixWithFewRules) {
+  const json s = run("helix-dgfnc-rampin");
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_LE(window(s, "steady")["tool_error_rms_mm"].get<double>(), 0.010);
+  for (int r : s["rules"]["final"]) EXPECT_LE(r, 3);
+}
+
 TEST(ScenarioRun, WritesSamplesSummaryAndLoadableRules) {
   const auto dir = std::filesystem::temp_directory_path() / "psplab-run-test";
   std::filesystem::remove_all(dir);
