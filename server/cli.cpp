@@ -17,6 +17,7 @@ using nlohmann::json;
 
 constexpr int kExitInput = 2;
 constexpr int kExitUnreachable = 3;
+constexpr int kExitInternal = 4;
 
 constexpr const char* kUsage =
     "usage: psplab <command> [options]\n"
@@ -166,6 +167,9 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
   } catch (const InputError& e) {
     err << "psplab " << command << ": " << e.what() << "\n";
     return kExitInput;
+  } catch (const std::exception& e) {  // a failure no input check foresaw: report, never abort
+    err << "psplab " << command << ": internal error: " << e.what() << "\n";
+    return kExitInternal;
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The `psplab` command line: subcommands print JSON on stdout; bad input gives a one-line
-// message on stderr and a non-zero exit (2 = usage/input, 3 = unreachable/fault).
+// message on stderr and a non-zero exit (2 = usage/input, 3 = unreachable/fault, 4 = internal).
 #include <ostream>
 #include <span>
 #include <string>

@@ -109,6 +109,7 @@ TimedChange parse_timeline_entry(const json& j, const std::string& path, const S
 }  // namespace
 
 Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
+  if (!j.is_object()) throw InputError("scenario", "must be a JSON object, got " + j.dump());
   require_keys(j, "", {"name", "description", "duration", "robot", "simulation", "trajectory", "controller",
                        "warm_start", "timeline", "output"});
   Scenario s;

@@ -81,7 +81,9 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   Simulation sim = make_simulation(s);
   std::ofstream csv;
   if (out_dir) {
-    std::filesystem::create_directories(*out_dir);
+    std::error_code error;
+    std::filesystem::create_directories(*out_dir, error);
+    if (error) throw InputError("--out", "cannot create '" + out_dir->string() + "': " + error.message());
     csv.open(*out_dir / "samples.csv");
     if (!csv) throw InputError("--out", "cannot write '" + (*out_dir / "samples.csv").string() + "'");
     csv.precision(10);

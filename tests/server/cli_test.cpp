@@ -64,7 +64,8 @@ TEST(Cli, DynamicsReportsMassMatrixAndHoldTorque) {
 TEST(Cli, BadInputGivesOneLineAndExitTwo) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"fk", "--d", "0.25,nan,0.2"}, {"fk"}, {"fk", "--d", "1,2"}, {"fk", "--q", "1,2,3"},
-           {"dynamics", "--d", "0.25,0.25,0.25", "--payload", "-1"}, {"warp"}, {"run", "/no/such.json"}}) {
+           {"dynamics", "--d", "0.25,0.25,0.25", "--payload", "-1"}, {"warp"}, {"run", "/no/such.json"},
+           {"run", std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios/push.json", "--out", "/proc/psplab-cannot-write"}}) {
     std::ostringstream out, err;
     EXPECT_EQ(run_cli(args, out, err), 2) << args[0];
     const std::string e = err.str();
