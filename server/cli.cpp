@@ -19,6 +19,11 @@ constexpr int kExitInput = 2;
 constexpr int kExitUnreachable = 3;
 constexpr int kExitInternal = 4;
 
+// Bounds of command-line vectors: far outside any 3-PSP workspace, well inside double range.
+constexpr double kPositionLimit = 10.0;  // m (actuator positions, tool points)
+constexpr double kRateLimit = 100.0;     // m/s
+constexpr double kTorqueLimit = 1000.0;  // N·m
+
 constexpr const char* kUsage =
     "usage: psplab <command> [options]\n"
     "  fk --d D1,D2,D3                          forward kinematics of actuator positions [m]\n"
@@ -72,7 +77,7 @@ json pose_json(const RobotModel& model, const Vec3& d, const PlatformPose& pose)
 int cmd_fk(std::span<const std::string> args, std::ostream& out) {
   const CliOptions opts(args, {"d", "robot"});
   const RobotModel model = robot_option(opts);
-  const Vec3 d = parse_vec3_argument(opts.require("d"), "--d");
+  const Vec3 d = parse_vec3_argument(opts.require("d"), "--d", kPositionLimit);
   out << pose_json(model, d, forward_kinematics(model, d)).dump(2) << "\n";
   return 0;
 }
@@ -80,9 +85,9 @@ int cmd_fk(std::span<const std::string> args, std::ostream& out) {
 int cmd_ik(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   const CliOptions opts(args, {"tool", "from", "robot"});
   const RobotModel model = robot_option(opts);
-  const Vec3 target = parse_vec3_argument(opts.require("tool"), "--tool");
+  const Vec3 target = parse_vec3_argument(opts.require("tool"), "--tool", kPositionLimit);
   const auto from = opts.get("from");
-  const Vec3 start = from ? parse_vec3_argument(*from, "--from") : Vec3::Constant(model.params().home);
+  const Vec3 start = from ? parse_vec3_argument(*from, "--from", kPositionLimit) : Vec3::Constant(model.params().home);
   const ToolIkResult r = tool_inverse_kinematics(model, target, start);
   json j = {{"target", to_json(target)}, {"iterations", r.iterations}, {"residual", r.residual}};
   if (r.status != Reach::ok) {
@@ -101,9 +106,9 @@ int cmd_ik(std::span<const std::string> args, std::ostream& out, std::ostream& e
 int cmd_dynamics(std::span<const std::string> args, std::ostream& out) {
   const CliOptions opts(args, {"d", "dd", "tau", "payload", "robot"});
   const RobotModel model = robot_option(opts);
-  const Vec3 d = parse_vec3_argument(opts.require("d"), "--d");
-  const Vec3 dd = parse_vec3_argument(opts.get("dd").value_or("0,0,0"), "--dd");
-  const Vec3 tau = parse_vec3_argument(opts.get("tau").value_or("0,0,0"), "--tau");
+  const Vec3 d = parse_vec3_argument(opts.require("d"), "--d", kPositionLimit);
+  const Vec3 dd = parse_vec3_argument(opts.get("dd").value_or("0,0,0"), "--dd", kRateLimit);
+  const Vec3 tau = parse_vec3_argument(opts.get("tau").value_or("0,0,0"), "--tau", kTorqueLimit);
   PlantInputs in = nominal_inputs(model);
   if (const auto payload = opts.get("payload"))
     in.payload_mass = read_number(json::parse(*payload, nullptr, false), "--payload", 0.0, 100.0);

@@ -64,7 +64,7 @@ void require_keys(const nlohmann::json& object, const std::string& path,
   }
 }
 
-Vec3 parse_vec3_argument(const std::string& text, const std::string& option) {
+Vec3 parse_vec3_argument(const std::string& text, const std::string& option, double limit) {
   Vec3 v;
   const char* p = text.data();
   const char* end = text.data() + text.size();
@@ -81,6 +81,11 @@ Vec3 parse_vec3_argument(const std::string& text, const std::string& option) {
     }
   }
   if (p != end) throw InputError(option, "expects exactly three numbers, got '" + text + "'");
+  if (v.cwiseAbs().maxCoeff() > limit) {
+    std::ostringstream os;
+    os << "each component must be within ±" << limit << ", got '" << text << "'";
+    throw InputError(option, os.str());
+  }
   return v;
 }
 

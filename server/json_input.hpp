@@ -54,8 +54,8 @@ E read_enum(const nlohmann::json& value, const std::string& path,
   throw InputError(path, "must be one of " + list + ", got \"" + s + "\"");
 }
 
-/// Parses "a,b,c" (a command-line vector) into three finite numbers.
-Vec3 parse_vec3_argument(const std::string& text, const std::string& option);
+/// Parses "a,b,c" (a command-line vector) into three finite numbers, each within ±limit.
+Vec3 parse_vec3_argument(const std::string& text, const std::string& option, double limit);
 
 nlohmann::json to_json(const Vec3& v);
 

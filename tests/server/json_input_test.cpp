@@ -41,9 +41,9 @@ TEST(JsonInput, UnknownKeysAreRefusedByName) {
 }
 
 TEST(JsonInput, CommandLineVectorsParseStrictly) {
-  EXPECT_EQ(parse_vec3_argument("0.25,-1e-3,3", "--d"), Vec3(0.25, -1e-3, 3));
-  for (const char* bad : {"1,2", "1,2,3,4", "1,,3", "a,b,c", "1,2,inf", "1, 2, 3", ""})
-    EXPECT_EQ(field_of([&] { parse_vec3_argument(bad, "--d"); }), "--d") << bad;
+  EXPECT_EQ(parse_vec3_argument("0.25,-1e-3,3", "--d", 10), Vec3(0.25, -1e-3, 3));
+  for (const char* bad : {"1,2", "1,2,3,4", "1,,3", "a,b,c", "1,2,inf", "1, 2, 3", "", "1e308,0,0", "0,-11,0"})
+    EXPECT_EQ(field_of([&] { parse_vec3_argument(bad, "--d", 10); }), "--d") << bad;
 }
 
 TEST(JsonInput, PathsJoin) {
