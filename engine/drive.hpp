@@ -15,10 +15,8 @@ struct MotorFriction {
 /// The model's friction defaults.
 MotorFriction default_friction(const RobotModel& model);
 
-/// Motor angle Θ [rad] of actuator position d [m]: Θ = 2π·d / lead.
-inline double motor_angle(const RobotModel& model, double d) { return model.screw_ratio() * d; }
-/// Actuator position d [m] of motor angle Θ [rad].
-inline double actuator_position(const RobotModel& model, double angle) { return angle / model.screw_ratio(); }
+/// Motor angles Θ [rad] of actuator positions d [m]: Θ = 2π·d / lead (also maps ḋ → Θ̇).
+inline Vec3 motor_angles(const RobotModel& model, const Vec3& d) { return model.screw_ratio() * d; }
 
 /// Friction torque [N·m] opposing motor rate ω [rad/s]: b_m·ω + τ_c·tanh(ω/ω_c).
 double friction_torque(const MotorFriction& friction, double motor_rate);

@@ -201,8 +201,7 @@ void Simulation::apply_due_changes() {
 }
 
 Simulation::Measurement Simulation::sense() {
-  const double k = model_->screw_ratio();
-  Measurement m{k * state_.position, k * state_.velocity};
+  Measurement m{motor_angles(*model_, state_.position), motor_angles(*model_, state_.velocity)};
   const SensorNoise& n = conditions_.noise;
   if (n.angle_std > 0 || n.rate_std > 0)
     for (int i = 0; i < 3; ++i) {
@@ -289,16 +288,15 @@ StepReport Simulation::integrate_period() {
 }
 
 void Simulation::record(const JointReference& ref) {
-  const double k = model_->screw_ratio();
   sample_.step = steps_;
   sample_.time = state_.time;
   sample_.tool_desired = ref.tool.position;
   sample_.tool_actual = pose_.tool;
   sample_.tool_error = (ref.tool.position - pose_.tool).norm();
   sample_.angle_desired = ref.angle;
-  sample_.angle_actual = k * state_.position;
+  sample_.angle_actual = motor_angles(*model_, state_.position);
   sample_.angle_error = ref.angle - sample_.angle_actual;
-  sample_.rate_error = ref.rate - k * state_.velocity;
+  sample_.rate_error = ref.rate - motor_angles(*model_, state_.velocity);
   sample_.disturbances = disturbance_flags(state_.time);
 }
 

@@ -53,8 +53,6 @@ RobotModel robot_option(const CliOptions& opts) {
   return file ? robot_from_json(read_json_file(*file, "--robot"), "robot") : RobotModel{};
 }
 
-Vec3 motor_angles(const RobotModel& model, const Vec3& d) { return model.screw_ratio() * d; }
-
 json pose_json(const RobotModel& model, const Vec3& d, const PlatformPose& pose) {
   return {
       {"d", to_json(d)},
