@@ -30,6 +30,8 @@ constexpr const char* kUsage =
     "  ik --tool X,Y,Z [--from D1,D2,D3]        tool-space inverse kinematics (Newton from --from, default home)\n"
     "  dynamics --d D --dd V --tau T [--payload KG]  M, bias, friction, accelerations, energy\n"
     "  run SCENARIO.json [--out DIR]            headless closed-loop run: samples.csv and summary.json\n"
+    "  params                                   every controller parameter (unit, range, default, meaning),\n"
+    "                                           the robot defaults and the trajectory kinds\n"
     "common option: --robot FILE.json          robot parameter overrides (RobotParams names, SI units)\n";
 
 json matrix_json(const Mat3& m) {
@@ -151,6 +153,33 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
   return summary["completed"].get<bool>() ? 0 : kExitUnreachable;
 }
 
+json param_spec_json(const ParamSpec& spec) {
+  return {{"name", spec.name},
+          {"unit", spec.unit},
+          {"min", spec.min},
+          {"max", spec.max},
+          {"min_exclusive", spec.min_exclusive},
+          {"max_exclusive", spec.max_exclusive},
+          {"default", spec.default_value},
+          {"integer", spec.integer},
+          {"meaning", spec.meaning}};
+}
+
+int cmd_params(std::span<const std::string> args, std::ostream& out) {
+  const CliOptions opts(args, {});
+  json controllers = json::object();
+  for (std::string_view kind : controller_kinds()) {
+    json specs = json::array();
+    for (const ParamSpec& spec : make_controller(kind)->param_specs()) specs.push_back(param_spec_json(spec));
+    controllers[std::string(kind)] = specs;
+  }
+  json trajectories = json::array();
+  for (std::string_view kind : trajectory_kinds()) trajectories.push_back(kind);
+  out << json{{"controllers", controllers}, {"robot", robot_to_json(RobotParams{})}, {"trajectories", trajectories}}.dump(2)
+      << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
@@ -165,6 +194,7 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     if (command == "ik") return cmd_ik(rest, out, err);
     if (command == "dynamics") return cmd_dynamics(rest, out);
     if (command == "run") return cmd_run(rest, out);
+    if (command == "params") return cmd_params(rest, out);
     err << "psplab: unknown command '" << command << "'\n" << kUsage;
     return kExitInput;
   } catch (const InputError& e) {

@@ -61,6 +61,23 @@ TEST(Cli, DynamicsReportsMassMatrixAndHoldTorque) {
   EXPECT_GT(heavy["hold_torque"][0].get<double>(), j["hold_torque"][0].get<double>());
 }
 
+TEST(Cli, ParamsDescribeEveryControllerAndTheRobot) {
+  const CliRun r = cli({"params"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* kind : {"dgfnc", "pid", "smc", "sofnn"}) EXPECT_TRUE(j["controllers"].contains(kind)) << kind;
+  bool found_k1 = false;
+  for (const json& spec : j["controllers"]["dgfnc"]) {
+    EXPECT_FALSE(spec["meaning"].get<std::string>().empty());
+    EXPECT_LE(spec["min"].get<double>(), spec["default"].get<double>());
+    EXPECT_LE(spec["default"].get<double>(), spec["max"].get<double>());
+    if (spec["name"] == "k1") found_k1 = spec["default"] == 40.0 && spec["unit"] == "1/s";
+  }
+  EXPECT_TRUE(found_k1);
+  EXPECT_EQ(j["robot"]["screw_lead"], 0.01);
+  EXPECT_EQ(j["trajectories"].size(), 5u);
+}
+
 TEST(Cli, BadInputGivesOneLineAndExitTwo) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"fk", "--d", "0.25,nan,0.2"}, {"fk"}, {"fk", "--d", "1,2"}, {"fk", "--q", "1,2,3"},
