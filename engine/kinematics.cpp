@@ -216,8 +216,11 @@ AccelerationBias acceleration_bias(const RobotModel& model, const PlatformPose& 
   return bias;
 }
 
-ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target, const Vec3& start,
-                                     int max_iterations, double tolerance) {
+namespace {
+
+/// Plain Newton on tool(d) = target from `start`, then the workspace check.
+ToolIkResult newton_tool_ik(const RobotModel& model, const Vec3& target, const Vec3& start,
+                            int max_iterations, double tolerance) {
   ToolIkResult result;
   result.d = start;
   PlatformPose pose = forward_kinematics(model, result.d);
@@ -242,6 +245,38 @@ ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target
     return result;
   }
   result.status = check_workspace(model, result.d, pose);
+  return result;
+}
+
+}  // namespace
+
+ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target, const Vec3& start,
+                                     int max_iterations, double tolerance) {
+  ToolIkResult result = newton_tool_ik(model, target, start, max_iterations, tolerance);
+  if (result.status != Reach::not_converged) return result;
+  // Far from the start Newton can leave its basin. Walk the tool tip there in small steps
+  // instead; if the walk cannot finish, the first limit it crossed says why the target is out.
+  constexpr int kSteps = 16;
+  const Vec3 from = forward_kinematics(model, start).tool;
+  Vec3 d = start;
+  int iterations = result.iterations;
+  Reach first_limit = Reach::ok;
+  for (int k = 1; k <= kSteps; ++k) {
+    const Vec3 waypoint = from + (target - from) * (static_cast<double>(k) / kSteps);
+    ToolIkResult leg = newton_tool_ik(model, waypoint, d, max_iterations, tolerance);
+    iterations += leg.iterations;
+    if (leg.status == Reach::not_converged) {
+      result.status = first_limit == Reach::ok ? Reach::not_converged : first_limit;
+      result.iterations = iterations;
+      return result;
+    }
+    if (first_limit == Reach::ok) first_limit = leg.status;
+    d = leg.d;
+    if (k == kSteps) {
+      result = leg;
+      result.iterations = iterations;
+    }
+  }
   return result;
 }
 

@@ -55,7 +55,9 @@ struct ToolIkResult {
 };
 
 /// Tool-space IK by Newton from `start`: finds d with tool(d) = target, then checks the
-/// workspace. Converges in 2–4 iterations from a near start (the previous solution).
+/// workspace. Converges in 2–4 iterations from a near start (the previous solution). When
+/// Newton fails from a far start, it walks the tool tip from start to target in 16 steps; a walk
+/// that cannot finish reports the first workspace limit it crossed (or not_converged).
 ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target, const Vec3& start,
                                      int max_iterations = 30, double tolerance = 1e-13);
 

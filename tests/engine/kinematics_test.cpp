@@ -173,6 +173,8 @@ TEST(Kinematics, UnreachableTargetsAreReportedNotSolved) {
   // Far sideways: needs a tilt beyond 30°.
   const ToolIkResult side = tool_inverse_kinematics(model, Vec3(0.12, 0.0, 0.38), home);
   EXPECT_NE(side.status, Reach::ok);
+  // Far sideways Newton alone loses its basin; the walk names the limit it runs into.
+  EXPECT_EQ(tool_inverse_kinematics(model, Vec3(0.15, 0.0, 0.40), home).status, Reach::tilt);
   const ToolIkResult nan = tool_inverse_kinematics(model, Vec3(std::nan(""), 0, 0.4), home);
   EXPECT_EQ(nan.status, Reach::not_converged);
 }
