@@ -68,10 +68,12 @@ StepReport integrate(const RobotModel& model, RobotState& state, const PlantInpu
     const double d = next.position[i];
     report.at_stop[i] = d > p.stroke_max || d < p.stroke_min;
     if (d > p.stroke_max + kStopPenetrationLimit || d < p.stroke_min - kStopPenetrationLimit)
-      report.fault = Fault::out_of_workspace;
-    if (!(pose.slide[i] >= p.slide_min && pose.slide[i] <= p.arm_length)) report.fault = Fault::out_of_workspace;
+      report.limit = Reach::stroke;
+    else if (!(pose.slide[i] >= p.slide_min && pose.slide[i] <= p.arm_length) && report.limit == Reach::ok)
+      report.limit = Reach::slide;
   }
-  if (!(pose.normal.z() >= model.cos_tilt_max())) report.fault = Fault::out_of_workspace;  // θ ≤ θ_max
+  if (!(pose.normal.z() >= model.cos_tilt_max()) && report.limit == Reach::ok) report.limit = Reach::tilt;  // θ ≤ θ_max
+  if (report.limit != Reach::ok) report.fault = Fault::out_of_workspace;
   if (report.fault == Fault::none) state = next;
   return report;
 }

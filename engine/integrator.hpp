@@ -32,6 +32,7 @@ const char* to_string(Fault f);
 /// What happened during one integration step.
 struct StepReport {
   Fault fault = Fault::none;
+  Reach limit = Reach::ok;        ///< with out_of_workspace: which limit (stroke = stop broken through).
   std::array<bool, 3> at_stop{};  ///< actuator i was beyond its stroke (a hard-stop contact).
 };
 

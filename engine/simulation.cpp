@@ -74,6 +74,7 @@ void Simulation::reset() {
   noise_.reseed(config_.noise_seed);
   command_.setZero();
   fault_.reset();
+  fault_limit_ = Reach::ok;
   steps_ = 0;
   last_compute_time_ = 0;
   sample_ = {};
@@ -280,6 +281,7 @@ StepReport Simulation::integrate_period() {
     if (r.fault != Fault::none) {
       state_ = start;
       total.fault = r.fault;
+      total.limit = r.limit;
       return total;
     }
   }
@@ -315,6 +317,7 @@ bool Simulation::step() {
   sample_.at_stop = report.at_stop;
   if (report.fault != Fault::none) {
     fault_ = report.fault;
+    fault_limit_ = report.limit;
     return false;
   }
   ++steps_;

@@ -132,6 +132,8 @@ class Simulation {
   const std::vector<SimulationEvent>& last_events() const { return events_; }
   const std::vector<ChangeRecord>& change_log() const { return change_log_; }
   std::optional<Fault> fault() const { return fault_; }
+  /// Which workspace limit stopped the run (Reach::ok unless fault() is out_of_workspace).
+  Reach fault_limit() const { return fault_limit_; }
 
   const RobotModel& model() const { return *model_; }
   const SimulationConfig& config() const { return config_; }
@@ -177,6 +179,7 @@ class Simulation {
   Vec3 command_ = Vec3::Zero();  ///< the motor torques held during the period (ZOH)
   Sample sample_;
   std::optional<Fault> fault_;
+  Reach fault_limit_ = Reach::ok;
   std::int64_t steps_ = 0;
   double last_compute_time_ = 0;
 };

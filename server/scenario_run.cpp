@@ -57,6 +57,13 @@ void write_csv_row(std::ostream& out, const Sample& s) {
   out << ',' << s.disturbances << ',' << s.loop_time << ',' << s.compute_time << '\n';
 }
 
+/// "state left the workspace: arm slide out of range", or the fault alone.
+std::string fault_text(const Simulation& sim) {
+  std::string text = to_string(*sim.fault());
+  if (sim.fault_limit() != Reach::ok) text += std::string(": ") + to_string(sim.fault_limit());
+  return text;
+}
+
 }  // namespace
 
 Simulation make_simulation(const Scenario& s) {
@@ -175,7 +182,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       {"duration", s.duration},
       {"steps", done},
       {"completed", done == total_steps},
-      {"fault", sim.fault() ? json(to_string(*sim.fault())) : json(nullptr)},
+      {"fault", sim.fault() ? json(fault_text(sim)) : json(nullptr)},
       {"windows", window_json},
       {"tool_error_max_mm", kMm * max_tool},
       {"torque", {{"max_abs", to_json(max_torque)}, {"limit", s.robot->params().torque_max}, {"saturation_time_s", to_json(saturation_time)}}},

@@ -121,6 +121,7 @@ TEST(Integrator, LeavingTheWorkspaceIsAFault) {
   Fault fault = Fault::none;
   for (int k = 0; k < 40000 && fault == Fault::none; ++k) fault = integrate(model, s, in, 0.25e-3).fault;
   EXPECT_EQ(fault, Fault::out_of_workspace);
+  EXPECT_EQ(integrate(model, s, in, 0.25e-3).limit, Reach::tilt) << "full opposite torques tilt the platform over";
   EXPECT_LE(forward_kinematics(model, s.position).tilt(), model.params().tilt_max);
 }
 

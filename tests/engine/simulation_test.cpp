@@ -110,6 +110,7 @@ TEST(Simulation, AFaultStopsTheLoopCleanly) {
   while (sim.step() && steps < 5000) ++steps;
   ASSERT_TRUE(sim.fault().has_value());
   EXPECT_EQ(*sim.fault(), Fault::out_of_workspace);
+  EXPECT_NE(sim.fault_limit(), Reach::ok);
   EXPECT_TRUE(sim.state().position.allFinite());
   const double t = sim.time();
   EXPECT_FALSE(sim.step());
