@@ -89,6 +89,21 @@ TEST_F(Scenarios, RampInLetsDgfncTrackTheHelixWithFewRules) {
   for (int r : s["rules"]["final"]) EXPECT_LE(r, 3);
 }
 
+TEST(ScenarioRun, RampInMakesTheStartRobustAcrossCircles) {
+  // docs/dgfnc-startup.md: without the velocity jump DGFNC tracks every circle near the nominal one.
+  for (double period : {3.0, 3.9, 4.1, 5.0})
+    for (double phase : {0.0, 1.0, 2.5}) {
+      const json j = {{"name", "sweep"},
+                      {"duration", 8.0},
+                      {"trajectory", {{"kind", "circle"}, {"period", period}, {"phase", phase}, {"ramp_in", 0.5}}},
+                      {"controller", {{"kind", "dgfnc"}}},
+                      {"output", {{"windows", json::array({{{"name", "steady"}, {"from", 2}, {"to", 8}}})}}}};
+      const json summary = run_scenario(parse_scenario(j, "."), std::nullopt);
+      EXPECT_TRUE(summary["completed"].get<bool>()) << period << " s, phase " << phase;
+      EXPECT_LE(window(summary, "steady")["tool_error_rms_mm"].get<double>(), 0.010) << period << " s, phase " << phase;
+    }
+}
+
 TEST(ScenarioRun, WritesSamplesSummaryAndLoadableRules) {
   const auto dir = std::filesystem::temp_directory_path() / "psplab-run-test";
   std::filesystem::remove_all(dir);
