@@ -12,6 +12,7 @@ endif()
 option(PSPLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PSPLAB_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(PSPLAB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(PSPLAB_FUZZ "Build only the engine and the JSON fuzz target (preset fuzz: clang, libFuzzer, ASan/UBSan)" OFF)
 
 # Every dependency comes from a Debian 12 package (see scripts/install-deps.sh).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -23,6 +24,11 @@ target_compile_options(psplab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                        -Wno-sign-conversion $<$<BOOL:${PSPLAB_WARNINGS_AS_ERRORS}>:-Werror>)
 
 add_subdirectory(engine)
+if(PSPLAB_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(server)
 
 if(PSPLAB_BUILD_TESTS)

@@ -12,6 +12,8 @@ template <class... Ts>
 struct Overloaded : Ts... {
   using Ts::operator()...;
 };
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;  // clang 14 (the fuzz build) has no aggregate CTAD
 
 void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw SimulationError(field, message);
