@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/dynamics.hpp"
+#include "server/cli_bench_ws.hpp"
 #include "server/cli_options.hpp"
 #include "server/json_input.hpp"
 #include "server/robot_json.hpp"
@@ -32,6 +33,8 @@ constexpr const char* kUsage =
     "  run SCENARIO.json [--out DIR]            headless closed-loop run: samples.csv and summary.json\n"
     "  params                                   every controller parameter (unit, range, default, meaning),\n"
     "                                           the robot defaults and the trajectory kinds\n"
+    "  bench-ws [--mode ws|state] [--port P] [--clients N] [--rate HZ] [--duration S] [--server-pid PID]\n"
+    "                                           load a running `psplab serve`: frames, latency, jitter, CPU\n"
     "common option: --robot FILE.json          robot parameter overrides (RobotParams names, SI units)\n";
 
 json matrix_json(const Mat3& m) {
@@ -195,6 +198,7 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     if (command == "dynamics") return cmd_dynamics(rest, out);
     if (command == "run") return cmd_run(rest, out);
     if (command == "params") return cmd_params(rest, out);
+    if (command == "bench-ws") return cmd_bench_ws(rest, out, err);
     err << "psplab: unknown command '" << command << "'\n" << kUsage;
     return kExitInput;
   } catch (const InputError& e) {
