@@ -208,7 +208,8 @@ void fuzz_value(const json& v, bool files_ok) {
     const auto rules = parse_rule_sets(v, "rules");
     require_finite(rule_sets_to_json(rules), "rules");
     Simulation sim(std::make_shared<const RobotModel>(), SimulationConfig{}, parse_trajectory(json{{"kind", "circle"}}, "t"));
-    sim.apply(LoadRules{rules});
+    sim.apply(SetControllerParam{"r_max", 200, -1});  // room for any rule count the parser allows
+    sim.apply(LoadRules{rules});  // a ParamError here: the parser accepted rules no controller loads
     run_steps(sim);
   });
   fuzz_cli(v);

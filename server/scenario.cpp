@@ -161,6 +161,12 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
     optional_field(*ws, "reset_integral", "warm_start", [&](const json& v, const std::string& f) { s.warm_start.reset_integral = read_bool(v, f); });
     if (s.controller != "dgfnc" && s.controller != "sofnn")
       throw InputError("warm_start", "needs a rule-based controller (dgfnc or sofnn), not " + s.controller);
+    if (s.warm_start.rules)  // the controller's own checks, e.g. no more rules than its r_max
+      for (std::size_t k = 0; k < 3; ++k) try {
+          probe->load_rules((*s.warm_start.rules)[k]);
+        } catch (const ParamError& e) {
+          throw InputError("warm_start.rules_file", "joint " + std::to_string(k) + ": " + e.what());
+        }
   }
 
   if (const auto tl = j.find("timeline"); tl != j.end()) {

@@ -31,5 +31,26 @@ TEST(RulesJson, BadRulesNameTheField) {
   }
 }
 
+TEST(RulesJson, RefusesWhatNoControllerWouldLoad) {
+  // Found by the fuzz target: these parsed, then load_rules threw ParamError.
+  auto field_of = [](const char* rule) {
+    const json sets = json::parse(std::string(R"([{"rules": [)") + rule + R"(]}, {"rules": []}, {"rules": []}])");
+    try {
+      parse_rule_sets(sets, "rules");
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string();
+  };
+  EXPECT_EQ(field_of(R"({"centre": [0, 0], "width": [0, 1], "weight": 0})"), "rules[0].rules[0].width");
+  EXPECT_EQ(field_of(R"({"centre": [0, 0], "width": [1, -1], "weight": 0})"), "rules[0].rules[0].width");
+  EXPECT_EQ(field_of(R"({"centre": [0, 0], "width": [1, 1], "weight": 0, "significance": 0})"),
+            "rules[0].rules[0].significance");
+  EXPECT_EQ(field_of(R"({"centre": [0, 0], "width": [1, 1], "weight": 0, "significance": 1})"), "");
+  json many = json::array({json{{"rules", json::array()}}, json{{"rules", json::array()}}, json{{"rules", json::array()}}});
+  for (int r = 0; r < 201; ++r) many[0]["rules"].push_back({{"centre", {0, 0}}, {"width", {1, 1}}, {"weight", 0}});
+  EXPECT_THROW(parse_rule_sets(many, "rules"), InputError);
+}
+
 }  // namespace
 }  // namespace psplab

@@ -1,5 +1,6 @@
 #include "server/scenario.hpp"
 
+#include <fstream>
 #include <gtest/gtest.h>
 
 #include "server/json_input.hpp"
@@ -67,6 +68,27 @@ TEST(Scenario, BadFieldsAreNamed) {
             "timeline[0].disturbance.force");
   EXPECT_EQ(error_field(with(R"({"warm_start": {"learn_for": 1, "rules_file": "x.json"}})")), "warm_start");
   EXPECT_EQ(error_field(with(R"({"output": {"windows": [{"name": "w", "from": 1, "to": 0.5}]}})")), "output.windows[0].to");
+}
+
+TEST(Scenario, WarmStartRulesBeyondTheControllersRMaxAreAnInputError) {
+  // Found by the fuzz target: 3 rules with r_max = 2 parsed, then the run failed inside load_rules.
+  const auto dir = std::filesystem::temp_directory_path() / "psplab_scenario_test_rmax";
+  std::filesystem::create_directories(dir);
+  json sets = json::array({json{{"rules", json::array()}}, json{{"rules", json::array()}}, json{{"rules", json::array()}}});
+  for (int r = 0; r < 3; ++r) sets[1]["rules"].push_back({{"centre", {0, 0}}, {"width", {1, 1}}, {"weight", 0}});
+  std::ofstream(dir / "rules.json") << sets.dump();
+  json j = minimal();
+  j["warm_start"] = {{"rules_file", "rules.json"}};
+  EXPECT_NO_THROW(parse_scenario(j, dir));
+  j["controller"]["params"] = {{"r_max", 2}};
+  try {
+    parse_scenario(j, dir);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "warm_start.rules_file");
+    EXPECT_NE(std::string(e.what()).find("joint 1"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Scenario, ErrorMessagesGiveTheValueAndTheLimit) {
