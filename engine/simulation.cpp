@@ -46,7 +46,7 @@ std::string vec_text(const Vec3& v) {
 
 Simulation::Simulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config,
                        std::shared_ptr<const Trajectory> trajectory, const std::string& controller_kind)
-    : model_(std::move(model)), config_(config), trajectory_(std::move(trajectory)),
+    : model_(std::move(model)), config_(config), requested_(std::move(trajectory)), trajectory_(requested_),
       references_(*model_), nominal_(nominal_conditions(*model_)), conditions_(nominal_), noise_(config.noise_seed) {
   validate_config(config_);
   require_reachable(*model_, trajectory_.get());
@@ -58,6 +58,7 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Simulation
 }
 
 void Simulation::place_at_trajectory_start() {
+  trajectory_ = requested_;
   const Vec3 start = trajectory_->sample(0.0).position;
   const ToolIkResult ik = tool_inverse_kinematics(*model_, start, Vec3::Constant(model_->params().home));
   state_ = state_at_rest(ik.d);  // reachable: checked with the trajectory
@@ -82,9 +83,29 @@ void Simulation::reset() {
   change_log_.push_back({0, 0.0, "reset"});
 }
 
+std::shared_ptr<const Trajectory> Simulation::joined(const SetTrajectory& c) const {
+  require(c.trajectory != nullptr, "trajectory", "is missing");
+  require(in_range(c.transition, 0.0, 3600.0), "trajectory.ramp_in", "must be in [0, 3600] s");
+  if (c.transition == 0.0) return c.trajectory;
+  double elapsed = state_.time - trajectory_origin_;
+  std::shared_ptr<const Trajectory> from = trajectory_;
+  // A finished blend is just its target: continue from that, so that nesting stays shallow.
+  while (const auto* t = dynamic_cast<const Transition*>(from.get())) {
+    if (elapsed < t->duration()) break;
+    from = t->to();
+  }
+  const double distance = (c.trajectory->sample(0.0).position - from->sample(elapsed).position).norm();
+  const double duration = std::max(c.transition, 1.875 * distance / kMaxJoinSpeed);
+  try {
+    return std::make_shared<const Transition>(from, elapsed, c.trajectory, duration);
+  } catch (const TrajectoryError& e) {
+    throw SimulationError("trajectory", e.reason());
+  }
+}
+
 void Simulation::validate(const Change& change) const {
   std::visit(Overloaded{
-                 [&](const SetTrajectory& c) { require_reachable(*model_, c.trajectory.get()); },
+                 [&](const SetTrajectory& c) { require_reachable(*model_, joined(c).get()); },
                  [&](const SetController& c) { make_controller(c.kind); },
                  [&](const SetControllerParam& c) {
                    require(c.joint >= -1 && c.joint <= 2, "joint", "must be -1 (all) or 0..2");
@@ -122,9 +143,12 @@ std::string Simulation::describe_and_apply(const Change& change) {
   std::ostringstream os;
   std::visit(Overloaded{
                  [&](const SetTrajectory& c) {
-                   trajectory_ = c.trajectory;
+                   trajectory_ = joined(c);
+                   requested_ = c.trajectory;
                    trajectory_origin_ = state_.time;
                    os << "trajectory " << trajectory_->kind();
+                   if (const auto* t = dynamic_cast<const Transition*>(trajectory_.get()))
+                     os << ", joined over " << t->duration() << " s";
                  },
                  [&](const SetController& c) {
                    for (auto& ctl : controllers_) {

@@ -38,6 +38,11 @@ struct SimulationConfig {
   std::uint64_t noise_seed = 1;      ///< seed of the sensor noise.
 };
 
+/// Peak speed [m/s] of the displacement part of a blend onto a distant new trajectory: a join across
+/// Δ metres takes at least 1.875·Δ/kMaxJoinSpeed seconds (a minimum-jerk move of Δ in time T peaks
+/// at 1.875·Δ/T); the two paths' own speeds add to it, weighted by the blend.
+inline constexpr double kMaxJoinSpeed = 0.05;
+
 /// Thrown when a change or configuration cannot be applied; the simulation is unchanged.
 class SimulationError : public FieldError {
  public:
@@ -45,7 +50,13 @@ class SimulationError : public FieldError {
 };
 
 // --- changes between steps -----------------------------------------------------------------
-struct SetTrajectory { std::shared_ptr<const Trajectory> trajectory; };  ///< starts now, from where the robot is
+/// Follow a new trajectory from now on (its t = 0 is now). With transition > 0 the reference is
+/// blended from the current one onto it (Transition) over max(transition, 1.875·distance/kMaxJoinSpeed)
+/// seconds, so that it never steps; transition = 0 jumps to the new trajectory's start at once.
+struct SetTrajectory {
+  std::shared_ptr<const Trajectory> trajectory;
+  double transition = kDefaultRampIn;  ///< [s], in [0, 3600]
+};
 struct SetController { std::string kind; };                 ///< fresh controllers of this kind on all joints
 struct SetControllerParam { std::string name; double value; int joint = -1; };  ///< joint −1: all three
 struct LoadRules { std::array<RuleSet, 3> rules; };          ///< warm start of each joint
@@ -139,7 +150,10 @@ class Simulation {
   const SimulationConfig& config() const { return config_; }
   const RobotState& state() const { return state_; }
   const PlatformPose& pose() const { return pose_; }
+  /// What the reference follows now: the requested trajectory, or a Transition onto it.
   const Trajectory& trajectory() const { return *trajectory_; }
+  /// The trajectory last requested (at construction or by SetTrajectory), where reset() starts.
+  const Trajectory& requested_trajectory() const { return *requested_; }
   const JointController& controller(int joint) const { return *controllers_[joint]; }
   const PlantConditions& conditions() const { return conditions_; }
   const std::vector<Disturbance>& disturbances() const { return disturbances_; }
@@ -160,9 +174,12 @@ class Simulation {
   PlantInputs plant_inputs(double t) const;
   std::uint32_t disturbance_flags(double t) const;
   void place_at_trajectory_start();
+  /// The trajectory the reference follows after `change`: a Transition onto it unless transition = 0.
+  std::shared_ptr<const Trajectory> joined(const SetTrajectory& change) const;
 
   std::shared_ptr<const RobotModel> model_;
   SimulationConfig config_;
+  std::shared_ptr<const Trajectory> requested_;
   std::shared_ptr<const Trajectory> trajectory_;
   double trajectory_origin_ = 0;  ///< simulated time at which the trajectory's t = 0 is
   std::array<std::unique_ptr<JointController>, 3> controllers_;

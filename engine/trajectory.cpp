@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/min_jerk.hpp"
@@ -88,6 +89,46 @@ ToolSample circle_motion(const Vec3& centre, double radius, double period, doubl
   return {centre + radius * radial, radius * omega * tangential, -radius * omega * omega * radial};
 }
 
+/// Height above z_start [m], vertical speed [m/s] and acceleration [m/s²] of a helix.
+struct VerticalMotion {
+  double height = 0;
+  double speed = 0;
+  double acceleration = 0;
+};
+
+/// A corner of a piecewise-linear height profile, rounded over `width` seconds centred on it: the
+/// speed goes from `before` to `after` [m/s] along the minimum-jerk blend. `height` is the height the
+/// linear profile has at the corner; `since` is the time from the corner [s], |since| < width/2.
+VerticalMotion rounded_corner(double since, double width, double height, double before, double after) {
+  const double x = since / width + 0.5;
+  const MinJerkSample w = min_jerk(x);
+  const double change = after - before;
+  return {height - 0.5 * width * before + width * (before * x + change * w.integral),
+          before + change * w.value, change * w.first_derivative / width};
+}
+
+/// Rise by `rise` over `rise_time` at constant speed, then hold; the stop is rounded over `turn`.
+VerticalMotion rise_and_hold(double t, double rise_time, double rise, double turn) {
+  const double rate = rise / rise_time;
+  if (std::abs(t - rise_time) < 0.5 * turn) return rounded_corner(t - rise_time, turn, rise, rate, 0.0);
+  if (t < rise_time) return {rate * t, rate, 0.0};
+  return {rise, 0.0, 0.0};
+}
+
+/// Up by `rise` over `rise_time`, down again over the same time, forever (a triangle wave); the top
+/// and bottom corners, except the start at t = 0, are rounded over `turn`.
+VerticalMotion rise_and_fall(double t, double rise_time, double rise, double turn) {
+  const double rate = rise / rise_time;
+  const double cycle = 2.0 * rise_time;
+  const double c = time_in_period(t, cycle);
+  const double half = 0.5 * turn;
+  if (std::abs(c - rise_time) < half) return rounded_corner(c - rise_time, turn, rise, rate, -rate);
+  if (c > cycle - half) return rounded_corner(c - cycle, turn, 0.0, -rate, rate);
+  if (c < half && t > half) return rounded_corner(c, turn, 0.0, -rate, rate);
+  if (c < rise_time) return {rate * c, rate, 0.0};
+  return {rise - rate * (c - rise_time), -rate, 0.0};
+}
+
 }  // namespace
 
 std::span<const std::string_view> trajectory_kinds() { return kKinds; }
@@ -133,35 +174,28 @@ Helix::Helix(const HelixParams& params) : params_(params) {
     os << "must be a multiple of 0.5 when the helix repeats, got " << params_.turns;
     throw TrajectoryError(field_name(kKind, "turns"), os.str());
   }
+  require_in(field_name(kKind, "turn_time"), params_.turn_time, closed(0.0, kMaxDuration, "s"));
 }
+
+double Helix::turn_time() const { return std::min(params_.turn_time, rise_time()); }
 
 ToolSample Helix::sample(double t) const {
   const HelixParams& p = params_;
   const Vec3 axis_start(p.centre_xy.x(), p.centre_xy.y(), p.z_start);
   ToolSample s = circle_motion(axis_start, p.radius, p.period, p.phase, p.clockwise, t);
-  const double rise_rate = p.rise / rise_time();  // [m/s] while rising
-  if (p.after == HelixEnd::kHold) {
-    if (t < rise_time()) {
-      s.position.z() += rise_rate * t;
-      s.velocity.z() = rise_rate;
-    } else {
-      s.position.z() += p.rise;
-    }
-    return s;
-  }
-  const double cycle_time = time_in_period(t, 2.0 * rise_time());
-  if (cycle_time < rise_time()) {
-    s.position.z() += rise_rate * cycle_time;
-    s.velocity.z() = rise_rate;
-  } else {
-    s.position.z() += p.rise - rise_rate * (cycle_time - rise_time());
-    s.velocity.z() = -rise_rate;
-  }
+  const VerticalMotion z = p.after == HelixEnd::kHold ? rise_and_hold(t, rise_time(), p.rise, turn_time())
+                                                      : rise_and_fall(t, rise_time(), p.rise, turn_time());
+  s.position.z() += z.height;
+  s.velocity.z() = z.speed;
+  s.acceleration.z() = z.acceleration;
   return s;
 }
 
 double Helix::coverage_time() const {
-  return params_.after == HelixEnd::kRepeat ? 2.0 * rise_time() : rise_time() + params_.period;
+  // The rounded corner after the cycle's end (repeat) or before the top circle (hold) is included.
+  const double half_turn = 0.5 * turn_time();
+  return params_.after == HelixEnd::kRepeat ? 2.0 * rise_time() + half_turn
+                                            : rise_time() + half_turn + params_.period;
 }
 
 std::unique_ptr<Trajectory> Helix::clone() const { return std::make_unique<Helix>(*this); }
@@ -275,5 +309,38 @@ double RampIn::coverage_time() const {
 std::unique_ptr<Trajectory> RampIn::clone() const {
   return std::make_unique<RampIn>(inner_->clone(), ramp_time_);
 }
+
+// --- Transition -----------------------------------------------------------------------------
+
+Transition::Transition(std::shared_ptr<const Trajectory> from, double from_time, std::shared_ptr<const Trajectory> to,
+                       double duration)
+    : from_(std::move(from)), from_time_(from_time), to_(std::move(to)), duration_(duration), depth_(1) {
+  if (!from_) throw TrajectoryError("transition.from", "must be a trajectory, got null");
+  if (!to_) throw TrajectoryError("transition.to", "must be a trajectory, got null");
+  require_in("transition.from_time", from_time_, closed(0.0, std::numeric_limits<double>::max(), "s"));
+  require_in("transition.duration", duration_, left_open(0.0, kMaxDuration, "s"));
+  if (const auto* inner = dynamic_cast<const Transition*>(from_.get())) depth_ = inner->depth() + 1;
+  if (depth_ > kMaxDepth) {
+    std::ostringstream os;
+    os << "a trajectory change may start at most " << kMaxDepth
+       << " deep inside earlier changes that are still blending in; wait for them to finish";
+    throw TrajectoryError("transition.depth", os.str());
+  }
+}
+
+ToolSample Transition::sample(double t) const {
+  const ToolSample b = to_->sample(t);
+  if (t >= duration_) return b;
+  const ToolSample a = from_->sample(from_time_ + t);
+  const MinJerkSample w = min_jerk(t / duration_);
+  const double w1 = w.first_derivative / duration_;                    // ẇ
+  const double w2 = w.second_derivative / (duration_ * duration_);      // ẅ
+  const Vec3 dp = b.position - a.position;
+  const Vec3 dv = b.velocity - a.velocity;
+  return {a.position + w.value * dp, a.velocity + w.value * dv + w1 * dp,
+          a.acceleration + w.value * (b.acceleration - a.acceleration) + 2.0 * w1 * dv + w2 * dp};
+}
+
+std::unique_ptr<Trajectory> Transition::clone() const { return std::make_unique<Transition>(*this); }
 
 }  // namespace psplab

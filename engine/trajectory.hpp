@@ -48,6 +48,11 @@ class Trajectory {
   virtual std::unique_ptr<Trajectory> clone() const = 0;
 };
 
+/// Default time [s] over which a trajectory leaves rest, and over which a trajectory changed during a
+/// run is joined (spec §4): RampIn and Transition use it unless a scenario or request says otherwise.
+/// 0 is the paper's start, a velocity step at t = 0.
+inline constexpr double kDefaultRampIn = 0.5;
+
 /// Every kind name a Trajectory can report, in a fixed order.
 std::span<const std::string_view> trajectory_kinds();
 
@@ -87,12 +92,10 @@ class Circle final : public Trajectory {
 
 /// What a helix does once it has risen by `rise`.
 enum class HelixEnd {
-  /// Go back down at the same rate while circling on, then up again, forever: z is a triangle wave
-  /// of period 2·turns·period. Position is continuous; the vertical velocity flips sign at the top
-  /// and bottom (a step of 2·rise/(turns·period), 6.7 mm/s at the defaults).
+  /// Go back down at the same rate while circling on, then up again, forever: z follows a triangle
+  /// wave of period 2·turns·period whose corners (top and bottom) are rounded over turn_time.
   kRepeat,
-  /// Keep circling at the top height z_start + rise. Position is continuous; the vertical velocity
-  /// steps from rise/(turns·period) to 0 at the end of the rise.
+  /// Keep circling at the top height z_start + rise; the vertical speed eases to 0 over turn_time.
   kHold,
 };
 
@@ -109,9 +112,17 @@ struct HelixParams {
   /// the motion is periodic and coverage_time() covers it.
   double turns = 3.0;
   HelixEnd after = HelixEnd::kRepeat;  ///< behaviour after the rise.
+  /// Time [s] over which the vertical speed turns round at the top and bottom (kRepeat) or comes to
+  /// rest at the top (kHold), centred on the corner of the linear profile, with a minimum-jerk speed
+  /// profile: position, speed and acceleration stay continuous. In [0, 3600]; it is capped at the
+  /// rise time. 0 keeps the sharp corner, a vertical speed step of 2·rise/(turns·period).
+  double turn_time = 1.0;
 };
 
 /// Starts at (centre_xy + radius·(cos phase, sin phase), z_start), rising at rise/(turns·period).
+/// Outside the turn windows z is exactly the linear (triangle-wave) profile; a rounded turn cuts the
+/// corner, so the turn-around height falls short of the corner by 0.156·(rise/(turns·period))·turn_time
+/// (0.52 mm at the defaults).
 class Helix final : public Trajectory {
  public:
   static constexpr std::string_view kKind = "helix";
@@ -120,13 +131,15 @@ class Helix final : public Trajectory {
 
   std::string_view kind() const override { return kKind; }
   ToolSample sample(double t) const override;
-  /// kRepeat: one up-and-down cycle, 2·turns·period. kHold: the rise plus one top circle,
-  /// (turns + 1)·period.
+  /// kRepeat: one up-and-down cycle and the rounded bottom after it, 2·turns·period + turn_time/2.
+  /// kHold: the rise, the rounded stop and one top circle, (turns + 1)·period + turn_time/2.
   double coverage_time() const override;
   std::unique_ptr<Trajectory> clone() const override;
 
  private:
   double rise_time() const { return params_.turns * params_.period; }
+  /// turn_time capped at the rise time [s].
+  double turn_time() const;
   HelixParams params_;
 };
 
@@ -254,6 +267,42 @@ class RampIn final : public Trajectory {
  private:
   std::unique_ptr<Trajectory> inner_;
   double ramp_time_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+/// Joins a running trajectory onto a new one without a step (spec §4: a trajectory changed during a
+/// run). Over [0, T] the output is (1 − w)·from(from_time + t) + w·to(t) with the minimum-jerk weight
+/// w = s(t/T): w, ẇ and ẅ vanish at both ends, so position, velocity and acceleration are continuous
+/// with `from` at t = 0 and with `to` at t = T; after T the output is `to` itself.
+class Transition final : public Trajectory {
+ public:
+  /// Transitions nested inside `from` (a change during a change) at most this deep.
+  static constexpr int kMaxDepth = 4;
+
+  /// `from` continues from its own time `from_time` [s ≥ 0]; duration T [s] in (0, 3600].
+  /// Throws TrajectoryError for a null trajectory, a bad time, or nesting deeper than kMaxDepth.
+  Transition(std::shared_ptr<const Trajectory> from, double from_time, std::shared_ptr<const Trajectory> to,
+             double duration);
+
+  const std::shared_ptr<const Trajectory>& to() const { return to_; }
+  double duration() const { return duration_; }
+  /// 1 + the depth of `from` when it is itself a Transition.
+  int depth() const { return depth_; }
+
+  /// The new trajectory's kind.
+  std::string_view kind() const override { return to_->kind(); }
+  ToolSample sample(double t) const override;
+  /// The blend plus the new trajectory's coverage after it: T + to.coverage_time().
+  double coverage_time() const override { return duration_ + to_->coverage_time(); }
+  std::unique_ptr<Trajectory> clone() const override;
+
+ private:
+  std::shared_ptr<const Trajectory> from_;
+  double from_time_;
+  std::shared_ptr<const Trajectory> to_;
+  double duration_;
+  int depth_;
 };
 
 }  // namespace psplab

@@ -3,8 +3,8 @@
 # {3, 3.5, 3.9, 4, 4.1, 4.5, 5} s × radii {20, 28, 30, 32, 40} mm × start phases {0, 1, 2.5} rad —
 # each run headless for 8 s from rest, counted as passing when the tool-error RMS over [2, 8] s is
 # ≤ 0.010 mm and no fault stopped it. Needs a built tree (scripts/build.sh).
-#   bash scripts/circle-sweep.sh                 # the spec defaults
-#   bash scripts/circle-sweep.sh '"ramp_in": 0.5' # extra trajectory fields, e.g. a ramp-in
+#   bash scripts/circle-sweep.sh                 # the defaults (ramp_in 0.5 s)
+#   bash scripts/circle-sweep.sh '"ramp_in": 0'   # extra trajectory fields, e.g. the paper's jump start
 #   bash scripts/circle-sweep.sh '' '"sigma_c": 10' # extra controller params
 #   bash scripts/circle-sweep.sh '' '' '"control_period": 0.0002, "substeps": 1'  # simulation settings
 set -euo pipefail

@@ -82,7 +82,7 @@ TimedChange parse_timeline_entry(const json& j, const std::string& path, const S
       optional_field(v, "rate_std", f, [&](const json& x, const std::string& p) { n.rate_std = read_number(x, p, 0, 1000); });
       tc.change = SetSensorNoise{n};
     } else if (key == "trajectory") {
-      tc.change = SetTrajectory{parse_trajectory(v, f)};
+      tc.change = parse_trajectory_change(v, f);
     } else if (key == "controller") {
       const std::string kind = read_string(v, f);
       try {

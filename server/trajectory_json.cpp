@@ -35,7 +35,7 @@ std::shared_ptr<const Trajectory> parse_shape(const json& j, const std::string& 
   }
   if (kind == "helix") {
     require_keys(j, path, {"kind", "ramp_in", "centre_xy", "radius", "period", "phase", "clockwise", "z_start",
-                           "rise", "turns", "after"});
+                           "rise", "turns", "after", "turn_time"});
     HelixParams p;
     optional_field(j, "centre_xy", path, [&](const json& v, const std::string& f) {
       if (!v.is_array() || v.size() != 2) throw InputError(f, "must be an array of 2 numbers");
@@ -48,6 +48,7 @@ std::shared_ptr<const Trajectory> parse_shape(const json& j, const std::string& 
     optional_field(j, "z_start", path, num(p.z_start));
     optional_field(j, "rise", path, num(p.rise));
     optional_field(j, "turns", path, num(p.turns));
+    optional_field(j, "turn_time", path, num(p.turn_time));
     optional_field(j, "after", path, [&](const json& v, const std::string& f) {
       const std::string s = read_string(v, f);
       if (s != "repeat" && s != "hold") throw InputError(f, "must be \"repeat\" or \"hold\", got \"" + s + "\"");
@@ -100,11 +101,20 @@ std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::str
   if (!j.is_object()) throw InputError(path, "must be an object with a \"kind\"");
   const std::string kind = read_string(required_field(j, "kind", path), join_path(path, "kind"));
   auto shape = parse_shape(j, kind, path);
-  const auto ramp = j.find("ramp_in");
-  if (ramp == j.end()) return shape;
-  const double ramp_time = read_number(*ramp, join_path(path, "ramp_in"), 0.0, 3600.0);
+  const double ramp_time = parse_ramp_in(j, path);
   if (ramp_time == 0.0) return shape;
   return std::make_shared<const RampIn>(shape->clone(), ramp_time);
+}
+
+double parse_ramp_in(const json& j, const std::string& path) {
+  const auto ramp = j.find("ramp_in");
+  if (ramp == j.end()) return kDefaultRampIn;
+  return read_number(*ramp, join_path(path, "ramp_in"), 0.0, 3600.0);
+}
+
+SetTrajectory parse_trajectory_change(const json& j, const std::string& path) {
+  auto trajectory = parse_trajectory(j, path);
+  return {std::move(trajectory), parse_ramp_in(j, path)};
 }
 
 }  // namespace psplab

@@ -79,6 +79,72 @@ TEST(Simulation, InvalidChangesAreRefusedAndNothingChanges) {
   EXPECT_DOUBLE_EQ(sim.conditions().payload_mass, 0.5);
 }
 
+/// Tool-reference position, speed and acceleration from the recorded samples by finite differences:
+/// the largest speed jump [m/s] and acceleration jump [m/s²] between neighbouring control periods.
+struct ReferenceJumps {
+  double speed = 0;
+  double acceleration = 0;
+};
+
+ReferenceJumps reference_jumps(const std::vector<Vec3>& p, double dt) {
+  ReferenceJumps jumps;
+  for (std::size_t k = 3; k < p.size(); ++k) {
+    const Vec3 v1 = (p[k - 1] - p[k - 2]) / dt, v2 = (p[k] - p[k - 1]) / dt;
+    const Vec3 a1 = (p[k - 1] - 2 * p[k - 2] + p[k - 3]) / (dt * dt), a2 = (p[k] - 2 * p[k - 1] + p[k - 2]) / (dt * dt);
+    jumps.speed = std::max(jumps.speed, (v2 - v1).norm());
+    jumps.acceleration = std::max(jumps.acceleration, (a2 - a1).norm());
+  }
+  return jumps;
+}
+
+/// The reference tool positions of a circle run that switches trajectory at 1.3 s (and again at
+/// 1.5 s, inside the first blend), with the given transition time.
+std::vector<Vec3> switched_reference(double transition) {
+  Simulation sim(default_model(), {}, std::make_shared<const RampIn>(std::make_unique<Circle>(), kDefaultRampIn));
+  FigureEightParams eight;
+  eight.centre = Vec3(0.005, 0.01, 0.39);
+  HelixParams helix;
+  helix.z_start = 0.395;
+  sim.schedule(1.3, SetTrajectory{std::make_shared<const FigureEight>(eight), transition});
+  sim.schedule(1.5, SetTrajectory{std::make_shared<const Helix>(helix), transition});
+  std::vector<Vec3> p;
+  for (int k = 0; k < 3000; ++k) {
+    EXPECT_TRUE(sim.step());
+    p.push_back(sim.last_sample().tool_desired);
+  }
+  EXPECT_EQ(sim.change_log().size(), 2u);
+  return p;
+}
+
+TEST(Simulation, ChangingTrajectoryBlendsWithoutAStepInPositionSpeedOrAcceleration) {
+  // In 1 ms a smooth reference changes speed by a·dt ≤ 1 mm/s (a ≲ 1 m/s² for a 0.5 s blend of
+  // millimetres) and acceleration by jerk·dt ≤ 0.05 m/s² (jerk ≲ 50 m/s³); a step shows as one jump.
+  const ReferenceJumps smooth = reference_jumps(switched_reference(kDefaultRampIn), 1e-3);
+  EXPECT_LE(smooth.speed, 1e-3);
+  EXPECT_LE(smooth.acceleration, 0.05);
+  const ReferenceJumps stepped = reference_jumps(switched_reference(0.0), 1e-3);
+  EXPECT_GT(stepped.speed, 10 * smooth.speed);  // the check sees a step when there is one
+}
+
+TEST(Simulation, DistantTrajectoryIsJoinedAtBoundedSpeedAndResetStartsOnIt) {
+  Simulation sim(default_model(), {}, circle());
+  PointParams away;
+  away.position = Vec3(-0.02, 0.03, 0.37);
+  sim.apply(SetTrajectory{std::make_shared<const Point>(away), 0.5});
+  const auto* join = dynamic_cast<const Transition*>(&sim.trajectory());
+  ASSERT_NE(join, nullptr);
+  const double distance = (away.position - Vec3(0.03, 0, 0.40)).norm();
+  EXPECT_DOUBLE_EQ(join->duration(), 1.875 * distance / kMaxJoinSpeed);
+  double peak_speed = 0;
+  for (int k = 0; k <= 2000; ++k) peak_speed = std::max(peak_speed, sim.trajectory().sample(k * 1e-3).velocity.norm());
+  // The displacement term peaks at kMaxJoinSpeed; the old path's own speed (2π·30 mm / 4 s) fades out.
+  EXPECT_LE(peak_speed, kMaxJoinSpeed + 2 * kPi * 0.03 / 4.0);
+  EXPECT_GE(peak_speed, 0.9 * kMaxJoinSpeed);
+  sim.reset();
+  EXPECT_LE((sim.pose().tool - away.position).norm(), 1e-12);
+  EXPECT_EQ(&sim.trajectory(), &sim.requested_trajectory());
+}
+
 TEST(Simulation, UnreachableTrajectoryIsRejectedNamingTheTime) {
   CircleParams big;
   big.radius = 0.15;

@@ -195,10 +195,10 @@ std::vector<double> helix_times(double rise_time, double t_end) {
 }
 
 TEST(Helix, RisesLinearlyByTheRiseOverTheTurnsAboveTheCircle) {
-  const Helix helix;  // rise 0.04 m from 0.38 m over 3 turns of 4 s
+  const Helix helix;  // rise 0.04 m from 0.38 m over 3 turns of 4 s, turns round over 1 s
   const Circle circle;
   expect_vec_near(helix.sample(0.0).position, Vec3(0.03, 0.0, 0.38), kTol);
-  for (double t : times_between(0.0, 12.0, 100)) {
+  for (double t : times_between(0.0, 11.5, 100)) {  // up to the start of the rounded top
     const ToolSample s = helix.sample(t);
     const ToolSample c = circle.sample(t);
     EXPECT_NEAR(s.position.z(), 0.38 + 0.04 * t / 12.0, kTol);
@@ -207,23 +207,59 @@ TEST(Helix, RisesLinearlyByTheRiseOverTheTurnsAboveTheCircle) {
     EXPECT_NEAR((s.position - c.position).head<2>().norm(), 0.0, kTol);
     EXPECT_NEAR((s.velocity - c.velocity).head<2>().norm(), 0.0, kTol);
   }
-  for (int turn = 1; turn <= 3; ++turn)
+  for (int turn = 1; turn <= 2; ++turn)
     expect_vec_near(helix.sample(4.0 * turn).position, Vec3(0.03, 0.0, 0.38 + 0.04 * turn / 3), 1e-12);
 }
 
 TEST(Helix, RepeatGoesBackDownAtTheSameRate) {
   const Helix helix;
-  for (double t : times_between(12.0, 24.0, 100)) {
+  for (double t : times_between(12.5, 23.5, 100)) {
     const ToolSample s = helix.sample(t);
     EXPECT_NEAR(s.position.z(), 0.42 - 0.04 * (t - 12.0) / 12.0, kTol);
     EXPECT_NEAR(s.velocity.z(), -0.04 / 12.0, kTol);
-    expect_same_sample(helix.sample(t + 24.0), s, 1e-12);  // z cycle of 24 s
   }
-  // Position is continuous at the turning points; the vertical velocity flips.
+  for (double t : times_between(0.5, 24.5, 300))  // z cycle of 24 s, after the start at rest height
+    expect_same_sample(helix.sample(t + 24.0), helix.sample(t), 1e-12);
+}
+
+TEST(Helix, TurnsRoundSmoothlyAtTopAndBottom) {
+  const Helix helix;
+  const double rate = 0.04 / 12.0;  // [m/s]
+  const double turn = 1.0;          // [s]
+  for (double corner : {12.0, 24.0, 36.0}) {
+    const bool top = std::fmod(corner, 24.0) != 0.0;
+    // The apex: vertical speed zero, height short of the sharp corner by 0.15625·rate·turn_time.
+    const ToolSample apex = helix.sample(corner);
+    EXPECT_NEAR(apex.velocity.z(), 0.0, kTol);
+    EXPECT_NEAR(apex.position.z(), top ? 0.42 - 0.15625 * rate * turn : 0.38 + 0.15625 * rate * turn, 1e-12);
+    // The window's edges join the linear profile with equal position, speed and zero acceleration.
+    for (double edge : {corner - 0.5 * turn, corner + 0.5 * turn}) {
+      const ToolSample in = helix.sample(edge - (edge < corner ? -1e-9 : 1e-9));
+      const ToolSample out = helix.sample(edge + (edge < corner ? -1e-9 : 1e-9));
+      expect_same_sample(in, out, 1e-9);
+      EXPECT_NEAR(in.acceleration.z(), 0.0, 1e-9);
+    }
+    // Peak vertical acceleration of the minimum-jerk speed change 2·rate: 1.875·2·rate/turn_time.
+    double peak = 0;
+    for (double t : times_between(corner - 0.5, corner + 0.5, 1000))
+      peak = std::max(peak, std::abs(helix.sample(t).acceleration.z()));
+    EXPECT_NEAR(peak, 1.875 * 2 * rate / turn, 1e-3 * peak);
+  }
+  std::vector<double> times = times_between(0.0, 50.0, 2000);
+  for (double t : {11.5, 12.0, 12.5, 23.5, 24.0, 24.5}) times.push_back(t);
+  expect_derivatives_match(helix, times);
+}
+
+TEST(Helix, ZeroTurnTimeKeepsTheSharpCorner) {
+  HelixParams params;
+  params.turn_time = 0.0;
+  const Helix helix(params);
   for (double turn : {12.0, 24.0, 36.0}) {
     expect_vec_near(helix.sample(turn - 1e-9).position, helix.sample(turn + 1e-9).position, 1e-9);
     EXPECT_NEAR(helix.sample(turn - 1e-3).velocity.z(), -helix.sample(turn + 1e-3).velocity.z(), kTol);
   }
+  EXPECT_NEAR(helix.sample(12.0).position.z(), 0.42, kTol);
+  EXPECT_DOUBLE_EQ(helix.coverage_time(), 24.0);
 }
 
 TEST(Helix, HoldKeepsCirclingAtTheTop) {
@@ -232,24 +268,39 @@ TEST(Helix, HoldKeepsCirclingAtTheTop) {
   params.turns = 2.3;  // any number of turns may hold
   const Helix helix(params);
   const double rise_time = 2.3 * 4.0;
-  expect_vec_near(helix.sample(rise_time - 1e-9).position, helix.sample(rise_time + 1e-9).position, 1e-9);
   const Circle circle;
-  for (double t : times_between(rise_time, 60.0, 100)) {
+  for (double t : times_between(rise_time + 0.5, 60.0, 100)) {  // after the rounded stop
     const ToolSample s = helix.sample(t);
     EXPECT_NEAR(s.position.z(), 0.42, kTol);
     EXPECT_EQ(s.velocity.z(), 0.0);
+    EXPECT_EQ(s.acceleration.z(), 0.0);
     EXPECT_NEAR((s.position - circle.sample(t).position).head<2>().norm(), 0.0, kTol);
   }
+  std::vector<double> times = times_between(rise_time - 1.0, rise_time + 1.0, 200);
+  times.push_back(rise_time - 0.5);
+  times.push_back(rise_time + 0.5);
+  expect_derivatives_match(helix, times);
+}
+
+TEST(Helix, TurnTimeIsCappedAtTheRiseTime) {
+  HelixParams params;
+  params.turns = 0.5;
+  params.period = 1.0;     // rise time 0.5 s
+  params.turn_time = 5.0;  // capped to 0.5 s
+  const Helix helix(params);
+  EXPECT_DOUBLE_EQ(helix.coverage_time(), 1.0 + 0.25);
+  expect_derivatives_match(helix, times_between(0.0, 5.0, 500));
 }
 
 TEST(Helix, DerivativesMatchFiniteDifferences) {
-  const Helix repeat;
-  expect_derivatives_match(repeat, helix_times(12.0, 50.0));
+  HelixParams sharp;
+  sharp.turn_time = 0.0;
+  expect_derivatives_match(Helix(sharp), helix_times(12.0, 50.0));
   HelixParams params;
   params.after = HelixEnd::kHold;
   params.clockwise = true;
   params.rise = -0.03;
-  expect_derivatives_match(Helix(params), helix_times(12.0, 30.0));
+  expect_derivatives_match(Helix(params), times_between(0.0, 30.0, 400));
 }
 
 // --- Point ----------------------------------------------------------------------------------
@@ -409,6 +460,47 @@ TEST(RampIn, ReportsTheInnerKindAndClonesDeeply) {
   expect_same_sample(copy->sample(3.3), expected, 0.0);
 }
 
+// --- Transition -----------------------------------------------------------------------------
+
+TEST(Transition, StartsOnTheOldPathAndEndsOnTheNewOneWithContinuousDerivatives) {
+  auto from = std::make_shared<const Circle>();
+  FigureEightParams eight;
+  eight.centre = Vec3(0.01, 0.02, 0.39);
+  auto to = std::make_shared<const FigureEight>(eight);
+  const double from_time = 2.7, duration = 0.5;
+  const Transition join(from, from_time, to, duration);
+  expect_same_sample(join.sample(0.0), from->sample(from_time), 1e-15);
+  for (double t : times_between(duration, 10.0, 100)) expect_same_sample(join.sample(t), to->sample(t), 0.0);
+  // Just inside each end the blend agrees to first order in h: no step in p, v or a.
+  const double h = 1e-6;
+  const ToolSample start = join.sample(h), old_path = from->sample(from_time + h);
+  expect_vec_near(start.position, old_path.position, 1e-12);
+  expect_vec_near(start.velocity, old_path.velocity, 1e-9);
+  expect_vec_near(start.acceleration, old_path.acceleration, 1e-4);  // ẅ·Δp ≈ 60·(h/T)/T²·Δp
+  const ToolSample end = join.sample(duration - h), new_path = to->sample(duration - h);
+  expect_vec_near(end.position, new_path.position, 1e-12);
+  expect_vec_near(end.velocity, new_path.velocity, 1e-9);
+  expect_vec_near(end.acceleration, new_path.acceleration, 1e-4);
+  std::vector<double> times = times_between(0.0, 1.0, 300);
+  for (double t : {1e-6, 0.25, duration - 1e-6}) times.push_back(t);
+  expect_derivatives_match(join, times);
+  EXPECT_EQ(join.kind(), "figure_eight");
+  EXPECT_DOUBLE_EQ(join.coverage_time(), duration + to->coverage_time());
+}
+
+TEST(Transition, NestsAtMostKMaxDepthDeep) {
+  std::shared_ptr<const Trajectory> current = std::make_shared<const Circle>();
+  for (int depth = 1; depth <= Transition::kMaxDepth; ++depth) {
+    auto next = std::make_shared<const Transition>(current, 0.1, std::make_shared<const Point>(), 0.5);
+    EXPECT_EQ(next->depth(), depth);
+    current = next;
+  }
+  expect_error([&] { Transition(current, 0.1, std::make_shared<const Point>(), 0.5); }, "transition.depth");
+  expect_error([] { Transition(nullptr, 0.0, std::make_shared<const Point>(), 0.5); }, "transition.from");
+  expect_error([] { Transition(std::make_shared<const Point>(), 0.0, std::make_shared<const Point>(), 0.0); },
+               "transition.duration");
+}
+
 // --- All kinds ------------------------------------------------------------------------------
 
 TEST(TrajectoryKinds, FactoryMakesEveryKindWithDefaults) {
@@ -427,10 +519,10 @@ TEST(TrajectoryKinds, FactoryMakesEveryKindWithDefaults) {
 
 TEST(TrajectoryCoverage, ValuesPerKind) {
   EXPECT_DOUBLE_EQ(Circle{}.coverage_time(), 4.0);
-  EXPECT_DOUBLE_EQ(Helix{}.coverage_time(), 24.0);
+  EXPECT_DOUBLE_EQ(Helix{}.coverage_time(), 24.5);
   HelixParams hold;
   hold.after = HelixEnd::kHold;
-  EXPECT_DOUBLE_EQ(Helix(hold).coverage_time(), 16.0);
+  EXPECT_DOUBLE_EQ(Helix(hold).coverage_time(), 16.5);
   EXPECT_DOUBLE_EQ(Point{}.coverage_time(), 0.0);
   EXPECT_DOUBLE_EQ(Waypoints(three_point_path()).coverage_time(), 4.8);
   EXPECT_DOUBLE_EQ(FigureEight{}.coverage_time(), 6.0);
@@ -495,6 +587,7 @@ TEST(TrajectoryErrors, BadParametersNameTheField) {
   expect_error([&] { HelixParams p; p.rise = 0.5; Helix{p}; }, "helix.rise");
   expect_error([&] { HelixParams p; p.turns = 0.0; Helix{p}; }, "helix.turns");
   expect_error([&] { HelixParams p; p.turns = 2.3; Helix{p}; }, "helix.turns");  // repeat needs k/2
+  expect_error([&] { HelixParams p; p.turn_time = -1.0; Helix{p}; }, "helix.turn_time");
 
   expect_error([&] { PointParams p; p.position.z() = nan; Point{p}; }, "point.position");
 

@@ -35,9 +35,7 @@ TEST_F(Scenarios, CircleDgfncTracksInTheMicrometreRange) {
   const json& s = *circle_;
   EXPECT_TRUE(s["completed"].get<bool>());
   EXPECT_LE(window(s, "steady")["tool_error_rms_mm"].get<double>(), 0.010);
-  const double start_max = window(s, "start")["tool_error_max_mm"];
-  EXPECT_GT(start_max, 0.2) << "the paper's initial undershoot is expected";
-  EXPECT_LT(start_max, 5.0);
+  EXPECT_LE(window(s, "start")["tool_error_max_mm"].get<double>(), 0.1) << "the smooth start has no undershoot";
   for (int r : s["rules"]["final"]) EXPECT_LE(r, 25);
   EXPECT_LE(s["rules"]["last_change_time"].get<double>(), 2.0) << "R constant after t = 2 s";
   for (double t : s["torque"]["max_abs"]) EXPECT_LE(t, 0.5);
@@ -72,36 +70,37 @@ TEST_F(Scenarios, PayloadStepAndPushRecoverWithinOneSecond) {
   }
 }
 
-TEST_F(Scenarios, SofnnPrunesRules) {
-  const json s = run("circle-sofnn-pruning");
+int total_pruned(const json& summary) {
   int pruned = 0;
-  for (int p : s["rules"]["pruned"]) pruned += p;
-  EXPECT_GT(pruned, 0);
-  int dgfnc_pruned = 0;
-  for (int p : (*circle_)["rules"]["pruned"]) dgfnc_pruned += p;
-  EXPECT_EQ(dgfnc_pruned, 0);
+  for (int p : summary["rules"]["pruned"]) pruned += p;
+  return pruned;
 }
 
-TEST_F(Scenarios, RampInLetsDgfncTrackTheHelixWithFewRules) {
-  const json s = run("helix-dgfnc-rampin");
+TEST(ScenarioRun, SofnnPrunesRulesFromThePapersStartAndDgfncDoesNot) {
+  Scenario sofnn = load_scenario(std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios/circle-sofnn-pruning.json");
+  sofnn.trajectory = load_scenario(std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios/paper-circle.json").trajectory;
+  EXPECT_GT(total_pruned(run_scenario(sofnn, std::nullopt)), 0);
+  EXPECT_EQ(total_pruned(run("paper-circle")), 0);
+}
+
+TEST_F(Scenarios, HelixDgfncTracksThroughBothTurnArounds) {
+  const json s = run("helix-dgfnc");
   EXPECT_TRUE(s["completed"].get<bool>());
   EXPECT_LE(window(s, "steady")["tool_error_rms_mm"].get<double>(), 0.010);
+  EXPECT_LE(window(s, "turns")["tool_error_rms_mm"].get<double>(), 0.010);
   for (int r : s["rules"]["final"]) EXPECT_LE(r, 3);
 }
 
-TEST(ScenarioRun, RampInMakesTheStartRobustAcrossCircles) {
-  // docs/dgfnc-startup.md: without the velocity jump DGFNC tracks every circle near the nominal one.
-  for (double period : {3.0, 3.9, 4.1, 5.0})
-    for (double phase : {0.0, 1.0, 2.5}) {
-      const json j = {{"name", "sweep"},
-                      {"duration", 8.0},
-                      {"trajectory", {{"kind", "circle"}, {"period", period}, {"phase", phase}, {"ramp_in", 0.5}}},
-                      {"controller", {{"kind", "dgfnc"}}},
-                      {"output", {{"windows", json::array({{{"name", "steady"}, {"from", 2}, {"to", 8}}})}}}};
-      const json summary = run_scenario(parse_scenario(j, "."), std::nullopt);
-      EXPECT_TRUE(summary["completed"].get<bool>()) << period << " s, phase " << phase;
-      EXPECT_LE(window(summary, "steady")["tool_error_rms_mm"].get<double>(), 0.010) << period << " s, phase " << phase;
-    }
+TEST(ScenarioRun, PaperScenariosShowTheJumpStart) {
+  // No bars (docs/dgfnc-startup.md): the undershoot of the paper's Fig. 6, the helix sinking, and a
+  // warm start that shrinks the undershoot against its own cold start.
+  const json circle = run("paper-circle");
+  EXPECT_GT(window(circle, "start")["tool_error_max_mm"].get<double>(), 0.2);
+  const json helix = run("paper-helix");
+  EXPECT_FALSE(helix["completed"].get<bool>());
+  const json warm = run("paper-warmstart");
+  EXPECT_LT(window(warm, "start")["tool_error_max_mm"].get<double>(),
+            window(circle, "start")["tool_error_max_mm"].get<double>());
 }
 
 TEST(ScenarioRun, WritesSamplesSummaryAndLoadableRules) {
