@@ -87,7 +87,10 @@ void check_change(const Change& change) {
   std::visit(
       [](const auto& c) {
         using T = std::decay_t<decltype(c)>;
-        if constexpr (std::is_same_v<T, SetTrajectory>) check_trajectory(*c.trajectory);
+        if constexpr (std::is_same_v<T, SetTrajectory>) {
+          check_trajectory(*c.trajectory);
+          require_finite(c.transition, "trajectory transition");
+        }
         if constexpr (std::is_same_v<T, SetControllerParam>) require_finite(c.value, "controller_param value");
         if constexpr (std::is_same_v<T, LoadRules>) require_finite(rule_sets_to_json(c.rules), "rules");
         if constexpr (std::is_same_v<T, AddDisturbance>) check_disturbance(c.disturbance);
@@ -202,6 +205,7 @@ void fuzz_value(const json& v, bool files_ok) {
   if (files_ok)
     attempt([&] { check_scenario(parse_scenario(v, PSPLAB_FUZZ_SEED_DIR)); });
   attempt([&] { check_trajectory(*parse_trajectory(v, "trajectory")); });
+  attempt([&] { check_change(parse_trajectory_change(v, "trajectory")); });
   attempt([&] { check_disturbance(parse_disturbance(v, "disturbance", 0.5)); });
   attempt([&] { require_finite(robot_to_json(robot_from_json(v, "robot").params()), "robot"); });
   attempt([&] {
