@@ -1,0 +1,49 @@
+#pragma once
+// JSON of what a live session exposes for reading: state, samples, configuration, the robot's
+// geometry for drawing, the parameter schema, metrics. Used by the REST routes and the WebSocket
+// hello/state frames. Units are SI throughout; vectors are [x, y, z] in the base frame {B}.
+#include <nlohmann/json.hpp>
+#include <span>
+
+#include "server/live/live_session.hpp"
+
+namespace psplab::live {
+
+/// One sample: {"robot", "wall_ns", "step", "time", "tool_desired", "tool_actual", "tool_error",
+/// "angle_desired", "angle_actual", "angle_error", "rate_error", "torque", "u_fnn", "u_smc",
+/// "surface", "rules", "saturated", "at_stop", "disturbances", "loop_time", "compute_time"}.
+nlohmann::json sample_json(const StampedSample& sample);
+/// The sample fields of sample_json() by name, for ?fields= selection.
+std::span<const std::string_view> sample_fields();
+/// sample_json() restricted to `fields` (names from sample_fields(); "robot" and "step" always kept).
+nlohmann::json sample_json(const StampedSample& sample, std::span<const std::string> fields);
+
+/// {"step", "time", "paused", "speed" (number or "max"), "faulted", "robots": [{"robot", "faulted",
+/// "sample": sample_json or null}]}.
+nlohmann::json state_json(const SessionState& state);
+
+/// {"kind", "params": [{name: value} ×3 joints]}.
+nlohmann::json controller_json(const ControllerView& controller);
+/// {"version", "trajectory", "robots": [{"robot", "controller", "fault"}], "disturbances": [...],
+///  "conditions": {"payload", "friction": {"viscous", "coulomb"}, "fault", "noise": {"angle_std", "rate_std"}}}.
+nlohmann::json view_json(const SessionView& view, double now);
+/// {"id", "value", "start", "end" (null if endless), "active", "removed"} at simulated time `now`.
+nlohmann::json disturbance_json(const DisturbanceView& disturbance, double now);
+
+/// GET /config: {"session", "robot": RobotParams by name, "simulation": {...}, "trajectory",
+/// "robots": [{"robot", "controller"}], "speed", "paused"}.
+nlohmann::json config_json(const LiveSession& session);
+/// The simulation settings in the scenario file's "simulation" format.
+nlohmann::json simulation_config_json(const SimulationConfig& config);
+
+/// Geometry for drawing: {"base_radius", "base_points": [3 × [x,y,z] at d = 0], "axis": [0,0,1],
+/// "stroke": [min, max], "home", "arm_length", "arm_directions": [3 × {T} unit vectors],
+/// "slide_min", "tool_offset", "tilt_max", "screw_lead", "leg_angles": [α_i rad]}.
+nlohmann::json robot_description_json(const RobotModel& model);
+
+/// {"jitter": histogram, "compute": histogram, "steps", "overruns", "commands", "refused_busy",
+/// "events_lost", "realtime_priority"}; a histogram is {"bounds_s": [...], "counts": [... one more],
+/// "count", "sum_s", "max_s"}.
+nlohmann::json metrics_json(const LoopMetrics& metrics);
+
+}  // namespace psplab::live

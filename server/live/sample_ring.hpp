@@ -1,0 +1,73 @@
+#pragma once
+// A fixed-capacity ring of samples with one writer (the simulation thread) and any number of
+// readers on other threads. Each slot has a sequence number (a per-slot seqlock): a reader copies
+// the slot and keeps the copy only if the sequence number was even and unchanged around the copy,
+// so it never sees a half-written sample and never blocks the writer. Memory is allocated once,
+// in the constructor.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "server/live/command.hpp"
+
+namespace psplab::live {
+
+/// A sample as published by the simulation thread.
+struct StampedSample {
+  RobotId robot = kMainRobot;  ///< whose sample
+  std::int64_t wall_ns = 0;    ///< std::chrono::steady_clock time of publication [ns since its epoch]
+  Sample sample;
+};
+
+/// What copy_since() found.
+struct RingRead {
+  std::size_t copied = 0;       ///< samples appended to `out`
+  std::int64_t next_step = 0;   ///< the step to ask for next time (one past the last copied, or `since`)
+  std::size_t missed = 0;       ///< samples asked for that were already overwritten (reader fell behind)
+};
+
+class SampleRing {
+ public:
+  /// `capacity`: a power of two ≥ 2, the number of samples held.
+  explicit SampleRing(std::size_t capacity);
+
+  std::size_t capacity() const { return mask_ + 1; }
+
+  // --- writer (one thread) ---
+  /// Starts a run: the next push() is step `first_step` of robot `robot`, the steps after it follow
+  /// one per push (a reset or a new ghost starts a new run; older samples become unreachable).
+  void begin_run(RobotId robot, std::int64_t first_step);
+  /// Publishes one sample (its step must be the run's next step). Wait-free, no allocation.
+  void push(const Sample& sample, std::int64_t wall_ns);
+
+  // --- readers (any thread, lock-free) ---
+  /// The newest sample of the current run, if any.
+  std::optional<StampedSample> latest() const;
+  /// Appends to `out` the current run's samples with step ≥ `since`, oldest first, at most `max`
+  /// (the vector grows as needed: readers may allocate).
+  RingRead copy_since(std::int64_t since, std::vector<StampedSample>& out, std::size_t max) const;
+  /// The robot of the current run.
+  RobotId robot() const { return robot_.load(std::memory_order_acquire); }
+
+ private:
+  struct Slot {
+    std::atomic<std::uint64_t> seq{0};  ///< 2·(index+1) when slot holds publication `index`; odd while written
+    StampedSample value;
+  };
+  /// Copies slot of publication `index` if it still holds it; false if overwritten meanwhile.
+  bool read_slot(std::uint64_t index, StampedSample& out) const;
+
+  std::unique_ptr<Slot[]> slots_;
+  std::size_t mask_;
+  std::atomic<std::uint64_t> published_{0};  ///< publications so far (all runs)
+  /// Publication index of the current run's step 0 (may be "negative" modulo 2^64 for a ghost
+  /// that starts at step k: run_base_ = published − k).
+  std::atomic<std::uint64_t> run_base_{0};
+  std::atomic<std::uint64_t> run_start_{0};  ///< first publication index of the current run
+  std::atomic<RobotId> robot_{kMainRobot};
+};
+
+}  // namespace psplab::live
