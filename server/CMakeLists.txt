@@ -1,9 +1,16 @@
-# psplab_app: everything the `psplab` binary does besides main(): JSON, files, CLI commands.
+# psplab_app: everything the `psplab` binary does besides main(): JSON, files, CLI commands,
+# and the HTTP/WebSocket server (net/; Boost.Beast is header-only, compiled only in
+# net/http_server.cpp and net/ws_session.cpp).
+find_package(Boost 1.81 REQUIRED)
 file(GLOB PSPLAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB PSPLAB_NET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/*.cpp)
 list(REMOVE_ITEM PSPLAB_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(psplab_app STATIC ${PSPLAB_APP_SOURCES})
+add_library(psplab_app STATIC ${PSPLAB_APP_SOURCES} ${PSPLAB_NET_SOURCES})
 target_include_directories(psplab_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(psplab_app PUBLIC psplab_engine nlohmann_json::nlohmann_json PRIVATE psplab_warnings)
+target_link_libraries(psplab_app PUBLIC psplab_engine nlohmann_json::nlohmann_json Boost::headers Threads::Threads
+                      PRIVATE psplab_warnings)
+# The repository's web/ folder, the default of `psplab serve --web` when the binary is not in a build tree.
+target_compile_definitions(psplab_app PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(psplab main.cpp)
 target_link_libraries(psplab PRIVATE psplab_app psplab_warnings)

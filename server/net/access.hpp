@@ -1,0 +1,47 @@
+#pragma once
+// Who may change the simulation (issue 7 §8). Reads are open to everyone. Writes (REST methods
+// other than GET/HEAD, socket commands that change something) need the bearer token whenever one
+// is set; a token is set when given with --token, or generated when the server listens on a
+// non-loopback address without --token. On loopback without a token writes are open, and
+// --open-writes opens them everywhere.
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace psplab::net {
+
+/// The write rule in force for the whole server; fixed at start.
+class AccessPolicy {
+ public:
+  /// `token`: the --token value or nothing; `open_writes`: --open-writes; `loopback_listener`:
+  /// whether the listening address is a loopback one. Generates a token when the rule needs one.
+  AccessPolicy(std::optional<std::string> token, bool open_writes, bool loopback_listener);
+
+  /// The token writes need, if any.
+  const std::optional<std::string>& token() const { return token_; }
+  /// True when the token was generated here (so the start line prints it).
+  bool generated() const { return generated_; }
+  /// True when anyone may write (--open-writes or loopback without token).
+  bool writes_open() const { return !token_; }
+
+  /// Checks an `Authorization` header value. Returns "" when the write is allowed, otherwise the
+  /// refusal: "missing" (no bearer credentials → 401) or "invalid" (wrong token → 403).
+  std::string_view check_header(std::string_view authorization) const;
+  /// Checks a bare token (socket ?token= or message token); "" when allowed, "missing"/"invalid".
+  std::string_view check_token(std::string_view token) const;
+
+ private:
+  std::optional<std::string> token_;
+  bool generated_ = false;
+};
+
+/// True for 127.0.0.0/8, ::1, ::ffff:127.x.y.z and "localhost".
+bool is_loopback_host(std::string_view host);
+
+/// 128 bits from the OS random source as 32 hex digits.
+std::string generate_token();
+
+/// Compares equal-length strings without an early exit, so timing does not reveal a matching prefix.
+bool constant_time_equal(std::string_view a, std::string_view b);
+
+}  // namespace psplab::net

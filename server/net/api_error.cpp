@@ -1,0 +1,24 @@
+#include "server/net/api_error.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace psplab::net {
+
+std::string error_body(const std::string& code, const std::string& message, const std::string& field) {
+  nlohmann::json error = {{"code", code}, {"message", message}, {"field", nullptr}};
+  if (!field.empty()) error["field"] = field;
+  return nlohmann::json{{"error", error}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+HttpResponse error_response(int status, const std::string& code, const std::string& message, const std::string& field) {
+  HttpResponse r;
+  r.status = status;
+  r.body = error_body(code, message, field);
+  return r;
+}
+
+HttpResponse error_response(const ApiError& e) {
+  return error_response(e.status(), e.code(), e.what(), e.field());
+}
+
+}  // namespace psplab::net

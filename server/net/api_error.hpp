@@ -1,0 +1,37 @@
+#pragma once
+// The one error shape of the API, REST and socket alike:
+//   {"error": {"code": "…", "message": "…", "field": "…"}}   (field is null when no field is at fault)
+// with the HTTP status that goes with it.
+#include <stdexcept>
+#include <string>
+
+#include "server/net/http_message.hpp"
+
+namespace psplab::net {
+
+/// A refused request: thrown by routes, turned into an error response by the router.
+class ApiError : public std::runtime_error {
+ public:
+  /// `status` the HTTP status (400…503), `code` a stable machine-readable name ("invalid_field",
+  /// "unauthorized", …), `message` for people, `field` the offending JSON path or "" for none.
+  ApiError(int status, std::string code, const std::string& message, std::string field = {})
+      : std::runtime_error(message), status_(status), code_(std::move(code)), field_(std::move(field)) {}
+  int status() const { return status_; }
+  const std::string& code() const { return code_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  int status_;
+  std::string code_;
+  std::string field_;
+};
+
+/// The error body {"error": {"code", "message", "field"}} as JSON text.
+std::string error_body(const std::string& code, const std::string& message, const std::string& field);
+/// A complete error response.
+HttpResponse error_response(int status, const std::string& code, const std::string& message,
+                            const std::string& field = {});
+/// The response for a caught ApiError.
+HttpResponse error_response(const ApiError& e);
+
+}  // namespace psplab::net

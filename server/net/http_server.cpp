@@ -1,0 +1,278 @@
+// The listener and the HTTP sessions (Beast's advanced server pattern): each connection on its
+// own strand, one request at a time, body and header limits, upgrades to /ws handed over to
+// ws_session.cpp, and a graceful stop on SIGINT/SIGTERM.
+#include "server/net/http_server.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/write.hpp>
+#include <atomic>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "server/net/api_error.hpp"
+#include "server/net/transport.hpp"
+
+namespace psplab::net {
+namespace {
+
+constexpr std::size_t kHeaderLimit = 16u << 10;  // [bytes] request line + headers
+constexpr std::chrono::seconds kStopGrace{3};
+
+std::string endpoint_text(const tcp::socket& socket) {
+  beast::error_code ec;
+  const tcp::endpoint remote = socket.remote_endpoint(ec);
+  if (ec) return "?";
+  return remote.address().to_string() + ":" + std::to_string(remote.port());
+}
+
+std::string header(const http::request<http::string_body>& req, http::field f) {
+  const auto it = req.find(f);
+  return it == req.end() ? std::string{} : std::string(it->value());
+}
+
+class HttpSession final : public Connection, public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket socket, TransportContext& context)
+      : stream_(std::move(socket)), context_(context), client_(endpoint_text(stream_.socket())) {}
+
+  ~HttpSession() override {
+    context_.registry.remove(this);
+    context_.services.metrics.http_connections.fetch_sub(1);
+  }
+
+  void start() {
+    context_.services.metrics.http_connections.fetch_add(1);
+    if (!context_.registry.add(shared_from_this())) return;
+    asio::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+  }
+
+  void shutdown() override {
+    asio::post(stream_.get_executor(), [self = shared_from_this()] {
+      beast::error_code ec;
+      self->stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+      self->stream_.close();
+    });
+  }
+
+ private:
+  void do_read() {
+    parser_.emplace();
+    parser_->body_limit(context_.services.limits.max_body);
+    parser_->header_limit(kHeaderLimit);
+    stream_.expires_after(context_.services.limits.http_timeout);
+    http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec == http::error::body_limit)
+      return reply(error_response(413, "body_too_large",
+                                  "request body over the limit of " + std::to_string(context_.services.limits.max_body) + " bytes",
+                                  "body"),
+                   11, false);
+    if (ec == http::error::header_limit)
+      return reply(error_response(431, "headers_too_large", "request headers over " + std::to_string(kHeaderLimit) + " bytes"),
+                   11, false);
+    if (ec && ec.category() == http::make_error_code(http::error::bad_method).category() && ec != http::error::end_of_stream &&
+        ec != http::error::partial_message)
+      return reply(error_response(400, "bad_request", "malformed HTTP request: " + ec.message()), 11, false);
+    if (ec) return close();
+
+    http::request<http::string_body> req = parser_->release();
+    HttpRequest request;
+    request.method = std::string(req.method_string());
+    request.authorization = header(req, http::field::authorization);
+    request.content_type = header(req, http::field::content_type);
+    request.if_none_match = header(req, http::field::if_none_match);
+    request.client = client_;
+    request.client_key = client_.substr(0, client_.rfind(':'));
+    const unsigned version = req.version();
+    const bool keep_alive = req.keep_alive();
+    if (!parse_target(req.target(), request.path, request.query))
+      return reply(error_response(400, "bad_target", "the request target must be a path ('/…') with valid %-escapes", "target"),
+                   version, false);
+
+    if (websocket::is_upgrade(req)) {
+      if (request.path != "/ws") return reply(error_response(404, "not_found", "WebSocket endpoint is /ws", "path"), version, false);
+      if (auto refusal = context_.services.stream.check_upgrade(request)) return reply(std::move(*refusal), version, false);
+      context_.registry.remove(this);
+      return start_ws_session(std::move(stream_), std::move(req), std::move(request), context_);
+    }
+    request.body = std::move(req.body());
+    context_.services.http.handle(std::move(request), [self = shared_from_this(), version, keep_alive](HttpResponse response) {
+      asio::post(self->stream_.get_executor(), [self, version, keep_alive, r = std::move(response)]() mutable {
+        self->reply(std::move(r), version, keep_alive);
+      });
+    });
+  }
+
+  void reply(HttpResponse r, unsigned version, bool keep_alive) {
+    context_.services.metrics.count_response(r.status);
+    auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(r.status), version);
+    res->set(http::field::server, "psplab");
+    if (r.status != 304) res->set(http::field::content_type, r.content_type);
+    for (const auto& [name, value] : r.headers) res->set(name, value);
+    res->keep_alive(keep_alive);
+    if (r.head_only) {
+      res->content_length(r.body.size());
+    } else {
+      res->body() = std::move(r.body);
+      res->prepare_payload();
+    }
+    stream_.expires_after(context_.services.limits.http_timeout);
+    http::async_write(stream_, *res, [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
+      if (ec || !keep_alive) return self->close();
+      self->do_read();
+    });
+  }
+
+  void close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  TransportContext& context_;
+  std::string client_;
+};
+
+/// Answers a connection over the client limit with 503 and closes it.
+void refuse_connection(tcp::socket socket, TransportContext& context) {
+  context.services.metrics.clients_refused.fetch_add(1);
+  context.services.metrics.count_response(503);
+  context.services.log("refused " + endpoint_text(socket) + ": client limit " + std::to_string(context.services.limits.max_clients) +
+                       " reached");
+  const std::string body = error_body("too_many_clients", "the server is at its client limit", "");
+  auto text = std::make_shared<std::string>("HTTP/1.1 503 Service Unavailable\r\nServer: psplab\r\nContent-Type: application/json\r\n"
+                                            "Connection: close\r\nContent-Length: " +
+                                            std::to_string(body.size()) + "\r\n\r\n" + body);
+  auto s = std::make_shared<tcp::socket>(std::move(socket));
+  asio::async_write(*s, asio::buffer(*text), [s, text](beast::error_code, std::size_t) {
+    beast::error_code ec;
+    s->shutdown(tcp::socket::shutdown_both, ec);
+  });
+}
+
+}  // namespace
+
+bool ConnectionRegistry::add(const std::shared_ptr<Connection>& c) {
+  const std::lock_guard lock(mutex_);
+  if (stopping_) return false;
+  open_[c.get()] = c;
+  return true;
+}
+
+void ConnectionRegistry::remove(const Connection* c) {
+  const std::lock_guard lock(mutex_);
+  open_.erase(c);
+}
+
+std::size_t ConnectionRegistry::size() const {
+  const std::lock_guard lock(mutex_);
+  return open_.size();
+}
+
+void ConnectionRegistry::shutdown_all() {
+  std::vector<std::shared_ptr<Connection>> open;
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;
+    for (const auto& [key, weak] : open_)
+      if (auto c = weak.lock()) open.push_back(std::move(c));
+  }
+  for (const auto& c : open) c->shutdown();
+}
+
+struct HttpServer::Impl {
+  Impl(ServerServices services) : context{std::move(services), {}} {}
+
+  void accept() {
+    acceptor.async_accept(asio::make_strand(ioc), [this](beast::error_code ec, tcp::socket socket) {
+      if (ec) return;  // closed by stop()
+      if (context.registry.size() >= context.services.limits.max_clients) refuse_connection(std::move(socket), context);
+      else std::make_shared<HttpSession>(std::move(socket), context)->start();
+      accept();
+    });
+  }
+
+  void tick() {
+    tick_timer.expires_after(context.services.stream.tick());
+    tick_timer.async_wait([this](beast::error_code ec) {
+      if (!ec && !stopping) tick();
+    });
+  }
+
+  void begin_stop() {
+    asio::post(ioc, [this] {
+      if (stopping.exchange(true)) return;
+      beast::error_code ec;
+      acceptor.close(ec);
+      signals.cancel(ec);
+      tick_timer.cancel();
+      context.registry.shutdown_all();
+      grace_timer.expires_after(kStopGrace);
+      grace_timer.async_wait([this](beast::error_code e) {
+        if (!e) ioc.stop();
+      });
+      watch_drain();
+    });
+  }
+
+  /// Stops the loop as soon as every connection is gone (before the grace period ends).
+  void watch_drain() {
+    if (context.registry.size() == 0) return ioc.stop();
+    drain_timer.expires_after(std::chrono::milliseconds(20));
+    drain_timer.async_wait([this](beast::error_code ec) {
+      if (!ec) watch_drain();
+    });
+  }
+
+  TransportContext context;  // first: outlives the sessions the io_context still holds when it is destroyed
+  asio::io_context ioc;
+  tcp::acceptor acceptor{ioc};
+  asio::steady_timer tick_timer{ioc};
+  asio::steady_timer grace_timer{ioc};
+  asio::steady_timer drain_timer{ioc};
+  asio::signal_set signals{ioc, SIGINT, SIGTERM};
+  std::atomic<bool> stopping{false};
+};
+
+HttpServer::HttpServer(const std::string& host, unsigned short port, ServerServices services)
+    : impl_(std::make_unique<Impl>(std::move(services))) {
+  beast::error_code ec;
+  const asio::ip::address address = asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec);
+  if (ec) throw std::runtime_error("--host: '" + host + "' is not an IP address");
+  const tcp::endpoint endpoint(address, port);
+  tcp::acceptor& a = impl_->acceptor;
+  a.open(endpoint.protocol(), ec);
+  if (!ec) a.set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) a.bind(endpoint, ec);
+  if (!ec) a.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) throw std::runtime_error("cannot listen on " + host + ":" + std::to_string(port) + ": " + ec.message());
+}
+
+HttpServer::~HttpServer() = default;
+
+unsigned short HttpServer::port() const { return impl_->acceptor.local_endpoint().port(); }
+
+void HttpServer::run(int threads, const std::function<void(int)>& on_signal) {
+  impl_->signals.async_wait([this, on_signal](beast::error_code ec, int signal) {
+    if (ec) return;
+    if (on_signal) on_signal(signal);
+    impl_->begin_stop();
+  });
+  impl_->accept();
+  impl_->tick();
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back([this] { impl_->ioc.run(); });
+  impl_->ioc.run();
+  for (std::thread& t : pool) t.join();
+}
+
+void HttpServer::stop() { impl_->begin_stop(); }
+
+}  // namespace psplab::net

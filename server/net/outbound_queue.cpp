@@ -1,0 +1,47 @@
+#include "server/net/outbound_queue.hpp"
+
+#include <algorithm>
+
+namespace psplab::net {
+
+OutboundQueue::PushResult OutboundQueue::push(OutboundMessage message) {
+  PushResult r;
+  if (queue_.empty()) {
+    queue_.push_back(std::move(message));
+    r.start_write = true;
+    return r;
+  }
+  if (message.kind == OutboundMessage::Kind::state) {
+    if (max_states_ == 0) {
+      r.dropped = 1;
+      return r;
+    }
+    while (waiting_states_ >= max_states_) {  // drop the oldest waiting state frame (never front())
+      const auto oldest = std::find_if(queue_.begin() + 1, queue_.end(),
+                                       [](const OutboundMessage& m) { return m.kind == OutboundMessage::Kind::state; });
+      queue_.erase(oldest);
+      --waiting_states_;
+      ++r.dropped;
+    }
+    ++waiting_states_;
+  } else {
+    if (backlog_ >= max_backlog_) {
+      r.overflow = true;
+      return r;
+    }
+    ++backlog_;
+  }
+  queue_.push_back(std::move(message));
+  return r;
+}
+
+bool OutboundQueue::pop() {
+  queue_.pop_front();
+  if (!queue_.empty()) {  // the new front() is in flight: it no longer counts as waiting
+    if (queue_.front().kind == OutboundMessage::Kind::state) --waiting_states_;
+    else --backlog_;
+  }
+  return !queue_.empty();
+}
+
+}  // namespace psplab::net
