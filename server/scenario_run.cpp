@@ -5,6 +5,7 @@
 
 #include "server/json_input.hpp"
 #include "server/rules_json.hpp"
+#include "server/samples_csv.hpp"
 
 namespace psplab {
 namespace {
@@ -36,25 +37,6 @@ Simulation cold_start_learning(const Scenario& s) {
   const auto steps = static_cast<long>(std::llround(s.warm_start.learn_for / s.simulation.control_period));
   for (long k = 0; k < steps && sim.step();) ++k;
   return sim;
-}
-
-void write_csv_header(std::ostream& out) {
-  out << "step,time_s,tool_des_x_m,tool_des_y_m,tool_des_z_m,tool_x_m,tool_y_m,tool_z_m,tool_error_m";
-  for (const char* col : {"theta_ref", "theta", "e", "tau", "u_fnn", "u_smc", "s", "rules", "saturated", "at_stop"})
-    for (int j = 1; j <= 3; ++j) out << ',' << col << '_' << j;
-  out << ",disturbances,loop_time_s,compute_time_s\n";
-}
-
-void write_csv_row(std::ostream& out, const Sample& s) {
-  out << s.step << ',' << s.time;
-  for (const Vec3* v : {&s.tool_desired, &s.tool_actual}) out << ',' << v->x() << ',' << v->y() << ',' << v->z();
-  out << ',' << s.tool_error;
-  for (const Vec3* v : {&s.angle_desired, &s.angle_actual, &s.angle_error, &s.torque, &s.u_fnn, &s.u_smc, &s.surface})
-    out << ',' << v->x() << ',' << v->y() << ',' << v->z();
-  for (int r : s.rules) out << ',' << r;
-  for (bool b : s.saturated) out << ',' << int(b);
-  for (bool b : s.at_stop) out << ',' << int(b);
-  out << ',' << s.disturbances << ',' << s.loop_time << ',' << s.compute_time << '\n';
 }
 
 /// "state left the workspace: arm slide out of range", or the fault alone.
@@ -93,8 +75,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     if (error) throw InputError("--out", "cannot create '" + out_dir->string() + "': " + error.message());
     csv.open(*out_dir / "samples.csv");
     if (!csv) throw InputError("--out", "cannot write '" + (*out_dir / "samples.csv").string() + "'");
-    csv.precision(10);
-    write_csv_header(csv);
+    write_samples_csv_header(csv);
   }
 
   std::vector<WindowStats> windows;
@@ -117,7 +98,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   for (; done < total_steps; ++done) {
     if (!sim.step()) break;
     const Sample& x = sim.last_sample();
-    if (csv.is_open() && done % s.decimation == 0) write_csv_row(csv, x);
+    if (csv.is_open() && done % s.decimation == 0) write_samples_csv_row(csv, x);
     max_tool = std::max(max_tool, x.tool_error);
     for (WindowStats& w : windows) {
       if (x.time < w.window->from || x.time > w.window->to) continue;
