@@ -5,7 +5,11 @@ find_package(Boost 1.81 REQUIRED)
 file(GLOB PSPLAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB PSPLAB_NET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/*.cpp)
 list(REMOVE_ITEM PSPLAB_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(psplab_app STATIC ${PSPLAB_APP_SOURCES} ${PSPLAB_NET_SOURCES})
+# The OpenAPI document (net/openapi.json) compiled in as a string; editing the JSON re-runs CMake.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/net/openapi.json PSPLAB_OPENAPI_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/openapi.json)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/net/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
+add_library(psplab_app STATIC ${PSPLAB_APP_SOURCES} ${PSPLAB_NET_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp)
 target_include_directories(psplab_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(psplab_app PUBLIC psplab_engine nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                       PRIVATE psplab_warnings)

@@ -6,6 +6,7 @@
 
 #include "engine/dynamics.hpp"
 #include "server/cli_options.hpp"
+#include "server/cli_serve.hpp"
 #include "server/json_input.hpp"
 #include "server/params_json.hpp"
 #include "server/robot_json.hpp"
@@ -156,7 +157,7 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
 
 int cmd_params(std::span<const std::string> args, std::ostream& out) {
   const CliOptions opts(args, {});
-  out << parameter_schema_json().dump(2) << "\n";
+  out << params_schema_json().dump(2) << "\n";
   return 0;
 }
 
@@ -164,7 +165,7 @@ int cmd_params(std::span<const std::string> args, std::ostream& out) {
 
 int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    (args.empty() ? err : out) << kUsage;
+    (args.empty() ? err : out) << kUsage << kServeUsage;
     return args.empty() ? kExitInput : 0;
   }
   const std::string& command = args[0];
@@ -175,7 +176,8 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     if (command == "dynamics") return cmd_dynamics(rest, out);
     if (command == "run") return cmd_run(rest, out);
     if (command == "params") return cmd_params(rest, out);
-    err << "psplab: unknown command '" << command << "'\n" << kUsage;
+    if (command == "serve") return cmd_serve(rest, out, err);
+    err << "psplab: unknown command '" << command << "'\n" << kUsage << kServeUsage;
     return kExitInput;
   } catch (const InputError& e) {
     err << "psplab " << command << ": " << e.what() << "\n";

@@ -1,11 +1,9 @@
 #include "server/params_json.hpp"
 
-#include "engine/controller.hpp"
 #include "engine/trajectory.hpp"
 #include "server/robot_json.hpp"
 
 namespace psplab {
-namespace {
 
 using nlohmann::json;
 
@@ -21,9 +19,7 @@ json param_spec_json(const ParamSpec& spec) {
           {"meaning", spec.meaning}};
 }
 
-}  // namespace
-
-json parameter_schema_json() {
+json params_schema_json() {
   json controllers = json::object();
   for (std::string_view kind : controller_kinds()) {
     json specs = json::array();

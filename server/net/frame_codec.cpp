@@ -29,7 +29,7 @@ std::string encode_binary(std::uint64_t seq, std::span<const RobotRows> robots) 
   for (const RobotRows& r : robots) {
     append_raw(out, r.robot);
     append_raw(out, static_cast<std::uint32_t>(r.samples.size()));
-    for (const Sample& s : r.samples) {
+    for (const live::StampedSample& s : r.samples) {
       const auto row = sample_row(s);
       out.append(reinterpret_cast<const char*>(row.data()), row.size() * sizeof(double));
     }
@@ -41,7 +41,7 @@ std::string encode_json(std::uint64_t seq, std::span<const RobotRows> robots) {
   nlohmann::json list = nlohmann::json::array();
   for (const RobotRows& r : robots) {
     nlohmann::json rows = nlohmann::json::array();
-    for (const Sample& s : r.samples) rows.push_back(sample_row(s));
+    for (const live::StampedSample& s : r.samples) rows.push_back(sample_row(s));
     list.push_back({{"robot", r.robot}, {"rows", std::move(rows)}});
   }
   return nlohmann::json{{"type", "state"}, {"seq", seq}, {"robots", std::move(list)}}.dump();
@@ -49,7 +49,8 @@ std::string encode_json(std::uint64_t seq, std::span<const RobotRows> robots) {
 
 }  // namespace
 
-std::array<double, kRowSize> sample_row(const Sample& s) {
+std::array<double, kRowSize> sample_row(const live::StampedSample& stamped) {
+  const Sample& s = stamped.sample;
   std::array<double, kRowSize> row{};
   std::size_t i = 0;
   const auto put = [&](double v) { row[i++] = v; };
@@ -68,6 +69,7 @@ std::array<double, kRowSize> sample_row(const Sample& s) {
   put(s.disturbances);
   put(s.loop_time);
   put(s.compute_time);
+  put(static_cast<double>(stamped.wall_ns));
   return row;
 }
 

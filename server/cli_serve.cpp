@@ -1,0 +1,159 @@
+#include "server/cli_serve.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+
+#include "server/cli_options.hpp"
+#include "server/json_input.hpp"
+#include "server/live/live_session.hpp"
+#include "server/net/api_routes.hpp"
+#include "server/net/http_server.hpp"
+#include "server/net/site.hpp"
+#include "server/net/stream_hub.hpp"
+
+namespace psplab {
+namespace {
+
+using nlohmann::json;
+
+const char* const kDefaultHost = "127.0.0.1";
+constexpr int kDefaultPort = 8080;
+
+/// The session `psplab serve` starts without --scenario: the paper's circle, DGFNC from rest,
+/// the trajectory's default ramp-in.
+json default_scenario() {
+  return {{"name", "serve-default"},
+          {"duration", 3600},
+          {"trajectory", {{"kind", "circle"}, {"centre", {0, 0, 0.40}}, {"radius", 0.03}, {"period", 4.0}}},
+          {"controller", {{"kind", "dgfnc"}}}};
+}
+
+/// Flags take no value; CliOptions handles the `--name value` rest.
+bool take_flag(std::vector<std::string>& args, const std::string& flag) {
+  const auto it = std::find(args.begin(), args.end(), flag);
+  if (it == args.end()) return false;
+  args.erase(it);
+  return true;
+}
+
+double number_option(const CliOptions& opts, const std::string& name, double fallback, double lo, double hi) {
+  const auto v = opts.get(name);
+  if (!v) return fallback;
+  const json parsed = json::parse(*v, nullptr, false);
+  return read_number(parsed, "--" + name, lo, hi);
+}
+
+/// One line on stderr per start, stop, client, change and refusal, from any thread.
+class ServerLog {
+ public:
+  explicit ServerLog(std::ostream& err) : err_(err) {}
+  void operator()(const std::string& line) {
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t t = std::chrono::system_clock::to_time_t(now);
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+    std::tm tm{};
+    localtime_r(&t, &tm);
+    const std::lock_guard lock(mutex_);
+    err_ << std::put_time(&tm, "%H:%M:%S") << '.' << std::setw(3) << std::setfill('0') << ms << std::setfill(' ')
+         << " psplab serve: " << line << std::endl;
+  }
+
+ private:
+  std::ostream& err_;
+  std::mutex mutex_;
+};
+
+/// Events worth a log line (the frequent controller events are left to the stream).
+bool logged(live::EventKind kind) {
+  return kind != live::EventKind::rule_added && kind != live::EventKind::rule_pruned && kind != live::EventKind::hard_stop;
+}
+
+}  // namespace
+
+const char* const kServeUsage =
+    "  serve [--host 127.0.0.1] [--port 8080] [--token T | --open-writes] [--scenario FILE] [--web DIR]\n"
+    "        [--loop-timing measured|modelled] [--paused] [--speed F] [--rate-limit N] [--max-clients N]\n"
+    "        [--max-body BYTES] [--threads N]\n"
+    "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
+    "                                           --port 0 picks a free port; prints the URL on stdout\n";
+
+int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> args(argv.begin(), argv.end());
+  const bool open_writes = take_flag(args, "--open-writes");
+  const bool paused = take_flag(args, "--paused");
+  const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "loop-timing", "speed", "rate-limit", "max-clients",
+                               "max-body", "threads"});
+  if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
+  const std::string host = opts.get("host").value_or(kDefaultHost);
+  const auto port = static_cast<unsigned short>(number_option(opts, "port", kDefaultPort, 0, 65535));
+  const std::optional<std::string> token = opts.get("token");
+  if (token && open_writes) throw InputError("--open-writes", "cannot be combined with --token");
+  if (token && (token->size() < 8 || token->find_first_of(" \t\r\n") != std::string::npos))
+    throw InputError("--token", "must be at least 8 characters without spaces");
+
+  ServerLog log(err);
+  auto log_line = [&log](const std::string& line) { log(line); };
+  live::LiveConfig config;
+  if (const auto file = opts.get("scenario")) {
+    std::ifstream in(*file);
+    if (!in) throw InputError("--scenario", "cannot open '" + *file + "'");
+    config.scenario = json::parse(in, nullptr, false);
+    if (config.scenario.is_discarded()) throw InputError("--scenario", "'" + *file + "' is not valid JSON");
+    config.base_dir = std::filesystem::path(*file).parent_path();
+  } else {
+    config.scenario = default_scenario();
+  }
+  config.loop_timing = read_enum<LoopTiming>(json(opts.get("loop-timing").value_or("measured")), "--loop-timing",
+                                             {{"measured", LoopTiming::measured}, {"modelled", LoopTiming::modelled}});
+  if (const auto speed = opts.get("speed"); speed && *speed == "max") config.speed = live::kUnlimitedSpeed;
+  else config.speed = number_option(opts, "speed", 1.0, live::kMinSpeed, live::kMaxSpeed);
+  config.start_paused = paused;
+  config.log = log_line;
+
+  net::ServerLimits limits;
+  limits.max_clients = static_cast<std::size_t>(number_option(opts, "max-clients", static_cast<double>(limits.max_clients), 1, 10000));
+  limits.max_body = static_cast<std::size_t>(number_option(opts, "max-body", static_cast<double>(limits.max_body), 64, 64 << 20));
+  const double rate = number_option(opts, "rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
+  const int threads = static_cast<int>(number_option(opts, "threads", 1, 1, 16));
+
+  const net::AccessPolicy access(token, open_writes, net::is_loopback_host(host));
+  live::LiveSession session(config);
+  net::NetMetrics metrics;
+  net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
+  net::ApiRoutes api({session, access, limiter, metrics, std::chrono::steady_clock::now()});
+  const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
+                                                    : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
+  net::Site site(api, net::StaticFiles(web), log_line);
+  net::StreamHub hub(session, access, site, metrics, log_line);
+  session.set_event_handler([&hub, &log](const live::Event& e) {
+    hub.publish(e);
+    if (logged(e.kind)) log("event " + std::to_string(e.seq) + " at step " + std::to_string(e.step) + ": " + e.description);
+  });
+
+  std::unique_ptr<net::HttpServer> server;
+  try {
+    server = std::make_unique<net::HttpServer>(host, port, net::ServerServices{site, hub, metrics, limits, log_line});
+  } catch (const std::runtime_error& e) {
+    throw InputError("--host/--port", e.what());
+  }
+  session.start();
+  std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" + std::to_string(server->port()) + "/";
+  if (access.token() && access.generated()) url += "?token=" + *access.token();
+  out << url << std::endl;
+  std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
+  log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes + ", web " +
+      web.string() + ", loop timing " + opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : ""));
+  if (open_writes && !net::is_loopback_host(host)) log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
+
+  server->run(threads, [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });
+  session.stop();
+  log("stopped after " + std::to_string(session.state().step) + " steps");
+  return 0;
+}
+
+}  // namespace psplab

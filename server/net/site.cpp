@@ -1,0 +1,87 @@
+#include "server/net/site.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "server/net/api_error.hpp"
+
+namespace psplab::net {
+
+void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
+  auto logged = [this, done = std::move(done), what = request.method + " " + request.path, client = request.client](HttpResponse r) {
+    if (r.status >= 400) {
+      const auto body = nlohmann::json::parse(r.body, nullptr, false);
+      const std::string message = body.is_object() && body.contains("error") ? body["error"].value("message", "") : "";
+      log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + message);
+    }
+    done(std::move(r));
+  };
+  const std::string_view path = request.path;
+  if (path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/")) return api_.handle(request, std::move(logged));
+  if (path == "/ws") return logged(error_response(426, "upgrade_required", "/ws is a WebSocket endpoint", "path"));
+  logged(serve_file(request));
+}
+
+HttpResponse Site::serve_file(const HttpRequest& request) const {
+  if (request.method != "GET" && request.method != "HEAD") {
+    HttpResponse r = error_response(405, "method_not_allowed", request.method + " is not allowed on static files", "method");
+    r.headers.emplace_back("Allow", "GET, HEAD");
+    return r;
+  }
+  if (auto file = files_.serve(request)) return std::move(*file);
+  if (request.path == "/" || request.path == "/index.html") {
+    HttpResponse r;
+    r.content_type = "text/html; charset=utf-8";
+    r.headers.emplace_back("Cache-Control", "no-cache");
+    r.body = fallback_index_page();
+    r.head_only = request.method == "HEAD";
+    return r;
+  }
+  return error_response(404, "not_found", "no such file: " + request.path, "path");
+}
+
+std::string_view fallback_index_page() {
+  return R"html(<!doctype html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>psplab</title>
+<style>body{font:15px/1.5 system-ui,sans-serif;max-width:46em;margin:2em auto;padding:0 1em}pre{background:#f4f4f4;padding:1em}</style>
+</head>
+<body>
+<h1>psplab</h1>
+<p>A live simulation of a 3-PSP parallel robot under the DGFNC controller. The dashboard is not
+installed in this server's web folder yet; the API is:</p>
+<ul>
+<li><a href="/api/v1/openapi.json">/api/v1/openapi.json</a> — the REST API (OpenAPI 3.1)</li>
+<li><a href="/api/v1/state">/api/v1/state</a>, <a href="/api/v1/config">/api/v1/config</a>,
+<a href="/api/v1/metrics">/api/v1/metrics</a>, <a href="/api/v1/schema">/api/v1/schema</a></li>
+<li><code>ws://…/ws</code> — the WebSocket stream (docs/protocol.md)</li>
+</ul>
+<h2>Live state</h2>
+<pre id="state">connecting…</pre>
+<script>
+const out = document.getElementById("state");
+async function poll() {
+  try {
+    const s = await (await fetch("/api/v1/state")).json();
+    const lines = [`step ${s.step}   t = ${s.time.toFixed(3)} s   ${s.paused ? "paused" : "running"}   speed ${s.speed}`];
+    for (const r of s.robots) {
+      const x = r.sample;
+      if (!x) continue;
+      const mm = (v) => v.map((c) => (c * 1e3).toFixed(3)).join(", ");
+      lines.push(`robot ${r.robot}: tool [${mm(x.tool_actual)}] mm   error ${(x.tool_error * 1e3).toFixed(4)} mm   rules ${x.rules.join("/")}${r.faulted ? "   FAULT" : ""}`);
+    }
+    out.textContent = lines.join("\n");
+  } catch (e) {
+    out.textContent = "no answer from the server: " + e;
+  }
+  setTimeout(poll, 250);
+}
+poll();
+</script>
+</body>
+</html>
+)html";
+}
+
+}  // namespace psplab::net

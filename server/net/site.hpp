@@ -1,0 +1,29 @@
+#pragma once
+// The HTTP side of the server as one handler: /api/v1/… to the REST routes, everything else to
+// the static files of --web (GET/HEAD only), with a built-in page at / while the folder has no
+// index.html. Logs every refusal (status ≥ 400) with who asked.
+#include <functional>
+#include <string>
+
+#include "server/net/api_routes.hpp"
+#include "server/net/static_files.hpp"
+
+namespace psplab::net {
+
+class Site final : public HttpHandler {
+ public:
+  Site(ApiRoutes& api, StaticFiles files, std::function<void(const std::string&)> log)
+      : api_(api), files_(std::move(files)), log_(std::move(log)) {}
+  void handle(HttpRequest request, std::function<void(HttpResponse)> done) override;
+
+ private:
+  HttpResponse serve_file(const HttpRequest& request) const;
+  ApiRoutes& api_;
+  StaticFiles files_;
+  std::function<void(const std::string&)> log_;
+};
+
+/// The page / shows while the web folder has no index.html: links and the live state.
+std::string_view fallback_index_page();
+
+}  // namespace psplab::net
