@@ -36,6 +36,9 @@ struct Disturbance {
   Vec3 force = Vec3::Zero(); ///< force [N] (platform_wrench, tool_force) or motor torques [N·m] (motor_torque).
   Vec3 moment = Vec3::Zero();///< moment [N·m] on the platform (platform_wrench only).
   double frequency = 1.0;    ///< [Hz], sine only.
+  /// Given by the Simulation when it is added: 1, 2, … in order of addition since the start or
+  /// the last reset (so a replay of the same changes gives the same ids). 0 = not added yet.
+  std::uint64_t id = 0;
 
   /// Profile factor at time t: 0 outside [start, start + duration).
   double factor(double t) const;

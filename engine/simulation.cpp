@@ -57,6 +57,17 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Simulation
   place_at_trajectory_start();
 }
 
+Simulation::Simulation(const Simulation& other)
+    : model_(other.model_), config_(other.config_), trajectory_(other.trajectory_),
+      trajectory_origin_(other.trajectory_origin_), references_(other.references_), state_(other.state_),
+      pose_(other.pose_), nominal_(other.nominal_), conditions_(other.conditions_),
+      disturbances_(other.disturbances_), next_disturbance_id_(other.next_disturbance_id_), noise_(other.noise_),
+      timeline_(other.timeline_), change_log_(other.change_log_), events_(other.events_), command_(other.command_),
+      sample_(other.sample_), fault_(other.fault_), fault_limit_(other.fault_limit_), steps_(other.steps_),
+      last_compute_time_(other.last_compute_time_) {
+  for (int j = 0; j < 3; ++j) controllers_[j] = other.controllers_[j]->clone();
+}
+
 void Simulation::place_at_trajectory_start() {
   const Vec3 start = trajectory_->sample(0.0).position;
   const ToolIkResult ik = tool_inverse_kinematics(*model_, start, Vec3::Constant(model_->params().home));
@@ -71,6 +82,7 @@ void Simulation::reset() {
   for (auto& c : controllers_) c->reset();
   conditions_ = nominal_;
   disturbances_.clear();
+  next_disturbance_id_ = 1;
   noise_.reseed(config_.noise_seed);
   command_.setZero();
   fault_.reset();
@@ -100,6 +112,11 @@ void Simulation::validate(const Change& change) const {
                    require(d.force.allFinite() && d.moment.allFinite(), "disturbance.force", "must be finite");
                    require(d.profile != DisturbanceProfile::sine || in_range(d.frequency, 1e-3, 500.0),
                            "disturbance.frequency", "must be in [0.001, 500] Hz");
+                 },
+                 [&](const RemoveDisturbance& c) {
+                   const bool known = std::any_of(disturbances_.begin(), disturbances_.end(),
+                                                  [&](const Disturbance& d) { return d.id == c.id; });
+                   require(known, "id", "no disturbance with id " + std::to_string(c.id));
                  },
                  [&](const ClearDisturbances&) {},
                  [&](const SetPayload& c) { require(in_range(c.mass, 0.0, 20.0), "payload", "must be in [0, 20] kg"); },
@@ -146,9 +163,14 @@ std::string Simulation::describe_and_apply(const Change& change) {
                  [&](const AddDisturbance& c) {
                    Disturbance d = c.disturbance;
                    d.start = std::max(d.start, state_.time);
+                   d.id = next_disturbance_id_++;
                    disturbances_.push_back(d);
                    os << "disturbance " << to_string(d.channel) << " " << to_string(d.profile) << " "
                       << vec_text(d.force) << " for " << d.duration << " s";
+                 },
+                 [&](const RemoveDisturbance& c) {
+                   std::erase_if(disturbances_, [&](const Disturbance& d) { return d.id == c.id; });
+                   os << "disturbance " << c.id << " removed";
                  },
                  [&](const ClearDisturbances&) {
                    disturbances_.clear();

@@ -50,13 +50,14 @@ struct SetController { std::string kind; };                 ///< fresh controlle
 struct SetControllerParam { std::string name; double value; int joint = -1; };  ///< joint −1: all three
 struct LoadRules { std::array<RuleSet, 3> rules; };          ///< warm start of each joint
 struct AddDisturbance { Disturbance disturbance; };          ///< start < now means: from now
+struct RemoveDisturbance { std::uint64_t id; };              ///< ends the disturbance with this id now
 struct ClearDisturbances {};
 struct SetPayload { double mass; };                          ///< m_t [kg], in [0, 20]
 struct SetFriction { double viscous; double coulomb; };      ///< b_m [N·m·s/rad], τ_c [N·m]
 struct SetFault { Vec3 factor; };                            ///< each in [0, 1]
 struct SetSensorNoise { SensorNoise noise; };
 using Change = std::variant<SetTrajectory, SetController, SetControllerParam, LoadRules, AddDisturbance,
-                            ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
+                            RemoveDisturbance, ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
 
 /// One line of the change log: what was applied, at which step.
 struct ChangeRecord {
@@ -113,6 +114,12 @@ class Simulation {
   /// Throws SimulationError if the trajectory is unreachable or the configuration invalid.
   Simulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config,
              std::shared_ptr<const Trajectory> trajectory, const std::string& controller_kind = "dgfnc");
+  /// An independent copy: same model (shared), state, controllers (cloned), disturbances, timeline
+  /// and log; stepping both gives bit-identical samples.
+  Simulation(const Simulation& other);
+  Simulation& operator=(const Simulation&) = delete;
+  Simulation(Simulation&&) = default;
+  Simulation& operator=(Simulation&&) = default;
 
   /// Applies a change now: it takes effect at the next step and is logged with it. Validates
   /// first and throws SimulationError (or the controller's ParamError) leaving everything as it was.
@@ -171,7 +178,8 @@ class Simulation {
   PlatformPose pose_;
   PlantConditions nominal_;      ///< the model's nominal conditions (flags compare against them)
   PlantConditions conditions_;
-  std::vector<Disturbance> disturbances_;
+  std::vector<Disturbance> disturbances_;   ///< added since the start or reset (ended ones stay)
+  std::uint64_t next_disturbance_id_ = 1;   ///< id of the next AddDisturbance
   GaussianNoise noise_;
   std::vector<std::pair<double, Change>> timeline_;  ///< pending, sorted by time (stable)
   std::vector<ChangeRecord> change_log_;

@@ -11,7 +11,7 @@
 //   rules: [3 rule sets] (rules.json of a run: warm start of each joint)
 //   disturbance: {"channel", "profile", "force" | "torque", "moment", "duration", "frequency"}
 //   remove_disturbance: id (an integer ≥ 1: the n-th disturbance added since the start or reset)
-//   clear_disturbances: true
+//   clear_disturbances: true (or {})
 //   payload: kg in [0, 20]
 //   friction: {"viscous": N·m·s/rad, "coulomb": N·m}
 //   fault: [f1, f2, f3] each in [0, 1]
@@ -41,6 +41,21 @@ struct ActionContext {
   std::string controller_kind;
   double start_time = 0;              ///< start of a disturbance [s] (scenario: the entry's time; live: 0 = now)
 };
+
+/// A trajectory object that the robot can follow throughout; an unreachable one is refused naming
+/// the first time and tool point where it leaves the workspace, and which limit it crosses.
+std::shared_ptr<const Trajectory> parse_reachable_trajectory(const nlohmann::json& j, const std::string& path,
+                                                             const RobotModel& robot);
+
+/// A controller choice {"kind", "params"?: {name: value}}: the kind and its parameters in order.
+struct ControllerChoice {
+  std::string kind;
+  std::vector<std::pair<std::string, double>> params;
+};
+
+/// Parses {"kind", "params"?} (scenario "controller", a ghost's controller), checking every
+/// parameter against the kind's table; throws InputError naming "path.kind" or "path.params.<name>".
+ControllerChoice parse_controller_choice(const nlohmann::json& j, const std::string& path);
 
 /// Every action key, in the order of the file comment.
 std::span<const std::string_view> action_keys();

@@ -7,6 +7,7 @@
 #include "engine/dynamics.hpp"
 #include "server/cli_options.hpp"
 #include "server/json_input.hpp"
+#include "server/params_json.hpp"
 #include "server/robot_json.hpp"
 #include "server/scenario_run.hpp"
 
@@ -153,30 +154,9 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
   return summary["completed"].get<bool>() ? 0 : kExitUnreachable;
 }
 
-json param_spec_json(const ParamSpec& spec) {
-  return {{"name", spec.name},
-          {"unit", spec.unit},
-          {"min", spec.min},
-          {"max", spec.max},
-          {"min_exclusive", spec.min_exclusive},
-          {"max_exclusive", spec.max_exclusive},
-          {"default", spec.default_value},
-          {"integer", spec.integer},
-          {"meaning", spec.meaning}};
-}
-
 int cmd_params(std::span<const std::string> args, std::ostream& out) {
   const CliOptions opts(args, {});
-  json controllers = json::object();
-  for (std::string_view kind : controller_kinds()) {
-    json specs = json::array();
-    for (const ParamSpec& spec : make_controller(kind)->param_specs()) specs.push_back(param_spec_json(spec));
-    controllers[std::string(kind)] = specs;
-  }
-  json trajectories = json::array();
-  for (std::string_view kind : trajectory_kinds()) trajectories.push_back(kind);
-  out << json{{"controllers", controllers}, {"robot", robot_to_json(RobotParams{})}, {"trajectories", trajectories}}.dump(2)
-      << "\n";
+  out << params_schema_json().dump(2) << "\n";
   return 0;
 }
 

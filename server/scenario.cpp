@@ -1,11 +1,11 @@
 #include "server/scenario.hpp"
 
+#include <algorithm>
 #include <fstream>
 
-#include "server/disturbance_json.hpp"
+#include "server/action_json.hpp"
 #include "server/json_input.hpp"
 #include "server/rules_json.hpp"
-#include "server/trajectory_json.hpp"
 #include "server/robot_json.hpp"
 
 namespace psplab {
@@ -37,73 +37,39 @@ SimulationConfig parse_simulation(const json& j, const std::string& path) {
   return c;
 }
 
-/// Validates one controller parameter against the kind's own table (ParamError → InputError).
-void check_controller_param(JointController& probe, const std::string& name, double value, const std::string& path) {
-  try {
-    probe.set_param(name, value);
-  } catch (const ParamError& e) {
-    const std::string what = e.what(), prefix = e.field() + ": ";
-    throw InputError(path, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
-  }
-}
-
-TimedChange parse_timeline_entry(const json& j, const std::string& path, const Scenario& s) {
+/// One entry; `kind` is the controller kind in effect at its time (its params are checked against it).
+TimedChange parse_timeline_entry(const json& j, const std::string& path, const Scenario& s, const std::string& kind) {
   if (!j.is_object()) throw InputError(path, "must be an object {\"time\": s, <action>: …}");
   TimedChange tc;
   tc.time = read_number(required_field(j, "time", path), join_path(path, "time"), 0.0, s.duration);
   if (j.size() != 2) throw InputError(path, "needs \"time\" and exactly one action");
-  for (const auto& [key, v] : j.items()) {
-    if (key == "time") continue;
-    const std::string f = join_path(path, key);
-    tc.action = key;
-    if (key == "disturbance") {
-      tc.change = AddDisturbance{parse_disturbance(v, f, tc.time)};
-      tc.perturbs = true;
-    } else if (key == "clear_disturbances") {
-      tc.change = ClearDisturbances{};
-    } else if (key == "payload") {
-      tc.change = SetPayload{read_number(v, f, 0.0, 20.0)};
-      tc.perturbs = true;
-    } else if (key == "friction") {
-      require_keys(v, f, {"viscous", "coulomb"});
-      tc.change = SetFriction{read_number(required_field(v, "viscous", f), f + ".viscous", 0, 1),
-                              read_number(required_field(v, "coulomb", f), f + ".coulomb", 0, 1)};
-      tc.perturbs = true;
-    } else if (key == "fault") {
-      const Vec3 factor = read_vec3(v, f);
-      for (int i = 0; i < 3; ++i)
-        if (factor[i] < 0 || factor[i] > 1) throw InputError(f, "each factor must be in [0, 1]");
-      tc.change = SetFault{factor};
-      tc.perturbs = true;
-    } else if (key == "noise") {
-      require_keys(v, f, {"angle_std", "rate_std"});
-      SensorNoise n;
-      optional_field(v, "angle_std", f, [&](const json& x, const std::string& p) { n.angle_std = read_number(x, p, 0, 10); });
-      optional_field(v, "rate_std", f, [&](const json& x, const std::string& p) { n.rate_std = read_number(x, p, 0, 1000); });
-      tc.change = SetSensorNoise{n};
-    } else if (key == "trajectory") {
-      tc.change = SetTrajectory{parse_trajectory(v, f)};
-    } else if (key == "controller") {
-      const std::string kind = read_string(v, f);
-      try {
-        make_controller(kind);
-      } catch (const ParamError& e) {
-        throw InputError(f, e.what());
-      }
-      tc.change = SetController{kind};
-    } else if (key == "controller_param") {
-      require_keys(v, f, {"name", "value", "joint"});
-      SetControllerParam c{read_string(required_field(v, "name", f), f + ".name"), read_number(required_field(v, "value", f), f + ".value"), -1};
-      optional_field(v, "joint", f, [&](const json& x, const std::string& p) { c.joint = static_cast<int>(read_number(x, p, -1, 2)); });
-      auto probe = make_controller(s.controller);
-      check_controller_param(*probe, c.name, c.value, f);
-      tc.change = c;
-    } else {
-      throw InputError(f, "unknown action (one of: disturbance, clear_disturbances, payload, friction, fault, noise, "
-                          "trajectory, controller, controller_param)");
-    }
-  }
+  for (const auto& [key, v] : j.items())
+    if (key != "time") tc.action = parse_action(key, v, join_path(path, key), {s.robot.get(), kind, tc.time});
   return tc;
+}
+
+/// The timeline, parsed in the order the simulation applies it (by time, stable) so that each
+/// entry's controller params are checked against the kind in effect then; kept in file order.
+std::vector<TimedChange> parse_timeline(const json& tl, const Scenario& s) {
+  if (!tl.is_array()) throw InputError("timeline", "must be an array");
+  std::vector<std::size_t> order(tl.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    order[i] = i;
+    const std::string path = "timeline[" + std::to_string(i) + "]";
+    if (!tl[i].is_object()) throw InputError(path, "must be an object {\"time\": s, <action>: …}");
+    read_number(required_field(tl[i], "time", path), join_path(path, "time"), 0.0, s.duration);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return tl[a]["time"].get<double>() < tl[b]["time"].get<double>();
+  });
+  std::vector<TimedChange> timeline(tl.size());
+  std::string kind = s.controller;
+  for (std::size_t i : order) {
+    timeline[i] = parse_timeline_entry(tl[i], "timeline[" + std::to_string(i) + "]", s, kind);
+    for (const Change& c : timeline[i].action.changes)
+      if (const auto* set = std::get_if<SetController>(&c)) kind = set->kind;
+  }
+  return timeline;
 }
 
 }  // namespace
@@ -118,32 +84,10 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   s.duration = read_number(required_field(j, "duration", ""), "duration", 1e-3, 3600.0);
   s.robot = std::make_shared<const RobotModel>(j.contains("robot") ? robot_from_json(j["robot"], "robot") : RobotModel{});
   if (j.contains("simulation")) s.simulation = parse_simulation(j["simulation"], "simulation");
-  s.trajectory = parse_trajectory(required_field(j, "trajectory", ""), "trajectory");
-  if (const auto bad = find_unreachable(*s.robot, *s.trajectory)) {
-    std::ostringstream os;
-    os << "leaves the workspace first at t = " << bad->time << " s, tool point [" << bad->point.x() << ", "
-       << bad->point.y() << ", " << bad->point.z() << "] m (" << to_string(bad->reason) << ")";
-    throw InputError("trajectory", os.str());
-  }
-
-  const json& controller = required_field(j, "controller", "");
-  require_keys(controller, "controller", {"kind", "params"});
-  s.controller = read_string(required_field(controller, "kind", "controller"), "controller.kind");
-  std::unique_ptr<JointController> probe;
-  try {
-    probe = make_controller(s.controller);
-  } catch (const ParamError& e) {
-    throw InputError("controller.kind", e.what());
-  }
-  if (const auto params = controller.find("params"); params != controller.end()) {
-    if (!params->is_object()) throw InputError("controller.params", "must be an object {name: value}");
-    for (const auto& [name, v] : params->items()) {
-      const std::string f = "controller.params." + name;
-      const double value = read_number(v, f);
-      check_controller_param(*probe, name, value, f);
-      s.controller_params.emplace_back(name, value);
-    }
-  }
+  s.trajectory = parse_reachable_trajectory(required_field(j, "trajectory", ""), "trajectory", *s.robot);
+  ControllerChoice controller = parse_controller_choice(required_field(j, "controller", ""), "controller");
+  s.controller = std::move(controller.kind);
+  s.controller_params = std::move(controller.params);
 
   if (const auto ws = j.find("warm_start"); ws != j.end()) {
     require_keys(*ws, "warm_start", {"learn_for", "rules_file", "reset_integral"});
@@ -163,11 +107,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
       throw InputError("warm_start", "needs a rule-based controller (dgfnc or sofnn), not " + s.controller);
   }
 
-  if (const auto tl = j.find("timeline"); tl != j.end()) {
-    if (!tl->is_array()) throw InputError("timeline", "must be an array");
-    for (std::size_t i = 0; i < tl->size(); ++i)
-      s.timeline.push_back(parse_timeline_entry((*tl)[i], "timeline[" + std::to_string(i) + "]", s));
-  }
+  if (const auto tl = j.find("timeline"); tl != j.end()) s.timeline = parse_timeline(*tl, s);
 
   s.windows = {{"start", 0.0, std::min(1.0, s.duration)}, {"all", 0.0, s.duration}};
   if (const auto out = j.find("output"); out != j.end()) {

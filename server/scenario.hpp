@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "server/action_json.hpp"
 
 namespace psplab {
 
@@ -22,10 +23,8 @@ struct ReportWindow {
 
 /// One timeline entry: a change applied at the first step with time ≥ `time`.
 struct TimedChange {
-  double time = 0;          ///< [s]
-  Change change;
-  std::string action;       ///< the JSON key it came from ("payload", "disturbance", …)
-  bool perturbs = false;    ///< counts as a disturbance for recovery reporting
+  double time = 0;  ///< [s]
+  Action action;    ///< what to apply (its key, JSON value and engine changes)
 };
 
 /// How the controller starts (paper §V warm start).

@@ -32,7 +32,8 @@ struct Response {
 Simulation cold_start_learning(const Scenario& s) {
   Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
   for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
-  for (const TimedChange& tc : s.timeline) sim.schedule(tc.time, tc.change);
+  for (const TimedChange& tc : s.timeline)
+    for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
   const auto steps = static_cast<long>(std::llround(s.warm_start.learn_for / s.simulation.control_period));
   for (long k = 0; k < steps && sim.step();) ++k;
   return sim;
@@ -80,7 +81,8 @@ Simulation make_simulation(const Scenario& s) {
       for (RuleSet& r : *rules) r.integral = 0.0;
     sim.apply(LoadRules{*rules});
   }
-  for (const TimedChange& tc : s.timeline) sim.schedule(tc.time, tc.change);
+  for (const TimedChange& tc : s.timeline)
+    for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
   return sim;
 }
 
@@ -101,7 +103,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   for (const ReportWindow& w : s.windows) windows.push_back({&w});
   std::vector<Response> responses;
   for (const TimedChange& tc : s.timeline)
-    if (tc.perturbs) responses.push_back({&tc, s.duration});
+    if (tc.action.perturbs) responses.push_back({&tc, s.duration});
   for (std::size_t i = 0; i + 1 < responses.size(); ++i) responses[i].until = responses[i + 1].change->time;
 
   const double period = s.simulation.control_period;
@@ -160,7 +162,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   for (const Response& r : responses) {
     const bool settled = r.last_above < r.until - period;  // below the threshold at the window's end
     response_json.push_back({{"time", r.change->time},
-                             {"action", r.change->action},
+                             {"action", r.change->action.key},
                              {"peak_error_mm", kMm * r.peak},
                              {"peak_time", r.peak_time},
                              {"threshold_mm", kMm * s.recovery_threshold},

@@ -1,6 +1,6 @@
 #pragma once
 // JSON of what a live session exposes for reading: state, samples, configuration, the robot's
-// geometry for drawing, the parameter schema, metrics. Used by the REST routes and the WebSocket
+// geometry for drawing, metrics (the parameter schema is params_schema_json(), server/params_json.hpp). Used by the REST routes and the WebSocket
 // hello/state frames. Units are SI throughout; vectors are [x, y, z] in the base frame {B}.
 #include <nlohmann/json.hpp>
 #include <span>
@@ -24,6 +24,9 @@ nlohmann::json state_json(const SessionState& state);
 
 /// {"kind", "params": [{name: value} ×3 joints]}.
 nlohmann::json controller_json(const ControllerView& controller);
+/// The rules of each joint as they are now: [{"integral", "rules": [{"centre", "width", "weight",
+/// "firing", "significance"}]} ×3] (rules_json's format plus firing Γ of the last update).
+nlohmann::json rules_with_firing_json(const Simulation& sim);
 /// {"version", "trajectory", "robots": [{"robot", "controller", "fault"}], "disturbances": [...],
 ///  "conditions": {"payload", "friction": {"viscous", "coulomb"}, "fault", "noise": {"angle_std", "rate_std"}}}.
 nlohmann::json view_json(const SessionView& view, double now);

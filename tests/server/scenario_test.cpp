@@ -91,9 +91,9 @@ TEST(Scenario, TimelineAndTrajectoriesParse) {
     {"time": 1.5, "trajectory": {"kind": "point", "position": [0, 0, 0.38]}}])");
   const Scenario s = parse_scenario(j, ".");
   ASSERT_EQ(s.timeline.size(), 4u);
-  EXPECT_TRUE(s.timeline[0].perturbs);
-  EXPECT_FALSE(s.timeline[3].perturbs);
-  EXPECT_EQ(std::get<AddDisturbance>(s.timeline[0].change).disturbance.profile, DisturbanceProfile::sine);
+  EXPECT_TRUE(s.timeline[0].action.perturbs);
+  EXPECT_FALSE(s.timeline[3].action.perturbs);
+  EXPECT_EQ(std::get<AddDisturbance>(s.timeline[0].action.changes.at(0)).disturbance.profile, DisturbanceProfile::sine);
 }
 
 }  // namespace

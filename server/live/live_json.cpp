@@ -1,0 +1,182 @@
+#include "server/live/live_json.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "server/json_input.hpp"
+#include "server/robot_json.hpp"
+#include "server/rules_json.hpp"
+
+namespace psplab::live {
+
+using psplab::to_json;  // Vec3 → [x, y, z]; not hidden by live::to_json
+
+namespace {
+
+using nlohmann::json;
+
+constexpr std::array<std::string_view, 19> kSampleFields = {
+    "wall_ns", "time", "tool_desired", "tool_actual", "tool_error", "angle_desired", "angle_actual", "angle_error",
+    "rate_error", "torque", "u_fnn", "u_smc", "surface", "rules", "saturated", "at_stop", "disturbances",
+    "loop_time", "compute_time"};
+
+json speed_json(double speed) { return std::isinf(speed) ? json("max") : json(speed); }
+
+json histogram_json(const TimingHistogram& h) {
+  json bounds = json::array();
+  for (std::int64_t b : kTimingBucketsNs) bounds.push_back(1e-9 * static_cast<double>(b));
+  return {{"bounds_s", bounds}, {"counts", h.counts}, {"count", h.count}, {"sum_s", h.sum_s}, {"max_s", h.max_s}};
+}
+
+}  // namespace
+
+json sample_json(const StampedSample& x) {
+  const Sample& s = x.sample;
+  return {{"robot", x.robot},
+          {"wall_ns", x.wall_ns},
+          {"step", s.step},
+          {"time", s.time},
+          {"tool_desired", to_json(s.tool_desired)},
+          {"tool_actual", to_json(s.tool_actual)},
+          {"tool_error", s.tool_error},
+          {"angle_desired", to_json(s.angle_desired)},
+          {"angle_actual", to_json(s.angle_actual)},
+          {"angle_error", to_json(s.angle_error)},
+          {"rate_error", to_json(s.rate_error)},
+          {"torque", to_json(s.torque)},
+          {"u_fnn", to_json(s.u_fnn)},
+          {"u_smc", to_json(s.u_smc)},
+          {"surface", to_json(s.surface)},
+          {"rules", s.rules},
+          {"saturated", s.saturated},
+          {"at_stop", s.at_stop},
+          {"disturbances", s.disturbances},
+          {"loop_time", s.loop_time},
+          {"compute_time", s.compute_time}};
+}
+
+std::span<const std::string_view> sample_fields() { return kSampleFields; }
+
+json sample_json(const StampedSample& sample, std::span<const std::string> fields) {
+  const json all = sample_json(sample);
+  json out = {{"robot", sample.robot}, {"step", sample.sample.step}};
+  for (const std::string& f : fields)
+    if (const auto it = all.find(f); it != all.end()) out[f] = *it;
+  return out;
+}
+
+json state_json(const SessionState& state) {
+  json robots = json::array();
+  for (const RobotStatus& r : state.robots)
+    robots.push_back({{"robot", r.robot}, {"faulted", r.faulted}, {"sample", r.latest ? sample_json(*r.latest) : json(nullptr)}});
+  return {{"step", state.step},     {"time", state.time},       {"paused", state.paused},
+          {"speed", speed_json(state.speed)}, {"faulted", state.faulted}, {"robots", robots}};
+}
+
+json controller_json(const ControllerView& controller) {
+  json params = json::array();
+  for (const auto& joint : controller.params) {
+    json p = json::object();
+    for (const auto& [name, value] : joint) p[name] = value;
+    params.push_back(p);
+  }
+  return {{"kind", controller.kind}, {"params", params}};
+}
+
+json rules_with_firing_json(const Simulation& sim) {
+  json out = json::array();
+  for (int j = 0; j < 3; ++j) {
+    const JointController& c = sim.controller(j);
+    json rules = json::array();
+    for (const FuzzyRule& r : c.rules())
+      rules.push_back({{"centre", r.centre}, {"width", r.width}, {"weight", r.weight}, {"firing", r.firing}, {"significance", r.significance}});
+    out.push_back({{"integral", c.export_rules().integral}, {"rules", rules}});
+  }
+  return out;
+}
+
+json disturbance_json(const DisturbanceView& d, double now) {
+  return {{"id", d.id},
+          {"value", d.value},
+          {"start", d.start},
+          {"end", std::isinf(d.end) ? json(nullptr) : json(d.end)},
+          {"active", !d.removed && now >= d.start && now < d.end},
+          {"removed", d.removed}};
+}
+
+json view_json(const SessionView& view, double now) {
+  json robots = json::array();
+  for (const RobotView& r : view.robots)
+    robots.push_back({{"robot", r.robot}, {"controller", controller_json(r.controller)}, {"fault", r.fault.empty() ? json(nullptr) : json(r.fault)}});
+  json disturbances = json::array();
+  for (const DisturbanceView& d : view.disturbances) disturbances.push_back(disturbance_json(d, now));
+  const PlantConditions& c = view.conditions;
+  return {{"version", view.version},
+          {"trajectory", view.trajectory},
+          {"robots", robots},
+          {"disturbances", disturbances},
+          {"conditions",
+           {{"payload", c.payload_mass},
+            {"friction", {{"viscous", c.friction.viscous}, {"coulomb", c.friction.coulomb}}},
+            {"fault", to_json(c.fault_factor)},
+            {"noise", {{"angle_std", c.noise.angle_std}, {"rate_std", c.noise.rate_std}}}}}};
+}
+
+json simulation_config_json(const SimulationConfig& c) {
+  return {{"control_period", c.control_period},
+          {"substeps", c.substeps},
+          {"integrator", c.integrator == Integrator::rk4 ? "rk4" : "semi_implicit_euler"},
+          {"loop_timing", c.loop_timing == LoopTiming::modelled ? "modelled" : "measured"},
+          {"noise_seed", c.noise_seed},
+          {"loop_time_base", c.loop_time_base},
+          {"loop_time_per_rule", c.loop_time_per_rule}};
+}
+
+json config_json(const LiveSession& session) {
+  const auto view = session.view();
+  const SessionState state = session.state();
+  json robots = json::array();
+  for (const RobotView& r : view->robots) robots.push_back({{"robot", r.robot}, {"controller", controller_json(r.controller)}});
+  return {{"session", session.id()},
+          {"robot", robot_to_json(session.robot().params())},
+          {"simulation", simulation_config_json(session.simulation_config())},
+          {"trajectory", view->trajectory},
+          {"robots", robots},
+          {"speed", speed_json(state.speed)},
+          {"paused", state.paused}};
+}
+
+json robot_description_json(const RobotModel& model) {
+  const RobotParams& p = model.params();
+  json base = json::array(), arms = json::array(), angles = json::array();
+  for (int i = 0; i < 3; ++i) {
+    base.push_back(to_json(model.base_point(i)));
+    arms.push_back(to_json(model.arm_dir(i)));
+    angles.push_back(p.leg_angle_offset + i * 2.0 * kPi / 3.0);
+  }
+  return {{"base_radius", p.base_radius},
+          {"base_points", base},
+          {"axis", json::array({0.0, 0.0, 1.0})},
+          {"stroke", json::array({p.stroke_min, p.stroke_max})},
+          {"home", p.home},
+          {"arm_length", p.arm_length},
+          {"arm_directions", arms},
+          {"slide_min", p.slide_min},
+          {"tool_offset", p.tool_offset},
+          {"tilt_max", p.tilt_max},
+          {"screw_lead", p.screw_lead},
+          {"leg_angles", angles}};
+}
+
+json metrics_json(const LoopMetrics& m) {
+  return {{"jitter", histogram_json(m.jitter)},
+          {"compute", histogram_json(m.compute)},
+          {"steps", m.steps},
+          {"overruns", m.overruns},
+          {"commands", m.commands},
+          {"refused_busy", m.refused_busy},
+          {"events_lost", m.events_lost},
+          {"realtime_priority", m.realtime_priority}};
+}
+
+}  // namespace psplab::live

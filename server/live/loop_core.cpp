@@ -1,0 +1,491 @@
+#include "server/live/loop_core.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "server/live/live_json.hpp"
+#include "server/live/session_export.hpp"
+#include "server/rules_json.hpp"
+#include "server/scenario_run.hpp"
+
+namespace psplab::live {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::size_t kOverflowCapacity = 4096;
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+
+bool is_controller_change(const Change& c) {
+  return std::holds_alternative<SetController>(c) || std::holds_alternative<SetControllerParam>(c) ||
+         std::holds_alternative<LoadRules>(c);
+}
+
+std::string fault_text(const Simulation& sim) {
+  if (!sim.fault()) return "";
+  std::string text = to_string(*sim.fault());
+  if (sim.fault_limit() != Reach::ok) text += std::string(": ") + to_string(sim.fault_limit());
+  return text;
+}
+
+ControllerView controller_view(const Simulation& sim) {
+  ControllerView v;
+  v.kind = std::string(sim.controller(0).kind());
+  for (int j = 0; j < 3; ++j)
+    for (const ParamSpec& spec : sim.controller(j).param_specs())
+      v.params[j].emplace_back(std::string(spec.name), sim.controller(j).param(spec.name));
+  return v;
+}
+
+/// Refusal of a change the engine or a controller turned down: field "<action>.<field>".
+Reply refused_change(const Action& action, const std::invalid_argument& e) {
+  std::string field = action.key, message = e.what();
+  if (const auto* f = dynamic_cast<const FieldError*>(&e)) {
+    if (!f->field().empty()) field += "." + f->field();
+    message = f->reason();
+  } else if (const auto* p = dynamic_cast<const ParamError*>(&e)) {
+    if (!p->field().empty()) field += "." + p->field();
+  }
+  return refusal(ErrorCode::invalid, field, message);
+}
+
+}  // namespace
+
+// --- Outbox ----------------------------------------------------------------------------------
+
+Outbox::Outbox(std::size_t capacity, LoopCounters& counters) : queue_(capacity), counters_(counters) {
+  overflow_.reserve(kOverflowCapacity);
+}
+
+void Outbox::flush() {
+  while (overflow_head_ < overflow_.size() && queue_.try_push(overflow_[overflow_head_])) ++overflow_head_;
+  if (overflow_head_ == overflow_.size()) {
+    overflow_.clear();  // keeps the capacity
+    overflow_head_ = 0;
+  }
+}
+
+bool Outbox::has_room(std::size_t n) const {
+  return queue_.free_cells() + (overflow_.capacity() - overflow_.size()) >= n;
+}
+
+void Outbox::send(OutItem item, bool is_event) {
+  flush();
+  const bool overflow_full = overflow_.size() == overflow_.capacity();
+  if (is_event) {
+    if (overflow_full && queue_.free_cells() < 2) {  // nowhere to put it: count it, tell later
+      ++lost_;
+      counters_.count_event_lost();
+      return;
+    }
+    if (lost_ > 0) {
+      OutItem lost;
+      lost.kind = EventKind::events_lost;
+      lost.step = item.step;
+      lost.time = item.time;
+      lost.id = lost_;
+      lost_ = 0;
+      send(std::move(lost), true);
+    }
+    item.seq = ++seq_;
+  }
+  if (overflow_.empty() && queue_.try_push(item)) return;
+  overflow_.push_back(std::move(item));  // within the reserved capacity (callers check has_room)
+}
+
+// --- LoopCore --------------------------------------------------------------------------------
+
+struct LoopCore::Robot {
+  RobotId id = kMainRobot;
+  std::optional<Simulation> sim;  ///< empty: a free ghost slot
+  SampleRing* ring = nullptr;
+  std::array<bool, 3> at_stop{};  ///< at a hard stop in the last published sample
+  bool fault_sent = false;
+};
+
+LoopCore::LoopCore(const Scenario& scenario, json trajectory_json, const std::array<SampleRing*, 1 + kMaxGhosts>& rings,
+                   Outbox& outbox, SharedStatus& status, LoopCounters& counters)
+    : model_(scenario.robot), outbox_(outbox), status_(status), counters_(counters), trajectory_json_(std::move(trajectory_json)) {
+  Scenario start = scenario;
+  start.timeline.clear();  // applied as commands, so they are logged, broadcast and exported like any other
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    robots_[k] = std::make_unique<Robot>();
+    robots_[k]->ring = rings[k];
+    robots_[k]->ring->begin_run(-1, 0);
+  }
+  robots_[0]->sim.emplace(make_simulation(start));
+  robots_[0]->ring->begin_run(kMainRobot, 0);
+  std::vector<const TimedChange*> entries;
+  for (const TimedChange& tc : scenario.timeline) entries.push_back(&tc);
+  std::stable_sort(entries.begin(), entries.end(), [](const auto* a, const auto* b) { return a->time < b->time; });
+  for (const TimedChange* tc : entries) {
+    auto p = std::make_unique<PendingCommand>();
+    p->command = ApplyActions{{tc->action}, kMainRobot};
+    timeline_.push_back(std::move(p));
+    timeline_times_.push_back(tc->time);
+  }
+  tracks_.reserve(64);
+}
+
+LoopCore::~LoopCore() = default;
+
+const Simulation& LoopCore::main() const { return *robots_[0]->sim; }
+bool LoopCore::faulted() const { return main().fault().has_value(); }
+std::int64_t LoopCore::steps() const { return main().steps(); }
+
+LoopCore::Robot* LoopCore::find(RobotId id) {
+  for (auto& r : robots_)
+    if (r->sim && r->id == id) return r.get();
+  return nullptr;
+}
+
+const Simulation* LoopCore::robot(RobotId id) const {
+  for (const auto& r : robots_)
+    if (r->sim && r->id == id) return &*r->sim;
+  return nullptr;
+}
+
+bool LoopCore::take_timing_change() { return std::exchange(timing_changed_, false); }
+
+json LoopCore::baseline() const { return export_baseline(main(), trajectory_json_); }
+
+std::shared_ptr<const SessionView> LoopCore::make_view() {
+  auto v = std::make_shared<SessionView>();
+  v->version = ++view_version_;
+  v->trajectory = trajectory_json_;
+  for (const auto& r : robots_)
+    if (r->sim) v->robots.push_back({r->id, controller_view(*r->sim), fault_text(*r->sim)});
+  v->disturbances = disturbances_;
+  v->conditions = main().conditions();
+  return v;
+}
+
+void LoopCore::emit(OutItem item) { outbox_.send(std::move(item), true); }
+
+void LoopCore::reply(std::unique_ptr<PendingCommand> p, std::optional<EventKind> event) {
+  counters_.count_command();
+  OutItem item;
+  item.step = p->reply.step = steps();
+  item.time = p->reply.time = main().time();
+  if (event && p->reply.ok) {
+    item.kind = *event;
+    item.command = std::move(p);
+    outbox_.send(std::move(item), true);
+    item.command = nullptr;
+    return;
+  }
+  item.command = std::move(p);
+  outbox_.send(std::move(item), false);
+}
+
+// --- stepping --------------------------------------------------------------------------------
+
+void LoopCore::publish(Robot& r, std::int64_t wall_ns) {
+  const Sample& s = r.sim->last_sample();
+  r.ring->push(s, wall_ns);
+  for (const SimulationEvent& e : r.sim->last_events()) {
+    if (e.event.kind == ControllerEventKind::saturated) continue;
+    OutItem item;
+    item.kind = e.event.kind == ControllerEventKind::rule_added ? EventKind::rule_added : EventKind::rule_pruned;
+    item.step = s.step;
+    item.time = s.time;
+    item.robot = r.id;
+    item.joint = e.joint;
+    item.rules = s.rules[static_cast<std::size_t>(e.joint)];
+    emit(std::move(item));
+  }
+  for (int j = 0; j < 3; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (s.at_stop[k] && !r.at_stop[k]) {
+      OutItem item;
+      item.kind = EventKind::hard_stop;
+      item.step = s.step;
+      item.time = s.time;
+      item.robot = r.id;
+      item.joint = j;
+      emit(std::move(item));
+    }
+    r.at_stop[k] = s.at_stop[k];
+  }
+}
+
+bool LoopCore::step(std::int64_t wall_ns) {
+  if (faulted()) return false;
+  step_wall_ns_ = wall_ns;
+  for (auto& r : robots_) {
+    if (!r->sim || r->fault_sent) continue;
+    if (r->sim->step()) {
+      publish(*r, wall_ns);
+      continue;
+    }
+    r->fault_sent = true;
+    OutItem item;
+    item.kind = EventKind::fault;
+    item.step = r->sim->steps();
+    item.time = r->sim->time();
+    item.robot = r->id;
+    item.fault = *r->sim->fault();
+    item.limit = r->sim->fault_limit();
+    emit(std::move(item));
+    if (r->id == kMainRobot) status_.faulted.store(true, std::memory_order_release);
+  }
+  // disturbances of the main robot starting or ending at this step's time
+  const Simulation& m = main();
+  const double t = m.last_sample().time;
+  const auto& ds = m.disturbances();
+  for (std::size_t i = 0; i < ds.size() && i < tracks_.size(); ++i) {
+    DisturbanceTrack& track = tracks_[i];
+    const char now = ds[i].active(t) ? 1 : (track.state != 0 ? 2 : 0);
+    if (now == track.state || track.state == 2) continue;
+    OutItem item;
+    item.kind = now == 1 ? EventKind::disturbance_started : EventKind::disturbance_ended;
+    item.step = m.last_sample().step;
+    item.time = t;
+    item.id = track.id;
+    emit(std::move(item));
+    track.state = now;
+  }
+  status_.step.store(m.steps(), std::memory_order_release);
+  counters_.count_step();
+  return !faulted();
+}
+
+void LoopCore::do_steps(std::int64_t n, std::int64_t wall_ns) {
+  for (std::int64_t k = 0; k < n; ++k) {
+    if (!step(wall_ns)) return;
+    wall_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+  }
+}
+
+// --- commands --------------------------------------------------------------------------------
+
+void LoopCore::sync_disturbances(const std::vector<std::uint64_t>& ids_before, const std::vector<Action>& actions) {
+  const Simulation& m = main();
+  std::size_t next_action = 0;
+  for (const Disturbance& d : m.disturbances()) {
+    if (std::find(ids_before.begin(), ids_before.end(), d.id) != ids_before.end()) continue;
+    while (next_action < actions.size() && actions[next_action].key != "disturbance") ++next_action;
+    const json value = next_action < actions.size() ? actions[next_action++].value : json();
+    disturbances_.push_back({d.id, value, d.start, d.start + d.duration, false});
+  }
+  for (DisturbanceView& v : disturbances_) {
+    const bool held = std::any_of(m.disturbances().begin(), m.disturbances().end(), [&](const Disturbance& d) { return d.id == v.id; });
+    if (!v.removed && !held) {
+      v.removed = true;
+      v.end = std::min(v.end, m.time());
+    }
+  }
+  // the per-step start/end tracking, parallel to main().disturbances()
+  std::vector<DisturbanceTrack> next;
+  next.reserve(std::max<std::size_t>(64, m.disturbances().size()));
+  for (const Disturbance& d : m.disturbances()) {
+    DisturbanceTrack t{d.id, 0};
+    for (const DisturbanceTrack& old : tracks_)
+      if (old.id == d.id) t = old;
+    next.push_back(t);
+  }
+  tracks_ = std::move(next);
+}
+
+Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
+  Robot* target = find(a.robot);
+  if (!target) return refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(a.robot));
+  std::vector<std::uint64_t> ids_before;
+  for (const Disturbance& d : main().disturbances()) ids_before.push_back(d.id);
+  for (const Action& action : a.actions)
+    for (const Change& c : action.changes)
+      if (const auto* rm = std::get_if<RemoveDisturbance>(&c); rm && std::find(ids_before.begin(), ids_before.end(), rm->id) == ids_before.end())
+        return refusal(ErrorCode::not_found, action.key, "no disturbance with id " + std::to_string(rm->id) + " since the start or the last reset");
+  // Apply to copies first, so that a refusal on any robot leaves every robot as it was.
+  std::vector<std::pair<Robot*, Simulation>> copies;
+  copies.reserve(robots_.size());
+  for (auto& r : robots_)
+    if (r->sim) copies.emplace_back(r.get(), *r->sim);
+  Simulation* target_copy = nullptr;
+  for (auto& [r, sim] : copies)
+    if (r == target) target_copy = &sim;
+  const std::size_t log_before = target_copy->change_log().size();
+  for (const Action& action : a.actions) {
+    try {
+      for (const Change& c : action.changes) {
+        if (is_controller_change(c)) {
+          target_copy->apply(c);
+          continue;
+        }
+        for (auto& [r, sim] : copies) sim.apply(c);
+      }
+    } catch (const std::invalid_argument& e) {
+      return refused_change(action, e);
+    }
+  }
+  const auto& log = target_copy->change_log();
+  for (std::size_t i = log_before; i < log.size(); ++i) p.what.push_back(log[i].what);
+  for (auto& [r, sim] : copies) r->sim = std::move(sim);
+  for (const Action& action : a.actions)
+    if (action.key == "trajectory") trajectory_json_ = action.value;
+  sync_disturbances(ids_before, a.actions);
+  Reply r;
+  json ids = json::array();
+  for (const Disturbance& d : main().disturbances())
+    if (std::find(ids_before.begin(), ids_before.end(), d.id) == ids_before.end()) ids.push_back(d.id);
+  r.body = {{"disturbance_ids", ids}};
+  p.view = make_view();
+  return r;
+}
+
+SessionState LoopCore::state_now() const {
+  SessionState st;
+  st.step = steps();
+  st.time = main().time();
+  st.paused = paused_;
+  st.speed = speed_;
+  st.faulted = faulted();
+  for (const auto& r : robots_) {
+    if (!r->sim) continue;
+    RobotStatus rs{r->id, std::nullopt, r->sim->fault().has_value()};
+    if (r->sim->steps() > 0 || r->sim->fault()) rs.latest = StampedSample{r->id, step_wall_ns_, r->sim->last_sample()};
+    st.robots.push_back(std::move(rs));
+  }
+  return st;
+}
+
+void LoopCore::reset_all() {
+  for (auto& r : robots_) {
+    if (!r->sim) continue;
+    r->sim->reset();
+    r->ring->begin_run(r->id, 0);
+    r->at_stop = {};
+    r->fault_sent = false;
+  }
+  disturbances_.clear();
+  tracks_.clear();
+  status_.faulted.store(false, std::memory_order_release);
+  status_.step.store(0, std::memory_order_release);
+}
+
+void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
+  PendingCommand& p = *command;
+  std::optional<EventKind> event;
+  Reply r;
+  std::visit(Overloaded{
+                 [&](const ApplyActions& a) {
+                   r = apply_actions(a, p);
+                   event = EventKind::change_applied;
+                 },
+                 [&](const Pause&) {
+                   paused_ = true;
+                   status_.paused.store(true, std::memory_order_release);
+                   event = EventKind::paused;
+                 },
+                 [&](const Resume&) {
+                   paused_ = false;
+                   timing_changed_ = true;
+                   status_.paused.store(false, std::memory_order_release);
+                   event = EventKind::resumed;
+                 },
+                 [&](const StepN& n) {
+                   if (!paused_) {
+                     r = refusal(ErrorCode::conflict, "steps", "single steps only while paused (pause first)");
+                   } else if (faulted()) {
+                     r = refusal(ErrorCode::conflict, "steps", "the main robot stopped on a fault: reset first");
+                   } else {
+                     do_steps(n.steps, std::chrono::steady_clock::now().time_since_epoch().count());
+                     r.body = state_json(state_now());
+                   }
+                 },
+                 [&](const Reset&) {
+                   reset_all();
+                   p.baseline = baseline();
+                   p.view = make_view();
+                   event = EventKind::reset;
+                 },
+                 [&](const SetSpeed& s) {
+                   if (!(s.factor == kUnlimitedSpeed || (s.factor >= kMinSpeed && s.factor <= kMaxSpeed))) {
+                     r = refusal(ErrorCode::invalid, "speed", "must be in [0.1, 10] or unlimited");
+                     return;
+                   }
+                   speed_ = s.factor;
+                   timing_changed_ = true;
+                   status_.speed.store(s.factor, std::memory_order_release);
+                   event = EventKind::speed_changed;
+                 },
+                 [&](const AddGhost& g) {
+                   r = add_ghost(g);
+                   if (r.ok) {
+                     p.view = make_view();
+                     event = EventKind::ghost_added;
+                   }
+                 },
+                 [&](const RemoveGhost& g) {
+                   Robot* ghost = g.robot == kMainRobot ? nullptr : find(g.robot);
+                   if (!ghost) {
+                     r = refusal(ErrorCode::not_found, "robot", "no ghost with id " + std::to_string(g.robot));
+                     return;
+                   }
+                   ghost->sim.reset();
+                   ghost->ring->begin_run(-1, 0);
+                   r.body = {{"robot", g.robot}};
+                   p.view = make_view();
+                   event = EventKind::ghost_removed;
+                 },
+                 [&](const GetController& g) {
+                   if (const Simulation* sim = robot(g.robot)) r.body = controller_json(controller_view(*sim));
+                   else r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
+                 },
+                 [&](const GetRules& g) {
+                   if (const Simulation* sim = robot(g.robot)) r.body = rules_with_firing_json(*sim);
+                   else r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
+                 },
+                 [&](const ExportSnapshot& g) {
+                   const Simulation* sim = robot(g.robot);
+                   if (!sim) {
+                     r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
+                     return;
+                   }
+                   std::array<RuleSet, 3> sets;
+                   for (int j = 0; j < 3; ++j) sets[static_cast<std::size_t>(j)] = sim->controller(j).export_rules();
+                   r.body = rule_sets_to_json(sets);
+                 },
+                 [&](const ExportScenario&) {},  // the worker writes the body from its record
+             },
+             p.command);
+  p.reply = std::move(r);
+  reply(std::move(command), event);
+}
+
+Reply LoopCore::add_ghost(const AddGhost& g) {
+  Robot* slot = nullptr;
+  for (std::size_t k = 1; k < robots_.size() && !slot; ++k)
+    if (!robots_[k]->sim) slot = robots_[k].get();
+  if (!slot) return refusal(ErrorCode::conflict, "robot", "at most " + std::to_string(kMaxGhosts) + " ghosts; remove one first");
+  if (faulted()) return refusal(ErrorCode::conflict, "robot", "the main robot stopped on a fault: reset first");
+  Simulation ghost(main());
+  try {
+    ghost.apply(SetController{g.kind});
+    for (const auto& [name, value] : g.params) ghost.apply(SetControllerParam{name, value, -1});
+  } catch (const std::invalid_argument& e) {
+    Action a;
+    a.key = "controller";
+    return refused_change(a, e);
+  }
+  slot->id = next_ghost_++;
+  slot->sim.emplace(std::move(ghost));
+  slot->ring->begin_run(slot->id, slot->sim->steps());
+  slot->at_stop = {};
+  slot->fault_sent = false;
+  Reply r;
+  r.body = {{"robot", slot->id}, {"controller", controller_json(controller_view(*slot->sim))}};
+  return r;
+}
+
+void LoopCore::apply_due_timeline() {
+  const double now = main().time() + 1e-9 * main().config().control_period;  // as Simulation::schedule
+  while (timeline_next_ < timeline_.size() && timeline_times_[timeline_next_] <= now) apply(std::move(timeline_[timeline_next_++]));
+}
+
+}  // namespace psplab::live

@@ -1,0 +1,76 @@
+#include "server/live/sample_ring.hpp"
+
+#include <stdexcept>
+
+namespace psplab::live {
+
+SampleRing::SampleRing(std::size_t capacity) : slots_(new Slot[capacity]), mask_(capacity - 1) {
+  if (capacity < 2 || (capacity & mask_) != 0) throw std::invalid_argument("sample ring capacity must be a power of two ≥ 2");
+}
+
+void SampleRing::begin_run(RobotId robot, std::int64_t first_step) {
+  const std::uint64_t published = published_.load(std::memory_order_relaxed);
+  robot_.store(robot, std::memory_order_release);
+  run_start_.store(published, std::memory_order_release);
+  run_base_.store(published - static_cast<std::uint64_t>(first_step), std::memory_order_release);
+}
+
+void SampleRing::push(const Sample& sample, std::int64_t wall_ns) {
+  const std::uint64_t index = published_.load(std::memory_order_relaxed);
+  Slot& slot = slots_[index & mask_];
+  slot.seq.store(2 * index + 1, std::memory_order_relaxed);  // odd: being written
+  std::atomic_thread_fence(std::memory_order_release);
+  slot.value.robot = robot_.load(std::memory_order_relaxed);
+  slot.value.wall_ns = wall_ns;
+  slot.value.sample = sample;
+  slot.seq.store(2 * index + 2, std::memory_order_release);
+  published_.store(index + 1, std::memory_order_release);
+}
+
+bool SampleRing::read_slot(std::uint64_t index, StampedSample& out) const {
+  const Slot& slot = slots_[index & mask_];
+  const std::uint64_t before = slot.seq.load(std::memory_order_acquire);
+  if (before != 2 * index + 2) return false;
+  out = slot.value;
+  std::atomic_thread_fence(std::memory_order_acquire);
+  return slot.seq.load(std::memory_order_relaxed) == before;
+}
+
+std::optional<StampedSample> SampleRing::latest() const {
+  for (;;) {
+    const std::uint64_t published = published_.load(std::memory_order_acquire);
+    if (published == run_start_.load(std::memory_order_acquire)) return std::nullopt;
+    StampedSample s;
+    if (read_slot(published - 1, s)) return s;
+  }
+}
+
+RingRead SampleRing::copy_since(std::int64_t since, std::vector<StampedSample>& out, std::size_t max) const {
+  RingRead r;
+  r.next_step = since;
+  const std::uint64_t published = published_.load(std::memory_order_acquire);
+  const std::uint64_t start = run_start_.load(std::memory_order_acquire);
+  const std::uint64_t base = run_base_.load(std::memory_order_acquire);
+  if (published == start) return r;
+  // Publication index of step `since`: not before the run's first step, not before what the ring holds.
+  std::uint64_t index = base + static_cast<std::uint64_t>(since);
+  if (static_cast<std::int64_t>(index - start) < 0) index = start;
+  const std::uint64_t oldest_held = published > capacity() ? published - capacity() : 0;
+  if (index < oldest_held) {
+    r.missed = static_cast<std::size_t>(oldest_held - index);
+    index = oldest_held;
+  }
+  StampedSample s;
+  for (; index < published && r.copied < max; ++index) {
+    if (!read_slot(index, s)) {  // overwritten while we read: skip ahead to what is still held
+      r.missed += 1;
+      continue;
+    }
+    out.push_back(s);
+    ++r.copied;
+    r.next_step = s.sample.step + 1;
+  }
+  return r;
+}
+
+}  // namespace psplab::live
