@@ -1,8 +1,12 @@
 # psplab_app: everything the `psplab` binary does besides main(): JSON, files, CLI commands,
-# and the HTTP/WebSocket server (net/; Boost.Beast is header-only, compiled only in
-# net/http_server.cpp and net/ws_session.cpp).
+# the live session (live/) and the HTTP/WebSocket server (net/; Boost.Beast is header-only,
+# compiled only in net/http_server.cpp and net/ws_session.cpp).
 find_package(Boost 1.81 REQUIRED)
+find_package(Threads REQUIRED)
 file(GLOB PSPLAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# the live session (simulation thread, commands, ring buffers): server/live/
+file(GLOB PSPLAB_LIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/live/*.cpp)
+list(APPEND PSPLAB_APP_SOURCES ${PSPLAB_LIVE_SOURCES})
 file(GLOB PSPLAB_NET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/*.cpp)
 list(REMOVE_ITEM PSPLAB_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 # The OpenAPI document (net/openapi.json) compiled in as a string; editing the JSON re-runs CMake.
