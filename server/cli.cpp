@@ -7,7 +7,9 @@
 #include "engine/dynamics.hpp"
 #include "server/cli_bench_ws.hpp"
 #include "server/cli_options.hpp"
+#include "server/cli_serve.hpp"
 #include "server/json_input.hpp"
+#include "server/params_json.hpp"
 #include "server/robot_json.hpp"
 #include "server/scenario_run.hpp"
 
@@ -156,30 +158,9 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
   return summary["completed"].get<bool>() ? 0 : kExitUnreachable;
 }
 
-json param_spec_json(const ParamSpec& spec) {
-  return {{"name", spec.name},
-          {"unit", spec.unit},
-          {"min", spec.min},
-          {"max", spec.max},
-          {"min_exclusive", spec.min_exclusive},
-          {"max_exclusive", spec.max_exclusive},
-          {"default", spec.default_value},
-          {"integer", spec.integer},
-          {"meaning", spec.meaning}};
-}
-
 int cmd_params(std::span<const std::string> args, std::ostream& out) {
   const CliOptions opts(args, {});
-  json controllers = json::object();
-  for (std::string_view kind : controller_kinds()) {
-    json specs = json::array();
-    for (const ParamSpec& spec : make_controller(kind)->param_specs()) specs.push_back(param_spec_json(spec));
-    controllers[std::string(kind)] = specs;
-  }
-  json trajectories = json::array();
-  for (std::string_view kind : trajectory_kinds()) trajectories.push_back(kind);
-  out << json{{"controllers", controllers}, {"robot", robot_to_json(RobotParams{})}, {"trajectories", trajectories}}.dump(2)
-      << "\n";
+  out << params_schema_json().dump(2) << "\n";
   return 0;
 }
 
@@ -187,7 +168,7 @@ int cmd_params(std::span<const std::string> args, std::ostream& out) {
 
 int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    (args.empty() ? err : out) << kUsage;
+    (args.empty() ? err : out) << kUsage << kServeUsage;
     return args.empty() ? kExitInput : 0;
   }
   const std::string& command = args[0];
@@ -199,7 +180,8 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     if (command == "run") return cmd_run(rest, out);
     if (command == "params") return cmd_params(rest, out);
     if (command == "bench-ws") return cmd_bench_ws(rest, out, err);
-    err << "psplab: unknown command '" << command << "'\n" << kUsage;
+    if (command == "serve") return cmd_serve(rest, out, err);
+    err << "psplab: unknown command '" << command << "'\n" << kUsage << kServeUsage;
     return kExitInput;
   } catch (const InputError& e) {
     err << "psplab " << command << ": " << e.what() << "\n";

@@ -5,6 +5,7 @@
 
 #include "server/json_input.hpp"
 #include "server/rules_json.hpp"
+#include "server/samples_csv.hpp"
 
 namespace psplab {
 namespace {
@@ -32,29 +33,11 @@ struct Response {
 Simulation cold_start_learning(const Scenario& s) {
   Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
   for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
-  for (const TimedChange& tc : s.timeline) sim.schedule(tc.time, tc.change);
+  for (const TimedChange& tc : s.timeline)
+    for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
   const auto steps = static_cast<long>(std::llround(s.warm_start.learn_for / s.simulation.control_period));
   for (long k = 0; k < steps && sim.step();) ++k;
   return sim;
-}
-
-void write_csv_header(std::ostream& out) {
-  out << "step,time_s,tool_des_x_m,tool_des_y_m,tool_des_z_m,tool_x_m,tool_y_m,tool_z_m,tool_error_m";
-  for (const char* col : {"theta_ref", "theta", "e", "tau", "u_fnn", "u_smc", "s", "rules", "saturated", "at_stop"})
-    for (int j = 1; j <= 3; ++j) out << ',' << col << '_' << j;
-  out << ",disturbances,loop_time_s,compute_time_s\n";
-}
-
-void write_csv_row(std::ostream& out, const Sample& s) {
-  out << s.step << ',' << s.time;
-  for (const Vec3* v : {&s.tool_desired, &s.tool_actual}) out << ',' << v->x() << ',' << v->y() << ',' << v->z();
-  out << ',' << s.tool_error;
-  for (const Vec3* v : {&s.angle_desired, &s.angle_actual, &s.angle_error, &s.torque, &s.u_fnn, &s.u_smc, &s.surface})
-    out << ',' << v->x() << ',' << v->y() << ',' << v->z();
-  for (int r : s.rules) out << ',' << r;
-  for (bool b : s.saturated) out << ',' << int(b);
-  for (bool b : s.at_stop) out << ',' << int(b);
-  out << ',' << s.disturbances << ',' << s.loop_time << ',' << s.compute_time << '\n';
 }
 
 /// "state left the workspace: arm slide out of range", or the fault alone.
@@ -80,7 +63,8 @@ Simulation make_simulation(const Scenario& s) {
       for (RuleSet& r : *rules) r.integral = 0.0;
     sim.apply(LoadRules{*rules});
   }
-  for (const TimedChange& tc : s.timeline) sim.schedule(tc.time, tc.change);
+  for (const TimedChange& tc : s.timeline)
+    for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
   return sim;
 }
 
@@ -93,15 +77,14 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     if (error) throw InputError("--out", "cannot create '" + out_dir->string() + "': " + error.message());
     csv.open(*out_dir / "samples.csv");
     if (!csv) throw InputError("--out", "cannot write '" + (*out_dir / "samples.csv").string() + "'");
-    csv.precision(10);
-    write_csv_header(csv);
+    write_samples_csv_header(csv);
   }
 
   std::vector<WindowStats> windows;
   for (const ReportWindow& w : s.windows) windows.push_back({&w});
   std::vector<Response> responses;
   for (const TimedChange& tc : s.timeline)
-    if (tc.perturbs) responses.push_back({&tc, s.duration});
+    if (tc.action.perturbs) responses.push_back({&tc, s.duration});
   for (std::size_t i = 0; i + 1 < responses.size(); ++i) responses[i].until = responses[i + 1].change->time;
 
   const double period = s.simulation.control_period;
@@ -117,7 +100,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   for (; done < total_steps; ++done) {
     if (!sim.step()) break;
     const Sample& x = sim.last_sample();
-    if (csv.is_open() && done % s.decimation == 0) write_csv_row(csv, x);
+    if (csv.is_open() && done % s.decimation == 0) write_samples_csv_row(csv, x);
     max_tool = std::max(max_tool, x.tool_error);
     for (WindowStats& w : windows) {
       if (x.time < w.window->from || x.time > w.window->to) continue;
@@ -160,7 +143,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   for (const Response& r : responses) {
     const bool settled = r.last_above < r.until - period;  // below the threshold at the window's end
     response_json.push_back({{"time", r.change->time},
-                             {"action", r.change->action},
+                             {"action", r.change->action.key},
                              {"peak_error_mm", kMm * r.peak},
                              {"peak_time", r.peak_time},
                              {"threshold_mm", kMm * s.recovery_threshold},
