@@ -49,7 +49,7 @@ using nlohmann::json;
 // Series of /api/v1/metrics the report reads (docs/protocol.md, "metrics").
 constexpr const char* kOverruns = "psplab_loop_overruns_total";
 constexpr const char* kSteps = "psplab_loop_steps_total";
-constexpr const char* kJitter = "psplab_loop_jitter_seconds";
+constexpr const char* kJitter = "psplab_loop_period_jitter_seconds";
 constexpr const char* kFramesSent = "psplab_ws_frames_sent_total";
 constexpr const char* kFramesDropped = "psplab_ws_frames_dropped_total";
 constexpr const char* kBytesSent = "psplab_ws_bytes_sent_total";
@@ -152,7 +152,7 @@ const json* find_fields(const json& j) {
 
 RowLayout layout_from_hello(const json& hello) {
   RowLayout layout;
-  const json* fields = find_fields(hello);
+  const json* fields = hello.contains("sample_fields") ? &hello["sample_fields"] : find_fields(hello);
   if (!fields) return layout;
   layout.row_size = fields->size();
   for (std::size_t i = 0; i < fields->size(); ++i) {
@@ -248,6 +248,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   }
 
   void close() {
+    closing_ = true;
     if (state_ != State::open) return;
     state_ = State::closing;
     ws_.async_close(websocket::close_code::normal, [self = shared_from_this()](beast::error_code) { self->state_ = State::closed; });
@@ -263,7 +264,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   enum class State { connecting, open, closing, closed };
 
   void fail(const std::string& what, beast::error_code ec) {
-    if (state_ != State::closing && error_.empty()) error_ = what + ": " + ec.message();
+    if (!closing_ && error_.empty()) error_ = what + ": " + ec.message();
     state_ = State::closed;
   }
 
@@ -326,6 +327,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   const BenchOptions& options_;
   const Window& window_;
   State state_ = State::connecting;
+  bool closing_ = false;  ///< close() was called: errors from here on are the end of the run
   bool hello_ = false;
   RowLayout layout_;
   std::string error_;
