@@ -1,9 +1,13 @@
 // libFuzzer target over every JSON entry point of psplab (README "Fuzzing").
 //
-// One input is JSON text. It is parsed once with nlohmann-json (invalid text: only the CLI
-// vector parser sees it), then EVERY boundary parser runs on the root and on each nested value,
-// so a shipped scenario as seed also exercises the trajectory, disturbance, robot and rules
-// parsers directly on its parts. Whatever a parser accepts is then checked and used:
+// One input is JSON text. It is parsed once with nlohmann-json (the raw text also goes to the CLI
+// vector parser and the HTTP request-target parser), then EVERY boundary parser runs on the root
+// and on each nested value: scenario, trajectory and trajectory change, disturbance, robot, rule
+// sets, controller choice, the live command parser both as a socket message {"op", …} and as the
+// REST body of each op named by a member key, the timeline action named by a member key, the CLI
+// option and vector parsers on string arrays and strings, and the request-target parser on
+// strings. A shipped scenario as seed so exercises every sub-parser directly on its parts.
+// Whatever a parser accepts is then checked and used:
 //   - no NaN or infinity anywhere in the parsed result (the one documented infinity: the
 //     duration of a step or sine disturbance);
 //   - trajectories sample to finite positions, velocities and accelerations;
@@ -18,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,9 +30,12 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/simulation.hpp"
+#include "server/action_json.hpp"
 #include "server/cli_options.hpp"
 #include "server/disturbance_json.hpp"
 #include "server/json_input.hpp"
+#include "server/live/command_json.hpp"
+#include "server/net/http_message.hpp"
 #include "server/robot_json.hpp"
 #include "server/rules_json.hpp"
 #include "server/scenario.hpp"
@@ -119,22 +127,61 @@ void run_steps(Simulation& sim) {
   }
 }
 
+/// A trajectory change is checked (sampled) but not applied to the short runs: applying it would
+/// only repeat the reachability sweep the parser has done, which dominates the time of an input.
+bool worth_applying(const Change& c) { return !std::holds_alternative<SetTrajectory>(c); }
+
 /// Builds the scenario's simulation, applies its parameters, rules and every timeline change
 /// at once (the timeline's times may lie far beyond the few steps run here), and steps it.
 void run_scenario_briefly(const Scenario& s) {
   Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
   for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
   if (s.warm_start.rules) sim.apply(LoadRules{*s.warm_start.rules});
-  for (const TimedChange& tc : s.timeline) {
-    try {
-      sim.apply(tc.change);
-    } catch (const FieldError&) {
-      // Applied all at once, changes valid on their own may conflict: an unreachable path from
-      // where the robot is, or a parameter of the controller an earlier change replaced.
-    } catch (const ParamError&) {
+  for (const TimedChange& tc : s.timeline)
+    for (const Change& change : tc.action.changes)
+      if (worth_applying(change)) try {
+        sim.apply(change);
+      } catch (const FieldError&) {
+        // Applied all at once, changes valid on their own may conflict: an unreachable path from
+        // where the robot is, or a parameter of the controller an earlier change replaced.
+      } catch (const ParamError&) {
+      }
+  run_steps(sim);
+}
+
+/// Applies parsed changes to a fresh simulation of the circle and steps it.
+void run_changes_briefly(const std::vector<Change>& changes) {
+  Simulation sim(std::make_shared<const RobotModel>(), SimulationConfig{}, parse_trajectory(json{{"kind", "circle"}}, "t"));
+  for (const Change& c : changes) {
+    check_change(c);
+    if (worth_applying(c)) try {
+      sim.apply(c);
+    } catch (const FieldError&) {  // e.g. removing a disturbance id this fresh run never had
+    } catch (const ParamError&) {  // e.g. more warm-start rules than the default r_max
     }
   }
   run_steps(sim);
+}
+
+void check_action(const Action& a) { run_changes_briefly(a.changes); }
+
+void check_command(const live::Command& command) {
+  std::visit(
+      [](const auto& c) {
+        using T = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<T, live::ApplyActions>) {
+          if (c.robot < 0) fail("negative robot id");
+          for (const Action& a : c.actions) check_action(a);
+        }
+        if constexpr (std::is_same_v<T, live::StepN>)
+          if (c.steps < 1 || c.steps > live::kMaxStepsPerCommand) fail("step count out of range");
+        if constexpr (std::is_same_v<T, live::SetSpeed>)
+          if (!(c.factor >= live::kMinSpeed && c.factor <= live::kMaxSpeed) && c.factor != live::kUnlimitedSpeed)
+            fail("speed out of range");
+        if constexpr (std::is_same_v<T, live::AddGhost>)
+          for (const auto& [name, value] : c.params) require_finite(value, "ghost param " + name);
+      },
+      command);
 }
 
 void check_scenario(const Scenario& s) {
@@ -148,7 +195,7 @@ void check_scenario(const Scenario& s) {
   if (s.warm_start.rules) require_finite(rule_sets_to_json(*s.warm_start.rules), "warm_start rules");
   for (const TimedChange& tc : s.timeline) {
     require_finite(tc.time, "timeline time");
-    check_change(tc.change);
+    for (const Change& change : tc.action.changes) check_change(change);
   }
   for (const ReportWindow& w : s.windows) {
     require_finite(w.from, "window");
@@ -200,6 +247,39 @@ void fuzz_cli(const json& v) {
   });
 }
 
+/// The HTTP request target parser (net): a decoded path and query never hold a NUL byte.
+void fuzz_target(const std::string& text) {
+  std::string path, decoded;
+  std::map<std::string, std::string> query;
+  if (net::parse_target(text, path, query)) {
+    if (path.empty() || path[0] != '/') fail("request path not absolute: " + path);
+    for (const auto& [k, val] : query)
+      if (k.find('\0') != std::string::npos || val.find('\0') != std::string::npos) fail("NUL in a decoded query");
+  }
+  if (net::percent_decode(text, decoded, true) && decoded.find('\0') != std::string::npos) fail("NUL decoded");
+}
+
+/// Live commands and timeline actions keyed by the members of an object: {"payload": 2} is the
+/// action payload, {"step": {"steps": 3}} the REST body of op step; the object itself is also a
+/// socket message {"op": …}.
+void fuzz_members(const json& v) {
+  static const RobotModel robot;
+  const ActionContext context{&robot, "dgfnc", 0.5};
+  attempt([&] { check_command(live::parse_command(v, context)); });
+  attempt([&] {
+    const ControllerChoice c = parse_controller_choice(v, "controller");
+    for (const auto& [name, value] : c.params) require_finite(value, "controller.params." + name);
+  });
+  for (auto member = v.begin(); member != v.end(); ++member) {
+    const std::string& key = member.key();
+    const json& value = member.value();
+    for (std::string_view op : live::command_ops())
+      if (key == op) attempt([&] { check_command(live::parse_command(op, value, context, "body")); });
+    for (std::string_view action : action_keys())
+      if (key == action) attempt([&] { check_action(parse_action(action, value, key, context)); });
+  }
+}
+
 /// Every JSON entry point on one value.
 void fuzz_value(const json& v, bool files_ok) {
   if (files_ok)
@@ -216,6 +296,8 @@ void fuzz_value(const json& v, bool files_ok) {
     sim.apply(LoadRules{rules});  // a ParamError here: the parser accepted rules no controller loads
     run_steps(sim);
   });
+  if (v.is_object()) fuzz_members(v);
+  if (v.is_string()) fuzz_target(v.get<std::string>());
   fuzz_cli(v);
 }
 
@@ -227,6 +309,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   psplab::attempt([&] { psplab::require_finite(psplab::parse_vec3_argument(std::string(text), "--d", 1.0), "--d"); });
 
+  if (size < 512) psplab::fuzz_target(std::string(text));
   const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) return 0;
   const bool files_ok = psplab::rules_files_are_local(root);
