@@ -358,7 +358,7 @@ void ApiRoutes::get_ghosts(Call& call) {
   json list = json::array();
   for (const live::RobotView& r : context_.session.view()->robots) {
     if (r.robot == live::kMainRobot) continue;
-    list.push_back({{"robot", r.robot}, {"controller", live::controller_json(r.controller)}, {"fault", r.fault}});
+    list.push_back({{"robot", r.robot}, {"controller", live::controller_json(r.controller)}, {"fault", r.fault.empty() ? json(nullptr) : json(r.fault)}});
   }
   call.done(json_response(200, {{"ghosts", list}, {"max", live::kMaxGhosts}}));
 }

@@ -1,0 +1,52 @@
+#include "server/net/access.hpp"
+
+#include <gtest/gtest.h>
+
+namespace psplab::net {
+namespace {
+
+TEST(Access, LoopbackWithoutTokenIsOpen) {
+  const AccessPolicy p(std::nullopt, false, true);
+  EXPECT_TRUE(p.writes_open());
+  EXPECT_EQ(p.check_header(""), "");
+}
+
+TEST(Access, NonLoopbackWithoutTokenGeneratesOne) {
+  const AccessPolicy p(std::nullopt, false, false);
+  ASSERT_TRUE(p.token());
+  EXPECT_TRUE(p.generated());
+  EXPECT_EQ(p.token()->size(), 32u);
+  EXPECT_EQ(p.check_header(""), "missing");
+  EXPECT_EQ(p.check_header("Bearer " + *p.token()), "");
+  EXPECT_EQ(p.check_header("bearer " + *p.token()), "");
+  EXPECT_EQ(p.check_header("Bearer wrong"), "invalid");
+  EXPECT_EQ(p.check_header("Basic abc"), "missing");
+  EXPECT_NE(*AccessPolicy(std::nullopt, false, false).token(), *p.token());
+}
+
+TEST(Access, GivenTokenIsRequiredEvenOnLoopback) {
+  const AccessPolicy p(std::string("secret-token"), false, true);
+  EXPECT_FALSE(p.generated());
+  EXPECT_EQ(p.check_token("secret-token"), "");
+  EXPECT_EQ(p.check_token("secret-tokeN"), "invalid");
+  EXPECT_EQ(p.check_token(""), "missing");
+}
+
+TEST(Access, OpenWritesOpensNonLoopback) {
+  EXPECT_TRUE(AccessPolicy(std::nullopt, true, false).writes_open());
+  EXPECT_THROW(AccessPolicy(std::string("t"), true, true), std::invalid_argument);
+}
+
+TEST(Access, LoopbackHosts) {
+  EXPECT_TRUE(is_loopback_host("127.0.0.1"));
+  EXPECT_TRUE(is_loopback_host("127.0.0.2"));
+  EXPECT_TRUE(is_loopback_host("::1"));
+  EXPECT_TRUE(is_loopback_host("::ffff:127.0.0.1"));
+  EXPECT_TRUE(is_loopback_host("localhost"));
+  EXPECT_FALSE(is_loopback_host("0.0.0.0"));
+  EXPECT_FALSE(is_loopback_host("::"));
+  EXPECT_FALSE(is_loopback_host("10.0.0.1"));
+}
+
+}  // namespace
+}  // namespace psplab::net
