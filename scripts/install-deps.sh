@@ -7,7 +7,11 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libboost1.81-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  nodejs
 )
+# npm runs the API tests' package install (tests/api, npm ci). Debian ships it as its own package;
+# a Node.js that bundles npm (e.g. a vendor build of the nodejs package) needs none.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -16,3 +16,19 @@ target_compile_definitions(server_tests PRIVATE
 add_dependencies(server_tests psplab)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# API tests: real `psplab serve` processes and real HTTP/WebSocket clients, one ctest test per
+# tests/api/*.test.js (node --test). scripts/test.sh installs their npm packages (npm ci).
+find_program(PSPLAB_NODE node)
+file(GLOB PSPLAB_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*.test.js)
+foreach(file ${PSPLAB_API_TESTS})
+  get_filename_component(name ${file} NAME)
+  string(REGEX REPLACE "\\.test\\.js$" "" name ${name})
+  if(PSPLAB_NODE)
+    add_test(NAME api.${name} COMMAND ${PSPLAB_NODE} --test ${file} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/api)
+  else()  # fail loudly rather than skip: scripts/install-deps.sh installs Node.js
+    add_test(NAME api.${name} COMMAND ${CMAKE_COMMAND} -E false)
+  endif()
+  set_tests_properties(api.${name} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PSPLAB_BINARY=$<TARGET_FILE:psplab>;PSPLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
