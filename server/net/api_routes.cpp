@@ -28,29 +28,23 @@ enum class Access {
   write,    ///< needs the token when one is set; rate-limited
 };
 
-std::vector<std::string_view> split_path(std::string_view path) {
-  std::vector<std::string_view> segments;
-  while (!path.empty()) {
-    if (path.front() == '/') {
-      path.remove_prefix(1);
-      continue;
-    }
-    const std::size_t slash = path.find('/');
-    segments.push_back(path.substr(0, slash));
-    path = slash == std::string_view::npos ? std::string_view{} : path.substr(slash);
-  }
-  return segments;
+/// The next non-empty segment of `path` (consumed from the front), "" when none is left.
+std::string_view next_segment(std::string_view& path) {
+  while (path.starts_with('/')) path.remove_prefix(1);
+  const std::string_view segment = path.substr(0, path.find('/'));
+  path.remove_prefix(segment.size());
+  return segment;
 }
 
 /// Matches `path` against `pattern`, where "{id}" matches one segment (stored in `param`).
+/// Allocation-free but for the parameter: it runs for every route of every request.
 bool match(std::string_view pattern, std::string_view path, std::string& param) {
-  const auto p = split_path(pattern), s = split_path(path);
-  if (p.size() != s.size()) return false;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p[i] == "{id}") param = std::string(s[i]);
-    else if (p[i] != s[i]) return false;
+  for (;;) {
+    const std::string_view p = next_segment(pattern), s = next_segment(path);
+    if (p.empty() || s.empty()) return p.empty() && s.empty();
+    if (p == "{id}") param = std::string(s);
+    else if (p != s) return false;
   }
-  return true;
 }
 
 bool is_json_type(std::string_view content_type) {
