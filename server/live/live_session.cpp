@@ -112,11 +112,11 @@ struct LiveSession::Impl {
       const std::int64_t woke = now_ns();
       outbox.flush();
       drain_commands();
-      core->apply_due_timeline();
       if (core->take_timing_change()) deadline = woke;
       if (core->paused() || core->faulted()) {
-        const std::uint32_t seen = status.wake.load(std::memory_order_acquire);
-        if (inbox_empty_hint()) status.wake.wait(seen, std::memory_order_acquire);
+        const std::uint32_t seen = status.wake.load();  // submit() and stop() bump it after their change
+        if (stopping.load()) break;
+        if (inbox_empty_hint()) status.wake.wait(seen);
         deadline = now_ns();
         continue;
       }
@@ -336,7 +336,7 @@ SubmitStatus LiveSession::submit(Command command, ReplyHandler on_reply) {
     m.counters.count_busy();
     return SubmitStatus::busy;
   }
-  m.status.wake.fetch_add(1, std::memory_order_release);
+  m.status.wake.fetch_add(1);
   m.status.wake.notify_one();
   return SubmitStatus::accepted;
 }

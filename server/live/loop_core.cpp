@@ -215,6 +215,7 @@ void LoopCore::publish(Robot& r, std::int64_t wall_ns) {
 }
 
 bool LoopCore::step(std::int64_t wall_ns) {
+  apply_due_timeline();
   if (faulted()) return false;
   step_wall_ns_ = wall_ns;
   for (auto& r : robots_) {

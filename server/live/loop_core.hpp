@@ -91,9 +91,7 @@ class LoopCore {
 
   /// Applies one command at the current step boundary, fills its reply and sends it.
   void apply(std::unique_ptr<PendingCommand> command);
-  /// Applies the scenario timeline entries that are due at the current step.
-  void apply_due_timeline();
-  /// Steps every running robot once and publishes; `wall_ns` stamps the samples. Returns false
+  /// Applies the scenario timeline entries that are due, then steps every running robot once and publishes; `wall_ns` stamps the samples. Returns false
   /// (doing nothing) while the main robot is faulted. No allocation in steady state.
   bool step(std::int64_t wall_ns);
 
@@ -121,6 +119,7 @@ class LoopCore {
   Robot* find(RobotId id);
   std::vector<Robot*> active();
   void publish(Robot& r, std::int64_t wall_ns);
+  void apply_due_timeline();
   void emit(OutItem item);
   void reply(std::unique_ptr<PendingCommand> command, std::optional<EventKind> event);
   Reply apply_actions(const ApplyActions& a, PendingCommand& p);

@@ -1,0 +1,354 @@
+#include "server/live/live_session.hpp"
+
+#include <gtest/gtest.h>
+
+#include "server/json_input.hpp"
+#include "server/live/live_json.hpp"
+#include "server/scenario.hpp"
+#include "server/scenario_run.hpp"
+#include "tests/server/live/live_testing.hpp"
+
+namespace psplab::live {
+namespace {
+
+using nlohmann::json;
+using testing::command;
+using testing::ok;
+
+std::vector<StampedSample> samples_of(const LiveSession& s, RobotId robot, std::int64_t since = 0) {
+  std::vector<StampedSample> out;
+  s.copy_since(robot, since, out);
+  return out;
+}
+
+TEST(LiveSession, StartsPausedAndStepsOnRequest) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  EXPECT_TRUE(s.state().paused);
+  EXPECT_EQ(s.state().step, 0);
+  const Reply r = ok(s, StepN{25});
+  EXPECT_EQ(r.step, 25);
+  EXPECT_EQ(r.body["step"], 25);
+  EXPECT_EQ(r.body["robots"][0]["sample"]["step"], 24);  // the last recorded sample
+  EXPECT_EQ(s.state().step, 25);
+  const auto samples = samples_of(s, kMainRobot);
+  ASSERT_EQ(samples.size(), 25u);
+  for (std::size_t k = 0; k < samples.size(); ++k) EXPECT_EQ(samples[k].sample.step, static_cast<std::int64_t>(k));
+  EXPECT_GT(samples.back().wall_ns, 0);
+  EXPECT_EQ(samples_of(s, kMainRobot, 20).size(), 5u);
+}
+
+TEST(LiveSession, StepsOnlyWhilePaused) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, Resume{});
+  const Reply r = s.call(StepN{1});
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error.code, ErrorCode::conflict);
+  ok(s, Pause{});
+  const std::int64_t at = s.state().step;
+  EXPECT_GT(at, 0);  // it ran, as fast as possible, between resume and pause
+  EXPECT_EQ(s.state().step, at);
+  EXPECT_EQ(ok(s, StepN{3}).step, at + 3);
+}
+
+TEST(LiveSession, ChangesApplyAtAStepBoundaryAndAreNamed) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, StepN{10});
+  const Reply r = ok(s, command(s, R"({"op": "apply", "payload": 1.5})"));
+  EXPECT_EQ(r.step, 10);
+  EXPECT_DOUBLE_EQ(r.time, 10 * 1e-3);
+  ASSERT_NE(r.event_seq, 0u);
+  ok(s, StepN{5});
+  const auto samples = samples_of(s, kMainRobot);
+  ASSERT_EQ(samples.size(), 15u);
+  EXPECT_FALSE(samples[9].sample.disturbances & kFlagPayload);
+  EXPECT_TRUE(samples[10].sample.disturbances & kFlagPayload);
+  const EventBatch events = s.events_since(r.event_seq, 1);
+  ASSERT_EQ(events.events.size(), 1u);
+  const Event& e = events.events[0];
+  EXPECT_EQ(e.kind, EventKind::change_applied);
+  EXPECT_EQ(e.step, 10);
+  EXPECT_EQ(e.data["actions"][0]["payload"], 1.5);
+  EXPECT_NE(e.description.find("payload 1.5"), std::string::npos) << e.description;
+  EXPECT_EQ(s.view()->conditions.payload_mass, 1.5);
+}
+
+TEST(LiveSession, ARefusedChangeLeavesEveryRobotAsItWas) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, AddGhost{"pid", {}});
+  // valid on main (dgfnc) but the second param is refused: nothing is applied
+  const Reply r = s.call(command(s, R"({"op": "controller", "params": {"k1": 20, "r_max": 0}})"));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error.code, ErrorCode::invalid);
+  EXPECT_EQ(r.error.field, "controller.r_max");
+  const auto& params = s.view()->robots[0].controller.params[0];
+  for (const auto& [name, value] : params)
+    if (name == "k1") {
+      EXPECT_NE(value, 20);
+    }
+  const Reply gone = s.call(command(s, R"({"op": "remove_disturbance", "id": 4})"));
+  EXPECT_EQ(gone.error.code, ErrorCode::not_found);
+  EXPECT_EQ(s.call(GetController{9}).error.code, ErrorCode::not_found);
+}
+
+TEST(LiveSession, AFullQueueRefusesAtOnce) {
+  LiveConfig c = testing::paused_config();
+  c.command_capacity = 4;
+  LiveSession s(c);
+  s.start();
+  // Keep the simulation thread busy with a long single-step command, then fill the queue.
+  std::atomic<bool> long_done{false};
+  ASSERT_EQ(s.submit(StepN{kMaxStepsPerCommand}, [&](const Reply&) { long_done = true; }), SubmitStatus::accepted);
+  while (s.state().step == 0) std::this_thread::yield();
+  int accepted = 0, busy = 0;
+  for (int k = 0; k < 5; ++k) {
+    const SubmitStatus st = s.submit(Pause{}, {});
+    accepted += st == SubmitStatus::accepted;
+    busy += st == SubmitStatus::busy;
+  }
+  EXPECT_FALSE(long_done.load()) << "the long command finished too soon for this test";
+  EXPECT_EQ(accepted, 4);
+  EXPECT_EQ(busy, 1);
+  EXPECT_EQ(s.metrics().refused_busy, 1u);
+  s.stop();
+  EXPECT_EQ(s.submit(Pause{}, {}), SubmitStatus::stopped);
+}
+
+TEST(LiveSession, ResetStartsOverAndMatchesAFreshSession) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, command(s, R"({"op": "apply", "payload": 2, "noise": {"angle_std": 1e-4}})"));
+  ok(s, StepN{40});
+  ok(s, Reset{});
+  EXPECT_EQ(s.state().step, 0);
+  EXPECT_TRUE(samples_of(s, kMainRobot).empty());
+  ok(s, StepN{40});
+  LiveSession fresh(testing::paused_config());
+  fresh.start();
+  ok(fresh, StepN{40});
+  const auto a = samples_of(s, kMainRobot), b = samples_of(fresh, kMainRobot);
+  ASSERT_EQ(a.size(), 40u);
+  ASSERT_EQ(b.size(), 40u);
+  for (std::size_t k = 0; k < a.size(); ++k) testing::expect_same_sample(a[k].sample, b[k].sample);
+}
+
+TEST(LiveSession, SpeedIsSetAndAnnounced) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  const Reply r = ok(s, SetSpeed{2.0});
+  EXPECT_EQ(s.state().speed, 2.0);
+  const EventBatch b = s.events_since(r.event_seq, 1);
+  ASSERT_EQ(b.events.size(), 1u);
+  EXPECT_EQ(b.events[0].kind, EventKind::speed_changed);
+  EXPECT_EQ(b.events[0].data["speed"], 2.0);
+  ok(s, SetSpeed{kUnlimitedSpeed});
+  EXPECT_EQ(state_json(s.state())["speed"], "max");
+  EXPECT_EQ(s.call(SetSpeed{50}).error.code, ErrorCode::invalid);
+}
+
+TEST(LiveSession, AGhostWithTheSameControllerIsBitIdentical) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  const Reply g = ok(s, AddGhost{"dgfnc", {}});
+  const RobotId ghost = g.body["robot"];
+  EXPECT_EQ(ghost, 1);
+  ok(s, StepN{200});
+  ok(s, command(s, R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [5, 0, 0], "duration": 0.02})"));
+  ok(s, StepN{300});
+  const auto a = samples_of(s, kMainRobot), b = samples_of(s, ghost);
+  ASSERT_EQ(a.size(), 500u);
+  ASSERT_EQ(b.size(), 500u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(b[k].robot, ghost);
+    testing::expect_same_sample(a[k].sample, b[k].sample);
+  }
+}
+
+TEST(LiveSession, APidGhostDiffersOnlyInController) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, StepN{100});
+  const RobotId ghost = ok(s, command(s, R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"kp": 0.2}}})")).body["robot"];
+  ok(s, command(s, R"({"op": "apply", "payload": 1.0})"));
+  ok(s, StepN{100});
+  const auto a = samples_of(s, kMainRobot, 100), b = samples_of(s, ghost);
+  ASSERT_EQ(a.size(), 100u);
+  ASSERT_EQ(b.size(), 100u);
+  EXPECT_EQ(b[0].sample.step, 100);
+  bool torque_differs = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].sample.step, b[k].sample.step);
+    EXPECT_EQ(a[k].sample.time, b[k].sample.time);
+    EXPECT_EQ(a[k].sample.tool_desired, b[k].sample.tool_desired);
+    EXPECT_EQ(a[k].sample.disturbances, b[k].sample.disturbances);  // the payload reached both
+    torque_differs = torque_differs || a[k].sample.torque != b[k].sample.torque;
+  }
+  EXPECT_TRUE(torque_differs);
+  EXPECT_EQ(ok(s, GetController{ghost}).body["kind"], "pid");
+  EXPECT_EQ(ok(s, GetController{ghost}).body["params"][2]["kp"], 0.2);
+  // a controller change aimed at the ghost leaves the main robot alone
+  ok(s, command(s, R"({"op": "controller", "params": {"kp": 0.3}, "robot": 1})"));
+  EXPECT_EQ(ok(s, GetController{ghost}).body["params"][0]["kp"], 0.3);
+  EXPECT_EQ(ok(s, GetController{kMainRobot}).body["kind"], "dgfnc");
+}
+
+TEST(LiveSession, AtMostThreeGhostsAndRemovalFreesTheSlot) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  for (int k = 0; k < kMaxGhosts; ++k) ok(s, AddGhost{"pid", {}});
+  EXPECT_EQ(s.call(AddGhost{"pid", {}}).error.code, ErrorCode::conflict);
+  ok(s, RemoveGhost{2});
+  EXPECT_EQ(s.call(RemoveGhost{2}).error.code, ErrorCode::not_found);
+  EXPECT_EQ(ok(s, AddGhost{"smc", {}}).body["robot"], 4);  // ids are never reused
+  ok(s, StepN{3});
+  EXPECT_TRUE(samples_of(s, 2).empty());
+  EXPECT_EQ(samples_of(s, 4).size(), 3u);
+  EXPECT_EQ(s.state().robots.size(), 4u);
+  EXPECT_EQ(s.view()->robots.size(), 4u);
+}
+
+TEST(LiveSession, DisturbancesHaveIdsAndStartAndEndEvents) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, StepN{5});
+  const Reply add = ok(s, command(s, R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [1, 0, 0], "duration": 0.003})"));
+  EXPECT_EQ(add.body["disturbance_ids"], json::array({1}));
+  const Reply second = ok(s, command(s, R"({"op": "disturbance", "channel": "motor_torque", "profile": "step", "torque": [0.01, 0, 0]})"));
+  EXPECT_EQ(second.body["disturbance_ids"], json::array({2}));
+  ok(s, StepN{10});
+  ok(s, command(s, R"({"op": "remove_disturbance", "id": 2})"));
+  const auto view = s.view();
+  ASSERT_EQ(view->disturbances.size(), 2u);
+  EXPECT_FALSE(view->disturbances[0].removed);
+  EXPECT_DOUBLE_EQ(view->disturbances[0].end, 0.008);
+  EXPECT_TRUE(view->disturbances[1].removed);
+  std::vector<std::pair<EventKind, std::int64_t>> seen;
+  for (const Event& e : s.events_since(1).events)
+    if (e.kind == EventKind::disturbance_started || e.kind == EventKind::disturbance_ended) seen.emplace_back(e.kind, e.step);
+  const std::vector<std::pair<EventKind, std::int64_t>> expected = {
+      {EventKind::disturbance_started, 5}, {EventKind::disturbance_started, 5}, {EventKind::disturbance_ended, 8}};
+  EXPECT_EQ(seen, expected);
+}
+
+TEST(LiveSession, EventsAreNumberedWithoutGapsAndALateReaderLearnsWhatItMissed) {
+  LiveConfig c = testing::paused_config();
+  c.event_log_capacity = 4;
+  std::vector<std::uint64_t> handled;
+  LiveSession s(c);
+  s.set_event_handler([&](const Event& e) { handled.push_back(e.seq); });
+  s.start();
+  for (int k = 0; k < 6; ++k) ok(s, k % 2 ? Command{Pause{}} : Command{Resume{}});
+  ok(s, Pause{});
+  ASSERT_GE(s.last_event_seq(), 7u);
+  const EventBatch b = s.events_since(1);
+  EXPECT_EQ(b.missed, s.last_event_seq() - 4);
+  ASSERT_EQ(b.events.size(), 4u);
+  for (std::size_t k = 1; k < b.events.size(); ++k) EXPECT_EQ(b.events[k].seq, b.events[k - 1].seq + 1);
+  EXPECT_EQ(b.next_seq, s.last_event_seq() + 1);
+  s.stop();
+  ASSERT_EQ(handled.size(), s.last_event_seq());
+  for (std::size_t k = 0; k < handled.size(); ++k) EXPECT_EQ(handled[k], k + 1);
+}
+
+TEST(LiveSession, SnapshotRoundTripsTheRules) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, StepN{400});
+  const json snapshot = ok(s, ExportSnapshot{}).body;
+  const json rules = ok(s, GetRules{}).body;
+  ASSERT_EQ(rules.size(), 3u);
+  EXPECT_EQ(rules[0]["rules"].size(), snapshot[0]["rules"].size());
+  EXPECT_TRUE(rules[0]["rules"][0].contains("firing"));
+  ok(s, Reset{});
+  ok(s, parse_command("snapshot", snapshot, s.action_context()));
+  EXPECT_EQ(ok(s, ExportSnapshot{}).body, snapshot);
+}
+
+TEST(LiveSession, ScenarioTimelineEntriesAreAppliedAsCommands) {
+  json scenario = testing::circle_scenario();
+  scenario["timeline"] = json::parse(R"([{"time": 0.0105, "payload": 1.2}])");
+  LiveSession s(testing::paused_config(scenario));
+  s.start();
+  ok(s, StepN{20});
+  const auto samples = samples_of(s, kMainRobot);
+  EXPECT_FALSE(samples[10].sample.disturbances & kFlagPayload);
+  EXPECT_TRUE(samples[11].sample.disturbances & kFlagPayload);
+  bool logged = false;
+  for (const Event& e : s.events_since(1).events) logged = logged || (e.kind == EventKind::change_applied && e.step == 11);
+  EXPECT_TRUE(logged);
+}
+
+TEST(LiveSession, BadStartConfigurationIsAnInputError) {
+  LiveConfig c = testing::paused_config(json::parse(R"({"trajectory": {"kind": "circle", "radius": 5}, "controller": {"kind": "dgfnc"}})"));
+  EXPECT_THROW(LiveSession{c}, InputError);
+  c = testing::paused_config();
+  c.speed = 20;
+  EXPECT_THROW(LiveSession{c}, InputError);
+}
+
+// --- session export --------------------------------------------------------------------------
+
+/// Runs the exported scenario headless and compares every main-robot sample bit for bit.
+void expect_replay_matches(const json& exported, const std::vector<StampedSample>& live) {
+  const Scenario scenario = parse_scenario(exported, ".");
+  Simulation sim = make_simulation(scenario);
+  const auto steps = static_cast<std::size_t>(std::llround(scenario.duration / scenario.simulation.control_period));
+  ASSERT_EQ(steps, live.size());
+  for (std::size_t k = 0; k < live.size(); ++k) {
+    ASSERT_TRUE(sim.step()) << "replay stopped at step " << k;
+    testing::expect_same_sample(sim.last_sample(), live[k].sample);
+    if (::testing::Test::HasFailure()) FAIL() << "first difference at step " << k;
+  }
+}
+
+TEST(LiveSession, TheExportedSessionReplaysBitIdentically) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  const char* changes[] = {
+      R"({"op": "apply", "payload": 1.0})",
+      R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [4, -2, 1], "duration": 0.03})",
+      R"({"op": "controller", "params": {"k1": 30}, "joint": 1})",
+      R"({"op": "trajectory", "kind": "circle", "radius": 0.02, "period": 3})",
+      R"({"op": "disturbance", "channel": "motor_torque", "profile": "step", "torque": [0.01, 0, -0.01]})",
+      R"({"op": "apply", "noise": {"angle_std": 1e-5, "rate_std": 1e-4}, "friction": {"viscous": 2e-4, "coulomb": 0.004}})",
+      R"({"op": "remove_disturbance", "id": 2})",
+      R"({"op": "apply", "fault": [1, 0.95, 1]})",
+      R"({"op": "controller", "kind": "pid", "params": {"kp": 0.25}})",
+      R"({"op": "controller", "params": {"kd": 0.006}, "joint": 2})",
+  };
+  const std::int64_t gaps[] = {37, 120, 55, 200, 81, 150, 99, 60, 123, 70, 91};
+  ok(s, StepN{gaps[0]});
+  for (std::size_t k = 0; k < std::size(changes); ++k) {
+    ok(s, command(s, changes[k]));
+    ok(s, StepN{gaps[k + 1]});
+  }
+  const json exported = ok(s, ExportScenario{}).body;
+  EXPECT_EQ(exported["timeline"].size(), 3u + std::size(changes) + 1);  // 3 joints' params + changes (noise+friction: 2 entries)
+  expect_replay_matches(exported, samples_of(s, kMainRobot));
+}
+
+TEST(LiveSession, ExportStartsAtTheLastResetAndKeepsTheWarmStart) {
+  json scenario = testing::circle_scenario();
+  scenario["warm_start"] = {{"learn_for", 0.3}};
+  LiveSession s(testing::paused_config(scenario));
+  s.start();
+  ok(s, command(s, R"({"op": "controller", "params": {"k2": 150}})"));
+  ok(s, StepN{300});
+  ok(s, command(s, R"({"op": "trajectory", "kind": "point", "position": [0.0, 0.01, 0.4]})"));
+  ok(s, StepN{100});
+  ok(s, Reset{});  // back to the start of the point trajectory, with the k2 and the warm-start rules
+  ok(s, command(s, R"({"op": "apply", "payload": 0.8})"));
+  ok(s, StepN{250});
+  const json exported = ok(s, ExportScenario{}).body;
+  EXPECT_EQ(exported["trajectory"]["kind"], "point");
+  bool has_rules = false;
+  for (const json& e : exported["timeline"]) has_rules = has_rules || e.contains("rules");
+  EXPECT_TRUE(has_rules);
+  expect_replay_matches(exported, samples_of(s, kMainRobot));
+}
+
+}  // namespace
+}  // namespace psplab::live
