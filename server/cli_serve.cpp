@@ -78,7 +78,7 @@ bool logged(live::EventKind kind) {
 const char* const kServeUsage =
     "  serve [--host 127.0.0.1] [--port 8080] [--token T | --open-writes] [--scenario FILE] [--web DIR]\n"
     "        [--loop-timing measured|modelled] [--paused] [--speed F] [--rate-limit N] [--max-clients N]\n"
-    "        [--max-body BYTES] [--threads N]\n"
+    "        [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
     "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
     "                                           --port 0 picks a free port; prints the URL on stdout\n";
 
@@ -87,7 +87,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
   const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "loop-timing", "speed", "rate-limit", "max-clients",
-                               "max-body", "threads"});
+                               "max-body", "threads", "ws-idle-timeout"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(number_option(opts, "port", kDefaultPort, 0, 65535));
@@ -118,6 +118,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   net::ServerLimits limits;
   limits.max_clients = static_cast<std::size_t>(number_option(opts, "max-clients", static_cast<double>(limits.max_clients), 1, 10000));
   limits.max_body = static_cast<std::size_t>(number_option(opts, "max-body", static_cast<double>(limits.max_body), 64, 64 << 20));
+  limits.idle_timeout = std::chrono::seconds(static_cast<long>(number_option(opts, "ws-idle-timeout", 30, 2, 3600)));
   const double rate = number_option(opts, "rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
   const int threads = static_cast<int>(number_option(opts, "threads", 1, 1, 16));
 

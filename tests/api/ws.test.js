@@ -201,3 +201,23 @@ test("client joins and leaves are logged", async () => {
   assert.match(server.log(), /ws client \d+ joined from 127\.0\.0\.1/);
   assert.match(server.log(), /ws client \d+ left/);
 });
+
+test("ping/pong keeps a quiet client; one that answers no pings is closed at the idle timeout", async () => {
+  const quick = await startServer(["--ws-idle-timeout", "2"]);
+  try {
+    const silent = new WebSocket(`ws://127.0.0.1:${quick.port}/ws?rate=1`, { autoPong: false });
+    const polite = new WebSocket(`ws://127.0.0.1:${quick.port}/ws?rate=1`);
+    let pings = 0;
+    polite.on("ping", () => pings++);
+    const silentClosed = new Promise((resolve) => silent.on("close", () => resolve(Date.now())));
+    const opened = Date.now();
+    const when = await withTimeout(silentClosed, TIMEOUT, "the silent client was not closed");
+    assert.ok(when - opened >= 1500, `closed after ${when - opened} ms`);
+    await sleep(3000);
+    assert.equal(polite.readyState, WebSocket.OPEN, "answering pings keeps the socket");
+    assert.ok(pings >= 1);
+    polite.close();
+  } finally {
+    assert.equal(await quick.stop(), 0);
+  }
+});

@@ -1,0 +1,114 @@
+#include "server/net/api_routes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <optional>
+
+#include "server/net/api_error.hpp"
+#include "tests/server/net/session_testing.hpp"
+
+namespace psplab::net {
+namespace {
+
+using nlohmann::json;
+
+/// Routes over a session that is built but not started: reads work, commands answer "stopped".
+class ApiRoutesTest : public ::testing::Test {
+ protected:
+
+  HttpResponse call(const std::string& method, const std::string& target, const std::string& body = {},
+                    const std::string& authorization = "Bearer secret-token", const std::string& type = "application/json") {
+    HttpRequest r;
+    r.method = method;
+    EXPECT_TRUE(parse_target(target, r.path, r.query));
+    r.body = body;
+    r.content_type = body.empty() ? "" : type;
+    r.authorization = authorization;
+    r.client = "127.0.0.1:1";
+    r.client_key = "127.0.0.1";
+    std::optional<HttpResponse> response;
+    routes_.handle(r, [&](HttpResponse x) { response = std::move(x); });
+    EXPECT_TRUE(response) << "answered synchronously";
+    return response.value_or(HttpResponse{});
+  }
+
+  static json error_of(const HttpResponse& r) { return json::parse(r.body).at("error"); }
+  static std::string header(const HttpResponse& r, const std::string& name) {
+    for (const auto& [n, v] : r.headers)
+      if (n == name) return v;
+    return {};
+  }
+
+  live::LiveSession session_{test_session_config(false)};
+  AccessPolicy access_{std::string("secret-token"), false, true};
+  RateLimiter limiter_{1, 3};
+  NetMetrics metrics_;
+  ApiRoutes routes_{{session_, access_, limiter_, metrics_, std::chrono::steady_clock::now()}};
+};
+
+TEST_F(ApiRoutesTest, ReadsAnswer) {
+  const HttpResponse state = call("GET", "/api/v1/state");
+  EXPECT_EQ(state.status, 200);
+  EXPECT_EQ(json::parse(state.body)["step"], 0);
+  EXPECT_EQ(call("GET", "/api/v1/schema").status, 200);
+  EXPECT_EQ(json::parse(call("GET", "/api/v1/openapi.json").body)["openapi"], "3.1.0");
+  const HttpResponse metrics = call("GET", "/api/v1/metrics");
+  EXPECT_EQ(metrics.content_type, "text/plain; version=0.0.4; charset=utf-8");
+  EXPECT_NE(metrics.body.find("psplab_loop_overruns_total 0\n"), std::string::npos);
+  EXPECT_TRUE(call("HEAD", "/api/v1/healthz").head_only);
+}
+
+TEST_F(ApiRoutesTest, UnknownPathsAndMethods) {
+  const HttpResponse missing = call("GET", "/api/v1/nope");
+  EXPECT_EQ(missing.status, 404);
+  EXPECT_EQ(error_of(missing)["field"], "path");
+  const HttpResponse wrong = call("POST", "/api/v1/controller", "{}");
+  EXPECT_EQ(wrong.status, 405);
+  EXPECT_EQ(header(wrong, "Allow"), "GET, HEAD, PATCH");
+  EXPECT_EQ(call("GET", "/api/v1/disturbances/3").status, 405);
+}
+
+TEST_F(ApiRoutesTest, WritesNeedTheToken) {
+  const HttpResponse none = call("POST", "/api/v1/sim/pause", "", "");
+  EXPECT_EQ(none.status, 401);
+  EXPECT_EQ(header(none, "WWW-Authenticate"), "Bearer");
+  EXPECT_EQ(call("POST", "/api/v1/sim/pause", "", "Bearer nope").status, 403);
+  EXPECT_EQ(call("GET", "/api/v1/state", "", "").status, 200);
+}
+
+TEST_F(ApiRoutesTest, BodiesAreJson) {
+  const HttpResponse text = call("PATCH", "/api/v1/sim", "speed=2", "Bearer secret-token", "text/plain");
+  EXPECT_EQ(text.status, 415);
+  EXPECT_EQ(error_of(text)["field"], "content-type");
+  EXPECT_EQ(error_of(call("PATCH", "/api/v1/sim", "{\"speed\":")).at("code"), "invalid_json");
+  const HttpResponse range = call("PATCH", "/api/v1/sim", "{\"speed\": 100}", "Bearer secret-token", "application/json; charset=utf-8");
+  EXPECT_EQ(range.status, 400);
+  EXPECT_EQ(error_of(range)["field"], "speed");
+}
+
+TEST_F(ApiRoutesTest, ValidCommandsReachTheSession) {
+  const HttpResponse r = call("POST", "/api/v1/sim/step", "{\"steps\": 2}");
+  EXPECT_EQ(r.status, 503);  // built, never started
+  EXPECT_EQ(error_of(r)["code"], "stopped");
+}
+
+TEST_F(ApiRoutesTest, CommandsAreRateLimitedReadsAreNot) {
+  for (int i = 0; i < 3; ++i) EXPECT_NE(call("POST", "/api/v1/sim/pause").status, 429);
+  const HttpResponse limited = call("POST", "/api/v1/sim/pause");
+  EXPECT_EQ(limited.status, 429);
+  EXPECT_EQ(header(limited, "Retry-After"), "1");
+  EXPECT_EQ(call("GET", "/api/v1/controller/snapshot").status, 429);  // runs through the command queue
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(call("GET", "/api/v1/state").status, 200);
+}
+
+TEST_F(ApiRoutesTest, QueryAndPathParameters) {
+  EXPECT_EQ(error_of(call("GET", "/api/v1/history?robot=5")).at("field"), "query.robot");
+  EXPECT_EQ(error_of(call("GET", "/api/v1/history?limit=0")).at("field"), "query.limit");
+  EXPECT_EQ(error_of(call("GET", "/api/v1/history?format=csv&fields=time")).at("field"), "query.fields");
+  EXPECT_EQ(error_of(call("DELETE", "/api/v1/ghosts/zero")).at("field"), "path.id");
+  EXPECT_EQ(call("GET", "/api/v1/controller?robot=2").status, 404);
+  EXPECT_EQ(json::parse(call("GET", "/api/v1/history?since=0").body)["samples"].size(), 0u);
+}
+
+}  // namespace
+}  // namespace psplab::net

@@ -1,0 +1,169 @@
+#include "server/net/stream_hub.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "server/net/api_error.hpp"
+#include "tests/server/net/session_testing.hpp"
+
+namespace psplab::net {
+namespace {
+
+using nlohmann::json;
+
+/// Records what the hub sends.
+struct FakeSink final : StreamSink {
+  std::mutex mutex;
+  std::vector<OutboundMessage> sent;
+  void send(OutboundMessage m) override {
+    const std::lock_guard lock(mutex);
+    sent.push_back(std::move(m));
+  }
+  void close(std::uint16_t, std::string) override {}
+  std::vector<OutboundMessage> of(OutboundMessage::Kind kind) {
+    const std::lock_guard lock(mutex);
+    std::vector<OutboundMessage> out;
+    for (const auto& m : sent)
+      if (m.kind == kind) out.push_back(m);
+    return out;
+  }
+};
+
+/// Answers every socket command with 200 and the path.
+struct EchoHandler final : HttpHandler {
+  void handle(HttpRequest r, std::function<void(HttpResponse)> done) override {
+    HttpResponse response;
+    response.body = json{{"path", r.path}, {"authorization", r.authorization}}.dump();
+    done(std::move(response));
+  }
+};
+
+class StreamHubTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    session_.set_event_handler([this](const live::Event& e) { hub_.publish(e); });
+    session_.start();
+  }
+  void TearDown() override { session_.stop(); }
+
+  HttpRequest upgrade(const std::string& target) {
+    HttpRequest r;
+    r.method = "GET";
+    EXPECT_TRUE(parse_target(target, r.path, r.query));
+    r.client = "127.0.0.1:2";
+    return r;
+  }
+  /// Lets every group's frame fall due, then ticks.
+  void tick_all() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    hub_.tick();
+  }
+
+  live::LiveSession session_{test_session_config(true)};
+  AccessPolicy access_{std::string("secret-token"), false, true};
+  EchoHandler echo_;
+  NetMetrics metrics_;
+  StreamHub hub_{session_, access_, echo_, metrics_, [](const std::string&) {}};
+};
+
+TEST(Subscription, ParsesAndRefuses) {
+  const Subscription s = parse_subscription(std::map<std::string, std::string>{{"rate", "120"}, {"format", "json"}});
+  EXPECT_EQ(s.rate, 120);
+  EXPECT_EQ(s.decimation, 1);
+  EXPECT_EQ(s.format, FrameFormat::json);
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"rate", "0"}, {"rate", "251"}, {"rate", "6x"}, {"decimation", "0"}, {"format", "xml"}}) {
+    try {
+      parse_subscription(std::map<std::string, std::string>{{key, value}});
+      ADD_FAILURE() << key << "=" << value;
+    } catch (const ApiError& e) {
+      EXPECT_EQ(e.status(), 400);
+      EXPECT_EQ(e.field(), "query." + key);
+    }
+  }
+  EXPECT_THROW(parse_subscription(json{{"speed", 1}}, {}), ApiError);
+  EXPECT_EQ(parse_subscription(json{{"type", "subscribe"}, {"decimation", 5}}, s).decimation, 5);
+}
+
+TEST_F(StreamHubTest, HelloFirst) {
+  auto sink = std::make_shared<FakeSink>();
+  hub_.join(sink, upgrade("/ws?rate=30"));
+  ASSERT_EQ(sink->sent.size(), 1u);
+  const json hello = json::parse(*sink->sent[0].payload);
+  EXPECT_EQ(hello["type"], "hello");
+  EXPECT_EQ(hello["version"], kProtocolVersion);
+  EXPECT_EQ(hello["subscription"]["rate"], 30);
+  EXPECT_EQ(hello["sample_fields"].size(), kRowSize);
+  EXPECT_EQ(hello["writes"]["authorized"], false);
+  const auto refused = hub_.check_upgrade(upgrade("/ws?token=bad"));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 403);
+  EXPECT_FALSE(hub_.check_upgrade(upgrade("/ws?token=secret-token&rate=250")));
+}
+
+TEST_F(StreamHubTest, OneBufferPerGroup) {
+  auto a = std::make_shared<FakeSink>(), b = std::make_shared<FakeSink>(), c = std::make_shared<FakeSink>();
+  hub_.join(a, upgrade("/ws?rate=100"));
+  hub_.join(b, upgrade("/ws?rate=100"));
+  hub_.join(c, upgrade("/ws?rate=100&decimation=5&format=json"));
+  ASSERT_TRUE(session_.call(live::StepN{20}).ok);
+  tick_all();
+  ASSERT_TRUE(session_.call(live::StepN{20}).ok);
+  tick_all();
+  const auto fa = a->of(OutboundMessage::Kind::state), fb = b->of(OutboundMessage::Kind::state), fc = c->of(OutboundMessage::Kind::state);
+  ASSERT_FALSE(fa.empty());
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t i = 0; i < fa.size(); ++i) EXPECT_EQ(fa[i].payload.get(), fb[i].payload.get()) << "the same immutable buffer";
+  ASSERT_FALSE(fc.empty());
+  EXPECT_FALSE(fc[0].binary);
+  for (const auto& m : fc)
+    for (const auto& row : json::parse(*m.payload)["robots"][0]["rows"]) EXPECT_EQ(row[0].get<std::int64_t>() % 5, 0);
+  EXPECT_EQ(metrics_.frames_serialised.load(), fa.size() + fc.size());
+}
+
+TEST_F(StreamHubTest, EventsInOrderAndResumeWithoutRepeats) {
+  auto first = std::make_shared<FakeSink>();
+  hub_.join(first, upgrade("/ws"));
+  ASSERT_TRUE(session_.call(live::SetSpeed{2}).ok);
+  ASSERT_TRUE(session_.call(live::SetSpeed{3}).ok);
+  const live::Reply last = session_.call(live::SetSpeed{1});
+  ASSERT_TRUE(last.ok);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (first->of(OutboundMessage::Kind::event).size() < 4 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::vector<std::uint64_t> seqs;
+  for (const auto& m : first->of(OutboundMessage::Kind::event)) {
+    const json j = json::parse(*m.payload);
+    if (j["type"] == "event") seqs.push_back(j["event"]["seq"]);
+  }
+  ASSERT_EQ(seqs.size(), 3u);
+  EXPECT_EQ(seqs[1], seqs[0] + 1);
+  EXPECT_EQ(seqs[2], last.event_seq);
+
+  auto again = std::make_shared<FakeSink>();
+  hub_.join(again, upgrade("/ws?since=" + std::to_string(seqs[0])));
+  const auto replayed = again->of(OutboundMessage::Kind::event);
+  ASSERT_EQ(replayed.size(), 3u);  // hello + the two events after seqs[0]
+  EXPECT_EQ(json::parse(*replayed[0].payload)["resume"]["replayed"], 2);
+  EXPECT_EQ(json::parse(*replayed[2].payload)["event"]["seq"], last.event_seq);
+}
+
+TEST_F(StreamHubTest, SocketCommandsCarryTheSocketsToken) {
+  auto sink = std::make_shared<FakeSink>();
+  const auto id = hub_.join(sink, upgrade("/ws?token=secret-token"));
+  hub_.receive(id, R"({"id": 5, "method": "POST", "path": "/api/v1/sim/pause"})");
+  hub_.receive(id, R"({"id": 6, "method": "GET", "path": "/elsewhere"})");
+  hub_.receive(id, "not json");
+  const auto replies = sink->of(OutboundMessage::Kind::reply);
+  ASSERT_EQ(replies.size(), 3u);
+  const json ok = json::parse(*replies[0].payload);
+  EXPECT_EQ(ok["type"], "reply");
+  EXPECT_EQ(ok["id"], 5);
+  EXPECT_EQ(ok["body"]["authorization"], "Bearer secret-token");
+  EXPECT_EQ(json::parse(*replies[1].payload)["status"], 404);
+  EXPECT_EQ(json::parse(*replies[2].payload)["error"]["code"], "invalid_message");
+}
+
+}  // namespace
+}  // namespace psplab::net
