@@ -8,6 +8,14 @@ target_link_libraries(engine_tests PRIVATE psplab_engine GTest::gtest_main pspla
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB_RECURSE PSPLAB_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp)
+# The allocation test replaces the global operator new: its own binary.
+set(PSPLAB_ALLOC_TEST ${CMAKE_CURRENT_SOURCE_DIR}/server/live/loop_core_alloc_test.cpp)
+list(REMOVE_ITEM PSPLAB_SERVER_TESTS ${PSPLAB_ALLOC_TEST})
+add_executable(live_alloc_tests ${PSPLAB_ALLOC_TEST})
+target_link_libraries(live_alloc_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
+# g++ 12 sees the replacement operators' malloc/free pair as a new/free mismatch once inlined.
+target_compile_options(live_alloc_tests PRIVATE -Wno-mismatched-new-delete)
+gtest_discover_tests(live_alloc_tests DISCOVERY_TIMEOUT 60)
 if(PSPLAB_SERVER_TESTS)
 add_executable(server_tests ${PSPLAB_SERVER_TESTS})
 target_link_libraries(server_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)

@@ -1,0 +1,99 @@
+// The simulation thread's steady state allocates nothing: a counting global operator new (this
+// test has its own binary, live_alloc_tests, so the replacement affects nothing else) around
+// LoopCore::step() for every robot kind, with samples published and the outbox drained.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "server/live/loop_core.hpp"
+#include "server/scenario.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace psplab::live {
+namespace {
+
+using nlohmann::json;
+
+/// Counts allocations while `body` runs.
+template <class F>
+long allocations_during(F body) {
+  g_allocations = 0;
+  g_counting = true;
+  body();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+class LoopCoreAllocation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LoopCoreAllocation, SteadyStateStepsAllocateNothing) {
+  const json j = json::parse(R"({"duration": 10, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},
+                                 "simulation": {"loop_timing": "measured"}})");
+  const Scenario scenario = parse_scenario(j, ".");
+  LoopCounters counters;
+  Outbox outbox(1u << 12, counters);
+  SharedStatus status;
+  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
+  std::array<SampleRing*, 1 + kMaxGhosts> ptrs{};
+  for (std::size_t k = 0; k < rings.size(); ++k) {
+    rings[k] = std::make_unique<SampleRing>(1u << 10);
+    ptrs[k] = rings[k].get();
+  }
+  LoopCore core(scenario, j["trajectory"], ptrs, outbox, status, counters);
+  // main robot of the parameter's kind, plus one ghost of each other kind
+  auto command = [&](Command c) {
+    auto p = std::make_unique<PendingCommand>();
+    p->command = std::move(c);
+    core.apply(std::move(p));
+  };
+  Action kind;
+  kind.key = "controller";
+  kind.value = GetParam();
+  kind.changes.push_back(SetController{GetParam()});
+  command(ApplyActions{{kind}, kMainRobot});
+  for (const char* ghost : {"pid", "smc", "sofnn"}) command(AddGhost{ghost, {}});
+  OutItem item;
+  auto drain = [&] {
+    while (outbox.queue().try_pop(item)) item = OutItem{};
+  };
+  for (int k = 0; k < 3000; ++k) core.step(k);  // the start-up: rules grow, events flow
+  drain();
+  const long allocations = allocations_during([&] {
+    for (int k = 0; k < 2000; ++k) core.step(k);
+  });
+  drain();
+  EXPECT_FALSE(core.faulted());
+  EXPECT_EQ(core.steps(), 5000);
+  EXPECT_EQ(allocations, 0) << "allocations in 2000 steady-state steps of 4 robots";
+  std::vector<StampedSample> out;
+  EXPECT_EQ(rings[0]->copy_since(4990, out, 100).copied, 10u);
+}
+
+INSTANTIATE_TEST_SUITE_P(MainKinds, LoopCoreAllocation, ::testing::Values("dgfnc", "pid", "sofnn"));
+
+TEST(LoopCoreAllocation, TheCounterSeesAllocations) {
+  volatile std::size_t n = 100;
+  std::vector<int> v;
+  EXPECT_EQ(allocations_during([&] { v.resize(n); }), 1);
+}
+
+}  // namespace
+}  // namespace psplab::live
