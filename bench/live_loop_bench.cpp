@@ -16,30 +16,15 @@ json circle() {
 }
 
 void BM_LiveLoopStep(benchmark::State& state) {
-  const Scenario scenario = parse_scenario(circle(), ".");
-  LoopCounters counters;
-  Outbox outbox(1u << 12, counters);
-  SharedStatus status;
-  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
-  std::array<SampleRing*, 1 + kMaxGhosts> ptrs{};
-  for (std::size_t k = 0; k < rings.size(); ++k) {
-    rings[k] = std::make_unique<SampleRing>(1u << 16);
-    ptrs[k] = rings[k].get();
-  }
-  LoopCore core(scenario, circle()["trajectory"], ptrs, outbox, status, counters);
+  LoopParts loop(parse_scenario(circle(), "."), circle()["trajectory"], 1u << 16, 1u << 12);
+  LoopCore& core = *loop.core;
   const char* ghosts[] = {"pid", "smc", "sofnn"};
-  for (int g = 0; g < state.range(0) - 1; ++g) {
-    auto p = std::make_unique<PendingCommand>();
-    p->command = AddGhost{ghosts[g], {}};
-    core.apply(std::move(p));
-  }
-  OutItem item;
+  for (int g = 0; g < state.range(0) - 1; ++g) loop.apply(AddGhost{ghosts[g], {}});
   std::int64_t k = 0;
   for (int w = 0; w < 2000; ++w) core.step(k++);  // past the start-up
   for (auto _ : state) {
     core.step(k++);
-    if ((k & 1023) == 0)
-      while (outbox.queue().try_pop(item)) item = OutItem{};
+    if ((k & 1023) == 0) loop.drain();
     if (core.faulted()) state.SkipWithError("faulted");
   }
   state.SetItemsProcessed(state.iterations());

@@ -63,21 +63,16 @@ Scenario parse_start(const LiveConfig& config) {
 
 struct LiveSession::Impl {
   explicit Impl(LiveConfig c)
-      : config(std::move(c)), scenario(parse_start(config)), outbox(kOutboxCapacity, counters),
-        inbox(round_up_pow2(config.command_capacity)), id(random_id()) {
+      : config(std::move(c)), scenario(parse_start(config)), inbox(round_up_pow2(config.command_capacity)), id(random_id()) {
     if (!(config.speed == kUnlimitedSpeed || (config.speed >= kMinSpeed && config.speed <= kMaxSpeed)))
       throw InputError("speed", "must be in [0.1, 10] or unlimited");
     if (config.event_log_capacity < 1) throw InputError("event_log_capacity", "must be ≥ 1");
-    const std::size_t capacity = round_up_pow2(std::max<std::size_t>(config.sample_capacity, 2));
-    std::array<SampleRing*, 1 + kMaxGhosts> ring_ptrs{};
-    for (std::size_t k = 0; k < rings.size(); ++k) {
-      rings[k] = std::make_unique<SampleRing>(capacity);
-      ring_ptrs[k] = rings[k].get();
-    }
-    core = std::make_unique<LoopCore>(scenario, config.scenario["trajectory"], ring_ptrs, outbox, status, counters);
+    parts = std::make_unique<LoopParts>(scenario, config.scenario["trajectory"], round_up_pow2(config.sample_capacity),
+                                        kOutboxCapacity);
+    core = parts->core.get();
     core->set_timing(config.speed, config.start_paused);
-    status.speed.store(config.speed);
-    status.paused.store(config.start_paused);
+    status().speed.store(config.speed);
+    status().paused.store(config.start_paused);
     view = core->make_view();
     record.restart(core->baseline());
     event_log.resize(config.event_log_capacity);
@@ -93,7 +88,7 @@ struct LiveSession::Impl {
     sched_param param{};
     param.sched_priority = std::max(1, sched_get_priority_max(SCHED_FIFO) / 2);
     const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
-    counters.set_realtime(err == 0);
+    counters().set_realtime(err == 0);
     realtime_message = err == 0 ? "simulation thread runs with SCHED_FIFO priority " + std::to_string(param.sched_priority)
                                 : std::string("SCHED_FIFO not allowed (") + std::strerror(err) + "): simulation thread runs with normal priority";
   }
@@ -101,7 +96,7 @@ struct LiveSession::Impl {
   /// Applies queued commands while the outbox has room for their replies and events.
   void drain_commands() {
     std::unique_ptr<PendingCommand> p;
-    while (outbox.has_room(4) && inbox.try_pop(p)) core->apply(std::move(p));
+    while (outbox().has_room(4) && inbox.try_pop(p)) core->apply(std::move(p));
   }
 
   void run_loop() {
@@ -110,27 +105,27 @@ struct LiveSession::Impl {
     std::int64_t deadline = now_ns();
     while (!stopping.load(std::memory_order_acquire)) {
       const std::int64_t woke = now_ns();
-      outbox.flush();
+      outbox().flush();
       drain_commands();
       if (core->take_timing_change()) deadline = woke;
       if (core->paused() || core->faulted()) {
-        const std::uint32_t seen = status.wake.load();  // submit() and stop() bump it after their change
+        const std::uint32_t seen = status().wake.load();  // submit() and stop() bump it after their change
         if (stopping.load()) break;
-        if (inbox_empty_hint()) status.wake.wait(seen);
+        if (inbox_empty_hint()) status().wake.wait(seen);
         deadline = now_ns();
         continue;
       }
       const double speed = core->speed();
       const bool realtime = !std::isinf(speed);
-      if (realtime) counters.record_jitter(woke - deadline);
+      if (realtime) counters().record_jitter(woke - deadline);
       core->step(woke);
       const std::int64_t done = now_ns();
-      counters.record_compute(done - woke);
+      counters().record_compute(done - woke);
       if (!realtime) continue;
       const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * scenario.simulation.control_period / speed));
       deadline += period_ns;
       if (done > deadline) {
-        counters.count_overrun();
+        counters().count_overrun();
         if (done > deadline + period_ns) deadline = done;  // far behind: restart the clock, no burst of catch-up steps
       }
       sleep_until(deadline);
@@ -236,14 +231,14 @@ struct LiveSession::Impl {
     OutItem item;
     for (;;) {
       bool any = false;
-      while (outbox.queue().try_pop(item)) {
+      while (outbox().queue().try_pop(item)) {
         any = true;
         handle(item);
         item = OutItem{};
       }
       if (!any) {
         if (loop_done.load(std::memory_order_acquire)) {
-          if (outbox.queue().try_pop(item)) {  // the last items after the loop ended
+          if (outbox().queue().try_pop(item)) {  // the last items after the loop ended
             handle(item);
             item = OutItem{};
             continue;
@@ -261,12 +256,15 @@ struct LiveSession::Impl {
 
   LiveConfig config;
   Scenario scenario;
-  LoopCounters counters;
-  Outbox outbox;
   BoundedQueue<std::unique_ptr<PendingCommand>> inbox;
-  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
-  SharedStatus status;
-  std::unique_ptr<LoopCore> core;
+  std::unique_ptr<LoopParts> parts;
+  LoopCore* core = nullptr;
+  LoopCounters& counters() { return parts->counters; }
+  const LoopCounters& counters() const { return parts->counters; }
+  Outbox& outbox() { return parts->outbox; }
+  SharedStatus& status() { return parts->status; }
+  const SharedStatus& status() const { return parts->status; }
+  const std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts>& rings() const { return parts->rings; }
   std::string id;
 
   mutable std::mutex view_mutex;
@@ -313,8 +311,8 @@ void LiveSession::stop() {
   m.accepting.store(false);
   while (m.submitting.load() != 0) std::this_thread::yield();
   m.stopping.store(true, std::memory_order_release);
-  m.status.wake.fetch_add(1);
-  m.status.wake.notify_all();
+  m.status().wake.fetch_add(1);
+  m.status().wake.notify_all();
   m.loop_thread.join();
   m.worker_thread.join();
   m.log("live session " + m.id + " stopped");
@@ -333,11 +331,11 @@ SubmitStatus LiveSession::submit(Command command, ReplyHandler on_reply) {
   const bool queued = m.inbox.try_push(p);
   m.submitting.fetch_sub(1);
   if (!queued) {
-    m.counters.count_busy();
+    m.counters().count_busy();
     return SubmitStatus::busy;
   }
-  m.status.wake.fetch_add(1);
-  m.status.wake.notify_one();
+  m.status().wake.fetch_add(1);
+  m.status().wake.notify_one();
   return SubmitStatus::accepted;
 }
 
@@ -356,16 +354,16 @@ void LiveSession::set_event_handler(EventHandler handler) { impl_->event_handler
 SessionState LiveSession::state() const {
   const Impl& m = *impl_;
   SessionState s;
-  s.step = m.status.step.load(std::memory_order_acquire);
+  s.step = m.status().step.load(std::memory_order_acquire);
   s.time = static_cast<double>(s.step) * m.scenario.simulation.control_period;
-  s.paused = m.status.paused.load(std::memory_order_acquire);
-  s.speed = m.status.speed.load(std::memory_order_acquire);
-  s.faulted = m.status.faulted.load(std::memory_order_acquire);
+  s.paused = m.status().paused.load(std::memory_order_acquire);
+  s.speed = m.status().speed.load(std::memory_order_acquire);
+  s.faulted = m.status().faulted.load(std::memory_order_acquire);
   const auto v = view();
   for (const RobotView& r : v->robots) {
     RobotStatus rs;
     rs.robot = r.robot;
-    for (const auto& ring : m.rings)
+    for (const auto& ring : m.rings())
       if (ring->robot() == r.robot) {
         rs.latest = ring->latest();
         if (rs.latest && rs.latest->robot != r.robot) rs.latest.reset();
@@ -377,7 +375,7 @@ SessionState LiveSession::state() const {
 }
 
 RingRead LiveSession::copy_since(RobotId robot, std::int64_t since, std::vector<StampedSample>& out, std::size_t max) const {
-  for (const auto& ring : impl_->rings)
+  for (const auto& ring : impl_->rings())
     if (ring->robot() == robot) {
       const std::size_t before = out.size();
       RingRead r = ring->copy_since(since, out, max);
@@ -414,7 +412,7 @@ std::uint64_t LiveSession::last_event_seq() const {
   return impl_->last_seq;
 }
 
-LoopMetrics LiveSession::metrics() const { return impl_->counters.snapshot(); }
+LoopMetrics LiveSession::metrics() const { return impl_->counters().snapshot(); }
 const std::string& LiveSession::id() const { return impl_->id; }
 const RobotModel& LiveSession::robot() const { return *impl_->scenario.robot; }
 const SimulationConfig& LiveSession::simulation_config() const { return impl_->scenario.simulation; }

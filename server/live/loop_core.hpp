@@ -154,4 +154,23 @@ class LoopCore {
   std::int64_t step_wall_ns_ = 0;               ///< wall stamp of the current step (StepN reuses it)
 };
 
+/// Everything the simulation thread works on, built together for a scenario: counters, outbox,
+/// shared status, one ring per robot slot and the core. LiveSession owns one; tests and benchmarks
+/// drive one directly on their own thread.
+struct LoopParts {
+  /// `trajectory` is the scenario's trajectory object; capacities are powers of two.
+  LoopParts(const Scenario& scenario, const nlohmann::json& trajectory, std::size_t sample_capacity,
+            std::size_t outbox_capacity);
+  /// Applies a command at once (no handler; the reply goes to the outbox).
+  void apply(Command command);
+  /// Takes everything out of the outbox (what the worker would receive), in order.
+  std::vector<OutItem> drain();
+
+  LoopCounters counters;
+  Outbox outbox;
+  SharedStatus status;
+  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
+  std::unique_ptr<LoopCore> core;
+};
+
 }  // namespace psplab::live

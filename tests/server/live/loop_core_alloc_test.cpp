@@ -47,33 +47,16 @@ class LoopCoreAllocation : public ::testing::TestWithParam<const char*> {};
 TEST_P(LoopCoreAllocation, SteadyStateStepsAllocateNothing) {
   const json j = json::parse(R"({"duration": 10, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},
                                  "simulation": {"loop_timing": "measured"}})");
-  const Scenario scenario = parse_scenario(j, ".");
-  LoopCounters counters;
-  Outbox outbox(1u << 12, counters);
-  SharedStatus status;
-  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
-  std::array<SampleRing*, 1 + kMaxGhosts> ptrs{};
-  for (std::size_t k = 0; k < rings.size(); ++k) {
-    rings[k] = std::make_unique<SampleRing>(1u << 10);
-    ptrs[k] = rings[k].get();
-  }
-  LoopCore core(scenario, j["trajectory"], ptrs, outbox, status, counters);
+  LoopParts loop(parse_scenario(j, "."), j["trajectory"], 1u << 10, 1u << 12);
+  LoopCore& core = *loop.core;
   // main robot of the parameter's kind, plus one ghost of each other kind
-  auto command = [&](Command c) {
-    auto p = std::make_unique<PendingCommand>();
-    p->command = std::move(c);
-    core.apply(std::move(p));
-  };
   Action kind;
   kind.key = "controller";
   kind.value = GetParam();
   kind.changes.push_back(SetController{GetParam()});
-  command(ApplyActions{{kind}, kMainRobot});
-  for (const char* ghost : {"pid", "smc", "sofnn"}) command(AddGhost{ghost, {}});
-  OutItem item;
-  auto drain = [&] {
-    while (outbox.queue().try_pop(item)) item = OutItem{};
-  };
+  loop.apply(ApplyActions{{kind}, kMainRobot});
+  for (const char* ghost : {"pid", "smc", "sofnn"}) loop.apply(AddGhost{ghost, {}});
+  auto drain = [&] { loop.drain(); };
   for (int k = 0; k < 3000; ++k) core.step(k);  // the start-up: rules grow, events flow
   drain();
   const long allocations = allocations_during([&] {
@@ -84,7 +67,7 @@ TEST_P(LoopCoreAllocation, SteadyStateStepsAllocateNothing) {
   EXPECT_EQ(core.steps(), 5000);
   EXPECT_EQ(allocations, 0) << "allocations in 2000 steady-state steps of 4 robots";
   std::vector<StampedSample> out;
-  EXPECT_EQ(rings[0]->copy_since(4990, out, 100).copied, 10u);
+  EXPECT_EQ(loop.rings[0]->copy_since(4990, out, 100).copied, 10u);
 }
 
 INSTANTIATE_TEST_SUITE_P(MainKinds, LoopCoreAllocation, ::testing::Values("dgfnc", "pid", "sofnn"));

@@ -10,40 +10,19 @@ namespace {
 
 using nlohmann::json;
 
-/// A LoopCore with its rings, outbox and counters, driven step by step on the test's thread.
-struct CoreRig {
+/// The loop's parts for the circle scenario, driven step by step on the test's thread.
+struct CoreRig : LoopParts {
   explicit CoreRig(std::size_t outbox_capacity = 1u << 12)
-      : scenario(parse_scenario(with_duration(testing::circle_scenario()), ".")), outbox(outbox_capacity, counters) {
-    std::array<SampleRing*, 1 + kMaxGhosts> ptrs{};
-    for (std::size_t k = 0; k < rings.size(); ++k) {
-      rings[k] = std::make_unique<SampleRing>(1u << 10);
-      ptrs[k] = rings[k].get();
-    }
-    core = std::make_unique<LoopCore>(scenario, testing::circle_scenario()["trajectory"], ptrs, outbox, status, counters);
-  }
-  static json with_duration(json j) {
+      : LoopParts(scenario(), testing::circle_scenario()["trajectory"], 1u << 10, outbox_capacity) {}
+  static Scenario scenario() {
+    json j = testing::circle_scenario();
     j["duration"] = 10;
-    return j;
+    return parse_scenario(j, ".");
   }
   void apply(const char* text) {
-    auto p = std::make_unique<PendingCommand>();
-    p->command = parse_command(json::parse(text), {scenario.robot.get(), "", 0});
-    core->apply(std::move(p));
+    static const RobotModel model;
+    LoopParts::apply(parse_command(json::parse(text), {&model, "", 0}));
   }
-  /// Everything the worker would receive, in order.
-  std::vector<OutItem> drain() {
-    std::vector<OutItem> items;
-    OutItem item;
-    while (outbox.queue().try_pop(item)) items.push_back(std::move(item));
-    return items;
-  }
-
-  Scenario scenario;
-  LoopCounters counters;
-  Outbox outbox;
-  SharedStatus status;
-  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
-  std::unique_ptr<LoopCore> core;
 };
 
 TEST(LoopCore, ACommandIsAnsweredAtTheStepBoundaryWithItsEvent) {
