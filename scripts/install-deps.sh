@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libboost1.81-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox libmujoco-dev python3-yaml   # report figures, MuJoCo cross-check, Job manifest test
 )
 
 missing=()

@@ -6,6 +6,8 @@
 
 #include "engine/dynamics.hpp"
 #include "server/cli_options.hpp"
+#include "server/cli_sweep.hpp"
+#include "server/cli_sweep_merge.hpp"
 #include "server/json_input.hpp"
 #include "server/robot_json.hpp"
 #include "server/scenario_run.hpp"
@@ -30,6 +32,10 @@ constexpr const char* kUsage =
     "  ik --tool X,Y,Z [--from D1,D2,D3]        tool-space inverse kinematics (Newton from --from, default home)\n"
     "  dynamics --d D --dd V --tau T [--payload KG]  M, bias, friction, accelerations, energy\n"
     "  run SCENARIO.json [--out DIR]            headless closed-loop run: samples.csv and summary.json\n"
+    "  sweep SWEEP.json --out DIR [--jobs N] [--shard I/N | --shards N]\n"
+    "                                           a grid or random sweep over scenario fields, one JSON row per run\n"
+    "  sweep-merge DIR... [--out FILE] [--rank METRIC [--descending] [--top N]]\n"
+    "                                           join a sweep's shards in run order, or rank its runs\n"
     "  params                                   every controller parameter (unit, range, default, meaning),\n"
     "                                           the robot defaults and the trajectory kinds\n"
     "common option: --robot FILE.json          robot parameter overrides (RobotParams names, SI units)\n";
@@ -195,6 +201,8 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     if (command == "dynamics") return cmd_dynamics(rest, out);
     if (command == "run") return cmd_run(rest, out);
     if (command == "params") return cmd_params(rest, out);
+    if (command == "sweep") return cmd_sweep(rest, out, err);
+    if (command == "sweep-merge") return cmd_sweep_merge(rest, out, err);
     err << "psplab: unknown command '" << command << "'\n" << kUsage;
     return kExitInput;
   } catch (const InputError& e) {

@@ -6,7 +6,8 @@
 
 namespace psplab {
 
-CliOptions::CliOptions(std::span<const std::string> args, std::initializer_list<std::string_view> known) {
+CliOptions::CliOptions(std::span<const std::string> args, std::initializer_list<std::string_view> known,
+                       std::initializer_list<std::string_view> flags) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a.rfind("--", 0) != 0) {
@@ -14,6 +15,10 @@ CliOptions::CliOptions(std::span<const std::string> args, std::initializer_list<
       continue;
     }
     const std::string name = a.substr(2);
+    if (std::find(flags.begin(), flags.end(), name) != flags.end()) {
+      flags_.insert(name);
+      continue;
+    }
     if (std::find(known.begin(), known.end(), name) == known.end()) throw InputError(a, "unknown option");
     if (i + 1 >= args.size()) throw InputError(a, "needs a value");
     values_[name] = args[++i];

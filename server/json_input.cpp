@@ -89,6 +89,14 @@ Vec3 parse_vec3_argument(const std::string& text, const std::string& option, dou
   return v;
 }
 
+long parse_integer_argument(const std::string& text, const std::string& option, long lo, long hi) {
+  long x = 0;
+  const auto [next, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (ec != std::errc() || next != text.data() + text.size() || x < lo || x > hi)
+    throw InputError(option, "expects a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + text + "'");
+  return x;
+}
+
 nlohmann::json to_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
 }  // namespace psplab

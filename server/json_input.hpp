@@ -57,6 +57,9 @@ E read_enum(const nlohmann::json& value, const std::string& path,
 /// Parses "a,b,c" (a command-line vector) into three finite numbers, each within ±limit.
 Vec3 parse_vec3_argument(const std::string& text, const std::string& option, double limit);
 
+/// Parses a whole number in [lo, hi] from a command-line argument.
+long parse_integer_argument(const std::string& text, const std::string& option, long lo, long hi);
+
 nlohmann::json to_json(const Vec3& v);
 
 }  // namespace psplab

@@ -23,5 +23,14 @@ TEST(CliOptions, RefusesUnknownAndValuelessOptions) {
   EXPECT_THROW(CliOptions(dangling, {"out"}), InputError);
 }
 
+TEST(CliOptions, FlagsTakeNoValue) {
+  const std::vector<std::string> args{"--quick", "--out", "dir"};
+  const CliOptions o(args, {"out"}, {"quick", "descending"});
+  EXPECT_TRUE(o.flag("quick"));
+  EXPECT_FALSE(o.flag("descending"));
+  EXPECT_EQ(o.get("out").value(), "dir");
+  EXPECT_TRUE(o.positional().empty());
+}
+
 }  // namespace
 }  // namespace psplab

@@ -46,6 +46,12 @@ TEST(JsonInput, CommandLineVectorsParseStrictly) {
     EXPECT_EQ(field_of([&] { parse_vec3_argument(bad, "--d", 10); }), "--d") << bad;
 }
 
+TEST(JsonInput, CommandLineIntegersParseStrictly) {
+  EXPECT_EQ(parse_integer_argument("12", "--jobs", 1, 64), 12);
+  for (const char* bad : {"0", "65", "1.5", "3x", "", "-2", " 4"})
+    EXPECT_EQ(field_of([&] { parse_integer_argument(bad, "--jobs", 1, 64); }), "--jobs") << bad;
+}
+
 TEST(JsonInput, PathsJoin) {
   EXPECT_EQ(join_path("", "a"), "a");
   EXPECT_EQ(join_path("a", "b"), "a.b");
