@@ -96,9 +96,11 @@ std::vector<Row> read_rows(const std::vector<ShardFile>& shards, long total) {
     }
   }
   std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.run < b.run; });
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    if (rows[i].run != static_cast<long>(i))
-      throw InputError("DIR", "run " + std::to_string(i) + (rows[i].run < static_cast<long>(i) ? " appears twice" : " is missing"));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto expected = static_cast<long>(i);
+    if (rows[i].run < expected) throw InputError("DIR", "run " + std::to_string(rows[i].run) + " appears twice");
+    if (rows[i].run > expected) throw InputError("DIR", "run " + std::to_string(expected) + " is missing");
+  }
   if (static_cast<long>(rows.size()) != total)
     throw InputError("DIR", "has " + std::to_string(rows.size()) + " runs, the sweep " + std::to_string(total));
   return rows;

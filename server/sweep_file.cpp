@@ -71,6 +71,14 @@ nlohmann::json::json_pointer read_pointer(const json& v, const std::string& path
   }
 }
 
+/// A whole number in [lo, hi].
+long read_count(const json& v, const std::string& path, long lo, long hi) {
+  const double x = read_number(v, path);
+  if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
+    throw InputError(path, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
+  return static_cast<long>(x);
+}
+
 double read_scale(const json& v, const std::string& path) {
   const double s = read_number(v, path);
   if (s == 0 || std::abs(s) > 1e12) throw InputError(path, "must be non-zero and within ±1e12, got " + v.dump());
@@ -85,9 +93,7 @@ SweepRange parse_range(const json& j, const std::string& path, SweepMode mode) {
   optional_field(j, "log", path, [&](const json& v, const std::string& f) { r.log = read_bool(v, f); });
   if (r.log && !(r.from > 0 && r.to > 0)) throw InputError(path, "a log range needs from > 0 and to > 0");
   if (mode == SweepMode::grid) {
-    const double steps = read_number(required_field(j, "steps", path), path + ".steps", 1, static_cast<double>(kMaxSweepValues));
-    if (steps != std::floor(steps)) throw InputError(path + ".steps", "must be a whole number in [1, " + std::to_string(kMaxSweepValues) + "]");
-    r.steps = static_cast<int>(steps);
+    r.steps = static_cast<int>(read_count(required_field(j, "steps", path), path + ".steps", 1, static_cast<long>(kMaxSweepValues)));
   } else if (j.contains("steps")) {
     throw InputError(path + ".steps", "only a grid sweep takes steps (random mode draws from [from, to])");
   }
@@ -250,11 +256,9 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
     s.mode = read_enum<SweepMode>(v, f, {{"grid", SweepMode::grid}, {"random", SweepMode::random}});
   });
   if (s.mode == SweepMode::random) {
-    const double n = read_number(required_field(j, "samples", ""), "samples", 1, static_cast<double>(kMaxSweepRuns));
-    if (n != std::floor(n)) throw InputError("samples", "must be a whole number in [1, " + std::to_string(kMaxSweepRuns) + "]");
-    s.samples = static_cast<long>(n);
+    s.samples = read_count(required_field(j, "samples", ""), "samples", 1, kMaxSweepRuns);
     optional_field(j, "seed", "", [&](const json& v, const std::string& f) {
-      if (!v.is_number_unsigned()) throw InputError(f, "must be a non-negative integer, got " + v.dump());
+      if (!v.is_number_integer() || v.get<std::int64_t>() < 0) throw InputError(f, "must be a non-negative integer, got " + v.dump());
       s.seed = v.get<std::uint64_t>();
     });
   } else {

@@ -75,7 +75,7 @@ struct Sweep {
 
   /// Number of runs: the grid's size or `samples`.
   long run_count() const;
-  /// The parameter values of run k, {name: value} in parameter order.
+  /// The parameter values of run k, {name: value}.
   nlohmann::json run_parameters(long run) const;
   /// The scenario JSON of run k: the base with the values written. Throws InputError naming the
   /// parameter when a path cannot be written.
