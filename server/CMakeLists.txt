@@ -8,6 +8,7 @@ target_include_directories(psplab_app PUBLIC ${PROJECT_SOURCE_DIR})
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 target_include_directories(psplab_app SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+target_compile_definitions(psplab_app PRIVATE PSPLAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(psplab_app PUBLIC psplab_engine nlohmann_json::nlohmann_json Threads::Threads ${MUJOCO_LIBRARY}
                       PRIVATE psplab_warnings)
 

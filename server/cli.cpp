@@ -6,6 +6,7 @@
 
 #include "engine/dynamics.hpp"
 #include "server/cli_options.hpp"
+#include "server/cli_report.hpp"
 #include "server/cli_sweep.hpp"
 #include "server/cli_sweep_merge.hpp"
 #include "server/json_input.hpp"
@@ -36,6 +37,7 @@ constexpr const char* kUsage =
     "                                           a grid or random sweep over scenario fields, one JSON row per run\n"
     "  sweep-merge DIR... [--out FILE] [--rank METRIC [--descending] [--top N]]\n"
     "                                           join a sweep's shards in run order, or rank its runs\n"
+    "  report [--out docs/results] [--quick]    run the experiments, write the Markdown report with figures\n"
     "  params                                   every controller parameter (unit, range, default, meaning),\n"
     "                                           the robot defaults and the trajectory kinds\n"
     "common option: --robot FILE.json          robot parameter overrides (RobotParams names, SI units)\n";
@@ -203,6 +205,7 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
     if (command == "params") return cmd_params(rest, out);
     if (command == "sweep") return cmd_sweep(rest, out, err);
     if (command == "sweep-merge") return cmd_sweep_merge(rest, out, err);
+    if (command == "report") return cmd_report(rest, out, err);
     err << "psplab: unknown command '" << command << "'\n" << kUsage;
     return kExitInput;
   } catch (const InputError& e) {

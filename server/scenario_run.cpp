@@ -84,7 +84,7 @@ Simulation make_simulation(const Scenario& s) {
   return sim;
 }
 
-json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>& out_dir) {
+json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>& out_dir, const StepObserver& observe) {
   Simulation sim = make_simulation(s);
   std::ofstream csv;
   if (out_dir) {
@@ -117,6 +117,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   for (; done < total_steps; ++done) {
     if (!sim.step()) break;
     const Sample& x = sim.last_sample();
+    if (observe) observe(sim);
     if (csv.is_open() && done % s.decimation == 0) write_csv_row(csv, x);
     max_tool = std::max(max_tool, x.tool_error);
     for (WindowStats& w : windows) {

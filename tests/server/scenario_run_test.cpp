@@ -123,5 +123,18 @@ TEST(ScenarioRun, WritesSamplesSummaryAndLoadableRules) {
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
 }
 
+TEST(ScenarioRun, TheObserverSeesEveryStep) {
+  const Scenario s = parse_scenario(json::parse(R"({"duration": 0.05, "trajectory": {"kind": "circle"}, "controller": {"kind": "pid"}})"), ".");
+  long steps = 0;
+  double last_time = -1;
+  const json summary = run_scenario(s, std::nullopt, [&](const Simulation& sim) {
+    EXPECT_GT(sim.last_sample().time, last_time);
+    last_time = sim.last_sample().time;
+    ++steps;
+  });
+  EXPECT_EQ(steps, summary["steps"].get<long>());
+  EXPECT_EQ(steps, 50);
+}
+
 }  // namespace
 }  // namespace psplab
