@@ -287,8 +287,12 @@ void Report::comparison() {
       if (!find_window(s, window)) window = "all";  // quick mode may cut the window away
       const json& responses = s["disturbance_responses"];
       std::string recovery = "–";
-      if (!responses.empty())
-        recovery = responses[0]["recovered"].get<bool>() ? fixed(num(responses[0]["recovery_time_s"]), 3) : "not recovered";
+      if (!responses.empty()) {
+        const json& r = responses[0];
+        recovery = num(r["peak_error_mm"]) <= num(r["threshold_mm"]) ? "never above"
+                   : r["recovered"].get<bool>()                       ? fixed(num(r["recovery_time_s"]), 3)
+                                                                       : "not recovered";
+      }
       t.add({c.label, sig(1e3 * window_value(s, window, "tool_error_rms_mm")), sig(1e3 * window_value(s, window, "tool_error_max_mm")),
              recovery, fixed(max3(s["torque"]["max_abs"]), 3), fixed(max3(s["torque"]["saturation_time_s"]), 3),
              per_joint(s["rules"]["final"]), std::to_string(total(s["rules"]["added"])), std::to_string(total(s["rules"]["pruned"])),
@@ -343,7 +347,7 @@ void Report::robustness() {
                                   {"robustness-control-rate", "control_period_s", "control rate [Hz]", 0}};
   std::string body = "set multiplot layout 2,2\nset logscale y\nset yrange [0.5:*]\nset ylabel 'steady RMS [µm]'\n"
                      "set key top left font ',9'\n";
-  MarkdownTable t({"condition", "value", "steady RMS [µm]", "steady max [µm]", "rules at end", "pass", "fault"});
+  MarkdownTable t({"condition", "value", "steady RMS [µm]", "steady max [µm]", "rules at end (3 joints)", "pass", "fault"});
   for (const Axis& a : axes) {
     std::vector<std::vector<double>> data;
     for (const json& r : sweep(a.sweep)) {
