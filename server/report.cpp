@@ -325,7 +325,7 @@ void Report::start_map() {
            "set yrange [7:53]\nplot 'data/start-map.dat' u ($1 == " + r + " && $4 == 1 ? $3 : NaN):2 w p pt 5 ps 2.2 lc rgb '#2ca02c' "
            "title 'pass', '' u ($1 == " + r + " && $4 == 0 ? $3 : NaN):2 w p pt 5 ps 2.2 lc rgb '#d62728' title 'fail'\n";
   };
-  std::string body = "set multiplot layout 1," + std::to_string(counts.size()) + "\nset key outside bottom center horizontal\n";
+  std::string body = "set multiplot layout 1," + std::to_string(counts.size()) + "\nset key outside bottom center horizontal\nset bmargin 6\n";
   for (const auto& [ramp, _] : counts) body += panel(ramp);
   figure("map-start", "Pass (green) or fail (red) of the 10 µm bar over radius × period: the paper's jump start (left) and "
                       "the default 0.5 s ramp-in (right).",

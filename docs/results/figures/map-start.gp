@@ -9,6 +9,7 @@ set linetype 3 lc rgb '#2ca02c' lw 1.5
 set linetype 4 lc rgb '#9467bd' lw 1.5
 set multiplot layout 1,2
 set key outside bottom center horizontal
+set bmargin 6
 set title 'ramp\_in = 0.0 s'
 set xlabel 'period [s]'
 set ylabel 'radius [mm]'
