@@ -15,7 +15,13 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/net/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
 add_library(psplab_app STATIC ${PSPLAB_APP_SOURCES} ${PSPLAB_NET_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp)
 target_include_directories(psplab_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(psplab_app PUBLIC psplab_engine nlohmann_json::nlohmann_json Boost::headers Threads::Threads
+# MuJoCo (Debian's libmujoco-dev) for the dynamics cross-check. Found by hand: the package's CMake
+# config names /usr/include/libqhull_r, which no package of Debian 12 installs.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+target_include_directories(psplab_app SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+target_compile_definitions(psplab_app PRIVATE PSPLAB_VERSION="${PROJECT_VERSION}")
+target_link_libraries(psplab_app PUBLIC psplab_engine nlohmann_json::nlohmann_json Boost::headers Threads::Threads ${MUJOCO_LIBRARY}
                       PRIVATE psplab_warnings)
 # The repository's web/ folder, the default of `psplab serve --web` when the binary is not in a build tree.
 target_compile_definitions(psplab_app PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
