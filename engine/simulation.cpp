@@ -60,7 +60,7 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Simulation
 }
 
 Simulation::Simulation(const Simulation& other)
-    : model_(other.model_), config_(other.config_), trajectory_(other.trajectory_),
+    : model_(other.model_), config_(other.config_), requested_(other.requested_), trajectory_(other.trajectory_),
       trajectory_origin_(other.trajectory_origin_), references_(other.references_), state_(other.state_),
       pose_(other.pose_), nominal_(other.nominal_), conditions_(other.conditions_),
       disturbances_(other.disturbances_), next_disturbance_id_(other.next_disturbance_id_), noise_(other.noise_),

@@ -8,7 +8,12 @@ packages=(
   libeigen3-dev libboost1.81-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev
+  gnuplot-nox libmujoco-dev python3-yaml   # report figures, MuJoCo cross-check, Job manifest test
+  nodejs
 )
+# npm runs the API tests' package install (tests/api, npm ci). Debian ships it as its own package;
+# a Node.js that bundles npm (e.g. a vendor build of the nodejs package) needs none.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

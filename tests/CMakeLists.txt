@@ -8,6 +8,14 @@ target_link_libraries(engine_tests PRIVATE psplab_engine GTest::gtest_main pspla
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB_RECURSE PSPLAB_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp)
+# The allocation test replaces the global operator new: its own binary.
+set(PSPLAB_ALLOC_TEST ${CMAKE_CURRENT_SOURCE_DIR}/server/live/loop_core_alloc_test.cpp)
+list(REMOVE_ITEM PSPLAB_SERVER_TESTS ${PSPLAB_ALLOC_TEST})
+add_executable(live_alloc_tests ${PSPLAB_ALLOC_TEST})
+target_link_libraries(live_alloc_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
+# g++ 12 sees the replacement operators' malloc/free pair as a new/free mismatch once inlined.
+target_compile_options(live_alloc_tests PRIVATE -Wno-mismatched-new-delete)
+gtest_discover_tests(live_alloc_tests DISCOVERY_TIMEOUT 60)
 if(PSPLAB_SERVER_TESTS)
 add_executable(server_tests ${PSPLAB_SERVER_TESTS})
 target_link_libraries(server_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
@@ -16,3 +24,26 @@ target_compile_definitions(server_tests PRIVATE
 add_dependencies(server_tests psplab)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# deploy/: the Kubernetes manifests (parsed with python3-yaml).
+file(GLOB PSPLAB_DEPLOY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deploy/*.cpp)
+add_executable(deploy_tests ${PSPLAB_DEPLOY_TESTS})
+target_link_libraries(deploy_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
+target_compile_definitions(deploy_tests PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(deploy_tests DISCOVERY_TIMEOUT 60)
+
+# API tests: real `psplab serve` processes and real HTTP/WebSocket clients, one ctest test per
+# tests/api/*.test.js (node --test). scripts/test.sh installs their npm packages (npm ci).
+find_program(PSPLAB_NODE node)
+file(GLOB PSPLAB_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*.test.js)
+foreach(file ${PSPLAB_API_TESTS})
+  get_filename_component(name ${file} NAME)
+  string(REGEX REPLACE "\\.test\\.js$" "" name ${name})
+  if(PSPLAB_NODE)
+    add_test(NAME api.${name} COMMAND ${PSPLAB_NODE} --test ${file} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/api)
+  else()  # fail loudly rather than skip: scripts/install-deps.sh installs Node.js
+    add_test(NAME api.${name} COMMAND ${CMAKE_COMMAND} -E false)
+  endif()
+  set_tests_properties(api.${name} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PSPLAB_BINARY=$<TARGET_FILE:psplab>;PSPLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
