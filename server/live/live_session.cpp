@@ -89,8 +89,19 @@ struct LiveSession::Impl {
     param.sched_priority = std::max(1, sched_get_priority_max(SCHED_FIFO) / 2);
     const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
     counters().set_realtime(err == 0);
+    realtime_granted = err == 0;
+    realtime_param = param;
     realtime_message = err == 0 ? "simulation thread runs with SCHED_FIFO priority " + std::to_string(param.sched_priority)
                                 : std::string("SCHED_FIFO not allowed (") + std::strerror(err) + "): simulation thread runs with normal priority";
+  }
+
+  /// With SCHED_FIFO granted: FIFO while stepping in real time, normal priority while stepping as
+  /// fast as possible (which never sleeps and would otherwise starve the other threads of its core).
+  void follow_speed(double speed) {
+    if (!realtime_granted) return;
+    const bool fifo = !std::isinf(speed);
+    const sched_param normal{};
+    pthread_setschedparam(pthread_self(), fifo ? SCHED_FIFO : SCHED_OTHER, fifo ? &realtime_param : &normal);
   }
 
   /// Applies queued commands while the outbox has room for their replies and events.
@@ -101,13 +112,17 @@ struct LiveSession::Impl {
 
   void run_loop() {
     realtime_setup();
+    follow_speed(core->speed());
     realtime_ready.store(true, std::memory_order_release);
     std::int64_t deadline = now_ns();
     while (!stopping.load(std::memory_order_acquire)) {
       const std::int64_t woke = now_ns();
       outbox().flush();
       drain_commands();
-      if (core->take_timing_change()) deadline = woke;
+      if (core->take_timing_change()) {
+        deadline = woke;
+        follow_speed(core->speed());
+      }
       if (core->paused() || core->faulted()) {
         const std::uint32_t seen = status().wake.load();  // submit() and stop() bump it after their change
         if (stopping.load()) break;
@@ -281,6 +296,8 @@ struct LiveSession::Impl {
   std::atomic<bool> loop_done{false};
   std::atomic<bool> realtime_ready{false};
   std::string realtime_message;
+  bool realtime_granted = false;  ///< simulation thread only
+  sched_param realtime_param{};
   std::thread loop_thread, worker_thread;
   bool started = false, stopped = false;
 };

@@ -281,6 +281,32 @@ TEST(LiveSession, ScenarioTimelineEntriesAreAppliedAsCommands) {
   EXPECT_TRUE(logged);
 }
 
+TEST(LiveSession, SaysWhetherItGotRealTimePriority) {
+  LiveConfig c = testing::paused_config();
+  c.realtime_priority = true;
+  std::vector<std::string> lines;
+  c.log = [&](const std::string& line) { lines.push_back(line); };
+  LiveSession s(c);
+  s.start();
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines[0].find("SCHED_FIFO"), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[0].find("not allowed") == std::string::npos, s.metrics().realtime_priority) << lines[0];
+}
+
+TEST(LiveSession, RealTimeStepsAreTimedAgainstDeadlines) {
+  LiveConfig c = testing::paused_config();
+  c.speed = kMaxSpeed;  // 10 kHz deadlines: 20 steps take about 2 ms
+  LiveSession s(c);
+  s.start();
+  ok(s, Resume{});
+  while (s.state().step < 20) std::this_thread::yield();
+  ok(s, Pause{});
+  const LoopMetrics m = s.metrics();
+  EXPECT_GE(m.jitter.count, 20u);  // one wake-up per real-time step
+  EXPECT_GE(m.compute.count, 20u);
+  EXPECT_EQ(m.steps, static_cast<std::uint64_t>(s.state().step));
+}
+
 TEST(LiveSession, BadStartConfigurationIsAnInputError) {
   LiveConfig c = testing::paused_config(json::parse(R"({"trajectory": {"kind": "circle", "radius": 5}, "controller": {"kind": "dgfnc"}})"));
   EXPECT_THROW(LiveSession{c}, InputError);
