@@ -42,16 +42,17 @@ ControllerView controller_view(const Simulation& sim) {
   return v;
 }
 
-/// Refusal of a change the engine or a controller turned down: field "<action>.<field>".
+/// "<action>.<field>", or the engine's field alone when it already starts with the action's name.
+std::string action_field(const std::string& key, const std::string& field) {
+  if (field.empty()) return key;
+  return field.rfind(key, 0) == 0 ? field : key + "." + field;
+}
+
+/// Refusal of a change the engine or a controller turned down, naming "<action>.<field>".
 Reply refused_change(const Action& action, const std::invalid_argument& e) {
-  std::string field = action.key, message = e.what();
-  if (const auto* f = dynamic_cast<const FieldError*>(&e)) {
-    if (!f->field().empty()) field += "." + f->field();
-    message = f->reason();
-  } else if (const auto* p = dynamic_cast<const ParamError*>(&e)) {
-    if (!p->field().empty()) field += "." + p->field();
-  }
-  return refusal(ErrorCode::invalid, field, message);
+  if (const auto* f = dynamic_cast<const FieldError*>(&e)) return refusal(ErrorCode::invalid, action_field(action.key, f->field()), f->reason());
+  if (const auto* p = dynamic_cast<const ParamError*>(&e)) return refusal(ErrorCode::invalid, action_field(action.key, p->field()), e.what());
+  return refusal(ErrorCode::invalid, action.key, e.what());
 }
 
 }  // namespace
