@@ -81,7 +81,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   Scenario s;
   optional_field(j, "name", "", [&](const json& v, const std::string& f) { s.name = read_string(v, f); });
   optional_field(j, "description", "", [&](const json& v, const std::string& f) { s.description = read_string(v, f); });
-  s.duration = read_number(required_field(j, "duration", ""), "duration", 1e-3, 3600.0);
+  s.duration = read_number(required_field(j, "duration", ""), "duration", 1e-3, 604800.0);  // up to a week: exported live sessions
   s.robot = std::make_shared<const RobotModel>(j.contains("robot") ? robot_from_json(j["robot"], "robot") : RobotModel{});
   if (j.contains("simulation")) s.simulation = parse_simulation(j["simulation"], "simulation");
   s.trajectory = parse_reachable_trajectory(required_field(j, "trajectory", ""), "trajectory", *s.robot);

@@ -53,7 +53,7 @@ void sleep_until(std::int64_t deadline_ns) {
 Scenario parse_start(const LiveConfig& config) {
   json j = config.scenario;
   if (!j.is_object()) throw InputError("scenario", "must be a JSON object");
-  if (!j.contains("duration")) j["duration"] = 3600.0;  // ignored live; the parser wants one
+  if (!j.contains("duration")) j["duration"] = 604800.0;  // ignored live; the parser wants one (its maximum)
   Scenario s = parse_scenario(j, config.base_dir);
   if (config.loop_timing) s.simulation.loop_timing = *config.loop_timing;
   return s;
