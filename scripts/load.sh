@@ -19,6 +19,11 @@ for _ in $(seq 50); do
   grep -q http "$out/serve.out" 2>/dev/null && break
   sleep 0.1
 done
+if ! kill -0 "$server" 2>/dev/null || ! grep -q http "$out/serve.out"; then
+  echo "load: the server did not start:" >&2
+  cat "$out/serve.log" >&2
+  exit 1
+fi
 echo "load: server pid $server on port $port; load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 
 "$psplab" bench-ws --mode ws --port "$port" --clients 100 --rate 60 --duration "$seconds" \
