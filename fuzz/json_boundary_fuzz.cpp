@@ -134,7 +134,9 @@ bool worth_applying(const Change& c) { return !std::holds_alternative<SetTraject
 /// Builds the scenario's simulation, applies its parameters, rules and every timeline change
 /// at once (the timeline's times may lie far beyond the few steps run here), and steps it.
 void run_scenario_briefly(const Scenario& s) {
-  Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
+  SimulationConfig config = s.simulation;
+  config.loop_timing = LoopTiming::modelled;  // wall-clock loop times would make runs differ
+  Simulation sim(s.robot, config, s.trajectory, s.controller);
   for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
   if (s.warm_start.rules) sim.apply(LoadRules{*s.warm_start.rules});
   for (const TimedChange& tc : s.timeline)
