@@ -194,9 +194,12 @@ void StreamHub::send_frame(Group& group, const live::SessionState& state) {
     const live::RobotStatus& robot = state.robots[i];
     std::vector<live::StampedSample>& samples = scratch_[i];
     samples.clear();
-    if (!robot.latest) continue;
-    const std::int64_t latest = robot.latest->sample.step;
     const auto known = group.next_step.find(robot.robot);
+    if (!robot.latest) {  // reset, no step yet: keep the cursor, the next frame starts the new run
+      if (known != group.next_step.end()) next_step.insert(*known);
+      continue;
+    }
+    const std::int64_t latest = robot.latest->sample.step;
     std::int64_t from = known == group.next_step.end() ? latest : known->second;  // a new robot starts at its newest sample
     if (from > latest + 1) from = 0;  // the run restarted (reset): take it from its start
     from = std::max(from, latest - static_cast<std::int64_t>(kMaxRowsPerFrame) * decimation + 1);
