@@ -1,5 +1,6 @@
 #include "engine/joint_reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace psplab {
@@ -7,6 +8,9 @@ namespace psplab {
 std::optional<Unreachable> find_unreachable(const RobotModel& model, const Trajectory& trajectory,
                                             double step) {
   const double end = trajectory.coverage_time();
+  // Long trajectories (a helix of 1000 slow turns covers 2·10⁶ h) are sampled more coarsely, so
+  // that one check (a scenario, a PUT /trajectory) stays bounded: kMaxReachSamples IK solves.
+  step = std::max(step, end / static_cast<double>(kMaxReachSamples));
   const auto count = static_cast<long>(std::ceil(end / step));
   Vec3 start = Vec3::Constant(model.params().home);
   for (long k = 0; k <= count; ++k) {

@@ -26,8 +26,12 @@ struct Unreachable {
   Reach reason;  ///< which limit.
 };
 
+/// Most samples find_unreachable() takes of one trajectory (bounds its time: ≈ 40 ms here).
+inline constexpr long kMaxReachSamples = 200'000;
+
 /// Samples [0, coverage_time] every `step` seconds (and the end) and returns the first sample
-/// whose tool position is not reachable, or nothing if all are.
+/// whose tool position is not reachable, or nothing if all are. Trajectories longer than
+/// kMaxReachSamples · step are sampled every coverage_time / kMaxReachSamples instead.
 std::optional<Unreachable> find_unreachable(const RobotModel& model, const Trajectory& trajectory,
                                             double step = 1e-3);
 

@@ -39,5 +39,34 @@ TEST(JointReference, FindsTheFirstUnreachableSample) {
   EXPECT_GT(bad->point.z(), 0.5);
 }
 
+/// The circle, counting how often it is sampled, with a coverage time of `cover` seconds.
+class CountedCircle final : public Trajectory {
+ public:
+  explicit CountedCircle(double cover) : cover_(cover) {}
+  std::string_view kind() const override { return "circle"; }
+  ToolSample sample(double t) const override {
+    ++samples;
+    return circle_.sample(t);
+  }
+  double coverage_time() const override { return cover_; }
+  std::unique_ptr<Trajectory> clone() const override { return std::make_unique<CountedCircle>(cover_); }
+  mutable long samples = 0;
+
+ private:
+  Circle circle_;
+  double cover_;
+};
+
+TEST(JointReference, ReachabilityOfAVeryLongTrajectoryTakesBoundedSamples) {
+  // Found by the fuzz target: a helix of 1000 turns of 3600 s had 7.2e9 samples to check, which
+  // hung `psplab run` and a server's PUT /trajectory.
+  const RobotModel model;
+  CountedCircle long_one(7.2e6), short_one(4.0);
+  EXPECT_FALSE(find_unreachable(model, long_one).has_value());
+  EXPECT_LE(long_one.samples, kMaxReachSamples + 1);
+  EXPECT_FALSE(find_unreachable(model, short_one).has_value());
+  EXPECT_EQ(short_one.samples, 4001);  // short trajectories keep the 1 ms step
+}
+
 }  // namespace
 }  // namespace psplab
