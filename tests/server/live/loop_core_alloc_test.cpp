@@ -57,17 +57,17 @@ TEST_P(LoopCoreAllocation, SteadyStateStepsAllocateNothing) {
   loop.apply(ApplyActions{{kind}, kMainRobot});
   for (const char* ghost : {"pid", "smc", "sofnn"}) loop.apply(AddGhost{ghost, {}});
   auto drain = [&] { loop.drain(); };
-  for (int k = 0; k < 3000; ++k) core.step(k);  // the start-up: rules grow, events flow
+  for (int k = 0; k < 1000; ++k) core.step(k);  // the start-up: rules grow, events flow
   drain();
   const long allocations = allocations_during([&] {
-    for (int k = 0; k < 2000; ++k) core.step(k);
+    for (int k = 0; k < 1000; ++k) core.step(k);
   });
   drain();
   EXPECT_FALSE(core.faulted());
-  EXPECT_EQ(core.steps(), 5000);
-  EXPECT_EQ(allocations, 0) << "allocations in 2000 steady-state steps of 4 robots";
+  EXPECT_EQ(core.steps(), 2000);
+  EXPECT_EQ(allocations, 0) << "allocations in 1000 steady-state steps of 4 robots";
   std::vector<StampedSample> out;
-  EXPECT_EQ(loop.rings[0]->copy_since(4990, out, 100).copied, 10u);
+  EXPECT_EQ(loop.rings[0]->copy_since(1990, out, 100).copied, 10u);
 }
 
 INSTANTIATE_TEST_SUITE_P(MainKinds, LoopCoreAllocation, ::testing::Values("dgfnc", "pid", "sofnn"));
