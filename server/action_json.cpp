@@ -125,7 +125,8 @@ Action parse_action(std::string_view key, const json& v, const std::string& f, c
   a.value = v;
   if (key == "trajectory") {
     if (context.robot == nullptr) throw InputError(f, "no robot to check the trajectory against");
-    a.changes.push_back(SetTrajectory{parse_reachable_trajectory(v, f, *context.robot)});
+    // the trajectory's own ramp_in is also the blend time from the current reference (SetTrajectory::transition)
+    a.changes.push_back(SetTrajectory{parse_reachable_trajectory(v, f, *context.robot), parse_ramp_in(v, f)});
   } else if (key == "controller") {
     parse_controller(v, f, context, a);
   } else if (key == "controller_param") {
