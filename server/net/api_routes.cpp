@@ -171,6 +171,7 @@ ApiRoutes::ApiRoutes(ApiContext context) : context_(context) {
       {"DELETE", "/disturbances", Access::write, op("clear_disturbances")},
       {"DELETE", "/disturbances/{id}", Access::write,
        [](ApiRoutes& r, Call& c) { r.command("remove_disturbance", {{"id", path_id(c.param)}}, std::move(c.done)); }},
+      {"POST", "/actions", Access::write, op("apply")},
       {"GET", "/sim", Access::read, &ApiRoutes::get_sim},
       {"PATCH", "/sim", Access::write, op("speed")},
       {"POST", "/sim/pause", Access::write, op("pause")},

@@ -1,0 +1,85 @@
+// Helpers of the browser tests: Debian's chromium driven headless by playwright-core, with WebGL
+// in software (SwiftShader), a fresh profile per launch, console errors collected, screenshots
+// kept under build/test-artifacts/web/.
+import { chromium } from "playwright-core";
+import { mkdtempSync, mkdirSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { repo, TIMEOUT } from "../../api/lib/server.js";
+
+/** Where the screenshots go (ctest keeps them after the run). */
+export const artifacts = process.env.PSPLAB_ARTIFACTS ?? join(repo, "build", "test-artifacts", "web");
+
+const ARGS = [
+  "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+  "--no-first-run", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+  "--disable-renderer-backgrounding", "--disable-background-timer-throttling", "--disable-backgrounding-occluded-windows",
+];
+
+/**
+ * Launches chromium with a fresh user-data-dir. Returns { context, close() }.
+ * @param {object} [o] { width, height }
+ */
+export async function launch({ width = 1400, height = 900 } = {}) {
+  const profile = mkdtempSync(join(tmpdir(), "psplab-chromium-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: process.env.PSPLAB_CHROMIUM ?? "/usr/bin/chromium",
+    headless: true,
+    args: ARGS,
+    viewport: { width, height },
+    acceptDownloads: true,
+    timeout: TIMEOUT * 2,
+  });
+  context.setDefaultTimeout(TIMEOUT);
+  return {
+    context,
+    async close() {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+/**
+ * Opens `url` in a new page and records its console errors, page errors and failed requests
+ * in `page.problems` (the tests assert it stays empty).
+ */
+export async function openPage(context, url) {
+  const page = await context.newPage();
+  page.problems = [];
+  page.on("console", (m) => {
+    if (m.type() === "error") page.problems.push(`console: ${m.text()}`);
+  });
+  page.on("pageerror", (e) => page.problems.push(`page error: ${e.message}`));
+  page.on("requestfailed", (r) => {
+    // A WebSocket or fetch cut by a server restart is expected in the reconnect test; files are not.
+    if (r.resourceType() !== "websocket" && r.resourceType() !== "fetch") page.problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`);
+  });
+  await page.goto(url, { waitUntil: "load" });
+  return page;
+}
+
+/** Saves a screenshot as build/test-artifacts/web/NAME.png and returns its path. */
+export async function screenshot(page, name) {
+  mkdirSync(artifacts, { recursive: true });
+  const path = join(artifacts, `${name}.png`);
+  await page.screenshot({ path });
+  return path;
+}
+
+/** The dashboard's state summary (window.psplab.snapshot()). */
+export function snapshot(page) {
+  return page.evaluate(() => window.psplab.snapshot());
+}
+
+/** Polls `fn(page)` until it returns a truthy value; the last value otherwise. */
+export async function until(page, fn, what, ms = TIMEOUT) {
+  const end = Date.now() + ms;
+  let last;
+  while (Date.now() < end) {
+    last = await fn(page);
+    if (last) return last;
+    await page.waitForTimeout(200);
+  }
+  throw new Error(`timed out waiting for ${what} (last: ${JSON.stringify(last)})`);
+}

@@ -1,0 +1,255 @@
+// The dashboard's wiring, in MeshCat's order: network (net/connection.js) → decode
+// (net/frame_decode.js) → typed commands (model/commands.js) → updates of the store, scene, plots,
+// panel and status (apply) that only set dirty flags → a separate requestAnimationFrame loop
+// (frame) that interpolates, redraws the plots at a few Hz and renders the 3D view when dirty.
+import { Connection } from "./net/connection.js";
+import { ApiClient } from "./net/api_client.js";
+import { toCommands, MARKED_EVENTS } from "./model/commands.js";
+import { SampleStore } from "./model/sample_store.js";
+import { SceneView } from "./scene/scene_view.js";
+import { Playback } from "./scene/playback.js";
+import { robotCss } from "./scene/robot_colors.js";
+import { PlotSet } from "./plots/plot_set.js";
+import { ControlPanel } from "./panel/control_panel.js";
+import { CONTROLLER_NAMES } from "./panel/controller_section.js";
+import { StatusBar } from "./status/status_bar.js";
+import { samplesCsv } from "./export/samples_csv.js";
+import { download } from "./panel/dom.js";
+
+const SUBSCRIPTION = { rate: 60, decimation: 10, format: "binary" };  // 100 samples/s per robot
+const KEPT_SECONDS = 65;    // rows kept per robot: the widest plot window and a margin
+const PLOT_PERIOD_MS = 100; // plots redraw at 10 Hz
+const $ = (id) => document.getElementById(id);
+
+const token = new URLSearchParams(location.search).get("token") || undefined;
+const api = new ApiClient(location.origin, token);
+const view = new SceneView($("scene"));
+const plots = new PlotSet($("plot-area"));
+const panel = new ControlPanel({ body: $("panel-body"), lock: $("panel-lock"), log: $("panel-log") }, api);
+const status = new StatusBar(document, api);
+const playback = new Playback();
+
+const app = {
+  hello: null,
+  layout: null,
+  store: null,
+  kinds: new Map(),  // robot id → controller kind
+  paused: false,
+  lastForce: null,   // the force of the newest disturbance change, for its marker's arrow
+  storeVersion: 0,   // bumped by every batch of rows
+  fps: 0,
+};
+
+function labelOf(id) {
+  const kind = app.kinds.get(id);
+  const name = CONTROLLER_NAMES[kind] ?? kind ?? "?";
+  return id === 0 ? name : `ghost ${id} ${name}`;
+}
+
+function showLegend() {
+  $("legend").replaceChildren(...[...app.kinds.keys()].sort((a, b) => a - b).map((id) => {
+    const s = document.createElement("span");
+    s.innerHTML = `<i style="background:${robotCss(id)}"></i>`;
+    s.append(id === 0 ? `${labelOf(0)} (main robot)` : `${labelOf(id)} (translucent)`);
+    s.dataset.robot = id;
+    return s;
+  }));
+  status.controller(`controller ${labelOf(0)}`);
+}
+
+function setKinds(robots) {
+  app.kinds = new Map(robots.map((r) => [r.robot, r.controller.kind]));
+  showLegend();
+  plots.setRobots([...app.kinds.keys()]);
+  plots.relabel();
+}
+
+/** Marks the session's recent events (after a fresh connect or a server restart). */
+async function loadEvents(lastSeq) {
+  const r = await api.get(`/events?since=${Math.max(0, lastSeq - 1000)}&limit=1000`);
+  if (r.ok) for (const e of r.body.events) markEvent(e);
+}
+
+function markEvent(e) {
+  const cls = MARKED_EVENTS[e.kind];
+  if (cls) plots.addEvent(e.time, cls, e.description);
+}
+
+function configure(c) {
+  const h = c.hello;
+  const fresh = !app.hello || c.restarted || h.session !== app.hello.session;
+  app.hello = h;
+  app.paused = h.config.paused;
+  if (fresh) {
+    app.layout = c.layout;
+    const rows = Math.ceil(KEPT_SECONDS / (h.config.simulation.control_period * SUBSCRIPTION.decimation));
+    app.store = new SampleStore(c.layout, rows);
+    playback.reset();
+    view.configure(h.robot, c.layout);
+    plots.configure(c.layout, labelOf);
+    plots.clearEvents();
+    panel.configure(h);
+    loadEvents(h.last_event_seq);
+  }
+  setKinds(h.config.robots);
+  if (!h.writes.token_required) panel.setAccess(h.writes.authorized, "this server does not accept changes from this page");
+  else if (!token) panel.setAccess(false, "this server needs a token for changes — open the address psplab serve printed (…/?token=…)");
+  else panel.setAccess(false, "checking the token…");
+}
+
+function onEvent(e) {
+  markEvent(e);
+  const d = e.data ?? {};
+  switch (e.kind) {
+    case "change_applied":
+      for (const a of d.actions ?? []) {
+        const [key, value] = Object.entries(a)[0] ?? [];
+        if (key === "disturbance") app.lastForce = value.channel === "motor_torque" ? null : value.force;
+        if (d.robot === 0 && key === "trajectory") panel.trajectory.set(value);
+        if (key === "controller") {
+          panel.controller.refresh();
+          api.get("/config").then((r) => r.ok && setKinds(r.body.robots));
+        }
+      }
+      break;
+    case "disturbance_started": {
+      const s = app.store?.robots.get(0);
+      if (s && s.length) {
+        const i = Math.min(s.length - 1, s.lowerBound(app.layout.step, e.step));
+        view.addDisturbanceMarker(app.layout.tool.map((c) => s.value(i, c)), app.lastForce);
+      }
+      break;
+    }
+    case "reset":
+      app.store?.clear();
+      playback.reset();
+      plots.clearEvents();
+      view.clearMarkers();
+      break;
+    case "paused":
+      app.paused = true;
+      break;
+    case "resumed":
+      app.paused = false;
+      break;
+    case "speed_changed":
+      panel.sim.setSpeed(d.speed);
+      break;
+    case "ghost_added":
+    case "ghost_removed":
+      if (e.kind === "ghost_removed") app.store?.drop(d.robot);
+      panel.ghosts.refresh();
+      api.get("/config").then((r) => r.ok && setKinds(r.body.robots));
+      break;
+    case "fault":
+      panel.log(`robot ${d.robot} stopped: ${d.fault}`, false);
+      break;
+    default:
+      break;
+  }
+}
+
+/** Applies one typed command: state changes and dirty flags only, no drawing. */
+function apply(c) {
+  switch (c.kind) {
+    case "configure":
+      return configure(c);
+    case "samples":
+      if (!app.store) return;
+      app.store.add(c.robot, c.rows, c.count);
+      app.storeVersion += 1;
+      if (c.robot === 0) playback.arrived(c.rows[(c.count - 1) * app.layout.size + app.layout.time], performance.now());
+      return;
+    case "event":
+      return onEvent(c.event);
+    case "access":
+      return panel.setAccess(c.authorized, c.reason);
+    default:
+      return undefined;
+  }
+}
+
+const connection = new Connection({
+  url: `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`,
+  subscription: SUBSCRIPTION,
+  token,
+  onMessage: (m) => toCommands(m).forEach(apply),
+  onStatus: (s) => status.connection(s),
+});
+
+// The render loop: interpolate, redraw plots now and then, render the 3D view if dirty.
+let lastPlot = 0, shownVersion = -1, shownTime = NaN, fpsFrames = 0, fpsSince = performance.now();
+function frame(now) {
+  if (app.store) {
+    const t = playback.timeAt(now);
+    if (t !== shownTime || app.storeVersion !== shownVersion) {
+      view.update(app.store, t);
+      shownTime = t;
+      shownVersion = app.storeVersion;
+    }
+    if (now - lastPlot >= PLOT_PERIOD_MS) {
+      lastPlot = now;
+      plots.refresh(app.store);
+      const row = app.store.latest(0);
+      if (row) status.sample(app.layout, row, playback.rate, app.paused);
+    }
+  }
+  if (view.render()) fpsFrames += 1;
+  if (now - fpsSince >= 1000) {
+    app.fps = (fpsFrames * 1000) / (now - fpsSince);
+    fpsFrames = 0;
+    fpsSince = now;
+  }
+  requestAnimationFrame(frame);
+}
+
+// View and plot controls.
+for (const b of document.querySelectorAll("[data-camera]")) b.addEventListener("click", () => view.preset(b.dataset.camera));
+$("exaggeration").addEventListener("change", (e) => {
+  const k = Number(e.target.value);
+  view.setExaggeration(k);
+  const label = $("exaggeration-label");
+  label.hidden = k === 1;
+  label.textContent = `ERROR MAGNIFIED ×${k}: the trace and ◆ show desired + ${k}·(actual − desired); the robot is drawn true`;
+});
+$("trace-seconds").addEventListener("change", (e) => view.setTraceSeconds(Number(e.target.value)));
+$("window").addEventListener("change", (e) => plots.setWindow(Number(e.target.value)));
+$("plot-joint").addEventListener("change", (e) => plots.setJoint(Number(e.target.value)));
+$("plots-pause").addEventListener("click", (e) => {
+  const paused = e.target.getAttribute("aria-pressed") !== "true";
+  e.target.setAttribute("aria-pressed", String(paused));
+  e.target.textContent = paused ? "resume plots" : "pause plots";
+  plots.setPaused(paused);
+});
+$("export-csv").addEventListener("click", () => app.store && download("psplab-samples.csv", samplesCsv(app.store, playback.latestTime - plots.window), "text/csv"));
+$("export-png").addEventListener("click", () => plots.toCanvas().toBlob((blob) => download("psplab-plots.png", blob)));
+
+/** What the browser tests and the measurement script read. */
+window.psplab = {
+  app, view, plots, playback, connection,
+  snapshot() {
+    const row = app.store?.latest(0);
+    return {
+      session: app.hello?.session ?? null,
+      connection: $("st-connection").dataset.state,
+      time: row ? row[app.layout.time] : null,
+      robots: app.store ? [...app.store.robots.keys()] : [],
+      figures: [...view.figures.keys()],
+      points: plots.points,
+      events: plots.events.map((e) => e.cls),
+      frames: view.frames,
+      fps: app.fps,
+      paused: app.paused,
+      writable: panel.writable,
+    };
+  },
+  /** Canvas-pixel position of the main platform's centre. */
+  platformOnCanvas() {
+    const f = view.figures.get(0);
+    return f ? view.project(f.platform.position.toArray()) : null;
+  },
+};
+
+connection.start();
+status.startPolling();
+requestAnimationFrame(frame);
