@@ -91,9 +91,7 @@ class LoopCore {
 
   /// Applies one command at the current step boundary, fills its reply and sends it.
   void apply(std::unique_ptr<PendingCommand> command);
-  /// Applies the scenario timeline entries that are due at the current step.
-  void apply_due_timeline();
-  /// Steps every running robot once and publishes; `wall_ns` stamps the samples. Returns false
+  /// Applies the scenario timeline entries that are due, then steps every running robot once and publishes; `wall_ns` stamps the samples. Returns false
   /// (doing nothing) while the main robot is faulted. No allocation in steady state.
   bool step(std::int64_t wall_ns);
 
@@ -121,6 +119,7 @@ class LoopCore {
   Robot* find(RobotId id);
   std::vector<Robot*> active();
   void publish(Robot& r, std::int64_t wall_ns);
+  void apply_due_timeline();
   void emit(OutItem item);
   void reply(std::unique_ptr<PendingCommand> command, std::optional<EventKind> event);
   Reply apply_actions(const ApplyActions& a, PendingCommand& p);
@@ -153,6 +152,25 @@ class LoopCore {
   double speed_ = 1.0;
   bool timing_changed_ = false;
   std::int64_t step_wall_ns_ = 0;               ///< wall stamp of the current step (StepN reuses it)
+};
+
+/// Everything the simulation thread works on, built together for a scenario: counters, outbox,
+/// shared status, one ring per robot slot and the core. LiveSession owns one; tests and benchmarks
+/// drive one directly on their own thread.
+struct LoopParts {
+  /// `trajectory` is the scenario's trajectory object; capacities are powers of two.
+  LoopParts(const Scenario& scenario, const nlohmann::json& trajectory, std::size_t sample_capacity,
+            std::size_t outbox_capacity);
+  /// Applies a command at once (no handler; the reply goes to the outbox).
+  void apply(Command command);
+  /// Takes everything out of the outbox (what the worker would receive), in order.
+  std::vector<OutItem> drain();
+
+  LoopCounters counters;
+  Outbox outbox;
+  SharedStatus status;
+  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
+  std::unique_ptr<LoopCore> core;
 };
 
 }  // namespace psplab::live
