@@ -37,7 +37,8 @@ const app = {
   paused: false,
   lastForce: null,   // the force of the newest disturbance change, for its marker's arrow
   storeVersion: 0,   // bumped by every batch of rows
-  fps: 0,
+  fps: 0,            // frames rendered in the last second
+  firstPoseAt: null, // performance.now() when the robot was first drawn from the stream [ms]
 };
 
 function labelOf(id) {
@@ -194,7 +195,10 @@ function frame(now) {
       if (row) status.sample(app.layout, row, playback.rate, app.paused);
     }
   }
-  if (view.render()) fpsFrames += 1;
+  if (view.render()) {
+    fpsFrames += 1;
+    if (app.firstPoseAt === null && app.store?.robots.get(0)?.length) app.firstPoseAt = now;
+  }
   if (now - fpsSince >= 1000) {
     app.fps = (fpsFrames * 1000) / (now - fpsSince);
     fpsFrames = 0;

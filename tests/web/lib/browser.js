@@ -83,3 +83,37 @@ export async function until(page, fn, what, ms = TIMEOUT) {
   }
   throw new Error(`timed out waiting for ${what} (last: ${JSON.stringify(last)})`);
 }
+
+/**
+ * Console lines the browser itself prints for answers the page expects and handles: a refused
+ * REST call (shown in the panel verbatim) and, while a server restarts, the failed reconnects.
+ */
+export function unexpectedProblems(page, { restarting = false } = {}) {
+  return page.problems.filter((p) => {
+    if (/the server responded with a status of 4\d\d/.test(p)) return false;
+    if (restarting && /(WebSocket connection to .* failed|ERR_CONNECTION_REFUSED|Failed to fetch|ERR_CONNECTION_RESET|ERR_EMPTY_RESPONSE)/.test(p)) return false;
+    return true;
+  });
+}
+
+/**
+ * Counts the pixels of the 3D canvas that differ from its clear colour inside a square of
+ * `half` CSS pixels around (x, y) (CSS pixels of the canvas).
+ */
+export function paintedPixels(page, [x, y], half = 30) {
+  return page.evaluate(({ x, y, half }) => {
+    const src = document.getElementById("scene");
+    const scale = src.width / src.getBoundingClientRect().width;
+    const c = document.createElement("canvas");
+    c.width = src.width;
+    c.height = src.height;
+    const ctx = c.getContext("2d");
+    ctx.drawImage(src, 0, 0);
+    const x0 = Math.max(0, Math.round((x - half) * scale)), y0 = Math.max(0, Math.round((y - half) * scale));
+    const w = Math.min(c.width - x0, Math.round(2 * half * scale)), h = Math.min(c.height - y0, Math.round(2 * half * scale));
+    const d = ctx.getImageData(x0, y0, w, h).data;
+    let painted = 0;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0xf3) + Math.abs(d[i + 1] - 0xf4) + Math.abs(d[i + 2] - 0xf6) > 24) painted++;
+    return { painted, total: w * h };
+  }, { x, y, half });
+}

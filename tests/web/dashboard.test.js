@@ -1,0 +1,86 @@
+// The dashboard against a real `psplab serve`: the page loads with no console errors, the 3D
+// canvas shows the robot where the platform is, state frames arrive and the plots grow, the
+// camera presets and the error magnifier work, the CSV and PNG exports download.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { startServer, api } from "../api/lib/server.js";
+import { launch, openPage, screenshot, snapshot, until, paintedPixels, unexpectedProblems } from "./lib/browser.js";
+
+let server, browser, page;
+before(async () => {
+  server = await startServer();
+  browser = await launch();
+  page = await openPage(browser.context, server.url);
+});
+after(async () => {
+  const problems = page ? unexpectedProblems(page) : [];
+  await browser?.close();
+  assert.equal(await server.stop(), 0);
+  assert.deepEqual(problems, [], "no console errors");
+});
+
+test("the page goes live and the canvas shows the robot where the platform is", async () => {
+  await until(page, async () => (await snapshot(page)).connection === "live", "a live connection");
+  await until(page, async () => (await snapshot(page)).frames > 5, "rendered frames");
+  const at = await page.evaluate(() => window.psplab.platformOnCanvas());
+  const platform = await paintedPixels(page, at, 20);
+  assert.ok(platform.painted > 0.1 * platform.total, `platform area: ${platform.painted} of ${platform.total} pixels painted`);
+  const height = await page.evaluate(() => document.getElementById("scene").getBoundingClientRect().height);
+  const corner = await paintedPixels(page, [12, height - 12], 10);  // bottom-left corner of the view: background
+  assert.ok(corner.painted < 0.05 * corner.total, `corner: ${corner.painted} of ${corner.total} painted`);
+  await screenshot(page, "dashboard-live");
+});
+
+test("frames arrive and the error plot grows; the status bar follows the simulation", async () => {
+  const a = await snapshot(page);
+  await page.waitForTimeout(2000);
+  const b = await snapshot(page);
+  assert.ok(b.points > a.points, `error plot points ${a.points} → ${b.points}`);
+  assert.ok(b.time > a.time, `sim time ${a.time} → ${b.time}`);
+  const state = (await api(server, "GET", "/api/v1/state")).json;
+  assert.ok(Math.abs(state.time - b.time) < 5, `page time ${b.time} s vs server ${state.time} s`);
+  const error = Number(await page.textContent("#st-error"));
+  assert.ok(Number.isFinite(error) && error >= 0, `status error ${error}`);
+  assert.match(await page.textContent("#st-rules"), /^\d+\/\d+\/\d+$/);
+  const series = await page.evaluate(() => window.psplab.plots.charts.map((c) => [c.spec.id, c.plot.data[1].length]));
+  for (const [id, n] of series) assert.ok(n > 10, `${id} chart has ${n} points`);
+});
+
+test("camera presets and the ×1000 error magnifier", async () => {
+  for (const preset of ["top", "side", "iso"]) {
+    await page.click(`[data-camera="${preset}"]`);
+    await page.waitForTimeout(300);
+    const at = await page.evaluate(() => window.psplab.platformOnCanvas());
+    const p = await paintedPixels(page, at, 12);
+    assert.ok(p.painted > 0, `${preset}: the platform is drawn`);
+    await screenshot(page, `camera-${preset}`);
+  }
+  await page.selectOption("#exaggeration", "1000");
+  assert.match(await page.textContent("#exaggeration-label"), /MAGNIFIED ×1000/);
+  assert.equal(await page.isVisible("#exaggeration-label"), true);
+  await page.waitForTimeout(500);
+  await screenshot(page, "error-x1000");
+  await page.selectOption("#exaggeration", "1");
+  assert.equal(await page.isVisible("#exaggeration-label"), false);
+});
+
+test("exports: recent samples as CSV, the plots as PNG", async () => {
+  const [csv] = await Promise.all([page.waitForEvent("download"), page.click("#export-csv")]);
+  const text = readFileSync(await csv.path(), "utf8").trim().split("\n");
+  assert.match(text[0], /^robot,step,time,/);
+  assert.ok(text.length > 100, `${text.length} CSV lines`);
+  const [png] = await Promise.all([page.waitForEvent("download"), page.click("#export-png")]);
+  const bytes = readFileSync(await png.path());
+  assert.deepEqual([...bytes.subarray(1, 4)], [0x50, 0x4e, 0x47], "a PNG file");
+  assert.ok(bytes.length > 5000, `${bytes.length} bytes`);
+});
+
+test("the help explains what is shown and links the paper's section", async () => {
+  await page.click("#help summary");
+  const text = await page.textContent("#help");
+  assert.match(text, /DGFNC/);
+  assert.match(await page.getAttribute("#paper-link", "href"), /^https:/);
+  await screenshot(page, "help");
+  await page.click("#help summary");
+});

@@ -1,0 +1,125 @@
+// The control panel against a real `psplab serve`: a gain typed in the panel reaches the server
+// and marks the plots; a bad value shows the server's error verbatim; a push produces its event,
+// a marker and an error spike; a PID ghost appears as a second robot; pause stops sim time.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { startServer, api } from "../api/lib/server.js";
+import { launch, openPage, screenshot, snapshot, until, paintedPixels, unexpectedProblems } from "./lib/browser.js";
+
+let server, browser, page;
+before(async () => {
+  server = await startServer(["--rate-limit", "0"]);
+  browser = await launch();
+  page = await openPage(browser.context, server.url);
+  await until(page, async () => (await snapshot(page)).writable && (await page.$('[data-param="k1"]')), "the panel");
+  await until(page, async () => (await snapshot(page)).time > 1, "a second of simulation");
+});
+after(async () => {
+  const problems = page ? unexpectedProblems(page) : [];
+  await browser?.close();
+  assert.equal(await server.stop(), 0);
+  assert.deepEqual(problems, [], "no console errors");
+});
+
+const count = (list, cls) => list.filter((c) => c === cls).length;
+
+/** Types `value` into the parameter field `name` and presses Enter; returns its result line's text. */
+async function typeParam(name, value) {
+  const input = `[data-param="${name}"]`;
+  const result = `.field:has(${input}) [data-result="${name}"]`;
+  await page.fill(result, "").catch(() => {});
+  await page.evaluate((sel) => (document.querySelector(sel).textContent = ""), result);
+  await page.fill(input, value);
+  await page.press(input, "Enter");
+  await page.waitForFunction((sel) => document.querySelector(sel).textContent.length > 0, result);
+  return page.textContent(result);
+}
+
+test("a gain changed in the panel reaches the server and an event marker appears", async () => {
+  const before = count((await snapshot(page)).events, "change");
+  const text = await typeParam("k1", "45");
+  assert.match(text, /^applied at step \d+ \(t = [\d.]+ s\)$/);
+  const controller = (await api(server, "GET", "/api/v1/controller")).json;
+  assert.deepEqual(controller.params.map((p) => p.k1), [45, 45, 45]);
+  await until(page, async () => count((await snapshot(page)).events, "change") > before, "a change marker");
+  // The marker is drawn: a blue vertical line in the error chart.
+  const blue = await page.evaluate(() => {
+    const c = document.querySelector('[data-chart="error"] canvas');
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] === 0x1e && d[i + 1] === 0x6f && d[i + 2] === 0xd9) n++;
+    return n;
+  });
+  assert.ok(blue > 20, `${blue} marker pixels`);
+});
+
+test("a bad value typed into a field shows the server's error verbatim", async () => {
+  const text = await typeParam("k1", "-3");
+  const direct = await api(server, "PATCH", "/api/v1/controller", { params: { k1: -3 } });
+  assert.equal(direct.status, 400);
+  const e = direct.json.error;
+  assert.equal(text, `400 ${e.code}: ${e.message} (field: ${e.field})`);
+  const word = await typeParam("k2", "fast");
+  assert.match(word, /^400 .*number/);
+  await screenshot(page, "panel-bad-value");
+  assert.equal((await api(server, "GET", "/api/v1/controller")).json.params[0].k1, 45, "the refused value changed nothing");
+});
+
+test("a push produces its event, a marker and a visible error spike", async () => {
+  const before = count((await snapshot(page)).events, "disturbance");
+  await page.fill('[name="push_force"]', "40");
+  await page.click('[data-action="push"]');
+  await until(page, async () => count((await snapshot(page)).events, "disturbance") > before, "a disturbance marker");
+  const reply = await page.textContent('[data-result="disturbance"]');
+  assert.match(reply, /^applied at step \d+/);
+  const pushStep = Number(reply.match(/step (\d+)/)[1]);
+  const events = (await api(server, "GET", "/api/v1/events?since=0")).json.events;
+  assert.ok(events.some((e) => e.kind === "disturbance_started" && e.step >= pushStep), "the server reports the disturbance");
+  await page.waitForTimeout(1500);
+  const errors = await page.evaluate((step) => {
+    const { app } = window.psplab;
+    const s = app.store.robots.get(0), L = app.layout;
+    let before = 0, after = 0;
+    for (let i = 0; i < s.length; i++) {
+      const e = s.value(i, L.error), k = s.value(i, L.step);
+      if (k < step && k >= step - 1000) before = Math.max(before, e);
+      if (k >= step && k < step + 1000) after = Math.max(after, e);
+    }
+    return { before, after };
+  }, pushStep);
+  assert.ok(errors.after > 3 * errors.before && errors.after > 2e-5, `peak error ${errors.after} m after the push, ${errors.before} m before`);
+  assert.equal(await page.evaluate(() => window.psplab.view.markers.items.length > 0), true, "a marker in 3D");
+  await screenshot(page, "push");
+});
+
+test("a PID ghost added shows a second robot, translucent, in the plots too", async () => {
+  await page.selectOption('[name="ghost_kind"]', "pid");
+  await page.click('[data-action="add-ghost"]');
+  await until(page, async () => (await snapshot(page)).figures.includes(1), "the ghost's figure");
+  await page.waitForTimeout(800);
+  assert.equal((await api(server, "GET", "/api/v1/ghosts")).json.ghosts.length, 1);
+  const at = await page.evaluate(() => window.psplab.view.project(window.psplab.view.figures.get(1).platform.position.toArray()));
+  assert.ok((await paintedPixels(page, at, 15)).painted > 0, "the ghost is drawn");
+  assert.match(await page.textContent("#legend"), /ghost 1 PID/);
+  const labels = await page.evaluate(() => window.psplab.plots.charts[0].spec.series.map((s) => s.label));
+  assert.deepEqual(labels, ["DGFNC error", "ghost 1 PID error"]);
+  await screenshot(page, "ghost");
+});
+
+test("pause stops sim time; step advances it; resume runs again", async () => {
+  await page.click('[data-action="pause"]');
+  await until(page, async () => (await snapshot(page)).paused, "paused");
+  const t1 = (await snapshot(page)).time;
+  await page.waitForTimeout(1500);
+  const t2 = (await snapshot(page)).time;
+  assert.equal(t2, t1, "sim time stands still while paused");
+  assert.match(await page.textContent("#st-rtf"), /paused/);
+  await page.fill('[name="steps"]', "100");
+  await page.click('[data-action="step"]');
+  await until(page, async () => (await snapshot(page)).time > t1, "a step");
+  const t3 = (await snapshot(page)).time;
+  assert.ok(Math.abs(t3 - t1 - 0.1) < 0.011, `100 steps moved ${t3 - t1} s`);
+  await screenshot(page, "paused");
+  await page.click('[data-action="resume"]');
+  await until(page, async () => (await snapshot(page)).time > t3 + 0.5, "running again");
+});
