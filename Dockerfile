@@ -1,9 +1,24 @@
-# psplab in a container: `docker build -t psplab . && docker run --rm -p 8080:8080 psplab`.
-# The build runs the same script as the README's commands (scripts/build.sh), so CI exercises it.
-FROM debian:bookworm
-WORKDIR /opt/psplab
+# psplab in a container: the dashboard on http://localhost:8080.
+#   docker build -t psplab . && docker run --rm -p 8080:8080 psplab
+# It listens on 0.0.0.0, so writes need a token: the server prints http://0.0.0.0:8080/?token=…
+# on start — open http://localhost:8080/?token=… to use the control panel.
+# Every RUN step is a script that CI runs too (scripts/test.sh; tests/docker/runtime_stage.test.js
+# stages the runtime files and runs them as a non-root user).
+
+# --- build: the README's build script (packages, CMake release preset, npm ci for web/) ---
+FROM debian:bookworm AS build
+WORKDIR /src
 COPY . .
-RUN bash scripts/build.sh && rm -rf /var/lib/apt/lists/*
+RUN bash scripts/build.sh && bash scripts/stage-runtime.sh /stage
+
+# --- runtime: the binary, web/ with its npm files, assets/ — nothing else ---
+FROM debian:bookworm
+COPY scripts/install-runtime.sh /usr/local/lib/psplab/install-runtime.sh
+RUN bash /usr/local/lib/psplab/install-runtime.sh --user psplab && rm -rf /var/lib/apt/lists/*
+COPY --from=build /stage /opt/psplab
+USER psplab
+WORKDIR /opt/psplab
 EXPOSE 8080
-ENTRYPOINT ["/opt/psplab/build/release/server/psplab"]
-CMD ["run", "assets/scenarios/circle-dgfnc.json", "--out", "/tmp/psplab-out"]
+HEALTHCHECK --interval=30s --timeout=5s --start-period=10s CMD curl -fsS http://127.0.0.1:8080/api/v1/healthz || exit 1
+ENTRYPOINT ["/opt/psplab/bin/psplab"]
+CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--web", "/opt/psplab/web"]

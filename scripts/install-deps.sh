@@ -1,13 +1,20 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package psplab needs to build and test. Idempotent: a second run
-# installs nothing and skips `apt-get update` when all packages are already present.
+# Installs every Debian 12 package psplab needs to build (and, with --with-browser, to run the
+# browser tests). Idempotent: a second run installs nothing and skips `apt-get update` when all
+# packages are already present.
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libboost1.81-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  nodejs
 )
+# npm runs the API tests' package install (tests/api, npm ci). Debian ships it as its own package;
+# a Node.js that bundles npm (e.g. a vendor build of the nodejs package) needs none.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
+# The browser tests (tests/web) drive Debian's chromium; only the test command needs it.
+if [ "${1:-}" = "--with-browser" ]; then packages+=(chromium); fi
 
 missing=()
 for p in "${packages[@]}"; do

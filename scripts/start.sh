@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Builds psplab and starts it. Until the web server lands (its issue), "starting psplab" means
-# the headless closed-loop run of the default scenario; extra arguments go to the CLI instead,
-# e.g. `scripts/start.sh fk --d 0.25,0.27,0.22`.
+# Builds psplab and serves the dashboard: the live simulation (the circle under DGFNC, from rest)
+# behind http://localhost:8080 (REST /api/v1, WebSocket /ws; docs/protocol.md). Ctrl-C stops it.
+# Extra arguments go to the CLI instead, e.g. `scripts/start.sh fk --d 0.25,0.27,0.22` or
+# `scripts/start.sh serve --port 9000 --scenario assets/scenarios/push.json`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 if (($#)); then
   exec build/release/server/psplab "$@"
 fi
-exec build/release/server/psplab run assets/scenarios/circle-dgfnc.json --out out/circle-dgfnc
+echo "start: open http://localhost:8080 in a browser"
+exec build/release/server/psplab serve --host 127.0.0.1 --port 8080

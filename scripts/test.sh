@@ -1,6 +1,13 @@
 #!/usr/bin/env bash
-# Builds psplab and runs every test (GoogleTest suites via ctest). Exits non-zero on any failure.
+# Builds psplab and runs every test via ctest: the GoogleTest suites, the API tests
+# (tests/api: node --test against real `psplab serve` processes), the browser tests (tests/web:
+# headless Debian chromium driven by playwright-core) and the runtime staging test
+# (tests/docker). Their npm packages come from the committed package-lock.json files via npm ci.
+# Screenshots of the browser tests are kept in build/test-artifacts/web/. Exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh --with-browser
 bash scripts/build.sh
+bash scripts/install-runtime.sh
+bash scripts/npm-ci.sh tests/api tests/web
 ctest --preset release -j "$(nproc)"

@@ -1,6 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+add_subdirectory(web)     # browser tests of the dashboard (node --test + chromium)
+add_subdirectory(docker)  # the Docker runtime stage, staged and run as a non-root user
+
 # One test executable per source tree; one test file per source file inside it.
 file(GLOB_RECURSE PSPLAB_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
 add_executable(engine_tests ${PSPLAB_ENGINE_TESTS})
