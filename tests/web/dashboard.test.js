@@ -4,19 +4,18 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { startServer, api } from "../api/lib/server.js";
-import { launch, openPage, screenshot, snapshot, until, paintedPixels, unexpectedProblems } from "./lib/browser.js";
+import { api } from "../api/lib/server.js";
+import { startDashboard, screenshot, snapshot, until, paintedPixels } from "./lib/browser.js";
 
-let server, browser, page;
+let session, server, page;
 before(async () => {
-  server = await startServer();
-  browser = await launch();
-  page = await openPage(browser.context, server.url);
+  session = await startDashboard();
+  ({ server, page } = session);
 });
 after(async () => {
-  const problems = page ? unexpectedProblems(page) : [];
-  await browser?.close();
-  assert.equal(await server.stop(), 0);
+  session.server = server;
+  const { problems, code } = await session.stop();
+  assert.equal(code, 0);
   assert.deepEqual(problems, [], "no console errors");
 });
 

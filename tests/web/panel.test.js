@@ -3,21 +3,20 @@
 // a marker and an error spike; a PID ghost appears as a second robot; pause stops sim time.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, api } from "../api/lib/server.js";
-import { launch, openPage, screenshot, snapshot, until, paintedPixels, unexpectedProblems } from "./lib/browser.js";
+import { api } from "../api/lib/server.js";
+import { startDashboard, screenshot, snapshot, until, paintedPixels } from "./lib/browser.js";
 
-let server, browser, page;
+let session, server, page;
 before(async () => {
-  server = await startServer(["--rate-limit", "0"]);
-  browser = await launch();
-  page = await openPage(browser.context, server.url);
+  session = await startDashboard(["--rate-limit", "0"]);
+  ({ server, page } = session);
   await until(page, async () => (await snapshot(page)).writable && (await page.$('[data-param="k1"]')), "the panel");
   await until(page, async () => (await snapshot(page)).time > 1, "a second of simulation");
 });
 after(async () => {
-  const problems = page ? unexpectedProblems(page) : [];
-  await browser?.close();
-  assert.equal(await server.stop(), 0);
+  session.server = server;
+  const { problems, code } = await session.stop();
+  assert.equal(code, 0);
   assert.deepEqual(problems, [], "no console errors");
 });
 
@@ -27,7 +26,6 @@ const count = (list, cls) => list.filter((c) => c === cls).length;
 async function typeParam(name, value) {
   const input = `[data-param="${name}"]`;
   const result = `.field:has(${input}) [data-result="${name}"]`;
-  await page.fill(result, "").catch(() => {});
   await page.evaluate((sel) => (document.querySelector(sel).textContent = ""), result);
   await page.fill(input, value);
   await page.press(input, "Enter");
@@ -42,15 +40,15 @@ test("a gain changed in the panel reaches the server and an event marker appears
   const controller = (await api(server, "GET", "/api/v1/controller")).json;
   assert.deepEqual(controller.params.map((p) => p.k1), [45, 45, 45]);
   await until(page, async () => count((await snapshot(page)).events, "change") > before, "a change marker");
-  // The marker is drawn: a blue vertical line in the error chart.
-  const blue = await page.evaluate(() => {
+  // The marker is drawn: a blue vertical line (#1e6fd9) in the error chart.
+  const bluePixels = () => page.evaluate(() => {
     const c = document.querySelector('[data-chart="error"] canvas');
     const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
     let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (d[i] === 0x1e && d[i + 1] === 0x6f && d[i + 2] === 0xd9) n++;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0x1e) + Math.abs(d[i + 1] - 0x6f) + Math.abs(d[i + 2] - 0xd9) < 60) n++;
     return n;
   });
-  assert.ok(blue > 20, `${blue} marker pixels`);
+  await until(page, async () => (await bluePixels()) > 60, "a blue marker line in the error chart");
 });
 
 test("a bad value typed into a field shows the server's error verbatim", async () => {
@@ -63,11 +61,13 @@ test("a bad value typed into a field shows the server's error verbatim", async (
   assert.match(word, /^400 .*number/);
   await screenshot(page, "panel-bad-value");
   assert.equal((await api(server, "GET", "/api/v1/controller")).json.params[0].k1, 45, "the refused value changed nothing");
+  assert.match(await typeParam("k1", "40"), /^applied at step/);  // back to the default for the push
 });
 
 test("a push produces its event, a marker and a visible error spike", async () => {
   const before = count((await snapshot(page)).events, "disturbance");
-  await page.fill('[name="push_force"]', "40");
+  assert.equal(await page.inputValue('[name="push_channel"]'), "tool_force");
+  await page.fill('[name="push_force"]', "20");
   await page.click('[data-action="push"]');
   await until(page, async () => count((await snapshot(page)).events, "disturbance") > before, "a disturbance marker");
   const reply = await page.textContent('[data-result="disturbance"]');

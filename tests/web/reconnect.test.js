@@ -3,18 +3,17 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { startServer } from "../api/lib/server.js";
-import { launch, openPage, screenshot, snapshot, until, unexpectedProblems } from "./lib/browser.js";
+import { startDashboard, screenshot, snapshot, until } from "./lib/browser.js";
 
-let server, browser, page;
+let session, server, page;
 before(async () => {
-  server = await startServer();
-  browser = await launch();
-  page = await openPage(browser.context, server.url);
+  session = await startDashboard();
+  ({ server, page } = session);
 });
 after(async () => {
-  const problems = page ? unexpectedProblems(page, { restarting: true }) : [];
-  await browser?.close();
-  if (server) assert.equal(await server.stop(), 0);
+  session.server = server;
+  const { problems, code } = await session.stop({ restarting: true });
+  assert.equal(code, 0);
   assert.deepEqual(problems, [], "no console errors but the refused reconnects");
 });
 

@@ -5,7 +5,7 @@ import { chromium } from "playwright-core";
 import { mkdtempSync, mkdirSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { repo, TIMEOUT } from "../../api/lib/server.js";
+import { repo, startServer, TIMEOUT } from "../../api/lib/server.js";
 
 /** Where the screenshots go (ctest keeps them after the run). */
 export const artifacts = process.env.PSPLAB_ARTIFACTS ?? join(repo, "build", "test-artifacts", "web");
@@ -116,4 +116,21 @@ export function paintedPixels(page, [x, y], half = 30) {
     for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0xf3) + Math.abs(d[i + 1] - 0xf4) + Math.abs(d[i + 2] - 0xf6) > 24) painted++;
     return { painted, total: w * h };
   }, { x, y, half });
+}
+
+/**
+ * A real `psplab serve …serverArgs`, a fresh chromium and the dashboard open in it.
+ * `stop()` closes both and returns the problems the page logged (see unexpectedProblems) and the
+ * server's exit code; a test may replace `server` (restart) before.
+ */
+export async function startDashboard(serverArgs = []) {
+  const session = { server: await startServer(serverArgs), browser: await launch() };
+  session.page = await openPage(session.browser.context, session.server.url);
+  session.stop = async (options) => {
+    const problems = unexpectedProblems(session.page, options);
+    await session.browser.close();
+    const code = session.server ? await session.server.stop() : 0;
+    return { problems, code };
+  };
+  return session;
 }

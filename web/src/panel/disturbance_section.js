@@ -23,8 +23,10 @@ export function disturbanceSection(ctx, schema) {
   const line = resultLine("disturbance");
   const pushForce = num(20, "force [N], each component within ±1000 N", "push_force");
   const pushAxis = h("select", { name: "push_axis" }, ["x", "y", "z"].map((a) => h("option", { value: a }, `+${a}`)));
+  // A horizontal force at P is mostly taken by the joints (3 DOF: height and tilt); at the tool tip
+  // it tilts the platform, as the shipped push scenario does.
   const pushWhere = h("select", { name: "push_channel", title: "where the force acts" },
-    h("option", { value: "platform_wrench" }, "platform (at P)"), h("option", { value: "tool_force" }, "tool tip"));
+    h("option", { value: "tool_force" }, "platform, at the tool tip"), h("option", { value: "platform_wrench" }, "platform, at its centre P"));
   const pushTime = num(0.05, "impulse duration [s]", "push_duration");
   const motor = h("select", { name: "torque_motor" }, [0, 1, 2].map((j) => h("option", { value: String(j) }, `motor ${j + 1}`)));
   const torque = num(0.05, "torque [N·m], within ±10 N·m", "torque");

@@ -3,25 +3,30 @@
 // so they are described here; the server still validates every value and names what it refuses.
 // "vec3" fields are [x, y, z] in metres of the base frame {B}; the waypoints' list is edited as JSON.
 
+const RADIUS = { name: "radius", unit: "m", default: 0.03, meaning: "radius, in (0, 0.2]" };
+const PERIOD = { name: "period", unit: "s", default: 4, meaning: "time of one revolution, in [0.1, 3600]" };
+const PHASE = { name: "phase", unit: "rad", default: 0, meaning: "start angle about the centre from base +x, in [−2π, 2π]" };
+const CLOCKWISE = { name: "clockwise", type: "bool", default: false, meaning: "direction seen from above" };
 const RAMP = { name: "ramp_in", unit: "s", default: 0.5, meaning: "time to leave rest, and the blend time from the current path onto this one (minimum-jerk)" };
 
 export const TRAJECTORY_FIELDS = {
   circle: [
     { name: "centre", unit: "m", type: "vec3", default: [0, 0, 0.4], meaning: "centre of the horizontal circle, {B}" },
-    { name: "radius", unit: "m", default: 0.03, meaning: "radius, in (0, 0.2]" },
-    { name: "period", unit: "s", default: 4, meaning: "time of one revolution, in [0.1, 3600]" },
-    { name: "phase", unit: "rad", default: 0, meaning: "start angle about the centre from base +x, in [−2π, 2π]" },
-    { name: "clockwise", type: "bool", default: false, meaning: "direction seen from above" },
+    RADIUS,
+    PERIOD,
+    PHASE,
+    CLOCKWISE,
     RAMP,
   ],
   helix: [
     { name: "centre_xy", unit: "m", type: "vec2", default: [0, 0], meaning: "axis of the helix in the base plane" },
-    { name: "radius", unit: "m", default: 0.03, meaning: "radius, in (0, 0.2]" },
-    { name: "period", unit: "s", default: 4, meaning: "time of one revolution, in [0.1, 3600]" },
+    RADIUS,
+    PERIOD,
+    PHASE,
     { name: "z_start", unit: "m", default: 0.38, meaning: "height of the start point" },
     { name: "rise", unit: "m", default: 0.04, meaning: "height gained over the turns, in [−0.4, 0.4]" },
     { name: "turns", unit: "", default: 3, meaning: "revolutions of the rise" },
-    { name: "clockwise", type: "bool", default: false, meaning: "direction seen from above" },
+    CLOCKWISE,
     RAMP,
   ],
   point: [

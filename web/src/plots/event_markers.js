@@ -16,7 +16,9 @@ export function eventMarkersPlugin(events) {
           ctx.beginPath();
           ctx.rect(left, top, width, height);
           ctx.clip();
-          for (const e of events()) {
+          // Rules (thin, frequent) first, so changes, disturbances and faults stay on top.
+          const all = events();
+          for (const e of [...all.filter((x) => x.cls === "rule"), ...all.filter((x) => x.cls !== "rule")]) {
             if (e.time < x0 || e.time > x1) continue;
             const x = Math.round(u.valToPos(e.time, "x", true)) + 0.5;
             ctx.strokeStyle = MARKER_COLORS[e.cls] ?? "#888";
