@@ -123,3 +123,28 @@ test("pause stops sim time; step advances it; resume runs again", async () => {
   await page.click('[data-action="resume"]');
   await until(page, async () => (await snapshot(page)).time > t3 + 0.5, "running again");
 });
+
+test("plant changes (payload, noise, fault), rules saved and warm-started, session as scenario, a new trajectory", async () => {
+  await page.click('[data-action="payload"]');
+  await page.waitForFunction(() => /applied at step/.test(document.querySelector('[data-result="disturbance"]').textContent));
+  await page.click('[data-action="heal"]');
+  await page.waitForFunction(() => /applied at step/.test(document.querySelector('[data-result="disturbance"]').textContent));
+  const [rules] = await Promise.all([page.waitForEvent("download"), page.click('[data-action="save-rules"]')]);
+  assert.equal(rules.suggestedFilename(), "psplab-rules.json");
+  await page.waitForFunction(() => !document.querySelector('[data-action="warm-start"]').disabled);
+  await page.click('[data-action="warm-start"]');
+  await page.waitForFunction(() => /warm start|applied at step/.test(document.querySelector('[data-result="rules"]').textContent));
+  assert.match(await page.textContent('[data-result="rules"]'), /^applied at step \d+/);
+  const [scenario] = await Promise.all([page.waitForEvent("download"), page.click('[data-action="scenario"]')]);
+  assert.equal(scenario.suggestedFilename(), "psplab-session.json");
+  const timeline = (await api(server, "GET", "/api/v1/session/scenario")).json.timeline.map((t) => Object.keys(t).find((k) => k !== "time"));
+  for (const key of ["controller", "disturbance", "payload", "noise", "fault", "rules"]) assert.ok(timeline.includes(key), `${key} in ${timeline}`);
+  await page.selectOption('[name="trajectory_kind"]', "figure_eight");
+  await page.click('[data-action="trajectory"]');
+  await page.waitForFunction(() => /applied at step/.test(document.querySelector('[data-result="trajectory"]').textContent));
+  assert.equal((await api(server, "GET", "/api/v1/trajectory")).json.kind, "figure_eight");
+  await page.fill('.field:has([name="x_amplitude"]) input', "0.5");
+  await page.click('[data-action="trajectory"]');
+  await page.waitForFunction(() => /^400 /.test(document.querySelector('[data-result="trajectory"]').textContent));
+  await screenshot(page, "figure-eight");
+});
