@@ -148,3 +148,17 @@ test("plant changes (payload, noise, fault), rules saved and warm-started, sessi
   await page.waitForFunction(() => /^400 /.test(document.querySelector('[data-result="trajectory"]').textContent));
   await screenshot(page, "figure-eight");
 });
+
+test("reset starts the run again from t = 0: plots and markers start over", async () => {
+  const before = (await snapshot(page)).time;
+  assert.ok(before > 3);
+  await page.click('[data-action="reset"]');
+  const after = await until(page, async () => {
+    const s = await snapshot(page);
+    return s.time !== null && s.time < 1.5 ? s : null;
+  }, "the time back near 0");
+  assert.ok(after.events.filter((c) => c !== "rule").length <= 1, `markers after the reset: ${after.events}`);
+  assert.equal(await page.evaluate(() => window.psplab.view.markers.items.length), 0);
+  await until(page, async () => (await snapshot(page)).time > 2, "running on after the reset");
+  await screenshot(page, "after-reset");
+});

@@ -17,7 +17,7 @@ export function simSection(ctx) {
       button("resume", () => ctx.api.post("/sim/resume")),
       button("step", () => ctx.api.post("/sim/step", { steps: Number(steps.value) }), "advance N control steps while paused"),
       steps,
-      button("reset", () => ctx.api.post("/sim/reset"), "back to t = 0: the robot at rest, the controller without rules")),
+      button("reset", () => ctx.api.post("/sim/reset"), "back to t = 0: the robot at rest on the path, disturbances and plant changes cleared, the controller back to its warm-start rules (none unless loaded); gains are kept")),
     h("div", { className: "row" }, h("label", {}, "speed ", speed)),
     line);
   return {
