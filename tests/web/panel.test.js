@@ -104,6 +104,14 @@ test("a PID ghost added shows a second robot, translucent, in the plots too", as
   const labels = await page.evaluate(() => window.psplab.plots.charts[0].spec.series.map((s) => s.label));
   assert.deepEqual(labels, ["DGFNC error", "ghost 1 PID error"]);
   await screenshot(page, "ghost");
+  await page.click('[data-ghost="1"] [data-action="remove-ghost"]');
+  await until(page, async () => (await snapshot(page)).figures.join() === "0", "the ghost gone from the 3D view");
+  assert.equal((await api(server, "GET", "/api/v1/ghosts")).json.ghosts.length, 0);
+  await until(page, async () => !/ghost/.test(await page.textContent("#legend")), "the ghost gone from the legend");
+  await page.waitForTimeout(500);
+  assert.equal((await snapshot(page)).figures.join(), "0", "no stale ghost from a frame in flight");
+  await page.click('[data-action="add-ghost"]');  // a PID ghost again, for the rest of the session
+  await until(page, async () => (await snapshot(page)).figures.length === 2, "a ghost again");
 });
 
 test("pause stops sim time; step advances it; resume runs again", async () => {
@@ -159,6 +167,8 @@ test("reset starts the run again from t = 0: plots and markers start over", asyn
   }, "the time back near 0");
   assert.ok(after.events.filter((c) => c !== "rule").length <= 1, `markers after the reset: ${after.events}`);
   assert.equal(await page.evaluate(() => window.psplab.view.markers.items.length), 0);
-  await until(page, async () => (await snapshot(page)).time > 2, "running on after the reset");
+  await until(page, async () => (await snapshot(page)).time > 2, "running on after the reset").catch(async (e) => {
+    throw new Error(`${e.message}; page ${JSON.stringify(await snapshot(page))}; server ${(await api(server, "GET", "/api/v1/state")).text.slice(0, 300)}`);
+  });
   await screenshot(page, "after-reset");
 });

@@ -138,9 +138,14 @@ function onEvent(e) {
       break;
     case "ghost_added":
     case "ghost_removed":
-      if (e.kind === "ghost_removed") app.store?.drop(d.robot);
+      // The event names the robot: rows of robots not (or no longer) known are ignored from here on.
+      if (e.kind === "ghost_added") app.kinds.set(d.robot, d.controller.kind);
+      else {
+        app.kinds.delete(d.robot);
+        app.store?.drop(d.robot);
+      }
+      setKinds([...app.kinds].map(([robot, kind]) => ({ robot, controller: { kind } })));
       panel.ghosts.refresh();
-      api.get("/config").then((r) => r.ok && setKinds(r.body.robots));
       break;
     case "fault":
       panel.log(`robot ${d.robot} stopped: ${d.fault}`, false);
@@ -156,7 +161,7 @@ function apply(c) {
     case "configure":
       return configure(c);
     case "samples":
-      if (!app.store) return;
+      if (!app.store || !app.kinds.has(c.robot)) return;
       app.store.add(c.robot, c.rows, c.count);
       app.storeVersion += 1;
       if (c.robot === 0) playback.arrived(c.rows[(c.count - 1) * app.layout.size + app.layout.time], performance.now());
