@@ -155,6 +155,11 @@ test("plant changes (payload, noise, fault), rules saved and warm-started, sessi
   await page.click('[data-action="trajectory"]');
   await page.waitForFunction(() => /^400 /.test(document.querySelector('[data-result="trajectory"]').textContent));
   await screenshot(page, "figure-eight");
+  // Back onto the circle (the documented robust start from rest) for the reset that follows.
+  await page.selectOption('[name="trajectory_kind"]', "circle");
+  await page.click('[data-action="trajectory"]');
+  await page.waitForFunction(() => /applied at step/.test(document.querySelector('[data-result="trajectory"]').textContent));
+  assert.equal((await api(server, "GET", "/api/v1/trajectory")).json.kind, "circle");
 });
 
 test("reset starts the run again from t = 0: plots and markers start over", async () => {
