@@ -162,7 +162,21 @@ test("plant changes (payload, noise, fault), rules saved and warm-started, sessi
   assert.equal((await api(server, "GET", "/api/v1/trajectory")).json.kind, "circle");
 });
 
+test("a change by another client shows in the panel's log; the page's own changes do not repeat there", async () => {
+  const r = await api(server, "PATCH", "/api/v1/controller", { params: { D1: 0.012 } });
+  assert.equal(r.status, 200);
+  await page.waitForFunction((step) => document.getElementById("panel-log").textContent.includes(`step ${step} `), r.json.step);
+  assert.match(await page.textContent("#panel-log"), /another client: .*D1/);
+  assert.equal(await page.inputValue('[data-param="D1"]'), "0.012", "the field follows the server");
+  const others = await page.evaluate(() => [...document.querySelectorAll("#panel-log div")].map((d) => d.textContent).filter((t) => /another client/.test(t)));
+  assert.equal(others.length, 1, `only the other client's change is logged as another client's: ${others.join(" | ")}`);
+  assert.match((await api(server, "PATCH", "/api/v1/controller", { params: { D1: 0.01 } })).text, /"step"/);
+});
+
 test("reset starts the run again from t = 0: plots and markers start over", async () => {
+  // A fresh DGFNC first (no warm-start rules): the reset is then the documented cold start.
+  await page.click('[data-action="controller"]');
+  await page.waitForFunction(() => /applied at step/.test(document.querySelector('[data-result="controller"]').textContent));
   const before = (await snapshot(page)).time;
   assert.ok(before > 3);
   await page.click('[data-action="reset"]');

@@ -98,8 +98,12 @@ function configure(c) {
   else panel.setAccess(false, "checking the token…");
 }
 
+/** Event kinds that are someone's change (logged in the panel when another client made them). */
+const CHANGES = new Set(["change_applied", "paused", "resumed", "reset", "speed_changed", "ghost_added", "ghost_removed"]);
+
 function onEvent(e) {
   markEvent(e);
+  if (CHANGES.has(e.kind)) panel.logEvent(e);
   const d = e.data ?? {};
   switch (e.kind) {
     case "change_applied":

@@ -12,6 +12,7 @@ import { ghostSection } from "./ghost_section.js";
 import { rulesSection } from "./rules_section.js";
 
 const LOG_LINES = 60;
+const OWN_REPLY_WAIT_MS = 1500;  // how long a change event waits for this page's reply that claims it
 
 export class ControlPanel {
   /** @param {{ body, lock, log }} els  @param {import("../net/api_client.js").ApiClient} api */
@@ -20,6 +21,7 @@ export class ControlPanel {
     this.api = api;
     this.writable = false;
     this.reason = "connecting…";
+    this.ownEvents = new Set();  // event seqs of this page's own changes (their replies name them)
     // Sections rebuild their fields (a new controller kind, the ghost list): keep them locked.
     new MutationObserver(() => this.applyLock()).observe(els.body, { childList: true, subtree: true });
   }
@@ -65,9 +67,18 @@ export class ControlPanel {
   /** Awaits a REST reply, shows it on `line` and in the log; resolves with the reply. */
   async act(line, request, what, ok) {
     const reply = await request;
+    if (reply.ok && reply.body?.event_seq) this.ownEvents.add(reply.body.event_seq);
     showResult(line, reply, errorText, ok);
     this.log(`${what}: ${line.textContent}`, reply.ok);
     return reply;
+  }
+
+  /** Logs a change event of another client (a teacher's push, a colleague's gain). */
+  logEvent(e) {
+    // The event may arrive before the reply that names it: decide a moment later.
+    setTimeout(() => {
+      if (!this.ownEvents.delete(e.seq)) this.log(`step ${e.step} (t = ${e.time.toFixed(3)} s), another client: ${e.description}`);
+    }, OWN_REPLY_WAIT_MS);
   }
 
   log(text, ok = true) {
