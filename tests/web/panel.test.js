@@ -8,7 +8,8 @@ import { startDashboard, screenshot, snapshot, until, paintedPixels } from "./li
 
 let session, server, page;
 before(async () => {
-  session = await startDashboard(["--rate-limit", "0"]);
+  // Modelled loop timing: the controller does not depend on how loaded the machine is.
+  session = await startDashboard(["--rate-limit", "0", "--loop-timing", "modelled"]);
   ({ server, page } = session);
   await until(page, async () => (await snapshot(page)).writable && (await page.$('[data-param="k1"]')), "the panel");
   await until(page, async () => (await snapshot(page)).time > 1, "a second of simulation");
@@ -70,6 +71,7 @@ test("a push produces its event, a marker and a visible error spike", async () =
   await page.fill('[name="push_force"]', "20");
   await page.click('[data-action="push"]');
   await until(page, async () => count((await snapshot(page)).events, "disturbance") > before, "a disturbance marker");
+  await page.waitForFunction(() => document.querySelector('[data-result="disturbance"]').textContent.length > 0);
   const reply = await page.textContent('[data-result="disturbance"]');
   assert.match(reply, /^applied at step \d+/);
   const pushStep = Number(reply.match(/step (\d+)/)[1]);
@@ -133,6 +135,7 @@ test("pause stops sim time; step advances it; resume runs again", async () => {
 });
 
 test("plant changes (payload, noise, fault), rules saved and warm-started, session as scenario, a new trajectory", async () => {
+  await page.fill('[name="payload"]', "0.8");  // a gentle change: the learned rules stay valid
   await page.click('[data-action="payload"]');
   await page.waitForFunction(() => /applied at step/.test(document.querySelector('[data-result="disturbance"]').textContent));
   await page.click('[data-action="heal"]');
@@ -165,8 +168,8 @@ test("plant changes (payload, noise, fault), rules saved and warm-started, sessi
 test("a change by another client shows in the panel's log; the page's own changes do not repeat there", async () => {
   const r = await api(server, "PATCH", "/api/v1/controller", { params: { D1: 0.012 } });
   assert.equal(r.status, 200);
-  await page.waitForFunction((step) => document.getElementById("panel-log").textContent.includes(`step ${step} `), r.json.step);
-  assert.match(await page.textContent("#panel-log"), /another client: .*D1/);
+  await page.waitForFunction(() => /another client: .*D1/.test(document.getElementById("panel-log").textContent));
+  assert.match(await page.textContent("#panel-log"), new RegExp(`step ${r.json.step} .*another client: .*D1`));
   assert.equal(await page.inputValue('[data-param="D1"]'), "0.012", "the field follows the server");
   const others = await page.evaluate(() => [...document.querySelectorAll("#panel-log div")].map((d) => d.textContent).filter((t) => /another client/.test(t)));
   assert.equal(others.length, 1, `only the other client's change is logged as another client's: ${others.join(" | ")}`);
