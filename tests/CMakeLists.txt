@@ -1,6 +1,28 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# One ctest test PREFIX.NAME per DIR/NAME.test.js (node --test, against the release binary);
+# extra arguments are test properties (e.g. RESOURCE_LOCK chromium). Without Node.js each test
+# fails loudly rather than being skipped (scripts/install-deps.sh installs it).
+find_program(PSPLAB_NODE node)
+function(psplab_node_tests prefix dir)
+  file(GLOB files CONFIGURE_DEPENDS ${dir}/*.test.js)
+  foreach(file ${files})
+    get_filename_component(name ${file} NAME)
+    string(REGEX REPLACE "\\.test\\.js$" "" name ${name})
+    if(PSPLAB_NODE)
+      add_test(NAME ${prefix}.${name} COMMAND ${PSPLAB_NODE} --test ${file} WORKING_DIRECTORY ${dir})
+    else()
+      add_test(NAME ${prefix}.${name} COMMAND ${CMAKE_COMMAND} -E false)
+    endif()
+    set_tests_properties(${prefix}.${name} PROPERTIES TIMEOUT 600 ${ARGN}
+      ENVIRONMENT "PSPLAB_BINARY=$<TARGET_FILE:psplab>;PSPLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endfunction()
+
+add_subdirectory(web)     # browser tests of the dashboard (node --test + chromium)
+add_subdirectory(docker)  # the Docker runtime stage, staged and run as a non-root user
+
 # One test executable per source tree; one test file per source file inside it.
 file(GLOB_RECURSE PSPLAB_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
 add_executable(engine_tests ${PSPLAB_ENGINE_TESTS})
@@ -33,17 +55,5 @@ target_compile_definitions(deploy_tests PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(deploy_tests DISCOVERY_TIMEOUT 60)
 
 # API tests: real `psplab serve` processes and real HTTP/WebSocket clients, one ctest test per
-# tests/api/*.test.js (node --test). scripts/test.sh installs their npm packages (npm ci).
-find_program(PSPLAB_NODE node)
-file(GLOB PSPLAB_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*.test.js)
-foreach(file ${PSPLAB_API_TESTS})
-  get_filename_component(name ${file} NAME)
-  string(REGEX REPLACE "\\.test\\.js$" "" name ${name})
-  if(PSPLAB_NODE)
-    add_test(NAME api.${name} COMMAND ${PSPLAB_NODE} --test ${file} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/api)
-  else()  # fail loudly rather than skip: scripts/install-deps.sh installs Node.js
-    add_test(NAME api.${name} COMMAND ${CMAKE_COMMAND} -E false)
-  endif()
-  set_tests_properties(api.${name} PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PSPLAB_BINARY=$<TARGET_FILE:psplab>;PSPLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-endforeach()
+# tests/api/*.test.js. scripts/test.sh installs their npm packages (scripts/npm-ci.sh).
+psplab_node_tests(api ${CMAKE_CURRENT_SOURCE_DIR}/api)
