@@ -60,6 +60,43 @@ test("the stage holds exactly the binary, web/ with its npm files, and assets/",
   assert.ok(readdirSync(join(stage, "assets/scenarios")).includes("circle-dgfnc.json"));
 });
 
+/** Packages a bare debian:bookworm has that the binary may link against. */
+const BASE_PACKAGES = ["libc6", "libstdc++6", "libgcc-s1"];
+
+/** The `packages=(…)` of scripts/install-runtime.sh with everything they depend on. */
+function runtimePackages() {
+  const text = readFileSync(join(repo, "scripts/install-runtime.sh"), "utf8");
+  const listed = text.match(/^packages=\(([^)]*)\)/m)[1].trim().split(/\s+/);
+  const depends = execFileSync("apt-cache", ["depends", "--recurse", "--no-recommends", "--no-suggests", "--no-conflicts",
+    "--no-breaks", "--no-replaces", "--no-enhances", "--no-pre-depends", ...listed], { encoding: "utf8" });
+  return new Set([...listed, ...depends.split("\n").filter((l) => /^\w/.test(l)).map((l) => l.trim())]);
+}
+
+test("every shared library the binary links comes with the base image or install-runtime.sh", () => {
+  const allowed = new Set([...BASE_PACKAGES, ...runtimePackages()]);
+  const ldd = execFileSync("ldd", [join(stage, "bin/psplab")], { encoding: "utf8" });
+  const libraries = [...ldd.matchAll(/=> (\/\S+)/g)].map((m) => m[1]);
+  assert.ok(libraries.length > 0, ldd);
+  for (const library of libraries) {
+    const owner = packageOwning(library);
+    assert.ok(allowed.has(owner), `${library} is in ${owner}, which the runtime stage does not install`);
+  }
+});
+
+/** The Debian package that ships `file` (dpkg knows it under /lib or /usr/lib: usr-merge). */
+function packageOwning(file) {
+  const real = execFileSync("realpath", [file], { encoding: "utf8" }).trim();
+  const candidates = [file, real, real.replace(/^\/usr\/lib\//, "/lib/"), real.replace(/^\/lib\//, "/usr/lib/")];
+  for (const path of candidates) {
+    try {
+      return execFileSync("dpkg", ["-S", path], { encoding: "utf8", stdio: ["ignore", "pipe", "ignore"] }).split(":")[0];
+    } catch {
+      // not under this name
+    }
+  }
+  assert.fail(`no Debian package ships ${file}`);
+}
+
 test("it runs unprivileged, on 0.0.0.0, and prints the token URL", () => {
   if (asRoot) {
     const uid = readFileSync(`/proc/${proc.pid}/status`, "utf8").match(/^Uid:\s+(\d+)/m)[1];
