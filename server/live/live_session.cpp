@@ -302,7 +302,7 @@ struct LiveSession::Impl {
   bool started = false, stopped = false;
 };
 
-LiveSession::LiveSession(LiveConfig config) : impl_(std::make_unique<Impl>(std::move(config))) { impl_->accepting.store(true); }
+LiveSession::LiveSession(LiveConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
 
 LiveSession::~LiveSession() { stop(); }
 
@@ -310,6 +310,7 @@ void LiveSession::start() {
   Impl& m = *impl_;
   if (m.started) return;
   m.started = true;
+  m.accepting.store(true);
   m.loop_thread = std::thread([&m] {
     m.run_loop();
     m.loop_done.store(true, std::memory_order_release);
@@ -322,16 +323,10 @@ void LiveSession::start() {
 
 void LiveSession::stop() {
   Impl& m = *impl_;
-  if (m.stopped) return;
+  if (!m.started || m.stopped) return;
   m.stopped = true;
   m.accepting.store(false);
   while (m.submitting.load() != 0) std::this_thread::yield();
-  if (!m.started) {  // no threads: answer what was queued here
-    std::unique_ptr<PendingCommand> p;
-    while (m.inbox.try_pop(p))
-      if (p->handler) p->handler(refusal(ErrorCode::stopped, "", "the session stopped"));
-    return;
-  }
   m.stopping.store(true, std::memory_order_release);
   m.status().wake.fetch_add(1);
   m.status().wake.notify_all();

@@ -125,12 +125,12 @@ class LiveSession {
 
   /// Starts the simulation and worker threads. Call once.
   void start();
-  /// Stops both threads and joins them; commands still queued are answered with ErrorCode::stopped
-  /// (on the worker, or here if the session never started). Idempotent; no handler runs after it returns.
+  /// Stops both threads and joins them; commands still queued are answered with ErrorCode::stopped.
+  /// Idempotent; no handler runs after it returns.
   void stop();
 
-  /// Queues a command for the next step boundary (before start(): for the first one). Never
-  /// blocks: a full queue answers busy at once; after stop() it answers stopped.
+  /// Queues a command for the next step boundary. Never blocks: a full queue answers busy at once;
+  /// before start() and after stop() it answers stopped.
   SubmitStatus submit(Command command, ReplyHandler on_reply);
   /// submit() and wait for the reply (for tests and tools, never on a network thread). A busy or
   /// stopped submit, or no reply within `timeout`, comes back as a refusal with that code.

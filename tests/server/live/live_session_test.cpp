@@ -98,31 +98,22 @@ TEST(LiveSession, AFullQueueRefusesAtOnce) {
   LiveConfig c = testing::paused_config();
   c.command_capacity = 4;
   LiveSession s(c);
-  // Not started yet: nothing takes commands out of the queue.
-  std::atomic<int> replies{0};
-  int accepted = 0, busy = 0;
-  for (int k = 0; k < 5; ++k) {
-    const SubmitStatus st = s.submit(StepN{1}, [&](const Reply& r) { replies += r.ok; });
-    accepted += st == SubmitStatus::accepted;
-    busy += st == SubmitStatus::busy;
-  }
-  EXPECT_EQ(accepted, 4);
-  EXPECT_EQ(busy, 1);
+  EXPECT_EQ(s.submit(Pause{}, {}), SubmitStatus::stopped);  // not started
+  s.start();
+  // Keep the simulation thread busy with a long single-step command, then fill the queue.
+  std::atomic<bool> long_done{false};
+  ASSERT_EQ(s.submit(StepN{10000}, [&](const Reply&) { long_done = true; }), SubmitStatus::accepted);
+  while (s.state().step == 0) std::this_thread::yield();
+  int accepted = 0;
+  SubmitStatus st = SubmitStatus::accepted;
+  while (accepted < 100 && (st = s.submit(Pause{}, {})) == SubmitStatus::accepted) ++accepted;
+  const bool busy_while_running = !long_done.load();
+  EXPECT_EQ(st, SubmitStatus::busy);
+  ASSERT_TRUE(busy_while_running) << "the long command finished too soon for this test";
+  EXPECT_EQ(accepted, 4);  // the queue's capacity
   EXPECT_EQ(s.metrics().refused_busy, 1u);
-  s.start();  // the queued commands run first
-  EXPECT_EQ(ok(s, Pause{}).step, 4);
-  EXPECT_EQ(replies.load(), 4);
   s.stop();
   EXPECT_EQ(s.submit(Pause{}, {}), SubmitStatus::stopped);
-}
-
-TEST(LiveSession, CommandsQueuedOnASessionThatNeverStartsAreAnswered) {
-  std::atomic<int> stopped{0};
-  {
-    LiveSession s(testing::paused_config());
-    ASSERT_EQ(s.submit(Reset{}, [&](const Reply& r) { stopped += r.error.code == ErrorCode::stopped; }), SubmitStatus::accepted);
-  }
-  EXPECT_EQ(stopped.load(), 1);
 }
 
 TEST(LiveSession, ResetStartsOverAndMatchesAFreshSession) {
