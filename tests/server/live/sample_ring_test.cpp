@@ -81,12 +81,16 @@ TEST(SampleRing, ReadersSeeOnlyWholeSamplesUnderAConcurrentWriter) {
   ring.begin_run(kMainRobot, 0);
   constexpr std::int64_t kSteps = 200000;
   std::atomic<bool> done{false};
+  std::atomic<long> torn{0}, read{0}, disorder{0};
+  std::atomic<int> readers{0};
+  // The writer keeps going until both readers are running and have copied plenty, then some.
   std::thread writer([&] {
-    for (std::int64_t k = 0; k < kSteps; ++k) ring.push(sample_for(k), k);
+    while (readers.load() < 2) std::this_thread::yield();
+    for (std::int64_t k = 0; k < kSteps || (read.load() < 10000 && k < 100 * kSteps); ++k) ring.push(sample_for(k), k);
     done = true;
   });
-  std::atomic<long> torn{0}, read{0}, disorder{0};
   auto reader = [&] {
+    ++readers;
     std::vector<StampedSample> out;
     std::int64_t next = 0;
     while (!done.load()) {
