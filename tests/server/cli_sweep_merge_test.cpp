@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "server/cli.hpp"
+#include "tests/server/cli_result.hpp"
 
 namespace psplab {
 namespace {
@@ -22,17 +22,6 @@ constexpr const char* kSweep = R"({
   "mode": "random", "samples": 7, "seed": 3,
   "parameters": [{"name": "period", "path": "/trajectory/period", "range": {"from": 2, "to": 6}},
                  {"name": "kind", "path": "/controller/kind", "values": ["dgfnc", "pid", "sofnn"]}]})";
-
-struct CliResult {
-  int code;
-  std::string out, err;
-};
-
-CliResult cli(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int code = run_cli(args, out, err);
-  return {code, out.str(), err.str()};
-}
 
 std::string read_file(const fs::path& f) {
   std::ifstream in(f);

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "server/cli.hpp"
+#include "tests/server/cli_result.hpp"
 
 namespace psplab {
 namespace {
@@ -24,17 +24,6 @@ constexpr const char* kSweep = R"({
   "parameters": [{"name": "radius", "path": "/trajectory/radius", "values": [0.02, 0.025, 0.03]},
                  {"name": "k1", "path": "/controller/params/k1", "values": [30, 40]}],
   "pass": {"metric": "steady.rms_mm", "max": 100}})";
-
-struct CliResult {
-  int code;
-  std::string out, err;
-};
-
-CliResult cli(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int code = run_cli(args, out, err);
-  return {code, out.str(), err.str()};
-}
 
 class CliSweep : public ::testing::Test {
  protected:
