@@ -238,16 +238,24 @@ void Report::paper_figures() {
          "set multiplot layout 3,1\nset key top right\n" + rules_panel(pc, pcz, "DGFNC, paper start (paper-circle)") +
              rules_panel(ps, psz, "SOFNN with pruning, paper start") + rules_panel(dc, dcz, "DGFNC, default start (circle-dgfnc)") +
              "unset multiplot\n");
-  figure("fig4-circle-3d", "Fig. 4 — tool tip desired and actual on the circle (r = 30 mm, T = 4 s): the paper's start (left), "
-                           "the default start (right).",
-         1000, 450, "set multiplot layout 1,2\nset key top right\n" + path_panel(pc, "paper start") + path_panel(dc, "default start") +
-                        "unset multiplot\n");
-  figure("fig5-circle-angles", "Fig. 5 — motor angles desired (dashed) and actual on the circle, and their errors: the paper's "
-                               "start (left), the default start (right).",
-         1000, 700,
-         "set multiplot layout 2,2\nset key top right font ',9'\n" + angle_panel(pc, "paper start", "") +
-             angle_panel(dc, "default start", "") + error_panel(pc, "paper start: error") + error_panel(dc, "default start: error") +
-             "unset multiplot\n");
+  // The tool path and the motor angles of one trajectory, the paper's start beside the default one.
+  const auto paths_figure = [&](const std::string& name, const std::string& caption, const std::string& paper,
+                                const std::string& smooth) {
+    figure(name, caption, 1000, 450,
+           "set multiplot layout 1,2\nset key top right\n" + path_panel(paper, "paper start") +
+               path_panel(smooth, "default start") + "unset multiplot\n");
+  };
+  const auto angles_figure = [&](const std::string& name, const std::string& caption, const std::string& paper,
+                                 const std::string& smooth) {
+    figure(name, caption, 1000, 700,
+           "set multiplot layout 2,2\nset key top right font ',9'\n" + angle_panel(paper, "paper start", "") +
+               angle_panel(smooth, "default start", "") + error_panel(paper, "paper start: error") +
+               error_panel(smooth, "default start: error") + "unset multiplot\n");
+  };
+  paths_figure("fig4-circle-3d", "Fig. 4 — tool tip desired and actual on the circle (r = 30 mm, T = 4 s): the paper's start "
+                                 "(left), the default start (right).", pc, dc);
+  angles_figure("fig5-circle-angles", "Fig. 5 — motor angles desired (dashed) and actual on the circle, and their errors: the "
+                                      "paper's start (left), the default start (right).", pc, dc);
   figure("fig6-start-zoom", "Fig. 6 — the first 0.6 s zoomed: motor angles desired (dashed) and actual from the paper's jump "
                             "start with no rules (cold), from the same start with the rules a cold run learned in 4 s (warm, "
                             "paper-warmstart), and from the default smooth start; below, the tool-tip error (log scale).",
@@ -259,16 +267,10 @@ void Report::paper_figures() {
              "set title 'paper start, cold'\nplot '" + pcz + "' u 1:8 w l lt 2\n"
              "set title 'paper start, warm'\nplot '" + pwz + "' u 1:8 w l lt 2\n"
              "set title 'default start, cold'\nplot '" + dcz + "' u 1:8 w l lt 2\nunset multiplot\n");
-  figure("fig7-helix-3d", "Fig. 7 — tool tip desired and actual on the helix (3 turns rising 40 mm): the paper's start (left; "
-                          "the run stops at a fault), the default start (right).",
-         1000, 450, "set multiplot layout 1,2\nset key top right\n" + path_panel(ph, "paper start") + path_panel(dh, "default start") +
-                        "unset multiplot\n");
-  figure("fig8-helix-angles", "Fig. 8 — motor angles desired (dashed) and actual on the helix, and their errors: the paper's "
-                              "start (left), the default start (right).",
-         1000, 700,
-         "set multiplot layout 2,2\nset key top right font ',9'\n" + angle_panel(ph, "paper start", "") +
-             angle_panel(dh, "default start", "") + error_panel(ph, "paper start: error") + error_panel(dh, "default start: error") +
-             "unset multiplot\n");
+  paths_figure("fig7-helix-3d", "Fig. 7 — tool tip desired and actual on the helix (3 turns rising 40 mm): the paper's start "
+                                "(left; the run stops at a fault), the default start (right).", ph, dh);
+  angles_figure("fig8-helix-angles", "Fig. 8 — motor angles desired (dashed) and actual on the helix, and their errors: the "
+                                     "paper's start (left), the default start (right).", ph, dh);
 }
 
 void Report::comparison() {
