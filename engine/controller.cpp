@@ -34,6 +34,13 @@ bool in_range(const ParamSpec& spec, double value) {
 
 constexpr std::array<std::string_view, 4> kKinds{"dgfnc", "pid", "smc", "sofnn"};
 
+constexpr std::array<ControllerPreset, 1> kDefaultPresets{
+    {{"default", "every parameter at its default", {}}}};
+constexpr std::array<ControllerPreset, 2> kDgfncPresets{
+    {{"default", "psplab's defaults: the paper's controller with robust adaptation (docs/dgfnc-interaction.md)", {}},
+     {"paper", "the paper's controller: its constants, the gains of the first release, every robust modification off",
+      kDgfncPaperSettings}}};
+
 }  // namespace
 
 ParamError::ParamError(std::string field, const std::string& message)
@@ -44,17 +51,20 @@ ControlOutput JointController::update(const JointSignals& in) {
   ControlOutput out;
   out.error = in.angle_ref - in.angle;
   out.error_rate = in.rate_ref - in.rate;
-  integral_ += out.error * in.period;
+  const bool winds_up = params_.anti_windup != 0 && out.error * last_clip_ > 0;  // deeper into the clip
+  if (!winds_up) integral_ += out.error * in.period;
   control(in, out);
   const double command = out.u_fnn + out.u_smc;
   out.torque = std::clamp(command, -params_.torque_max, params_.torque_max);
   out.saturated = std::abs(command) > params_.torque_max;
+  last_clip_ = out.saturated ? (command > 0 ? 1 : -1) : 0;
   if (out.saturated) emit(ControllerEventKind::saturated, -1);
   return out;
 }
 
 void JointController::reset() {
   integral_ = initial_integral_;
+  last_clip_ = 0;
   events_.clear();
 }
 
@@ -110,5 +120,32 @@ std::unique_ptr<JointController> make_controller(std::string_view kind) {
 }
 
 std::span<const std::string_view> controller_kinds() { return kKinds; }
+
+std::span<const ControllerPreset> controller_presets(std::string_view kind) {
+  if (kind == "dgfnc") return kDgfncPresets;
+  make_controller(kind);  // throws for an unknown kind
+  return kDefaultPresets;
+}
+
+std::vector<std::pair<std::string, double>> preset_values(std::string_view kind, std::string_view name) {
+  const std::span<const ControllerPreset> presets = controller_presets(kind);
+  const auto preset = std::find_if(presets.begin(), presets.end(),
+                                   [name](const ControllerPreset& p) { return p.name == name; });
+  if (preset == presets.end()) {
+    std::string known;
+    for (const ControllerPreset& p : presets) known += (known.empty() ? "" : ", ") + std::string(p.name);
+    throw ParamError("preset", "preset: unknown preset '" + std::string(name) + "' for controller '" +
+                                   std::string(kind) + "' (known: " + known + ")");
+  }
+  std::vector<std::pair<std::string, double>> values;
+  for (const ParamSpec& spec : make_controller(kind)->param_specs()) {
+    if (spec.name == kTorqueMaxParam.spec.name) continue;  // the motor's limit, set from the robot model
+    double value = spec.default_value;
+    for (const ParamSetting& s : preset->settings)
+      if (s.name == spec.name) value = s.value;
+    values.emplace_back(spec.name, value);
+  }
+  return values;
+}
 
 }  // namespace psplab

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace psplab {
@@ -121,6 +122,12 @@ struct ControllerParams {
   // DGFNC growth
   double c_th = 0;            ///< C_th [-]: growth threshold on C_add.
   double t_max = 0;           ///< t_max [s]: control-loop time budget of C_t.
+  // robust adaptation (DGFNC; each at 0 switches its modification off, as in the paper)
+  double xi_max = 0;          ///< ξ_max [N·m]: projection of every weight onto [−ξ_max, ξ_max].
+  double centre_max = 0;      ///< [σ]: projection of every centre onto |m_ik| ≤ centre_max·σ_ik.
+  double e_leakage = 0;       ///< ν [1/(N·m)]: e-modification, ξ̇_k = η_ξ·Γ_k·(s − ν·|s|·ξ_k).
+  double dead_zone = 0;       ///< s_0 [rad/s]: no adaptation of ξ or m while |s| ≤ s_0.
+  double anti_windup = 0;     ///< 1: while the command is clipped, ∫e and the adaptation hold in the clipping direction.
   // SOFNN pruning
   double tau_p = 0;           ///< τ_p [-]: significance decay per step of a weakly firing rule.
   double gamma_prune = 0;     ///< Γ_prune [-]: firing below which a rule's significance decays.
@@ -131,6 +138,20 @@ struct ControllerParams {
 struct ParamField {
   ParamSpec spec;                    ///< name, unit, range, default, meaning.
   double ControllerParams::*member;  ///< the field of ControllerParams that holds the value.
+};
+
+/// One parameter value of a preset.
+struct ParamSetting {
+  std::string_view name;  ///< a parameter of the kind's table.
+  double value = 0;       ///< in the parameter's range.
+};
+
+/// A named set of parameter values of one controller kind. Applying it sets every parameter of the
+/// kind but torque_max: the listed ones to their value, the others to their default.
+struct ControllerPreset {
+  std::string_view name;                 ///< e.g. "default", "paper".
+  std::string_view meaning;              ///< one line: what the set is for.
+  std::span<const ParamSetting> settings;///< values that differ from (or pin) the defaults.
 };
 
 /// A kind's parameter table, split into the two arrays JointController needs.
@@ -186,6 +207,9 @@ class JointController {
   /// state and what reset() returns to. Throws ParamError naming the first bad field, changing nothing.
   virtual void load_rules(const RuleSet& set);
 
+  /// Sign of the last command when it was clipped at ±torque_max (+1 or −1), 0 when it was not.
+  int last_clip() const { return last_clip_; }
+
   /// Events of the last update only.
   std::span<const ControllerEvent> events() const { return events_; }
 
@@ -228,6 +252,7 @@ class JointController {
   ControllerParams params_;
   double integral_ = 0;
   double initial_integral_ = 0;
+  int last_clip_ = 0;
   std::vector<ControllerEvent> events_;
 };
 
@@ -237,5 +262,14 @@ std::unique_ptr<JointController> make_controller(std::string_view kind);
 
 /// Every name make_controller accepts, in alphabetical order.
 std::span<const std::string_view> controller_kinds();
+
+/// The presets of `kind` ("default" first; DGFNC also has "paper"). Throws ParamError (field "kind")
+/// for an unknown kind.
+std::span<const ControllerPreset> controller_presets(std::string_view kind);
+
+/// Every parameter of `kind` but torque_max (the motor's limit, which the robot model sets) with its
+/// value under preset `name`, in table order. Throws ParamError
+/// (field "preset") naming the kind's presets when `name` is not one of them.
+std::vector<std::pair<std::string, double>> preset_values(std::string_view kind, std::string_view name);
 
 }  // namespace psplab

@@ -18,10 +18,18 @@ constexpr ParamField kTMaxParam{
      .min_exclusive = true},
     &ControllerParams::t_max};
 
+// D1 above the largest load the rule base may fail to cancel (the hold torque, 0.0167 N·m nominal and
+// 0.0245 N·m with a 2 kg payload), as the paper's eq. 11 needs; SMC and SOFNN keep the paper's 0.01.
+constexpr ParamField kDgfncD1Param{
+    {.name = "D1", .unit = "N·m", .min = 0, .max = 10, .default_value = 0.03,
+     .meaning = "supervisory sliding-mode gain: bound on the approximation error it rejects (above the hold torque)"},
+    &ControllerParams::d1};
+
 constexpr auto kDgfncParams =
-    make_param_table(kK1Param, kK2Param, kD1Param, kPhiParam, kBoundaryLayerParam, kEtaXiParam,
+    make_param_table(kK1Param, kK2Param, kDgfncD1Param, kPhiParam, kBoundaryLayerParam, kEtaXiParam,
                      kEtaMParam, kSigmaCParam, kGammaThParam, kEThParam, kCThParam, kTMaxParam,
-                     kRMaxParam, kHParam, kTorqueMaxParam);
+                     kRMaxParam, kHParam, kTorqueMaxParam, kXiMaxParam, kCentreMaxParam, kELeakageParam,
+                     kDeadZoneParam, kAntiWindupParam);
 
 }  // namespace
 

@@ -17,6 +17,17 @@ void require(bool ok, std::size_t index, std::string_view member, std::string_vi
   throw ParamError(field, field + ": must be " + std::string(condition));
 }
 
+// Projection onto the bounds of the robust adaptation (a bound of 0 is off).
+void project(FuzzyRule& rule, const ControllerParams& p) {
+  if (p.xi_max > 0) rule.weight = std::clamp(rule.weight, -p.xi_max, p.xi_max);
+  if (p.centre_max > 0) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double bound = p.centre_max * rule.width[i];
+      rule.centre[i] = std::clamp(rule.centre[i], -bound, bound);
+    }
+  }
+}
+
 bool all_finite(const std::array<double, 2>& values) {
   return std::isfinite(values[0]) && std::isfinite(values[1]);
 }
@@ -69,8 +80,12 @@ void FuzzyNeuralController::control(const JointSignals& in, ControlOutput& out) 
   const ControllerParams& p = params();
   const std::array<double, 2> z{out.error, out.error_rate};
   out.s = surface(out, p.k1, p.k2);
-  const double weight_rate = in.period * p.eta_xi * out.s;   // ξ_k += weight_rate·Γ_k
-  const double centre_rate = in.period * p.eta_m * out.s;    // m_ik += centre_rate·ξ_k·Γ_k·2(z_i−m_ik)/σ²
+  const bool clipped_deeper = p.anti_windup != 0 && out.s * last_clip() > 0;
+  const bool adapts = std::abs(out.s) > p.dead_zone && !clipped_deeper;
+  const double gain = adapts ? in.period : 0.0;
+  const double weight_rate = gain * p.eta_xi * out.s;            // ξ_k += weight_rate·Γ_k
+  const double leak_rate = gain * p.eta_xi * p.e_leakage * std::abs(out.s);  // ξ_k −= leak_rate·Γ_k·ξ_k
+  const double centre_rate = gain * p.eta_m * out.s;             // m_ik += centre_rate·ξ_k·Γ_k·2(z_i−m_ik)/σ²
   double u_fnn = 0;
   double max_firing = 0;
   for (FuzzyRule& rule : rules_) {
@@ -88,9 +103,10 @@ void FuzzyNeuralController::control(const JointSignals& in, ControlOutput& out) 
     u_fnn += rule.weight * firing;
     max_firing = std::max(max_firing, firing);
     const double centre_step = 2 * centre_rate * rule.weight * firing;  // pre-step ξ_k
-    rule.weight += weight_rate * firing;
+    rule.weight += (weight_rate - leak_rate * rule.weight) * firing;
     rule.centre[0] += centre_step * offset[0] / width_sq[0];  // ·(z_i − m_ik)/σ_ik²
     rule.centre[1] += centre_step * offset[1] / width_sq[1];
+    project(rule, p);
   }
   out.u_fnn = u_fnn / p.h;
   out.u_smc = hitting_control(out.s, p) / p.h;

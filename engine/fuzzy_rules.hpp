@@ -8,6 +8,9 @@
 // Adaptation, explicit Euler with the control period, from the parameters that made this step's output:
 //   ξ_k += period·η_ξ·s·Γ_k,   m_ik += period·η_m·s·ξ_k·Γ_k·2(z_i − m_ik)/σ_ik²   (σ not adapted).
 // These are period·η·s·∂u_fnn/∂param: with s > 0 (the output is behind the reference) they raise u.
+// Robust modifications (all off at 0): no adaptation while |s| ≤ dead_zone, or (anti_windup) while the
+// last command was clipped in the direction s pushes; the weight law gains the e-modification term
+// −η_ξ·Γ_k·ν·|s|·ξ_k; then ξ_k and m_ik are projected onto |ξ_k| ≤ xi_max and |m_ik| ≤ centre_max·σ_ik.
 //
 // Order of one update:
 //   1. e, ė, ∫e dt (integral first) — JointController::update;
@@ -55,6 +58,31 @@ inline constexpr ParamField kHParam{
     {.name = "h", .unit = "-", .min = 0, .max = 1e3, .default_value = 1,
      .meaning = "input gain of the plant model: u = (u_fnn + u_H)/h", .min_exclusive = true},
     &ControllerParams::h};
+
+// Robust adaptation (the standard modifications of adaptive control; docs/dgfnc-interaction.md). Each
+// switches off at 0, which is the paper's law; DGFNC's table lists them, SOFNN's does not (always off).
+// DGFNC's defaults turn on only the weight projection, the one the interaction sweeps show to matter.
+inline constexpr ParamField kXiMaxParam{
+    {.name = "xi_max", .unit = "N·m", .min = 0, .max = 100, .default_value = 0.05,
+     .meaning = "projection: every rule weight stays in [-xi_max, xi_max] (0: off); default twice the hold torque at 2 kg"},
+    &ControllerParams::xi_max};
+inline constexpr ParamField kCentreMaxParam{
+    {.name = "centre_max", .unit = "σ", .min = 0, .max = 1e3, .default_value = 0,
+     .meaning = "projection: every rule centre stays in |m| <= centre_max·σ of its rule (0: off)"},
+    &ControllerParams::centre_max};
+inline constexpr ParamField kELeakageParam{
+    {.name = "e_leakage", .unit = "1/(N·m)", .min = 0, .max = 1e4, .default_value = 0,
+     .meaning = "e-modification: dξ/dt = eta_xi·Γ·(s − e_leakage·|s|·ξ) pulls weights back while |s| is large (0: off)"},
+    &ControllerParams::e_leakage};
+inline constexpr ParamField kDeadZoneParam{
+    {.name = "dead_zone", .unit = "rad/s", .min = 0, .max = 1e3, .default_value = 0,
+     .meaning = "no adaptation of weights or centres while |s| <= dead_zone (0: off)"},
+    &ControllerParams::dead_zone};
+inline constexpr ParamField kAntiWindupParam{
+    {.name = "anti_windup", .unit = "-", .min = 0, .max = 1, .default_value = 0,
+     .meaning = "1: while the torque is clipped, the integral and the weights stop growing in the clipping direction",
+     .integer = true},
+    &ControllerParams::anti_windup};
 
 /// Common part of DGFNC and SOFNN (see the file comment for the order of operations).
 /// Rules whose exponent Σ(z_i − m_ik)²/σ_ik² exceeds this fire with Γ < 2e-22: they are taken as

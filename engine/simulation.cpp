@@ -125,6 +125,14 @@ void Simulation::validate(const Change& change) const {
                    require(c.joint >= -1 && c.joint <= 2, "joint", "must be -1 (all) or 0..2");
                    controllers_[std::max(0, c.joint)]->clone()->set_param(c.name, c.value);
                  },
+                 [&](const SetControllerPreset& c) {
+                   require(c.joint >= -1 && c.joint <= 2, "joint", "must be -1 (all) or 0..2");
+                   for (int j = 0; j < 3; ++j) {
+                     if (c.joint >= 0 && c.joint != j) continue;
+                     const auto probe = controllers_[j]->clone();
+                     for (const auto& [name, value] : preset_values(probe->kind(), c.name)) probe->set_param(name, value);
+                   }
+                 },
                  [&](const LoadRules& c) {
                    for (int j = 0; j < 3; ++j) controllers_[j]->clone()->load_rules(c.rules[j]);
                  },
@@ -180,6 +188,14 @@ std::string Simulation::describe_and_apply(const Change& change) {
                    for (int j = 0; j < 3; ++j)
                      if (c.joint < 0 || c.joint == j) controllers_[j]->set_param(c.name, c.value);
                    os << "param " << c.name << " = " << c.value << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
+                 },
+                 [&](const SetControllerPreset& c) {
+                   for (int j = 0; j < 3; ++j) {
+                     if (c.joint >= 0 && c.joint != j) continue;
+                     for (const auto& [name, value] : preset_values(controllers_[j]->kind(), c.name))
+                       controllers_[j]->set_param(name, value);
+                   }
+                   os << "preset " << c.name << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
                  },
                  [&](const LoadRules& c) {
                    for (int j = 0; j < 3; ++j) controllers_[j]->load_rules(c.rules[j]);

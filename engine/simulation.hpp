@@ -59,6 +59,8 @@ struct SetTrajectory {
 };
 struct SetController { std::string kind; };                 ///< fresh controllers of this kind on all joints
 struct SetControllerParam { std::string name; double value; int joint = -1; };  ///< joint −1: all three
+/// Every parameter of the current kind (torque_max aside) to its value under a preset of that kind.
+struct SetControllerPreset { std::string name; int joint = -1; };  ///< joint −1: all three
 struct LoadRules { std::array<RuleSet, 3> rules; };          ///< warm start of each joint
 struct AddDisturbance { Disturbance disturbance; };          ///< start < now means: from now
 struct RemoveDisturbance { std::uint64_t id; };              ///< ends the disturbance with this id now
@@ -67,7 +69,7 @@ struct SetPayload { double mass; };                          ///< m_t [kg], in [
 struct SetFriction { double viscous; double coulomb; };      ///< b_m [N·m·s/rad], τ_c [N·m]
 struct SetFault { Vec3 factor; };                            ///< each in [0, 1]
 struct SetSensorNoise { SensorNoise noise; };
-using Change = std::variant<SetTrajectory, SetController, SetControllerParam, LoadRules, AddDisturbance,
+using Change = std::variant<SetTrajectory, SetController, SetControllerParam, SetControllerPreset, LoadRules, AddDisturbance,
                             RemoveDisturbance, ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
 
 /// One line of the change log: what was applied, at which step.

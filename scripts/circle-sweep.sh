@@ -7,11 +7,13 @@
 #   bash scripts/circle-sweep.sh '"ramp_in": 0'   # extra trajectory fields, e.g. the paper's jump start
 #   bash scripts/circle-sweep.sh '' '"sigma_c": 10' # extra controller params
 #   bash scripts/circle-sweep.sh '' '' '"control_period": 0.0002, "substeps": 1'  # simulation settings
+#   bash scripts/circle-sweep.sh '"ramp_in": 0' '' '' paper   # a controller preset: the paper's start and controller
 set -euo pipefail
 cd "$(dirname "$0")/.."
 trajectory_extra=${1:-}
 params_extra=${2:-}
 simulation_extra=${3:-}
+preset=${4:-default}
 psplab=build/release/server/psplab
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -21,9 +23,9 @@ for period in 3 3.5 3.9 4 4.1 4.5 5; do
     for phase in 0 1 2.5; do
       file=$work/case.json
       printf '{"name": "sweep", "duration": 8, "trajectory": {"kind": "circle", "period": %s, "radius": %s, "phase": %s%s},
-        "simulation": {%s}, "controller": {"kind": "dgfnc", "params": {%s}},
+        "simulation": {%s}, "controller": {"kind": "dgfnc", "preset": "%s", "params": {%s}},
         "output": {"windows": [{"name": "steady", "from": 2, "to": 8}]}}' \
-        "$period" "$radius" "$phase" "${trajectory_extra:+, $trajectory_extra}" "$simulation_extra" "$params_extra" > "$file"
+        "$period" "$radius" "$phase" "${trajectory_extra:+, $trajectory_extra}" "$simulation_extra" "$preset" "$params_extra" > "$file"
       summary=$("$psplab" run "$file" || true)
       rms=$(grep -o '"tool_error_rms_mm": [0-9.e+-]*' <<<"$summary" | head -1 | awk '{print $2}')
       faulted=$(grep -c '"fault": "' <<<"$summary" || true)

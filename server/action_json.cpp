@@ -50,6 +50,17 @@ std::vector<std::pair<std::string, double>> parse_params(const json& j, const st
   return params;
 }
 
+/// Every parameter of `kind` under the preset named by `v` (a string).
+std::vector<std::pair<std::string, double>> read_preset(const json& v, const std::string& path, const std::string& kind) {
+  const std::string name = read_string(v, path);
+  try {
+    return preset_values(kind, name);
+  } catch (const ParamError& e) {
+    const std::string what = e.what(), prefix = e.field() + ": ";
+    throw InputError(path, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+  }
+}
+
 /// An integer in [lo, hi].
 int read_int(const json& v, const std::string& path, int lo, int hi) {
   const double x = read_number(v, path, lo, hi);
@@ -68,7 +79,7 @@ void parse_controller(const json& v, const std::string& f, const ActionContext& 
     a.changes.push_back(SetController{kind});
     return;
   }
-  require_keys(v, f, {"kind", "params", "joint"});
+  require_keys(v, f, {"kind", "preset", "params", "joint"});
   int joint = -1;
   optional_field(v, "joint", f, [&](const json& x, const std::string& p) { joint = read_int(x, p, 0, 2); });
   std::unique_ptr<JointController> probe;
@@ -77,10 +88,15 @@ void parse_controller(const json& v, const std::string& f, const ActionContext& 
     const std::string k = read_string(*kind, join_path(f, "kind"));
     probe = probe_controller(k, join_path(f, "kind"));
     a.changes.push_back(SetController{k});
-  } else if (!v.contains("params")) {
-    throw InputError(f, "needs \"kind\" or \"params\"");
+  } else if (!v.contains("params") && !v.contains("preset")) {
+    throw InputError(f, "needs \"kind\", \"preset\" or \"params\"");
   } else {
     probe = probe_for(context);
+  }
+  if (const auto preset = v.find("preset"); preset != v.end()) {
+    const std::string name = read_string(*preset, join_path(f, "preset"));
+    if (probe) read_preset(*preset, join_path(f, "preset"), std::string(probe->kind()));  // else checked at apply
+    a.changes.push_back(SetControllerPreset{name, joint});
   }
   if (const auto params = v.find("params"); params != v.end())
     for (auto& [name, value] : parse_params(*params, join_path(f, "params"), probe.get()))
@@ -109,11 +125,14 @@ std::shared_ptr<const Trajectory> parse_reachable_trajectory(const json& j, cons
 }
 
 ControllerChoice parse_controller_choice(const json& j, const std::string& path) {
-  require_keys(j, path, {"kind", "params"});
+  require_keys(j, path, {"kind", "preset", "params"});
   ControllerChoice c;
   c.kind = read_string(required_field(j, "kind", path), join_path(path, "kind"));
   auto probe = probe_controller(c.kind, join_path(path, "kind"));
-  if (const auto params = j.find("params"); params != j.end()) c.params = parse_params(*params, join_path(path, "params"), probe.get());
+  if (const auto preset = j.find("preset"); preset != j.end()) c.params = read_preset(*preset, join_path(path, "preset"), c.kind);
+  if (const auto params = j.find("params"); params != j.end()) {
+    for (auto& param : parse_params(*params, join_path(path, "params"), probe.get())) c.params.push_back(std::move(param));
+  }
   return c;
 }
 

@@ -6,7 +6,8 @@
 //
 // Actions (key: value):
 //   trajectory: a trajectory object (trajectory_json.hpp), checked reachable up front
-//   controller: "kind" | {"kind"?, "params"?: {name: value}, "joint"?: 0..2} (joint only without kind)
+//   controller: "kind" | {"kind"?, "preset"?, "params"?: {name: value}, "joint"?: 0..2} (joint only without
+//               kind; a preset sets every parameter of the kind, then "params" override some)
 //   controller_param: {"name", "value", "joint"?: -1..2}
 //   rules: [3 rule sets] (rules.json of a run: warm start of each joint)
 //   disturbance: {"channel", "profile", "force" | "torque", "moment", "duration", "frequency"}
@@ -47,13 +48,14 @@ struct ActionContext {
 std::shared_ptr<const Trajectory> parse_reachable_trajectory(const nlohmann::json& j, const std::string& path,
                                                              const RobotModel& robot);
 
-/// A controller choice {"kind", "params"?: {name: value}}: the kind and its parameters in order.
+/// A controller choice {"kind", "preset"?, "params"?: {name: value}}: the kind and its parameters in order
+/// (a preset's values first, every parameter of the kind, then the explicit ones).
 struct ControllerChoice {
   std::string kind;
   std::vector<std::pair<std::string, double>> params;
 };
 
-/// Parses {"kind", "params"?} (scenario "controller", a ghost's controller), checking every
+/// Parses {"kind", "preset"?, "params"?} (scenario "controller", a ghost's controller), checking every
 /// parameter against the kind's table; throws InputError naming "path.kind" or "path.params.<name>".
 ControllerChoice parse_controller_choice(const nlohmann::json& j, const std::string& path);
 

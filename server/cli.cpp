@@ -35,9 +35,12 @@ constexpr const char* kUsage =
     "  fk --d D1,D2,D3                          forward kinematics of actuator positions [m]\n"
     "  ik --tool X,Y,Z [--from D1,D2,D3]        tool-space inverse kinematics (Newton from --from, default home)\n"
     "  dynamics --d D --dd V --tau T [--payload KG]  M, bias, friction, accelerations, energy\n"
-    "  run SCENARIO.json [--out DIR]            headless closed-loop run: samples.csv and summary.json\n"
+    "  run SCENARIO.json [--out DIR] [--preset NAME]\n"
+    "                                           headless closed-loop run: samples.csv and summary.json;\n"
+    "                                           --preset: the controller's preset (dgfnc: default, paper)\n"
     "  sweep SWEEP.json --out DIR [--jobs N] [--shard I/N | --shards N]\n"
     "                                           a grid or random sweep over scenario fields, one JSON row per run\n"
+    "  sweep SWEEP.json --scenario K            the scenario of run K (to rerun it with `psplab run`)\n"
     "  sweep-merge DIR... [--out FILE] [--rank METRIC [--descending] [--top N]]\n"
     "                                           join a sweep's shards in run order, or rank its runs\n"
     "  report [--out docs/results] [--quick]    run the experiments, write the Markdown report with figures\n"
@@ -155,9 +158,9 @@ int cmd_dynamics(std::span<const std::string> args, std::ostream& out) {
 }
 
 int cmd_run(std::span<const std::string> args, std::ostream& out) {
-  const CliOptions opts(args, {"out"});
+  const CliOptions opts(args, {"out", "preset"});
   if (opts.positional().size() != 1) throw InputError("SCENARIO.json", "run takes exactly one scenario file");
-  const Scenario scenario = load_scenario(opts.positional()[0]);
+  const Scenario scenario = load_scenario(opts.positional()[0], opts.get("preset"));
   const auto dir = opts.get("out");
   json summary = run_scenario(scenario, dir ? std::optional<std::filesystem::path>(*dir) : std::nullopt);
   summary.erase("changes");

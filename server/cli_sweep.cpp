@@ -73,9 +73,13 @@ void report_progress(std::ostream& err, const SweepProgress& p) {
 }  // namespace
 
 int cmd_sweep(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
-  const CliOptions opts(args, {"out", "jobs", "shard", "shards"});
+  const CliOptions opts(args, {"out", "jobs", "shard", "shards", "scenario"});
   if (opts.positional().size() != 1) throw InputError("SWEEP.json", "sweep takes exactly one sweep file");
   const Sweep sweep = load_sweep(opts.positional()[0]);
+  if (const auto run = opts.get("scenario")) {  // one run's scenario, to rerun it alone with `psplab run`
+    out << sweep.run_scenario(parse_integer_argument(*run, "--scenario", 0, sweep.run_count() - 1)).dump(2) << "\n";
+    return 0;
+  }
   const std::filesystem::path dir = opts.require("out");
   const SweepShard shard = shard_option(opts);
   const long hardware = std::max(1L, static_cast<long>(std::thread::hardware_concurrency()));

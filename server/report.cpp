@@ -1,9 +1,11 @@
 #include "server/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "server/json_input.hpp"
@@ -68,6 +70,7 @@ class Report {
   void comparison();
   void start_map();
   void robustness();
+  void interactions();
   void computation();
   void mujoco();
   void claims_and_header();
@@ -79,6 +82,7 @@ class Report {
   std::map<std::string, std::vector<json>> sweeps_;
   std::string body_, machine_;
   std::map<double, std::pair<int, int>> map_counts_;  ///< start map: ramp_in → passed, runs
+  std::map<std::string, std::pair<int, int>> interaction_counts_;  ///< controller → tracking, runs
   CrossCheckResult mujoco_;
 };
 
@@ -377,6 +381,68 @@ void Report::robustness() {
   table("robustness", t);
 }
 
+void Report::interactions() {
+  const std::vector<json> rows = sweep("interactions");
+  body_ += "### What a class does to it (`assets/sweeps/interactions.json`)\n\n"
+           "Seeded random sequences of 2–4 changes on the default circle — pushes of 5–30 N, one gain scaled ×0.5–×2, "
+           "payload 0–2 kg, trajectory switches, motor-torque steps of 2–8 mN·m, sensor noise — each run until 5 s after "
+           "its last change; a run *ends tracking* with no fault and a tool-error RMS ≤ 50 µm over its last 2 s. The same "
+           "sequences for DGFNC at its defaults, DGFNC with the `paper` preset (the controller before the change, "
+           "docs/dgfnc-interaction.md) and PID.\n\n";
+  struct Count { int runs = 0, tracking = 0; };
+  std::map<std::string, Count> totals;
+  std::map<std::string, std::map<std::string, Count>> by_kind;  // kind → controller → count
+  std::vector<std::string> controllers;
+  for (const json& r : rows) {
+    const json& c = r["params"]["controller"];
+    const std::string label = c["kind"].get<std::string>() + (c.contains("preset") ? " (" + c["preset"].get<std::string>() + ")" : "");
+    if (std::find(controllers.begin(), controllers.end(), label) == controllers.end()) controllers.push_back(label);
+    const bool tracking = r.contains("metrics") && r["metrics"]["pass"].get<bool>();
+    totals[label].runs++, totals[label].tracking += tracking;
+    std::set<std::string> kinds;
+    if (r.contains("sequence")) kinds.insert(r["sequence"].begin(), r["sequence"].end());
+    for (const std::string& kind : kinds) by_kind[kind][label].runs++, by_kind[kind][label].tracking += tracking;
+  }
+  std::vector<std::string> header{"sequences with"};
+  for (const std::string& c : controllers) header.push_back(c + ": end tracking");
+  MarkdownTable t(header);
+  std::vector<std::string> all{"any change"};
+  for (const std::string& c : controllers) {
+    all.push_back(std::to_string(totals[c].tracking) + " of " + std::to_string(totals[c].runs));
+    interaction_counts_[c] = {totals[c].tracking, totals[c].runs};
+  }
+  t.add(all);
+  std::vector<std::vector<double>> data;
+  double index = 0;
+  for (const auto& [kind, counts] : by_kind) {
+    std::vector<std::string> row{kind};
+    std::vector<double> lost{index++};
+    for (const std::string& c : controllers) {
+      const Count& n = counts.count(c) ? counts.at(c) : Count{};
+      row.push_back(std::to_string(n.tracking) + " of " + std::to_string(n.runs));
+      lost.push_back(n.runs ? 100.0 * (n.runs - n.tracking) / n.runs : 0.0);
+    }
+    t.add(row);
+    data.push_back(lost);
+  }
+  std::vector<std::string> columns{"kind"};
+  for (const std::string& c : controllers) columns.push_back("lost_percent_" + c.substr(0, c.find(' ')));
+  write_data(o_.out / "data" / "interactions.dat", columns, data);
+  std::string xtics, plots;
+  index = 0;
+  for (const auto& [kind, _] : by_kind) xtics += (xtics.empty() ? "" : ", ") + ("'" + kind + "' " + fixed(index++, 0));
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    plots += std::string(i ? ", " : "") + "'data/interactions.dat' u ($1 + " + fixed(0.25 * (static_cast<double>(i) - 1), 2) +
+             "):" + std::to_string(i + 2) + " w boxes fs solid 0.7 title '" + controllers[i] + "'";
+  }
+  figure("interactions", "Share of the interaction sequences that lose the robot (no fault and ≤ 50 µm at the end counts as "
+                         "kept), by the kinds of change a sequence holds: the paper preset against the defaults and PID.",
+         1000, 420,
+         "set boxwidth 0.25\nset style fill solid\nset ylabel 'sequences lost [%]'\nset yrange [0:*]\nset xtics (" + xtics +
+             ")\nset key top left\nset grid ytics\nplot " + plots + "\n");
+  table("interactions", t);
+}
+
 void Report::computation() {
   body_ += "## Computation: DGFNC against the SOFNN with pruning\n\n"
            "The paper claims less computation than self-organising networks with pruning. What a control step costs grows "
@@ -498,6 +564,17 @@ void Report::claims_and_header() {
              std::to_string(friction_pass) + "/" + std::to_string(friction_runs) + " pass" +
              (step.empty() ? std::string() : "; payload step 0.5 → 1.5 kg: peak " + sig(1e3 * num(step[0]["peak_error_mm"])) + " µm"),
          payload_pass == payload_runs && friction_pass == friction_runs ? "supported" : "partly (see the robustness table)"});
+  const auto count = [&](const std::string& c) {
+    const auto [tracking, runs] = interaction_counts_[c];
+    return std::to_string(tracking) + " of " + std::to_string(runs);
+  };
+  const auto [paper_kept, paper_runs] = interaction_counts_["dgfnc (paper)"];
+  t.add({"the sliding-mode supervisor keeps the loop stable whatever the disturbance (eq. 11)",
+         "interaction sequences that end tracking: paper preset (D1 below the hold torque) " + count("dgfnc (paper)") +
+             ", defaults " + count("dgfnc") + ", PID " + count("pid"),
+         paper_kept == paper_runs ? "supported"
+                                  : "not with the paper's D1: eq. 11 needs D1 > |δ1|, which a rule base at R_max "
+                                    "breaks (docs/dgfnc-interaction.md); supported with D1 above the load"});
 
   std::string head = "# psplab results\n\n"
                      "Made by `" + o_.command + "` with psplab " PSPLAB_VERSION " and MuJoCo " + mujoco_.mujoco_version +
@@ -536,6 +613,7 @@ ReportOutcome Report::run() {
   comparison();
   start_map();
   robustness();
+  interactions();
   computation();
   mujoco();
   claims_and_header();

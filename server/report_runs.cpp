@@ -56,6 +56,7 @@ json quicken_sweep(json sweep, const std::filesystem::path& dir, double cap) {
   for (json& p : sweep["parameters"]) {
     if (p.contains("values")) p["values"] = three_of(p["values"]);
     if (p.contains("range") && p["range"].contains("steps")) p["range"]["steps"] = std::min(3, p["range"]["steps"].get<int>());
+    if (p.contains("generate") && p.contains("range")) p["range"]["to"] = p["range"]["from"].get<double>() + 2;  // whole seeds
   }
   if (sweep.contains("samples")) sweep["samples"] = std::min(8, sweep["samples"].get<int>());
   return sweep;

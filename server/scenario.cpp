@@ -144,7 +144,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   return s;
 }
 
-Scenario load_scenario(const std::filesystem::path& file) {
+Scenario load_scenario(const std::filesystem::path& file, const std::optional<std::string>& preset) {
   std::ifstream in(file);
   if (!in) throw InputError("scenario", "cannot open '" + file.string() + "'");
   json j;
@@ -153,6 +153,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   } catch (const json::parse_error& e) {
     throw InputError("scenario", "'" + file.string() + "' is not valid JSON: " + e.what());
   }
+  if (preset && j.is_object() && j.contains("controller") && j["controller"].is_object()) j["controller"]["preset"] = *preset;
   return parse_scenario(j, file.parent_path());
 }
 

@@ -53,7 +53,8 @@ struct Scenario {
 
 /// Parses a scenario from JSON; `base_dir` resolves relative file paths. Throws InputError.
 Scenario parse_scenario(const nlohmann::json& j, const std::filesystem::path& base_dir);
-/// Reads and parses a scenario file. Throws InputError.
-Scenario load_scenario(const std::filesystem::path& file);
+/// Reads and parses a scenario file, with its controller switched to `preset` when given (a preset of
+/// the file's controller kind, e.g. "paper"). Throws InputError.
+Scenario load_scenario(const std::filesystem::path& file, const std::optional<std::string>& preset = std::nullopt);
 
 }  // namespace psplab

@@ -1,10 +1,13 @@
 #include "server/sweep_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "server/interaction.hpp"
 #include "server/json_input.hpp"
+#include "server/random_stream.hpp"
 #include "server/scenario.hpp"
 
 namespace psplab {
@@ -14,17 +17,6 @@ using nlohmann::json;
 
 constexpr const char* kFixedMetrics[] = {"completed", "fault", "max_mm", "torque_max_nm", "saturation_s", "rules",
                                          "rules_added", "rules_pruned", "last_rule_change_s", "peak_mm", "recovery_s"};
-
-/// splitmix64: a counter-based stream, so run k's draws do not depend on the other runs.
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-/// Uniform in [0, 1).
-double unit_draw(std::uint64_t& state) { return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53; }
 
 double interpolate(const SweepRange& r, double u) {
   return r.log ? r.from * std::pow(r.to / r.from, u) : r.from + (r.to - r.from) * u;
@@ -45,8 +37,24 @@ json grid_json_value(const SweepParameter& p, std::size_t k) {
   return p.range ? json(grid_value(*p.range, static_cast<int>(k))) : p.values[k];
 }
 
-/// Writes `value` to every target of `p` in `scenario`.
-void write_value(json& scenario, const SweepParameter& p, const json& value, const std::string& field) {
+/// Writes `value` to every target of `p` in `scenario`, or the generated sequence it seeds; appends the
+/// generated sequence's kinds to `sequence` when given.
+void write_value(json& scenario, const SweepParameter& p, const json& value, const std::string& field,
+                 std::vector<std::string>* sequence = nullptr) {
+  if (p.generate) {
+    const double given = value.is_number() ? value.get<double>() : -1;
+    const double seed = std::round(given);  // a grid range's values are whole numbers up to round-off
+    if (!(seed >= 0 && seed <= 1e15 && std::abs(given - seed) <= 1e-9 * std::max(1.0, seed)))
+      throw InputError(field, "an interaction sequence needs a whole-number seed in [0, 1e15], got " + value.dump());
+    try {
+      const std::vector<std::string> kinds =
+          write_interaction_sequence(scenario, static_cast<std::uint64_t>(seed), p.intensity);
+      if (sequence) sequence->insert(sequence->end(), kinds.begin(), kinds.end());
+    } catch (const FieldError& e) {
+      throw InputError(field, std::string("cannot generate the sequence: ") + e.what());
+    }
+    return;
+  }
   for (const SweepTarget& t : p.targets) {
     json v = value;
     if (t.scale) {
@@ -102,9 +110,18 @@ SweepRange parse_range(const json& j, const std::string& path, SweepMode mode) {
 }
 
 SweepParameter parse_parameter(const json& j, const std::string& path, SweepMode mode) {
-  require_keys(j, path, {"name", "path", "set", "values", "range"});
+  require_keys(j, path, {"name", "path", "set", "generate", "intensity", "values", "range"});
   SweepParameter p;
-  if (j.contains("path") == j.contains("set")) throw InputError(path, "needs exactly one of path (a JSON pointer) or set (a list of targets)");
+  if (j.contains("path") + j.contains("set") + j.contains("generate") != 1)
+    throw InputError(path, "needs exactly one of path (a JSON pointer), set (a list of targets) or generate (\"interactions\")");
+  optional_field(j, "generate", path, [&](const json& v, const std::string& f) {
+    if (read_string(v, f) != "interactions") throw InputError(f, "must be \"interactions\", got " + v.dump());
+    p.generate = true;
+  });
+  optional_field(j, "intensity", path, [&](const json& v, const std::string& f) {
+    if (!j.contains("generate")) throw InputError(f, "only a generated parameter (\"generate\") takes an intensity");
+    p.intensity = read_number(v, f, kMinInteractionIntensity, kMaxInteractionIntensity);
+  });
   optional_field(j, "path", path, [&](const json& v, const std::string& f) {
     p.targets.push_back({read_pointer(v, f), std::nullopt});
     p.name = p.targets[0].path.to_string();
@@ -124,7 +141,8 @@ SweepParameter parse_parameter(const json& j, const std::string& path, SweepMode
     p.name = read_string(v, f);
     if (p.name.empty() || p.name.size() > 64) throw InputError(f, "must be 1 to 64 characters");
   });
-  if (p.name.empty()) throw InputError(path + ".name", "is required with set");
+  if (p.name.empty()) throw InputError(path + ".name", "is required with set or generate");
+  if (p.generate && mode == SweepMode::random) throw InputError(path + ".generate", "needs a grid sweep (its values are the seeds)");
   if (j.contains("values") == j.contains("range")) throw InputError(path, "needs exactly one of values (a list) or range ({from, to, …})");
   optional_field(j, "values", path, [&](const json& v, const std::string& f) {
     if (!v.is_array() || v.empty() || v.size() > kMaxSweepValues)
@@ -196,9 +214,9 @@ json Sweep::run_parameters(long run) const {
     for (std::size_t i = 0; i < parameters.size(); ++i) values[parameters[i].name] = grid_json_value(parameters[i], index[i]);
     return values;
   }
-  std::uint64_t state = seed ^ (static_cast<std::uint64_t>(run) + 1) * 0xD1B54A32D192ED03ULL;
+  RandomStream stream(seed ^ (static_cast<std::uint64_t>(run) + 1) * 0xD1B54A32D192ED03ULL);
   for (const SweepParameter& p : parameters) {
-    const double u = unit_draw(state);
+    const double u = stream.unit();
     if (p.range) {
       values[p.name] = interpolate(*p.range, u);
     } else {
@@ -209,11 +227,15 @@ json Sweep::run_parameters(long run) const {
   return values;
 }
 
-json Sweep::run_scenario(long run) const {
+json Sweep::run_scenario(long run, std::vector<std::string>* sequence) const {
   const json values = run_parameters(run);
   json scenario = base;
-  for (std::size_t i = 0; i < parameters.size(); ++i)
-    write_value(scenario, parameters[i], values[parameters[i].name], "parameters[" + std::to_string(i) + "]");
+  for (const bool generated : {false, true}) {  // sequences last: they read the controller written before
+    for (std::size_t i = 0; i < parameters.size(); ++i) {
+      if (parameters[i].generate != generated) continue;
+      write_value(scenario, parameters[i], values[parameters[i].name], "parameters[" + std::to_string(i) + "]", sequence);
+    }
+  }
   return scenario;
 }
 
@@ -223,7 +245,7 @@ std::string Sweep::fingerprint() const {
   for (const SweepParameter& p : parameters) {
     json targets = json::array();
     for (const SweepTarget& t : p.targets) targets.push_back({t.path.to_string(), t.scale ? json(*t.scale) : json(nullptr)});
-    params.push_back({{"name", p.name}, {"targets", targets}, {"values", p.values},
+    params.push_back({{"name", p.name}, {"targets", targets}, {"generate", p.generate}, {"intensity", p.intensity}, {"values", p.values},
                       {"range", p.range ? json{p.range->from, p.range->to, p.range->steps, p.range->log} : json(nullptr)}});
   }
   canonical["parameters"] = params;

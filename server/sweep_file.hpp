@@ -14,14 +14,19 @@
 //       { "name": "period", "path": "/trajectory/period", "range": { "from": 3, "to": 5, "steps": 5 } },
 //       { "name": "friction", "values": [0.5, 1, 3],
 //         "set": [ { "path": "/robot/viscous_friction", "scale": 1e-4 },
-//                  { "path": "/robot/coulomb_friction", "scale": 0.005 } ] }
+//                  { "path": "/robot/coulomb_friction", "scale": 0.005 } ] },
+//       { "name": "sequence", "generate": "interactions", "intensity": 1,
+//         "range": { "from": 0, "to": 199, "steps": 200 } }
 //     ],
 //     "pass": { "metric": "steady.rms_mm", "max": 0.010 }   optional: a pass/fail column
 //   }
 //
 // A path is a JSON pointer (RFC 6901) into the scenario; missing objects on the way are created.
 // With "set", the value is written to every target, multiplied by the target's scale (numbers
-// only). Ranges: grid takes `steps` evenly spaced values from..to (geometric with "log": true);
+// only). With "generate": "interactions" (grid mode), each value is the seed of a random interaction
+// sequence (server/interaction.hpp) written into the scenario after the other parameters: its timeline,
+// duration and window "end"; the row lists the sequence's kinds. "intensity" (0.1–4, default 1) scales
+// its pushes, payloads and torque steps. Ranges: grid takes `steps` evenly spaced values from..to (geometric with "log": true);
 // random draws uniformly (log-uniformly) in [from, to].
 #include <cstdint>
 #include <filesystem>
@@ -49,7 +54,9 @@ struct SweepRange {
 /// One varied parameter: its name in the rows, its targets and its values.
 struct SweepParameter {
   std::string name;                    ///< row key; the path when not given
-  std::vector<SweepTarget> targets;    ///< one or more
+  std::vector<SweepTarget> targets;    ///< one or more, or none when `generate`
+  bool generate = false;               ///< each value seeds an interaction sequence (server/interaction.hpp)
+  double intensity = 1;                ///< of the generated sequences
   std::vector<nlohmann::json> values;  ///< explicit values, or empty when `range` is given
   std::optional<SweepRange> range;
 };
@@ -77,9 +84,10 @@ struct Sweep {
   long run_count() const;
   /// The parameter values of run k, {name: value}.
   nlohmann::json run_parameters(long run) const;
-  /// The scenario JSON of run k: the base with the values written. Throws InputError naming the
-  /// parameter when a path cannot be written.
-  nlohmann::json run_scenario(long run) const;
+  /// The scenario JSON of run k: the base with the values written, generated sequences last. Throws
+  /// InputError naming the parameter when a path cannot be written. Appends the kinds of the generated
+  /// changes to `sequence` when given.
+  nlohmann::json run_scenario(long run, std::vector<std::string>* sequence = nullptr) const;
   /// A fingerprint of the sweep's definition (FNV-1a of its canonical JSON), shared by its shards.
   std::string fingerprint() const;
 };

@@ -67,8 +67,11 @@ SweepRow run_sweep_row(const Sweep& sweep, long run) {
   SweepRow r;
   r.row = {{"run", run}, {"params", sweep.run_parameters(run)}};
   Scenario scenario;
+  std::vector<std::string> sequence;
   try {
-    scenario = parse_scenario(sweep.run_scenario(run), sweep.base_dir);
+    const json scenario_json = sweep.run_scenario(run, &sequence);
+    if (!sequence.empty()) r.row["sequence"] = sequence;
+    scenario = parse_scenario(scenario_json, sweep.base_dir);
   } catch (const InputError& e) {
     r.row["error"] = e.what();
     return r;

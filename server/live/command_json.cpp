@@ -54,7 +54,7 @@ Command parse_apply(const json& body, const std::string& path, const ActionConte
 }
 
 Command parse_controller_op(const json& body, const std::string& path, const ActionContext& context) {
-  require_keys(body, path, {"kind", "params", "joint", "robot"});
+  require_keys(body, path, {"kind", "preset", "params", "joint", "robot"});
   json value = body;
   value.erase("robot");
   return one_action("controller", value, path, context, read_robot(body, path));

@@ -23,6 +23,7 @@ struct Overloaded : Ts... {
 
 bool is_controller_change(const Change& c) {
   return std::holds_alternative<SetController>(c) || std::holds_alternative<SetControllerParam>(c) ||
+         std::holds_alternative<SetControllerPreset>(c) ||
          std::holds_alternative<LoadRules>(c);
 }
 

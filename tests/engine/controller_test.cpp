@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 #include <string>
 
@@ -144,7 +145,8 @@ TEST(ControllerParams, EachKindHasItsOwnTable) {
   EXPECT_EQ(names("pid"), (Names{"kp", "ki", "kd", "torque_max"}));
   EXPECT_EQ(names("smc"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "torque_max"}));
   EXPECT_EQ(names("dgfnc"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "eta_xi", "eta_m", "sigma_c",
-                                   "gamma_th", "e_th", "c_th", "t_max", "r_max", "h", "torque_max"}));
+                                   "gamma_th", "e_th", "c_th", "t_max", "r_max", "h", "torque_max", "xi_max",
+                                   "centre_max", "e_leakage", "dead_zone", "anti_windup"}));
   EXPECT_EQ(names("sofnn"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "eta_xi", "eta_m", "sigma_c",
                                    "gamma_th", "e_th", "r_max", "h", "tau_p", "gamma_prune", "i_th",
                                    "torque_max"}));
@@ -245,6 +247,67 @@ TEST(ControllerWarmStart, KindsWithoutRulesRefuseRules) {
     EXPECT_TRUE(controller->rules().empty());
     EXPECT_TRUE(controller->export_rules().rules.empty());
   }
+}
+
+}  // namespace
+}  // namespace psplab
+
+namespace psplab {
+namespace {
+
+TEST_P(ControllerKind, DefaultPresetIsEveryDefaultAndEveryPresetIsInRange) {
+  const auto presets = controller_presets(GetParam());
+  ASSERT_FALSE(presets.empty());
+  EXPECT_EQ(presets[0].name, "default");
+  const auto defaults = preset_values(GetParam(), "default");
+  std::vector<ParamSpec> specs;  // every parameter but the motor's limit
+  for (const ParamSpec& spec : controller_->param_specs())
+    if (spec.name != "torque_max") specs.push_back(spec);
+  ASSERT_EQ(defaults.size(), specs.size());
+  for (std::size_t i = 0; i < defaults.size(); ++i) {
+    EXPECT_EQ(defaults[i].first, specs[i].name);
+    EXPECT_EQ(defaults[i].second, specs[i].default_value);
+  }
+  for (const ControllerPreset& preset : presets) {
+    EXPECT_FALSE(preset.meaning.empty()) << preset.name;
+    const auto probe = make_controller(GetParam());
+    for (const auto& [name, value] : preset_values(GetParam(), preset.name)) probe->set_param(name, value);
+    for (const ParamSetting& s : preset.settings) EXPECT_EQ(probe->param(s.name), s.value) << preset.name << " " << s.name;
+  }
+}
+
+TEST(ControllerPresets, PaperPinsEveryDgfncParameterWithEveryModificationOff) {
+  const auto paper = preset_values("dgfnc", "paper");
+  const auto specs = make_controller("dgfnc")->param_specs();
+  ASSERT_EQ(paper.size(), specs.size() - 1);
+  std::map<std::string, double> values(paper.begin(), paper.end());
+  EXPECT_FALSE(values.contains("torque_max")) << "the motor's limit comes from the robot model";
+  for (const ParamSpec& spec : specs) {
+    if (spec.name == "torque_max") continue;
+    const auto& settings = controller_presets("dgfnc")[1].settings;
+    EXPECT_TRUE(std::any_of(settings.begin(), settings.end(), [&](const ParamSetting& s) { return s.name == spec.name; }))
+        << spec.name << " is not pinned by the paper preset";
+  }
+  EXPECT_EQ(values.at("k1"), 40);
+  EXPECT_EQ(values.at("k2"), 400);
+  EXPECT_EQ(values.at("D1"), 0.01);
+  EXPECT_EQ(values.at("eta_xi"), 0.5);
+  EXPECT_EQ(values.at("sigma_c"), 2);
+  EXPECT_EQ(values.at("r_max"), 25);
+  for (const char* name : {"xi_max", "centre_max", "e_leakage", "dead_zone", "anti_windup"}) EXPECT_EQ(values.at(name), 0) << name;
+}
+
+TEST(ControllerPresets, UnknownPresetNamesTheKnownOnes) {
+  try {
+    preset_values("dgfnc", "fast");
+    FAIL() << "unknown preset accepted";
+  } catch (const ParamError& error) {
+    EXPECT_EQ(error.field(), "preset");
+    EXPECT_TRUE(contains(error.what(), "'fast'")) << error.what();
+    EXPECT_TRUE(contains(error.what(), "default, paper")) << error.what();
+  }
+  EXPECT_THROW(preset_values("pid", "paper"), ParamError);
+  EXPECT_THROW(controller_presets("lqr"), ParamError);
 }
 
 }  // namespace

@@ -213,7 +213,8 @@ TEST(DgfncAdaptation, OneStepOfAdaptationLowersTheNextSurface) {
   for (const double angle_ref : {0.01, -0.01}) {
     for (const std::string_view adapted : {"eta_xi", "eta_m"}) {
       SCOPED_TRACE(std::string(adapted) + " with Θ_ref = " + std::to_string(angle_ref));
-      Dgfnc learning;
+      Dgfnc learning;  // the paper's law, without projection
+      for (const auto& [name, value] : preset_values("dgfnc", "paper")) learning.set_param(name, value);
       learning.set_param("eta_xi", 0);
       learning.set_param("eta_m", 0);
       learning.set_param(adapted, 1.0);
@@ -331,14 +332,16 @@ TEST(DgfncStructure, NeverPrunesARuleThatStopsFiring) {
 TEST(DgfncSupervisor, BoundaryLayerAndSign) {
   Dgfnc dgfnc;
   dgfnc.set_param("c_th", 1e9);  // no growth: only the supervisor acts
+  const double d1 = dgfnc.param("D1"), phi = dgfnc.param("phi");
   const ControlOutput linear = dgfnc.update(at(0, 0.5));
-  EXPECT_DOUBLE_EQ(linear.u_smc, 0.01 * linear.s / 2.0);
+  ASSERT_LT(std::abs(linear.s), phi);
+  EXPECT_DOUBLE_EQ(linear.u_smc, d1 * linear.s / phi);
   EXPECT_EQ(linear.u_fnn, 0);
   EXPECT_EQ(linear.torque, linear.u_smc);
-  EXPECT_DOUBLE_EQ(dgfnc.update(at(0, 5.0)).u_smc, 0.01) << "|s| > φ";
+  EXPECT_DOUBLE_EQ(dgfnc.update(at(0, 5.0)).u_smc, d1) << "|s| > φ";
   dgfnc.set_param("boundary_layer", 0);
-  EXPECT_EQ(dgfnc.update(at(0, 0.01)).u_smc, 0.01);
-  EXPECT_EQ(dgfnc.update(at(0, -0.5)).u_smc, -0.01);
+  EXPECT_EQ(dgfnc.update(at(0, 0.01)).u_smc, d1);
+  EXPECT_EQ(dgfnc.update(at(0, -0.5)).u_smc, -d1);
 }
 
 TEST(DgfncOutput, InputGainHScalesBothParts) {

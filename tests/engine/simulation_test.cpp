@@ -98,9 +98,11 @@ ReferenceJumps reference_jumps(const std::vector<Vec3>& p, double dt) {
 }
 
 /// The reference tool positions of a circle run that switches trajectory at 1.3 s (and again at
-/// 1.5 s, inside the first blend), with the given transition time.
+/// 1.5 s, inside the first blend), with the given transition time. The reference does not depend on
+/// the controller; PID follows even the stepped one without a fault (DGFNC is lost by a 20 mm step at
+/// any setting, docs/dgfnc-interaction.md).
 std::vector<Vec3> switched_reference(double transition) {
-  Simulation sim(default_model(), {}, std::make_shared<const RampIn>(std::make_unique<Circle>(), kDefaultRampIn));
+  Simulation sim(default_model(), {}, std::make_shared<const RampIn>(std::make_unique<Circle>(), kDefaultRampIn), "pid");
   FigureEightParams eight;
   eight.centre = Vec3(0.005, 0.01, 0.39);
   HelixParams helix;

@@ -45,12 +45,12 @@ ReportOutcome* QuickReport::outcome_ = nullptr;
 TEST_F(QuickReport, HasEveryFigureAndTable) {
   EXPECT_TRUE(outcome_->missing.empty()) << outcome_->missing.front();
   for (const char* f : {"fig3-rules", "fig4-circle-3d", "fig5-circle-angles", "fig6-start-zoom", "fig7-helix-3d",
-                        "fig8-helix-angles", "map-start", "robustness", "mujoco"}) {
+                        "fig8-helix-angles", "map-start", "robustness", "interactions", "mujoco"}) {
     const fs::path svg = *dir_ / "figures" / (std::string(f) + ".svg");
     ASSERT_TRUE(fs::exists(svg)) << f;
     EXPECT_NE(read(svg).find("<svg"), std::string::npos) << f;
   }
-  EXPECT_EQ(outcome_->tables.size(), 9u);
+  EXPECT_EQ(outcome_->tables.size(), 10u);
   const std::string report = read(*dir_ / "report.md");
   for (const char* heading : {"## The paper's claims against psplab's runs", "## What differs from the paper",
                               "## The paper's figures, regenerated", "## Controllers compared", "## Start-up and robustness",
@@ -66,8 +66,9 @@ TEST_F(QuickReport, EveryLinkResolves) {
   int links = 0;
   for (auto it = std::sregex_iterator(report.begin(), report.end(), image); it != std::sregex_iterator(); ++it, ++links)
     EXPECT_TRUE(fs::exists(*dir_ / (*it)[1].str())) << (*it)[1].str();
-  EXPECT_EQ(links, 9);
-  for (const char* data : {"data/sweeps/start-map.jsonl", "data/start-map.dat", "data/mujoco.dat", "data/paper-circle-dgfnc.dat"})
+  EXPECT_EQ(links, 10);
+  for (const char* data : {"data/sweeps/start-map.jsonl", "data/start-map.dat", "data/mujoco.dat", "data/paper-circle-dgfnc.dat",
+                           "data/sweeps/interactions.jsonl", "data/interactions.dat"})
     EXPECT_TRUE(fs::exists(*dir_ / data)) << data;
 }
 

@@ -1,7 +1,8 @@
 // Start-up robustness at the defaults (issue: every trajectory leaves rest smoothly): the 105 circles
 // of scripts/circle-sweep.sh and a wider set of circles, helices, figure eights and waypoints, each
 // run headless from rest and passing when the tool-error RMS from 2 s to the end is ≤ 0.010 mm with
-// no fault. The paper's jump start (ramp_in 0) is swept too: it is chaotic (docs/dgfnc-startup.md).
+// no fault. The paper's jump start (ramp_in 0) is swept too: with the paper preset it is chaotic
+// (docs/dgfnc-startup.md); at the defaults (D1 above the hold torque) it is tracked.
 #include "server/scenario_run.hpp"
 
 #include <gtest/gtest.h>
@@ -18,12 +19,15 @@ struct Case {
   double duration = 8.0;  ///< [s]
 };
 
-/// Runs one case with DGFNC at its defaults; an empty string when it passes, else why not.
-std::string failure(const Case& c) {
+const json kDefaults = {{"kind", "dgfnc"}};
+const json kPaper = {{"kind", "dgfnc"}, {"preset", "paper"}};
+
+/// Runs one case with `controller`; an empty string when it passes, else why not.
+std::string failure(const Case& c, const json& controller) {
   const json scenario = {{"name", "sweep"},
                          {"duration", c.duration},
                          {"trajectory", c.trajectory},
-                         {"controller", {{"kind", "dgfnc"}}},
+                         {"controller", controller},
                          {"output", {{"windows", json::array({{{"name", "steady"}, {"from", 2}, {"to", c.duration}}})}}}};
   const json summary = run_scenario(parse_scenario(scenario, "."), std::nullopt);
   const double rms = summary["windows"][0]["tool_error_rms_mm"];
@@ -33,10 +37,11 @@ std::string failure(const Case& c) {
 }
 
 /// Runs every case and returns the failures, printing the count.
-std::vector<std::string> failures(const std::vector<Case>& cases, const std::string& label) {
+std::vector<std::string> failures(const std::vector<Case>& cases, const std::string& label,
+                                  const json& controller = kDefaults) {
   std::vector<std::string> failed;
   for (const Case& c : cases)
-    if (std::string why = failure(c); !why.empty()) failed.push_back(std::move(why));
+    if (std::string why = failure(c, controller); !why.empty()) failed.push_back(std::move(why));
   std::cout << label << ": " << cases.size() - failed.size() << " of " << cases.size() << " pass\n";
   return failed;
 }
@@ -94,12 +99,19 @@ TEST(StartupSweep, WideSetOfTrajectoriesPassesAtTheDefaults) {
   for (const std::string& f : failed) ADD_FAILURE() << f;
 }
 
-TEST(StartupSweep, ThePapersJumpStartIsNotRobust) {
-  // docs/dgfnc-startup.md: at ramp_in 0 most nearby circles sink; if this ever passes broadly, that
-  // document and the README's paper-* notes are out of date.
+TEST(StartupSweep, ThePapersJumpStartIsNotRobustWithThePapersController) {
+  // docs/dgfnc-startup.md: at ramp_in 0 with the paper preset most nearby circles sink; if this ever
+  // passes broadly, that document and the README's paper-* notes are out of date.
   const auto cases = script_circles({{"ramp_in", 0}});
-  const auto failed = failures(cases, "circle sweep with the paper's start (ramp_in 0)");
+  const auto failed = failures(cases, "circle sweep with the paper's start and controller", kPaper);
   EXPECT_GT(failed.size(), cases.size() / 2);
+}
+
+TEST(StartupSweep, TheDefaultsAlsoTrackFromTheJumpStart) {
+  // docs/dgfnc-interaction.md: with D1 above the hold torque the jump start no longer sinks the robot.
+  const auto cases = script_circles({{"ramp_in", 0}});
+  const auto failed = failures(cases, "circle sweep with the paper's start at the defaults");
+  EXPECT_LE(failed.size(), 5u);
 }
 
 }  // namespace
