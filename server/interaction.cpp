@@ -7,6 +7,7 @@
 
 #include "engine/controller.hpp"
 #include "server/action_json.hpp"
+#include "server/json_input.hpp"
 #include "server/random_stream.hpp"
 
 namespace psplab {
@@ -71,9 +72,9 @@ json noise(RandomStream& r) {
   return {{"noise", {{"angle_std", level * 1e-4}, {"rate_std", level * 0.01}}}};
 }
 
-/// The scenario controller's starting value of every parameter (kind defaults, preset, params).
-std::map<std::string, double> start_values(const json& scenario, std::string& kind) {
-  const ControllerChoice choice = parse_controller_choice(scenario.at("controller"), "controller");
+/// A controller's starting value of every parameter (kind defaults, preset, params).
+std::map<std::string, double> start_values(const json& controller, std::string& kind) {
+  const ControllerChoice choice = parse_controller_choice(controller, "controller");
   kind = choice.kind;
   std::map<std::string, double> values;
   for (const ParamSpec& spec : make_controller(kind)->param_specs()) values[std::string(spec.name)] = spec.default_value;
@@ -88,10 +89,14 @@ const std::vector<std::string>& interaction_kinds() {
   return kinds;
 }
 
-std::vector<std::string> write_interaction_sequence(json& scenario, std::uint64_t seed, double intensity) {
+std::vector<std::string> write_interaction_sequence(json& scenario, std::uint64_t seed, double intensity,
+                                                    const json& gains_from) {
   RandomStream r(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL);
-  std::string kind;
-  std::map<std::string, double> values = start_values(scenario, kind);
+  std::string kind, scale_kind;
+  start_values(scenario.at("controller"), kind);
+  std::map<std::string, double> values = start_values(gains_from.is_null() ? scenario.at("controller") : gains_from, scale_kind);
+  if (scale_kind != kind)
+    throw InputError("gains_from.kind", "must be the scenario's controller kind \"" + kind + "\", got \"" + scale_kind + "\"");
   if (!scenario.contains("timeline")) scenario["timeline"] = json::array();
   std::vector<std::string> kinds;
   const auto changes = 2 + r.index(3);

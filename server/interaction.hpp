@@ -13,7 +13,9 @@
 // The run ends 5 s after the last change; the window "end" covers its last 2 s. A sequence "ends
 // tracking" when the run completes without a fault and the tool-error RMS over "end" is ≤ 50 µm.
 // The draws depend only on the seed, so the same seed gives the same sequence for every controller.
-// An intensity k scales the push forces, payloads and torque steps by k (k = 2: a rougher class).
+// An intensity k scales the push forces, payloads and torque steps by k (k = 2: a rougher class), and
+// gain changes may scale another controller's values (e.g. the paper preset's: gains typed in on the
+// paper's scale, whatever the scenario's controller starts with).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -38,7 +40,9 @@ inline constexpr double kMaxInteractionIntensity = 4.0;
 /// Writes sequence `seed` into `scenario`: its timeline (appended after any entries already there),
 /// duration and the output window "end". Gains are scaled from the values the scenario's controller
 /// (kind, preset, params) starts with; pushes, payloads and torque steps by `intensity`. Returns the
-/// kinds of its changes, in time order.
-std::vector<std::string> write_interaction_sequence(nlohmann::json& scenario, std::uint64_t seed, double intensity = 1.0);
+/// kinds of its changes, in time order. With `gains_from` (a controller object {"kind", "preset"?,
+/// "params"?} of the same kind), gain changes scale its values instead of the scenario's.
+std::vector<std::string> write_interaction_sequence(nlohmann::json& scenario, std::uint64_t seed, double intensity = 1.0,
+                                                    const nlohmann::json& gains_from = nullptr);
 
 }  // namespace psplab

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "server/action_json.hpp"
 #include "server/interaction.hpp"
 #include "server/json_input.hpp"
 #include "server/random_stream.hpp"
@@ -48,7 +49,7 @@ void write_value(json& scenario, const SweepParameter& p, const json& value, con
       throw InputError(field, "an interaction sequence needs a whole-number seed in [0, 1e15], got " + value.dump());
     try {
       const std::vector<std::string> kinds =
-          write_interaction_sequence(scenario, static_cast<std::uint64_t>(seed), p.intensity);
+          write_interaction_sequence(scenario, static_cast<std::uint64_t>(seed), p.intensity, p.gains_from);
       if (sequence) sequence->insert(sequence->end(), kinds.begin(), kinds.end());
     } catch (const FieldError& e) {
       throw InputError(field, std::string("cannot generate the sequence: ") + e.what());
@@ -110,7 +111,7 @@ SweepRange parse_range(const json& j, const std::string& path, SweepMode mode) {
 }
 
 SweepParameter parse_parameter(const json& j, const std::string& path, SweepMode mode) {
-  require_keys(j, path, {"name", "path", "set", "generate", "intensity", "values", "range"});
+  require_keys(j, path, {"name", "path", "set", "generate", "intensity", "gains_from", "values", "range"});
   SweepParameter p;
   if (j.contains("path") + j.contains("set") + j.contains("generate") != 1)
     throw InputError(path, "needs exactly one of path (a JSON pointer), set (a list of targets) or generate (\"interactions\")");
@@ -121,6 +122,11 @@ SweepParameter parse_parameter(const json& j, const std::string& path, SweepMode
   optional_field(j, "intensity", path, [&](const json& v, const std::string& f) {
     if (!j.contains("generate")) throw InputError(f, "only a generated parameter (\"generate\") takes an intensity");
     p.intensity = read_number(v, f, kMinInteractionIntensity, kMaxInteractionIntensity);
+  });
+  optional_field(j, "gains_from", path, [&](const json& v, const std::string& f) {
+    if (!j.contains("generate")) throw InputError(f, "only a generated parameter (\"generate\") takes gains_from");
+    parse_controller_choice(v, f);  // a valid controller; its kind is checked against the scenario's per run
+    p.gains_from = v;
   });
   optional_field(j, "path", path, [&](const json& v, const std::string& f) {
     p.targets.push_back({read_pointer(v, f), std::nullopt});
@@ -245,7 +251,7 @@ std::string Sweep::fingerprint() const {
   for (const SweepParameter& p : parameters) {
     json targets = json::array();
     for (const SweepTarget& t : p.targets) targets.push_back({t.path.to_string(), t.scale ? json(*t.scale) : json(nullptr)});
-    params.push_back({{"name", p.name}, {"targets", targets}, {"generate", p.generate}, {"intensity", p.intensity}, {"values", p.values},
+    params.push_back({{"name", p.name}, {"targets", targets}, {"generate", p.generate}, {"intensity", p.intensity}, {"gains_from", p.gains_from}, {"values", p.values},
                       {"range", p.range ? json{p.range->from, p.range->to, p.range->steps, p.range->log} : json(nullptr)}});
   }
   canonical["parameters"] = params;

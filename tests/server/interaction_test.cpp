@@ -6,6 +6,7 @@
 
 #include <set>
 
+#include "server/json_input.hpp"
 #include "server/scenario.hpp"
 
 namespace psplab {
@@ -72,6 +73,38 @@ TEST(Interaction, GainChangesScaleTheStartingValueByAtMostTwo) {
     }
   }
   EXPECT_GT(gains, 20);
+}
+
+TEST(Interaction, GainsFromScalesAnotherControllersValuesAndIntensityScalesTheLoads) {
+  const json paper = {{"kind", "dgfnc"}, {"preset", "paper"}};
+  int compared = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    int d1_changes = 0;
+    json mild = base({{"kind", "dgfnc"}}), rough = base({{"kind", "dgfnc"}});
+    write_interaction_sequence(mild, seed);
+    write_interaction_sequence(rough, seed, 2.0, paper);
+    ASSERT_EQ(mild["timeline"].size(), rough["timeline"].size());
+    for (std::size_t i = 0; i < mild["timeline"].size(); ++i) {
+      const json &a = mild["timeline"][i], &b = rough["timeline"][i];
+      EXPECT_EQ(a["time"], b["time"]);
+      if (a.contains("payload")) {
+        EXPECT_DOUBLE_EQ(b["payload"].get<double>(), 2 * a["payload"].get<double>());
+      }
+      if (a.contains("disturbance")) {
+        const char* amplitude = a["disturbance"].contains("force") ? "force" : "torque";
+        for (int k = 0; k < 3; ++k)
+          EXPECT_DOUBLE_EQ(b["disturbance"][amplitude][k].get<double>(), 2 * a["disturbance"][amplitude][k].get<double>());
+      }
+      if (a.contains("controller_param") && a["controller_param"]["name"] == "D1" && ++d1_changes == 1) {
+        // the first D1 change of a sequence scales 0.03 (the default) and 0.01 (the paper's) by the same factor
+        EXPECT_NEAR(b["controller_param"]["value"].get<double>() / 0.01, a["controller_param"]["value"].get<double>() / 0.03, 1e-12);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 5);
+  json pid = base({{"kind", "pid"}});
+  EXPECT_THROW(write_interaction_sequence(pid, 1, 1.0, paper), InputError);
 }
 
 }  // namespace

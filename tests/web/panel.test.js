@@ -68,7 +68,7 @@ test("a bad value typed into a field shows the server's error verbatim", async (
 test("a push produces its event, a marker and a visible error spike", async () => {
   const before = count((await snapshot(page)).events, "disturbance");
   assert.equal(await page.inputValue('[name="push_channel"]'), "tool_force");
-  await page.fill('[name="push_force"]', "20");
+  await page.fill('[name="push_force"]', "40");
   await page.click('[data-action="push"]');
   await until(page, async () => count((await snapshot(page)).events, "disturbance") > before, "a disturbance marker");
   await page.waitForFunction(() => document.querySelector('[data-result="disturbance"]').textContent.length > 0);
@@ -173,7 +173,26 @@ test("a change by another client shows in the panel's log; the page's own change
   assert.equal(await page.inputValue('[data-param="D1"]'), "0.012", "the field follows the server");
   const others = await page.evaluate(() => [...document.querySelectorAll("#panel-log div")].map((d) => d.textContent).filter((t) => /another client/.test(t)));
   assert.equal(others.length, 1, `only the other client's change is logged as another client's: ${others.join(" | ")}`);
-  assert.match((await api(server, "PATCH", "/api/v1/controller", { params: { D1: 0.01 } })).text, /"step"/);
+  assert.match((await api(server, "PATCH", "/api/v1/controller", { params: { D1: 0.03 } })).text, /"step"/);
+});
+
+test("a preset chosen in the panel sets every gain: the paper's controller, then the defaults again", async () => {
+  const schema = (await api(server, "GET", "/api/v1/schema")).json;
+  const presets = schema.presets.dgfnc.map((p) => p.name);
+  assert.deepEqual(await page.$$eval('[name="controller_preset"] option', (os) => os.map((o) => o.value)), presets);
+  const paper = schema.presets.dgfnc.find((p) => p.name === "paper").params;
+  await page.selectOption('[name="controller_preset"]', "paper");
+  await page.click('[data-action="controller_preset"]');
+  await page.waitForFunction(() => /applied at step/.test(document.querySelector('[data-result="controller_preset"]').textContent));
+  const params = (await api(server, "GET", "/api/v1/controller")).json.params;
+  for (const p of params) for (const [name, value] of Object.entries(paper)) assert.equal(p[name], value, name);
+  assert.equal(paper.D1, 0.01);
+  assert.equal(paper.xi_max, 0);
+  await until(page, async () => (await page.inputValue('[data-param="D1"]')) === "0.01", "the D1 field showing the paper's value");
+  await page.selectOption('[name="controller_preset"]', "default");
+  await page.click('[data-action="controller_preset"]');
+  await until(page, async () => (await api(server, "GET", "/api/v1/controller")).json.params[0].D1 ===
+    schema.controllers.dgfnc.find((s) => s.name === "D1").default, "the default D1 back on the server");
 });
 
 test("reset starts the run again from t = 0: plots and markers start over", async () => {

@@ -1,5 +1,6 @@
-// The controller: its kind (DGFNC, PID, SMC, SOFNN) and its gains, one field per parameter of
-// GET /api/v1/schema for that kind. A gain goes to every joint or to one (PATCH /controller).
+// The controller: its kind (DGFNC, PID, SMC, SOFNN), a preset of that kind (DGFNC: psplab's robust
+// defaults or the paper's controller) and its gains, one field per parameter of GET /api/v1/schema
+// for that kind. A gain or preset goes to every joint or to one (PATCH /controller).
 import { h, resultLine } from "./dom.js";
 import { paramField } from "./param_field.js";
 
@@ -11,6 +12,8 @@ export function controllerSection(ctx, schema) {
   const kind = h("select", { name: "controller_kind" }, kinds.map((k) => h("option", { value: k }, CONTROLLER_NAMES[k] ?? k)));
   const joint = h("select", { name: "joint", title: "which joints a gain change applies to" },
     h("option", { value: "all" }, "all joints"), [0, 1, 2].map((j) => h("option", { value: String(j) }, `joint ${j + 1}`)));
+  const preset = h("select", { name: "controller_preset" });
+  const presetLine = resultLine("controller_preset");
   const gains = h("div", { className: "gains" });
   let current = null;  // GET /controller body: { kind, params: [{name: value} × 3] }
   let fields = [];
@@ -18,6 +21,8 @@ export function controllerSection(ctx, schema) {
   const build = () => {
     gains.replaceChildren();
     if (!current) return;
+    preset.replaceChildren(...(schema.presets?.[current.kind] ?? []).map((p) =>
+      h("option", { value: p.name, title: p.meaning }, p.name)));
     const j = joint.value === "all" ? 0 : Number(joint.value);
     fields = (schema.controllers[current.kind] ?? []).map((spec) => {
       const value = current.params[j]?.[spec.name] ?? spec.default;
@@ -46,11 +51,20 @@ export function controllerSection(ctx, schema) {
   };
 
   joint.addEventListener("change", build);
+  const applyPreset = () => {
+    const body = { preset: preset.value };
+    if (joint.value !== "all") body.joint = Number(joint.value);
+    ctx.act(presetLine, ctx.api.patch("/controller", body), `preset ${preset.value}`).then((r) => r.ok && refresh());
+  };
   const switchKind = () => ctx.act(line, ctx.api.patch("/controller", { kind: kind.value }), `controller ${kind.value}`).then((r) => r.ok && refresh());
   const el = h("fieldset", {}, h("legend", {}, "Controller"),
     h("div", { className: "row" }, h("label", {}, "kind ", kind),
       h("button", { onclick: switchKind, dataset: { action: "controller" }, title: "switch every joint to this controller at its default gains" }, "switch")),
     line,
+    h("div", { className: "row" }, h("label", { title: "a named set of every gain: hover an entry for what it is" }, "preset ", preset),
+      h("button", { onclick: applyPreset, dataset: { action: "controller_preset" },
+        title: "set every gain of the chosen joints to the preset's values" }, "apply")),
+    presetLine,
     h("div", { className: "row" }, h("label", {}, "gains for ", joint), h("span", { className: "unit" }, "Enter applies; hover a name for its meaning")),
     gains);
   return { el, refresh, kind: () => current?.kind };

@@ -21,7 +21,7 @@ function axisVector(axis, magnitude) {
 export function disturbanceSection(ctx, schema) {
   const payloadDefault = schema.robot.payload_mass;  // [kg] the robot's default payload
   const line = resultLine("disturbance");
-  const pushForce = num(20, "force [N], each component within ±1000 N", "push_force");
+  const pushForce = num(40, "force [N], each component within ±1000 N", "push_force");
   const pushAxis = h("select", { name: "push_axis" }, ["x", "y", "z"].map((a) => h("option", { value: a }, `+${a}`)));
   // A horizontal force at P is mostly taken by the joints (3 DOF: height and tilt); at the tool tip
   // it tilts the platform, as the shipped push scenario does.
