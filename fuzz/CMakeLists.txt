@@ -13,6 +13,7 @@ add_executable(psplab_fuzz
   ${PROJECT_SOURCE_DIR}/server/robot_json.cpp
   ${PROJECT_SOURCE_DIR}/server/rules_json.cpp
   ${PROJECT_SOURCE_DIR}/server/scenario.cpp
+  ${PROJECT_SOURCE_DIR}/server/scenario_ghosts.cpp
   ${PROJECT_SOURCE_DIR}/server/trajectory_json.cpp
   ${PROJECT_SOURCE_DIR}/server/live/command_json.cpp
   ${PROJECT_SOURCE_DIR}/server/net/http_message.cpp)

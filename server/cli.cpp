@@ -11,6 +11,7 @@
 #include "server/cli_serve.hpp"
 #include "server/cli_sweep.hpp"
 #include "server/cli_sweep_merge.hpp"
+#include "server/ghost_runs.hpp"
 #include "server/json_input.hpp"
 #include "server/params_json.hpp"
 #include "server/robot_json.hpp"
@@ -36,6 +37,7 @@ constexpr const char* kUsage =
     "  ik --tool X,Y,Z [--from D1,D2,D3]        tool-space inverse kinematics (Newton from --from, default home)\n"
     "  dynamics --d D --dd V --tau T [--payload KG]  M, bias, friction, accelerations, energy\n"
     "  run SCENARIO.json [--out DIR]            headless closed-loop run: samples.csv and summary.json\n"
+    "                                           (and each of its ghosts' in DIR/ghost-K, summaries under \"ghosts\")\n"
     "  sweep SWEEP.json --out DIR [--jobs N] [--shard I/N | --shards N]\n"
     "                                           a grid or random sweep over scenario fields, one JSON row per run\n"
     "  sweep-merge DIR... [--out FILE] [--rank METRIC [--descending] [--top N]]\n"
@@ -159,9 +161,17 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
   if (opts.positional().size() != 1) throw InputError("SCENARIO.json", "run takes exactly one scenario file");
   const Scenario scenario = load_scenario(opts.positional()[0]);
   const auto dir = opts.get("out");
-  json summary = run_scenario(scenario, dir ? std::optional<std::filesystem::path>(*dir) : std::nullopt);
-  summary.erase("changes");
-  summary["rules"].erase("over_time");
+  const auto out_dir = dir ? std::optional<std::filesystem::path>(*dir) : std::nullopt;
+  json summary = run_scenario(scenario, out_dir);
+  const auto trim = [](json& s) {
+    s.erase("changes");
+    s["rules"].erase("over_time");
+  };
+  trim(summary);
+  if (!scenario.ghosts.empty()) {
+    summary["ghosts"] = run_ghosts(scenario, out_dir);
+    for (json& ghost : summary["ghosts"]) trim(ghost["summary"]);
+  }
   out << summary.dump(2) << "\n";
   return summary["completed"].get<bool>() ? 0 : kExitUnreachable;
 }

@@ -7,6 +7,7 @@
 #include "server/json_input.hpp"
 #include "server/rules_json.hpp"
 #include "server/robot_json.hpp"
+#include "server/scenario_ghosts.hpp"
 
 namespace psplab {
 namespace {
@@ -76,10 +77,11 @@ std::vector<TimedChange> parse_timeline(const json& tl, const Scenario& s) {
 
 Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   if (!j.is_object()) throw InputError("scenario", "must be a JSON object, got " + j.dump());
-  require_keys(j, "", {"name", "description", "duration", "robot", "simulation", "trajectory", "controller",
-                       "warm_start", "timeline", "output"});
+  require_keys(j, "", {"name", "title", "description", "duration", "robot", "simulation", "trajectory", "controller",
+                       "warm_start", "timeline", "ghosts", "output"});
   Scenario s;
   optional_field(j, "name", "", [&](const json& v, const std::string& f) { s.name = read_string(v, f); });
+  optional_field(j, "title", "", [&](const json& v, const std::string& f) { s.title = read_string(v, f); });
   optional_field(j, "description", "", [&](const json& v, const std::string& f) { s.description = read_string(v, f); });
   s.duration = read_number(required_field(j, "duration", ""), "duration", 1e-3, 604800.0);  // up to a week: exported live sessions
   s.robot = std::make_shared<const RobotModel>(j.contains("robot") ? robot_from_json(j["robot"], "robot") : RobotModel{});
@@ -117,6 +119,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   }
 
   if (const auto tl = j.find("timeline"); tl != j.end()) s.timeline = parse_timeline(*tl, s);
+  if (const auto g = j.find("ghosts"); g != j.end()) s.ghosts = parse_scenario_ghosts(*g, "ghosts");
 
   s.windows = {{"start", 0.0, std::min(1.0, s.duration)}, {"all", 0.0, s.duration}};
   if (const auto out = j.find("output"); out != j.end()) {

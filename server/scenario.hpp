@@ -37,6 +37,7 @@ struct WarmStart {
 /// A parsed, validated scenario.
 struct Scenario {
   std::string name;
+  std::string title;                          ///< a short label for menus (the live server's demos)
   std::string description;
   double duration = 8.0;                      ///< [s]
   std::shared_ptr<const RobotModel> robot;
@@ -46,6 +47,7 @@ struct Scenario {
   std::vector<std::pair<std::string, double>> controller_params;  ///< applied to all joints, in order
   WarmStart warm_start;
   std::vector<TimedChange> timeline;
+  std::vector<ControllerChoice> ghosts;       ///< comparison robots (server/scenario_ghosts.hpp)
   int decimation = 10;                        ///< write every n-th sample to samples.csv
   std::vector<ReportWindow> windows;
   double recovery_threshold = 2e-5;           ///< [m] tool error counted as "recovered" below it
