@@ -12,6 +12,7 @@
 #include "server/json_input.hpp"
 #include "server/live/live_session.hpp"
 #include "server/net/api_routes.hpp"
+#include "server/net/demo_library.hpp"
 #include "server/net/http_server.hpp"
 #include "server/net/site.hpp"
 #include "server/net/stream_hub.hpp"
@@ -23,6 +24,8 @@ using nlohmann::json;
 
 const char* const kDefaultHost = "127.0.0.1";
 constexpr int kDefaultPort = 8080;
+constexpr double kMinAutoReset = 0.1;   // [s] --auto-reset range
+constexpr double kMaxAutoReset = 3600;
 
 /// The session `psplab serve` starts without --scenario: the paper's circle, DGFNC from rest,
 /// the trajectory's default ramp-in.
@@ -45,6 +48,11 @@ double number_option(const CliOptions& opts, const std::string& name, double fal
   const auto v = opts.get(name);
   if (!v) return fallback;
   const json parsed = json::parse(*v, nullptr, false);
+  if (!parsed.is_number()) {
+    std::ostringstream range;
+    range << "must be a number in [" << lo << ", " << hi << "], got '" << *v << "'";
+    throw InputError("--" + name, range.str());
+  }
   return read_number(parsed, "--" + name, lo, hi);
 }
 
@@ -77,17 +85,19 @@ bool logged(live::EventKind kind) {
 
 const char* const kServeUsage =
     "  serve [--host 127.0.0.1] [--port 8080] [--token T | --open-writes] [--scenario FILE] [--web DIR]\n"
-    "        [--loop-timing measured|modelled] [--paused] [--speed F] [--rate-limit N] [--max-clients N]\n"
-    "        [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
+    "        [--demos DIR] [--loop-timing measured|modelled] [--paused] [--speed F] [--auto-reset S]\n"
+    "        [--rate-limit N] [--max-clients N] [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
     "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
-    "                                           --port 0 picks a free port; prints the URL on stdout\n";
+    "                                           --port 0 picks a free port; prints the URL on stdout;\n"
+    "                                           --demos: scenario files with a title (default assets/scenarios);\n"
+    "                                           --auto-reset S in [0.1, 3600]: reset S s after the robot faults\n";
 
 int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> args(argv.begin(), argv.end());
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
-  const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "loop-timing", "speed", "rate-limit", "max-clients",
-                               "max-body", "threads", "ws-idle-timeout"});
+  const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed", "auto-reset",
+                               "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(number_option(opts, "port", kDefaultPort, 0, 65535));
@@ -114,6 +124,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   else config.speed = number_option(opts, "speed", 1.0, live::kMinSpeed, live::kMaxSpeed);
   config.start_paused = paused;
   config.log = log_line;
+  config.auto_reset = number_option(opts, "auto-reset", 0, kMinAutoReset, kMaxAutoReset);
 
   net::ServerLimits limits;
   limits.max_clients = static_cast<std::size_t>(number_option(opts, "max-clients", static_cast<double>(limits.max_clients), 1, 10000));
@@ -126,7 +137,14 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   live::LiveSession session(config);
   net::NetMetrics metrics;
   net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
-  net::ApiRoutes api({session, access, limiter, metrics, std::chrono::steady_clock::now()});
+  const std::filesystem::path demos_dir = opts.get("demos") ? std::filesystem::path(*opts.get("demos"))
+                                                            : net::default_demos_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
+  if (opts.get("demos") && !std::filesystem::is_directory(demos_dir))
+    throw InputError("--demos", "'" + demos_dir.string() + "' is not a folder");
+  const net::DemoLibrary demos(
+      demos_dir, [&session](const json& scenario) { session.prepare_scenario(scenario); },
+      [&log](const std::filesystem::path& file, const std::string& reason) { log("demo " + file.string() + " left out: " + reason); });
+  net::ApiRoutes api({session, access, limiter, metrics, std::chrono::steady_clock::now(), &demos});
   const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
                                                     : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
   net::Site site(api, net::StaticFiles(web), log_line);
@@ -148,7 +166,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   out << url << std::endl;
   std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
   log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes + ", web " +
-      web.string() + ", loop timing " + opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : ""));
+      web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() + ", loop timing " +
+      opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : "") +
+      (config.auto_reset > 0 ? ", auto reset " + json(config.auto_reset).dump() + " s after a fault" : ""));
   if (open_writes && !net::is_loopback_host(host)) log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
 
   server->run(threads, [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });

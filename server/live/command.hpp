@@ -5,6 +5,7 @@
 // with a Reply on the session's worker thread.
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -39,7 +40,10 @@ struct ApplyActions {
 struct Pause {};                          ///< stop stepping (commands are still applied)
 struct Resume {};                         ///< step again in real time from now (new deadlines)
 struct StepN { std::int64_t steps = 1; }; ///< only while paused: run `steps` steps at once; reply: the state after
-struct Reset {};                          ///< every robot back to the start (Simulation::reset); ghosts kept
+/// Every robot back to the start (Simulation::reset); ghosts kept. `automatic`: the session's own
+/// reset after a fault of the main robot (LiveConfig::auto_reset), refused (conflict) unless the
+/// main robot is still faulted, so that it never resets a session someone else already reset.
+struct Reset { bool automatic = false; };
 struct SetSpeed { double factor = 1.0; }; ///< in [kMinSpeed, kMaxSpeed] or kUnlimitedSpeed
 /// A ghost: a copy of the main robot as it is now (state, trajectory, disturbances, conditions)
 /// with fresh controllers of `kind` and `params` on all joints. At most kMaxGhosts at a time.
@@ -53,9 +57,15 @@ struct GetRules { RobotId robot = kMainRobot; };       ///< reply: the rules of 
 struct ExportSnapshot { RobotId robot = kMainRobot; }; ///< reply: rules.json of each joint (loadable by a "rules" action)
 /// Reply: the session since the start or the last reset as a scenario (session_export.hpp).
 struct ExportScenario {};
+struct ScenarioStart;  // scenario_start.hpp
+/// Resets the session into another scenario, built beforehand off the simulation thread
+/// (LiveSession::prepare_scenario): its main robot and ghosts replace every robot, its timeline
+/// plays from t = 0. Pause and speed are kept. Reply: {"scenario": {"name", "title", "description"},
+/// "robots": [{"robot", "controller"}], "trajectory"}.
+struct LoadScenario { std::shared_ptr<ScenarioStart> start; };
 
 using Command = std::variant<ApplyActions, Pause, Resume, StepN, Reset, SetSpeed, AddGhost, RemoveGhost,
-                             GetController, GetRules, ExportSnapshot, ExportScenario>;
+                             GetController, GetRules, ExportSnapshot, ExportScenario, LoadScenario>;
 
 /// Why a command was refused; the API maps these to HTTP statuses.
 enum class ErrorCode {

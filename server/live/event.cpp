@@ -17,6 +17,7 @@ std::string_view to_string(EventKind kind) {
     case EventKind::speed_changed: return "speed_changed";
     case EventKind::ghost_added: return "ghost_added";
     case EventKind::ghost_removed: return "ghost_removed";
+    case EventKind::scenario_loaded: return "scenario_loaded";
     case EventKind::events_lost: return "events_lost";
   }
   return "unknown";

@@ -13,19 +13,24 @@
 namespace psplab::live {
 
 enum class EventKind {
-  change_applied,       ///< data: {"robot", "actions": [{key: value}…], "what": [engine descriptions]}
+  /// data: {"robot", "actions": [{key: value}…], "what": [engine descriptions], "timeline": true when
+  /// the scenario's timeline applied it}
+  change_applied,
   disturbance_started,  ///< data: {"id"} (main robot's clock)
   disturbance_ended,    ///< data: {"id"}
   rule_added,           ///< data: {"robot", "joint", "rules": R after the addition}
   rule_pruned,          ///< data: {"robot", "joint", "rules"}
-  fault,                ///< data: {"robot", "fault", "limit"}: the robot stopped
+  fault,                ///< data: {"robot", "fault", "limit", "text"}: the robot stopped ("text": fault + limit)
   hard_stop,            ///< data: {"robot", "joint"}: an actuator reached a stroke hard stop
   paused,               ///< data: {}
   resumed,              ///< data: {}
-  reset,                ///< data: {}
+  reset,                ///< data: {"auto": bool, "fault"?: what stopped the main robot (auto resets)}
   speed_changed,        ///< data: {"speed": factor or "max"}
   ghost_added,          ///< data: {"robot", "controller": {"kind", "params"}}
   ghost_removed,        ///< data: {"robot"}
+  /// data: {"scenario": {"name", "title", "description"}, "robots": [{"robot", "controller"}],
+  /// "trajectory"}: the session was reset into a posted scenario (LoadScenario)
+  scenario_loaded,
   events_lost,          ///< data: {"count"}: the simulation thread's event queue overflowed (should never happen)
 };
 

@@ -122,6 +122,11 @@ json view_json(const SessionView& view, double now) {
             {"noise", {{"angle_std", c.noise.angle_std}, {"rate_std", c.noise.rate_std}}}}}};
 }
 
+json fault_json(const RobotView& robot) {
+  if (robot.fault.empty()) return nullptr;
+  return {{"text", robot.fault}, {"step", robot.fault_step}, {"time", robot.fault_time}};
+}
+
 json simulation_config_json(const SimulationConfig& c) {
   return {{"control_period", c.control_period},
           {"substeps", c.substeps},
@@ -136,14 +141,18 @@ json config_json(const LiveSession& session) {
   const auto view = session.view();
   const SessionState state = session.state();
   json robots = json::array();
-  for (const RobotView& r : view->robots) robots.push_back({{"robot", r.robot}, {"controller", controller_json(r.controller)}});
+  for (const RobotView& r : view->robots)
+    robots.push_back({{"robot", r.robot}, {"controller", controller_json(r.controller)}, {"fault", fault_json(r)}});
+  const ScenarioInfo& info = view->scenario;
   return {{"session", session.id()},
           {"robot", robot_to_json(session.robot().params())},
-          {"simulation", simulation_config_json(session.simulation_config())},
+          {"simulation", simulation_config_json(view->simulation)},
+          {"scenario", {{"name", info.name}, {"title", info.title}, {"description", info.description}}},
           {"trajectory", view->trajectory},
           {"robots", robots},
           {"speed", speed_json(state.speed)},
-          {"paused", state.paused}};
+          {"paused", state.paused},
+          {"auto_reset", session.auto_reset() > 0 ? json(session.auto_reset()) : json(nullptr)}};
 }
 
 json robot_description_json(const RobotModel& model) {

@@ -33,9 +33,12 @@ nlohmann::json view_json(const SessionView& view, double now);
 /// {"id", "value", "start", "end" (null if endless), "active", "removed"} at simulated time `now`.
 nlohmann::json disturbance_json(const DisturbanceView& disturbance, double now);
 
-/// GET /config: {"session", "robot": RobotParams by name, "simulation": {...}, "trajectory",
-/// "robots": [{"robot", "controller"}], "speed", "paused"}.
+/// GET /config: {"session", "robot": RobotParams by name, "simulation": {...}, "scenario": {"name",
+/// "title", "description"}, "trajectory", "robots": [{"robot", "controller", "fault"}], "speed",
+/// "paused", "auto_reset": seconds or null}.
 nlohmann::json config_json(const LiveSession& session);
+/// A robot's fault: null while it runs, else {"text", "step", "time"} (what stopped it, when).
+nlohmann::json fault_json(const RobotView& robot);
 /// The simulation settings in the scenario file's "simulation" format.
 nlohmann::json simulation_config_json(const SimulationConfig& config);
 

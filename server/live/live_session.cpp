@@ -16,6 +16,7 @@
 
 #include "server/json_input.hpp"
 #include "server/live/loop_core.hpp"
+#include "server/live/scenario_start.hpp"
 #include "server/live/session_export.hpp"
 #include "server/scenario.hpp"
 
@@ -51,12 +52,7 @@ void sleep_until(std::int64_t deadline_ns) {
 }
 
 Scenario parse_start(const LiveConfig& config) {
-  json j = config.scenario;
-  if (!j.is_object()) throw InputError("scenario", "must be a JSON object");
-  if (!j.contains("duration")) j["duration"] = 604800.0;  // ignored live; the parser wants one (its maximum)
-  Scenario s = parse_scenario(j, config.base_dir);
-  if (config.loop_timing) s.simulation.loop_timing = *config.loop_timing;
-  return s;
+  return parse_live_scenario(config.scenario, {config.base_dir, config.loop_timing, nullptr});
 }
 
 }  // namespace
@@ -67,7 +63,8 @@ struct LiveSession::Impl {
     if (!(config.speed == kUnlimitedSpeed || (config.speed >= kMinSpeed && config.speed <= kMaxSpeed)))
       throw InputError("speed", "must be in [0.1, 10] or unlimited");
     if (config.event_log_capacity < 1) throw InputError("event_log_capacity", "must be ≥ 1");
-    parts = std::make_unique<LoopParts>(scenario, config.scenario["trajectory"], round_up_pow2(config.sample_capacity),
+    if (!(config.auto_reset >= 0 && std::isfinite(config.auto_reset))) throw InputError("auto_reset", "must be ≥ 0 s (0 = off)");
+    parts = std::make_unique<LoopParts>(prepare_start(scenario, config.scenario["trajectory"]), round_up_pow2(config.sample_capacity),
                                         kOutboxCapacity);
     core = parts->core.get();
     core->set_timing(config.speed, config.start_paused);
@@ -164,7 +161,8 @@ struct LiveSession::Impl {
         for (const Action& action : a.actions) actions.push_back({{action.key, action.value}});
         bool controller_only = !a.actions.empty();
         for (const Action& action : a.actions) controller_only = controller_only && is_controller_action(action);
-        e.data = {{"robot", controller_only ? json(a.robot) : json(nullptr)}, {"actions", actions}, {"what", p->what}};
+        e.data = {{"robot", controller_only ? json(a.robot) : json(nullptr)}, {"actions", actions}, {"what", p->what},
+                  {"timeline", p->from_timeline}};
         std::string text;
         for (const std::string& w : p->what) text += (text.empty() ? "" : "; ") + w;
         e.description = text;
@@ -181,18 +179,23 @@ struct LiveSession::Impl {
         e.description = std::string(item.kind == EventKind::rule_added ? "rule added" : "rule pruned") + " on joint " +
                         std::to_string(item.joint) + " of robot " + std::to_string(item.robot) + ": R = " + std::to_string(item.rules);
         break;
-      case EventKind::fault:
-        e.data = {{"robot", item.robot}, {"fault", to_string(item.fault)}, {"limit", item.limit == Reach::ok ? json(nullptr) : json(to_string(item.limit))}};
-        e.description = "robot " + std::to_string(item.robot) + " stopped: " + to_string(item.fault) +
-                        (item.limit == Reach::ok ? "" : std::string(": ") + to_string(item.limit));
+      case EventKind::fault: {
+        const std::string text = to_string(item.fault) + (item.limit == Reach::ok ? "" : std::string(": ") + to_string(item.limit));
+        e.data = {{"robot", item.robot}, {"fault", to_string(item.fault)},
+                  {"limit", item.limit == Reach::ok ? json(nullptr) : json(to_string(item.limit))}, {"text", text}};
+        e.description = "robot " + std::to_string(item.robot) + " stopped: " + text;
         break;
+      }
       case EventKind::hard_stop:
         e.data = {{"robot", item.robot}, {"joint", item.joint}};
         e.description = "robot " + std::to_string(item.robot) + " actuator " + std::to_string(item.joint) + " on a hard stop";
         break;
       case EventKind::paused: e.description = "paused"; break;
       case EventKind::resumed: e.description = "resumed"; break;
-      case EventKind::reset: e.description = "reset"; break;
+      case EventKind::reset:
+        e.data = p->reply.body;
+        e.description = p->reply.body.value("auto", false) ? "auto reset after fault (" + p->reply.body.value("fault", "") + ")" : "reset";
+        break;
       case EventKind::speed_changed: {
         const double s = std::get<SetSpeed>(p->command).factor;
         e.data = {{"speed", std::isinf(s) ? json("max") : json(s)}};
@@ -207,6 +210,13 @@ struct LiveSession::Impl {
         e.data = p->reply.body;
         e.description = "ghost " + p->reply.body["robot"].dump() + " removed";
         break;
+      case EventKind::scenario_loaded: {
+        e.data = p->reply.body;
+        const json& info = p->reply.body["scenario"];
+        const std::string title = info.value("title", "");
+        e.description = "scenario " + info["name"].dump() + " loaded" + (title.empty() ? "" : ": " + title);
+        break;
+      }
       case EventKind::events_lost:
         e.data = {{"count", item.id}};
         e.description = std::to_string(item.id) + " events lost";
@@ -215,9 +225,13 @@ struct LiveSession::Impl {
     return e;
   }
 
-  /// Handles one item: view, export record, event log, handlers.
+  /// Handles one item: view, export record, event log, handlers, the auto reset's deadline.
   void handle(OutItem& item) {
     PendingCommand* p = item.command.get();
+    if (item.view) {
+      std::lock_guard lock(view_mutex);
+      view = item.view;
+    }
     if (p) {
       if (p->view) {
         std::lock_guard lock(view_mutex);
@@ -238,8 +252,46 @@ struct LiveSession::Impl {
         last_seq = e.seq;
       }
       if (event_handler) event_handler(e);
+      follow_faults(e);
     }
     if (p && p->handler) p->handler(p->reply);
+  }
+
+  /// With auto_reset on: a fault of the main robot sets the deadline of the session's own reset; a
+  /// reset or a loaded scenario (by anyone) clears it.
+  void follow_faults(const Event& e) {
+    if (config.auto_reset <= 0) return;
+    if (e.kind == EventKind::fault && e.data.value("robot", -1) == kMainRobot)
+      auto_reset_due = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.auto_reset));
+    if (e.kind == EventKind::reset || e.kind == EventKind::scenario_loaded) auto_reset_due.reset();
+  }
+
+  /// Submits the automatic reset once it is due (through the queue like any client: the loop never
+  /// waits for it; refused if someone reset first). A full queue is retried on the next pass.
+  void auto_reset_if_due() {
+    if (!auto_reset_due || Clock::now() < *auto_reset_due) return;
+    if (enqueue(Reset{true}, {}) != SubmitStatus::busy) auto_reset_due.reset();
+  }
+
+  /// LiveSession::submit().
+  SubmitStatus enqueue(Command command, ReplyHandler on_reply) {
+    submitting.fetch_add(1);
+    if (!accepting.load()) {
+      submitting.fetch_sub(1);
+      return SubmitStatus::stopped;
+    }
+    auto p = std::make_unique<PendingCommand>();
+    p->command = std::move(command);
+    p->handler = std::move(on_reply);
+    const bool queued = inbox.try_push(p);
+    submitting.fetch_sub(1);
+    if (!queued) {
+      counters().count_busy();
+      return SubmitStatus::busy;
+    }
+    status().wake.fetch_add(1);
+    status().wake.notify_one();
+    return SubmitStatus::accepted;
   }
 
   void run_worker() {
@@ -251,6 +303,7 @@ struct LiveSession::Impl {
         handle(item);
         item = OutItem{};
       }
+      auto_reset_if_due();
       if (!any) {
         if (loop_done.load(std::memory_order_acquire)) {
           if (outbox().queue().try_pop(item)) {  // the last items after the loop ended
@@ -289,6 +342,7 @@ struct LiveSession::Impl {
   std::vector<Event> event_log;  ///< ring by seq
   std::uint64_t last_seq = 0;
   EventHandler event_handler;
+  std::optional<Clock::time_point> auto_reset_due;  ///< worker only: when to reset after a main-robot fault
 
   std::atomic<bool> accepting{false};
   std::atomic<int> submitting{0};
@@ -335,26 +389,7 @@ void LiveSession::stop() {
   m.log("live session " + m.id + " stopped");
 }
 
-SubmitStatus LiveSession::submit(Command command, ReplyHandler on_reply) {
-  Impl& m = *impl_;
-  m.submitting.fetch_add(1);
-  if (!m.accepting.load()) {
-    m.submitting.fetch_sub(1);
-    return SubmitStatus::stopped;
-  }
-  auto p = std::make_unique<PendingCommand>();
-  p->command = std::move(command);
-  p->handler = std::move(on_reply);
-  const bool queued = m.inbox.try_push(p);
-  m.submitting.fetch_sub(1);
-  if (!queued) {
-    m.counters().count_busy();
-    return SubmitStatus::busy;
-  }
-  m.status().wake.fetch_add(1);
-  m.status().wake.notify_one();
-  return SubmitStatus::accepted;
-}
+SubmitStatus LiveSession::submit(Command command, ReplyHandler on_reply) { return impl_->enqueue(std::move(command), std::move(on_reply)); }
 
 Reply LiveSession::call(Command command, std::chrono::milliseconds timeout) {
   auto promise = std::make_shared<std::promise<Reply>>();
@@ -367,6 +402,18 @@ Reply LiveSession::call(Command command, std::chrono::milliseconds timeout) {
 }
 
 void LiveSession::set_event_handler(EventHandler handler) { impl_->event_handler = std::move(handler); }
+
+std::shared_ptr<ScenarioStart> LiveSession::prepare_scenario(const json& scenario) const {
+  const Impl& m = *impl_;
+  const Scenario s = parse_live_scenario(scenario, {".", m.config.loop_timing, &m.scenario});
+  try {
+    return std::make_shared<ScenarioStart>(prepare_start(s, scenario.at("trajectory")));
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {  // the engine's own checks (SimulationError, ParamError)
+    throw InputError("scenario", e.what());
+  }
+}
 
 SessionState LiveSession::state() const {
   const Impl& m = *impl_;
@@ -432,7 +479,7 @@ std::uint64_t LiveSession::last_event_seq() const {
 LoopMetrics LiveSession::metrics() const { return impl_->counters().snapshot(); }
 const std::string& LiveSession::id() const { return impl_->id; }
 const RobotModel& LiveSession::robot() const { return *impl_->scenario.robot; }
-const SimulationConfig& LiveSession::simulation_config() const { return impl_->scenario.simulation; }
+double LiveSession::auto_reset() const { return impl_->config.auto_reset; }
 ActionContext LiveSession::action_context() const { return {impl_->scenario.robot.get(), "", 0}; }
 
 }  // namespace psplab::live

@@ -36,7 +36,7 @@ namespace psplab::live {
 /// How a session starts and runs.
 struct LiveConfig {
   /// The start configuration in the scenario format `psplab run` reads (robot, simulation,
-  /// trajectory, controller, warm_start, timeline; duration and output are ignored). Timeline
+  /// trajectory, controller, warm_start, timeline, ghosts; duration and output are ignored). Timeline
   /// entries are applied as commands to all robots at their time, once (not again after a reset).
   nlohmann::json scenario;
   std::filesystem::path base_dir = ".";        ///< resolves relative files in `scenario` (rules_file)
@@ -51,6 +51,9 @@ struct LiveConfig {
   bool realtime_priority = true;               ///< try SCHED_FIFO for the simulation thread
   /// One log line (start, stop, refused SCHED_FIFO, …); called from non-real-time threads. May be empty.
   std::function<void(const std::string&)> log;
+  /// [s] of wall-clock time after a fault of the main robot until the session resets itself (a
+  /// `reset` event with data.auto = true), for an unattended screen; 0 = never (the default).
+  double auto_reset = 0;
 };
 
 /// Where a submitted command went.
@@ -93,6 +96,15 @@ struct RobotView {
   RobotId robot = kMainRobot;
   ControllerView controller;
   std::string fault;  ///< "" while running, else what stopped it ("state left the workspace: …")
+  std::int64_t fault_step = 0;  ///< with a fault: the robot's step count when it stopped
+  double fault_time = 0;        ///< with a fault: its simulated time then [s]
+};
+
+/// Which scenario the session runs: its file's name, title and description ("" when it has none).
+struct ScenarioInfo {
+  std::string name;
+  std::string title;
+  std::string description;
 };
 
 /// One disturbance added since the start or the last reset.
@@ -111,6 +123,8 @@ struct SessionView {
   std::vector<RobotView> robots;       ///< main first, then the ghosts by id
   std::vector<DisturbanceView> disturbances;
   PlantConditions conditions;          ///< payload, friction, fault factors, noise now
+  ScenarioInfo scenario;               ///< the scenario started with or loaded last
+  SimulationConfig simulation;         ///< its simulation settings (the control period never changes)
 };
 
 class LiveSession {
@@ -139,6 +153,12 @@ class LiveSession {
   /// Sets the handler for events; call before start().
   void set_event_handler(EventHandler handler);
 
+  /// Parses a scenario posted to this session (POST /api/v1/session/scenario) and builds its start
+  /// for a LoadScenario command, on the calling thread (never the simulation thread: a warm start's
+  /// learn_for runs here). Validated like the start scenario, and held to what a running session can
+  /// change (scenario_start.hpp, parse_live_scenario). Throws InputError naming the field.
+  std::shared_ptr<ScenarioStart> prepare_scenario(const nlohmann::json& scenario) const;
+
   // --- reads (any thread, lock-free with respect to the simulation thread) ---
   SessionState state() const;
   /// Samples of `robot` with step ≥ `since` (see SampleRing::copy_since); an unknown robot copies nothing.
@@ -155,7 +175,7 @@ class LiveSession {
   // --- immutable after construction ---
   const std::string& id() const;                 ///< random hex id of this session
   const RobotModel& robot() const;               ///< the robot (all robots share it)
-  const SimulationConfig& simulation_config() const;  ///< with the loop timing in effect
+  double auto_reset() const;                     ///< LiveConfig::auto_reset [s], 0 = off
   /// What parse_command() needs for this session (its robot model).
   ActionContext action_context() const;
 

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "server/live/live_json.hpp"
+#include "server/live/scenario_start.hpp"
 #include "server/live/session_export.hpp"
 #include "server/rules_json.hpp"
-#include "server/scenario_run.hpp"
 
 namespace psplab::live {
 namespace {
@@ -109,28 +109,37 @@ struct LoopCore::Robot {
   bool fault_sent = false;
 };
 
-LoopCore::LoopCore(const Scenario& scenario, json trajectory_json, const std::array<SampleRing*, 1 + kMaxGhosts>& rings,
-                   Outbox& outbox, SharedStatus& status, LoopCounters& counters)
-    : model_(scenario.robot), outbox_(outbox), status_(status), counters_(counters), trajectory_json_(std::move(trajectory_json)) {
-  Scenario start = scenario;
-  start.timeline.clear();  // applied as commands, so they are logged, broadcast and exported like any other
+LoopCore::LoopCore(ScenarioStart& start, const std::array<SampleRing*, 1 + kMaxGhosts>& rings, Outbox& outbox,
+                   SharedStatus& status, LoopCounters& counters)
+    : outbox_(outbox), status_(status), counters_(counters) {
   for (std::size_t k = 0; k < robots_.size(); ++k) {
     robots_[k] = std::make_unique<Robot>();
     robots_[k]->ring = rings[k];
-    robots_[k]->ring->begin_run(-1, 0);
-  }
-  robots_[0]->sim.emplace(make_simulation(start));
-  robots_[0]->ring->begin_run(kMainRobot, 0);
-  std::vector<const TimedChange*> entries;
-  for (const TimedChange& tc : scenario.timeline) entries.push_back(&tc);
-  std::stable_sort(entries.begin(), entries.end(), [](const auto* a, const auto* b) { return a->time < b->time; });
-  for (const TimedChange* tc : entries) {
-    auto p = std::make_unique<PendingCommand>();
-    p->command = ApplyActions{{tc->action}, kMainRobot};
-    timeline_.push_back(std::move(p));
-    timeline_times_.push_back(tc->time);
   }
   tracks_.reserve(64);
+  install(start);
+}
+
+void LoopCore::install(ScenarioStart& start) {
+  std::swap(robots_[0]->sim, start.main);
+  for (std::size_t k = 1; k < robots_.size(); ++k) {
+    std::swap(robots_[k]->sim, start.ghosts[k - 1]);
+    if (robots_[k]->sim) robots_[k]->id = next_ghost_++;
+  }
+  for (auto& r : robots_) {
+    r->ring->begin_run(r->sim ? r->id : -1, 0);
+    r->at_stop = {};
+    r->fault_sent = false;
+  }
+  std::swap(trajectory_json_, start.trajectory);
+  std::swap(info_, start.info);
+  std::swap(timeline_, start.timeline);
+  std::swap(timeline_times_, start.timeline_times);
+  timeline_next_ = 0;
+  disturbances_.clear();
+  tracks_.clear();
+  status_.faulted.store(false, std::memory_order_release);
+  status_.step.store(0, std::memory_order_release);
 }
 
 LoopCore::~LoopCore() = default;
@@ -160,9 +169,11 @@ std::shared_ptr<const SessionView> LoopCore::make_view() {
   v->version = ++view_version_;
   v->trajectory = trajectory_json_;
   for (const auto& r : robots_)
-    if (r->sim) v->robots.push_back({r->id, controller_view(*r->sim), fault_text(*r->sim)});
+    if (r->sim) v->robots.push_back({r->id, controller_view(*r->sim), fault_text(*r->sim), r->sim->steps(), r->sim->time()});
   v->disturbances = disturbances_;
   v->conditions = main().conditions();
+  v->scenario = info_;
+  v->simulation = main().config();
   return v;
 }
 
@@ -233,6 +244,7 @@ bool LoopCore::step(std::int64_t wall_ns) {
     item.robot = r->id;
     item.fault = *r->sim->fault();
     item.limit = r->sim->fault_limit();
+    item.view = make_view();  // GET /ghosts, /state and a late client's hello name the fault (a rare allocation)
     emit(std::move(item));
     if (r->id == kMainRobot) status_.faulted.store(true, std::memory_order_release);
   }
@@ -400,10 +412,8 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                      r.body = state_json(state_now());
                    }
                  },
-                 [&](const Reset&) {
-                   reset_all();
-                   p.baseline = baseline();
-                   p.view = make_view();
+                 [&](const Reset& reset) {
+                   r = this->reset(reset, p);
                    event = EventKind::reset;
                  },
                  [&](const SetSpeed& s) {
@@ -454,10 +464,32 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                    r.body = rule_sets_to_json(sets);
                  },
                  [&](const ExportScenario&) {},  // the worker writes the body from its record
+                 [&](const LoadScenario& load) {
+                   install(*load.start);  // what it replaces goes back to the worker with the command
+                   p.baseline = baseline();
+                   p.view = make_view();
+                   json robots = json::array();
+                   for (const RobotView& rv : p.view->robots) robots.push_back({{"robot", rv.robot}, {"controller", controller_json(rv.controller)}});
+                   r.body = {{"scenario", {{"name", info_.name}, {"title", info_.title}, {"description", info_.description}}},
+                             {"robots", robots},
+                             {"trajectory", trajectory_json_}};
+                   event = EventKind::scenario_loaded;
+                 },
              },
              p.command);
   p.reply = std::move(r);
   reply(std::move(command), event);
+}
+
+Reply LoopCore::reset(const Reset& reset, PendingCommand& p) {
+  if (reset.automatic && !faulted()) return refusal(ErrorCode::conflict, "", "no fault to reset: the main robot runs");
+  Reply r;
+  r.body = {{"auto", reset.automatic}};
+  if (reset.automatic) r.body["fault"] = fault_text(main());
+  reset_all();
+  p.baseline = baseline();
+  p.view = make_view();
+  return r;
 }
 
 Reply LoopCore::add_ghost(const AddGhost& g) {
@@ -466,17 +498,16 @@ Reply LoopCore::add_ghost(const AddGhost& g) {
     if (!robots_[k]->sim) slot = robots_[k].get();
   if (!slot) return refusal(ErrorCode::conflict, "robot", "at most " + std::to_string(kMaxGhosts) + " ghosts; remove one first");
   if (faulted()) return refusal(ErrorCode::conflict, "robot", "the main robot stopped on a fault: reset first");
-  Simulation ghost(main());
+  std::optional<Simulation> ghost;
   try {
-    ghost.apply(SetController{g.kind});
-    for (const auto& [name, value] : g.params) ghost.apply(SetControllerParam{name, value, -1});
+    ghost.emplace(make_ghost(main(), g.kind, g.params));
   } catch (const std::invalid_argument& e) {
     Action a;
     a.key = "controller";
     return refused_change(a, e);
   }
   slot->id = next_ghost_++;
-  slot->sim.emplace(std::move(ghost));
+  slot->sim = std::move(ghost);
   slot->ring->begin_run(slot->id, slot->sim->steps());
   slot->at_stop = {};
   slot->fault_sent = false;
@@ -493,13 +524,16 @@ void LoopCore::apply_due_timeline() {
 // --- LoopParts -------------------------------------------------------------------------------
 
 LoopParts::LoopParts(const Scenario& scenario, const json& trajectory, std::size_t sample_capacity, std::size_t outbox_capacity)
+    : LoopParts(prepare_start(scenario, trajectory), sample_capacity, outbox_capacity) {}
+
+LoopParts::LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity)
     : outbox(outbox_capacity, counters) {
   std::array<SampleRing*, 1 + kMaxGhosts> ptrs{};
   for (std::size_t k = 0; k < rings.size(); ++k) {
     rings[k] = std::make_unique<SampleRing>(sample_capacity);
     ptrs[k] = rings[k].get();
   }
-  core = std::make_unique<LoopCore>(scenario, trajectory, ptrs, outbox, status, counters);
+  core = std::make_unique<LoopCore>(start, ptrs, outbox, status, counters);
 }
 
 void LoopParts::apply(Command command) {

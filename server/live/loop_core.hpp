@@ -29,6 +29,7 @@ struct PendingCommand {
   std::vector<std::string> what;                ///< engine descriptions of the applied changes
   std::shared_ptr<const SessionView> view;      ///< the view after the command, null if unchanged
   std::optional<nlohmann::json> baseline;       ///< after a reset: the new export baseline
+  bool from_timeline = false;                   ///< a scenario timeline entry (its event says so)
 };
 
 /// One item the simulation thread sends to the worker: an event (seq ≠ 0), a command's reply
@@ -45,6 +46,7 @@ struct OutItem {
   Fault fault = Fault::none;               ///< fault
   Reach limit = Reach::ok;                 ///< fault
   std::unique_ptr<PendingCommand> command; ///< the reply, if this is one
+  std::shared_ptr<const SessionView> view; ///< fault: the view with the robot's fault in it
 };
 
 /// The session state the simulation thread publishes for lock-free reads.
@@ -82,11 +84,11 @@ class Outbox {
 
 class LoopCore {
  public:
-  /// Builds the main robot from `scenario` (its timeline is applied later, as commands, by
-  /// apply_due_timeline()); `trajectory_json` is the scenario's trajectory object.
-  /// `rings[k]` is the ring of robot slot k (slot 0 = main).
-  LoopCore(const Scenario& scenario, nlohmann::json trajectory_json, const std::array<SampleRing*, 1 + kMaxGhosts>& rings,
-           Outbox& outbox, SharedStatus& status, LoopCounters& counters);
+  /// Takes the robots, trajectory and timeline of `start` (scenario_start.hpp; its timeline is
+  /// applied later, as commands, by apply_due_timeline()). `rings[k]` is the ring of robot slot k
+  /// (slot 0 = main).
+  LoopCore(ScenarioStart& start, const std::array<SampleRing*, 1 + kMaxGhosts>& rings, Outbox& outbox,
+           SharedStatus& status, LoopCounters& counters);
   ~LoopCore();
 
   /// Applies one command at the current step boundary, fills its reply and sends it.
@@ -126,6 +128,10 @@ class LoopCore {
   void do_steps(std::int64_t n, std::int64_t wall_ns);
   void sync_disturbances(const std::vector<std::uint64_t>& ids_before, const std::vector<Action>& actions);
   Reply add_ghost(const AddGhost& g);
+  Reply reset(const Reset& reset, PendingCommand& p);
+  /// Swaps the robots, trajectory, scenario info and timeline of `start` in (what they replace stays
+  /// in `start`), as at step 0.
+  void install(ScenarioStart& start);
   void reset_all();
   SessionState state_now() const;
 
@@ -136,11 +142,11 @@ class LoopCore {
   };
 
   std::array<std::unique_ptr<Robot>, 1 + kMaxGhosts> robots_;  ///< slot 0 main; empty slots have no sim
-  std::shared_ptr<const RobotModel> model_;
   Outbox& outbox_;
   SharedStatus& status_;
   LoopCounters& counters_;
   nlohmann::json trajectory_json_;              ///< the current trajectory object
+  ScenarioInfo info_;                           ///< the scenario started with or loaded last
   std::vector<DisturbanceView> disturbances_;   ///< since the start or reset
   std::vector<DisturbanceTrack> tracks_;        ///< parallel to main().disturbances()
   std::vector<std::unique_ptr<PendingCommand>> timeline_;  ///< scenario entries not yet due, by time
@@ -158,7 +164,9 @@ class LoopCore {
 /// shared status, one ring per robot slot and the core. LiveSession owns one; tests and benchmarks
 /// drive one directly on their own thread.
 struct LoopParts {
-  /// `trajectory` is the scenario's trajectory object; capacities are powers of two.
+  /// The parts for `start` (prepare_start()); capacities are powers of two.
+  LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity);
+  /// The parts for `scenario` (prepare_start() here); `trajectory` is its trajectory object.
   LoopParts(const Scenario& scenario, const nlohmann::json& trajectory, std::size_t sample_capacity,
             std::size_t outbox_capacity);
   /// Applies a command at once (no handler; the reply goes to the outbox).

@@ -180,6 +180,9 @@ ApiRoutes::ApiRoutes(ApiContext context) : context_(context) {
        [](ApiRoutes& r, Call& c) {
          r.command("export_scenario", json::object(), std::move(c.done), [](const live::Reply& reply) { return reply.body; });
        }},
+      {"POST", "/session/scenario", Access::write, &ApiRoutes::post_scenario},
+      {"GET", "/demos", Access::read, &ApiRoutes::get_demos},
+      {"GET", "/demos/{id}", Access::read, &ApiRoutes::get_demo},
       {"GET", "/events", Access::read, &ApiRoutes::get_events},
       {"GET", "/schema", Access::read, document(params_schema_json().dump())},
       {"GET", "/openapi.json", Access::read, document(std::string(openapi_document()))},
@@ -253,7 +256,10 @@ void ApiRoutes::dispatch(const Route& route, Call call) {
 }
 
 void ApiRoutes::command(std::string_view op, const json& body, Done done, std::function<json(const live::Reply&)> shape) {
-  live::Command cmd = live::parse_command(op, body, context_.session.action_context(), "");
+  submit(live::parse_command(op, body, context_.session.action_context(), ""), std::move(done), std::move(shape));
+}
+
+void ApiRoutes::submit(live::Command cmd, Done done, std::function<json(const live::Reply&)> shape) {
   auto on_reply = [done, shape = std::move(shape)](const live::Reply& reply) {
     if (!reply.ok) return done(command_error_response(reply.error));
     done(json_response(200, shape ? shape(reply) : change_body(reply)));
@@ -371,6 +377,21 @@ void ApiRoutes::get_events(Call& call) {
   json events = json::array();
   for (const live::Event& e : batch.events) events.push_back(live::to_json(e));
   call.done(json_response(200, {{"events", events}, {"missed", batch.missed}, {"next_seq", batch.next_seq}}));
+}
+
+void ApiRoutes::post_scenario(Call& call) {
+  if (call.request.body.empty()) throw ApiError(400, "invalid_field", "needs a scenario file's JSON as the body", "body");
+  submit(live::LoadScenario{context_.session.prepare_scenario(call.body)}, std::move(call.done));
+}
+
+void ApiRoutes::get_demos(Call& call) {
+  call.done(json_response(200, context_.demos ? context_.demos->list_json() : DemoLibrary().list_json()));
+}
+
+void ApiRoutes::get_demo(Call& call) {
+  const Demo* demo = context_.demos ? context_.demos->find(call.param) : nullptr;
+  if (!demo) throw ApiError(404, "not_found", "no demo called \"" + call.param + "\" (GET /api/v1/demos lists them)", "path.name");
+  call.done(json_response(200, demo->scenario));
 }
 
 void ApiRoutes::get_healthz(Call& call) {

@@ -10,6 +10,7 @@
 
 #include "server/live/live_session.hpp"
 #include "server/net/access.hpp"
+#include "server/net/demo_library.hpp"
 #include "server/net/metrics.hpp"
 #include "server/net/rate_limit.hpp"
 #include "server/net/services.hpp"
@@ -26,6 +27,7 @@ struct ApiContext {
   RateLimiter& limiter;
   NetMetrics& metrics;
   std::chrono::steady_clock::time_point started;  ///< server start, for /healthz uptime
+  const DemoLibrary* demos = nullptr;             ///< GET /demos (null: none)
 };
 
 /// Answers requests whose path starts with kApiPrefix.
@@ -49,6 +51,8 @@ class ApiRoutes {
   /// Parses `op` with `body`, submits it and answers with the reply shaped by `shape`.
   void command(std::string_view op, const nlohmann::json& body, Done done,
                std::function<nlohmann::json(const live::Reply&)> shape = {});
+  /// Submits `cmd` and answers with the reply shaped by `shape` (default: the change body).
+  void submit(live::Command cmd, Done done, std::function<nlohmann::json(const live::Reply&)> shape = {});
 
   // Endpoints (each answers through call.done).
   void get_state(Call& call);
@@ -61,6 +65,9 @@ class ApiRoutes {
   void get_ghosts(Call& call);
   void get_sim(Call& call);
   void get_events(Call& call);
+  void post_scenario(Call& call);
+  void get_demos(Call& call);
+  void get_demo(Call& call);
   void get_healthz(Call& call);
   void get_metrics(Call& call);
 
