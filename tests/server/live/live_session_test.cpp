@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "server/ghost_runs.hpp"
 #include "server/json_input.hpp"
 #include "server/live/live_json.hpp"
+#include "server/live/scenario_start.hpp"
 #include "server/scenario.hpp"
 #include "server/scenario_run.hpp"
 #include "tests/server/live/live_testing.hpp"
@@ -373,6 +379,123 @@ TEST(LiveSession, ExportStartsAtTheLastResetAndKeepsTheWarmStart) {
   for (const json& e : exported["timeline"]) has_rules = has_rules || e.contains("rules");
   EXPECT_TRUE(has_rules);
   expect_replay_matches(exported, samples_of(s, kMainRobot));
+}
+
+TEST(LiveSession, APostedScenarioResetsTheSessionIntoItAndItsExportReplaysIt) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, command(s, R"({"op": "add_ghost", "controller": {"kind": "smc"}})"));
+  ok(s, StepN{120});
+  json posted = testing::circle_scenario();
+  posted["name"] = "posted";
+  posted["description"] = "a payload step at 0.05 s";
+  posted["warm_start"] = {{"learn_for", 0.2}};
+  posted["timeline"] = json::parse(R"([{"time": 0.05, "payload": 1.1}])");
+  posted["ghosts"] = json::parse(R"([{"controller": {"kind": "pid"}}])");
+  const Reply r = ok(s, LoadScenario{s.prepare_scenario(posted)});
+  EXPECT_EQ(r.step, 0);
+  EXPECT_EQ(s.state().step, 0);
+  EXPECT_EQ(s.view()->scenario.description, "a payload step at 0.05 s");
+  ASSERT_EQ(s.view()->robots.size(), 2u);
+  EXPECT_EQ(s.view()->robots[1].robot, 2);
+  EXPECT_EQ(s.view()->robots[1].controller.kind, "pid");
+  const json config = config_json(s);
+  EXPECT_EQ(config["scenario"]["name"], "posted");
+  EXPECT_EQ(config["robots"].size(), 2u);
+  const auto events = s.events_since(1).events;
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().kind, EventKind::scenario_loaded);
+  EXPECT_EQ(events.back().seq, r.event_seq);
+  EXPECT_EQ(events.back().data["scenario"]["name"], "posted");
+  ok(s, StepN{200});
+  bool timeline_change = false;
+  for (const Event& e : s.events_since(r.event_seq).events)
+    timeline_change = timeline_change || (e.kind == EventKind::change_applied && e.step == 50 && e.data["timeline"] == true);
+  EXPECT_TRUE(timeline_change) << "the posted timeline plays from t = 0";
+  EXPECT_GT(samples_of(s, kMainRobot).front().sample.rules[0], 0) << "warm-started: rules from step 0";
+  expect_replay_matches(ok(s, ExportScenario{}).body, samples_of(s, kMainRobot));
+}
+
+TEST(LiveSession, AScenarioGhostStepsAsPsplabRunRunsIt) {
+  const Scenario file = load_scenario(std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios/dgfnc-vs-pid.json");
+  json j;
+  std::ifstream(std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios/dgfnc-vs-pid.json") >> j;
+  j["simulation"] = {{"loop_timing", "modelled"}};
+  LiveSession s(testing::paused_config(j));
+  s.start();
+  ok(s, StepN{3200});  // through the push at 3 s
+  const auto live = samples_of(s, 1);
+  ASSERT_EQ(live.size(), 3200u);
+  Simulation headless = make_simulation(ghost_scenario(file, 0));
+  for (std::size_t k = 0; k < live.size(); ++k) {
+    ASSERT_TRUE(headless.step());
+    testing::expect_same_sample(headless.last_sample(), live[k].sample);
+    if (::testing::Test::HasFailure()) FAIL() << "first difference at step " << k;
+  }
+  EXPECT_TRUE(live[3010].sample.disturbances & kFlagToolForce) << "the push reached the ghost";
+}
+
+TEST(LiveSession, AGhostsFaultIsInItsViewAndStateWhileTheMainRobotRuns) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, command(s, R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"ki": 10000}}})"));
+  ok(s, command(s, R"({"op": "add_ghost", "controller": {"kind": "dgfnc"}})"));
+  ok(s, StepN{1500});
+  const SessionState state = s.state();
+  EXPECT_FALSE(state.faulted);
+  EXPECT_EQ(state.step, 1500);
+  ASSERT_EQ(state.robots.size(), 3u);
+  EXPECT_FALSE(state.robots[0].faulted);
+  EXPECT_TRUE(state.robots[1].faulted);
+  EXPECT_FALSE(state.robots[2].faulted);
+  EXPECT_EQ(state.robots[2].latest->sample.step, 1499) << "the other ghost keeps stepping";
+  const json faults = config_json(s)["robots"];
+  EXPECT_TRUE(faults[0]["fault"].is_null());
+  EXPECT_NE(faults[1]["fault"]["text"].get<std::string>().find("tilt"), std::string::npos);
+  EXPECT_GT(faults[1]["fault"]["time"].get<double>(), 0.0);
+  EXPECT_TRUE(faults[2]["fault"].is_null());
+  const auto events = s.events_since(1).events;
+  const auto fault = std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::fault; });
+  ASSERT_NE(fault, events.end());
+  EXPECT_EQ(fault->data["robot"], 1);
+  EXPECT_EQ(fault->data["text"], faults[1]["fault"]["text"]);
+  ok(s, Reset{});
+  EXPECT_TRUE(config_json(s)["robots"][1]["fault"].is_null()) << "a reset clears it";
+}
+
+TEST(LiveSession, ResetsItselfAfterAFaultWhenAskedTo) {
+  LiveConfig c = testing::paused_config();
+  c.auto_reset = 0.05;
+  std::vector<Event> seen;
+  std::mutex mutex;
+  LiveSession s(c);
+  s.set_event_handler([&](const Event& e) {
+    const std::lock_guard lock(mutex);
+    seen.push_back(e);
+  });
+  s.start();
+  ok(s, command(s, R"({"op": "apply", "fault": [0, 1, 1]})"));
+  ok(s, StepN{5000});  // stops at the fault
+  const auto auto_reset = [&] {
+    const std::lock_guard lock(mutex);
+    return std::find_if(seen.begin(), seen.end(), [](const Event& e) { return e.kind == EventKind::reset; }) != seen.end();
+  };
+  for (int k = 0; k < 500 && !auto_reset(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(auto_reset()) << "no reset within 5 s";
+  std::vector<Event> events;
+  {
+    const std::lock_guard lock(mutex);
+    events = seen;
+  }
+  const auto fault = std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::fault; });
+  const auto reset = std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::reset; });
+  ASSERT_LT(fault, reset);
+  EXPECT_EQ(reset->data["auto"], true);
+  EXPECT_EQ(reset->data["fault"], fault->data["text"]);
+  EXPECT_EQ(reset->description, "auto reset after fault (" + fault->data["text"].get<std::string>() + ")");
+  EXPECT_FALSE(s.state().faulted);
+  EXPECT_EQ(s.state().step, 0);
+  EXPECT_EQ(s.call(StepN{10}).step, 10) << "steps again: the fault factor went with the reset";
 }
 
 }  // namespace

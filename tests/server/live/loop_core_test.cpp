@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "server/live/command_json.hpp"
+#include "server/live/scenario_start.hpp"
 #include "tests/server/live/live_testing.hpp"
 
 namespace psplab::live {
@@ -74,6 +75,113 @@ TEST(LoopCore, AFaultStopsTheLoopUntilReset) {
   EXPECT_FALSE(rig.core->faulted());
   EXPECT_FALSE(rig.status.faulted.load());
   EXPECT_TRUE(rig.core->step(0));
+}
+
+TEST(LoopCore, AGhostsFaultStopsThatGhostOnly) {
+  CoreRig rig;
+  rig.apply(R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"ki": 10000}}})");  // unstable: tilts over
+  rig.apply(R"({"op": "add_ghost", "controller": {"kind": "pid"}})");
+  rig.drain();
+  std::shared_ptr<const SessionView> fault_view;
+  for (int k = 0; k < 2000; ++k) {
+    ASSERT_TRUE(rig.core->step(k)) << "step " << k;
+    for (OutItem& item : rig.drain())
+      if (item.kind == EventKind::fault) {
+        EXPECT_EQ(item.robot, 1);
+        EXPECT_FALSE(fault_view) << "one fault event";
+        fault_view = item.view;
+      }
+  }
+  EXPECT_FALSE(rig.core->faulted());
+  EXPECT_FALSE(rig.status.faulted.load());
+  EXPECT_EQ(rig.core->steps(), 2000);
+  ASSERT_TRUE(rig.core->robot(1) && rig.core->robot(2));
+  EXPECT_TRUE(rig.core->robot(1)->fault());
+  EXPECT_LT(rig.core->robot(1)->steps(), 2000);
+  EXPECT_FALSE(rig.core->robot(2)->fault());
+  EXPECT_EQ(rig.core->robot(2)->steps(), 2000) << "the other ghost keeps stepping";
+  ASSERT_TRUE(fault_view) << "the fault event carries the view that names it";
+  ASSERT_EQ(fault_view->robots.size(), 3u);
+  EXPECT_EQ(fault_view->robots[0].fault, "");
+  EXPECT_NE(fault_view->robots[1].fault.find("tilt"), std::string::npos) << fault_view->robots[1].fault;
+  EXPECT_EQ(fault_view->robots[1].fault_step, rig.core->robot(1)->steps());
+  EXPECT_GT(fault_view->robots[1].fault_time, 0.0);
+  EXPECT_EQ(fault_view->robots[2].fault, "");
+}
+
+TEST(LoopCore, AnAutomaticResetResetsOnlyAFaultedSession) {
+  CoreRig rig;
+  for (int k = 0; k < 10; ++k) rig.core->step(k);
+  rig.drain();
+  rig.LoopParts::apply(Reset{true});
+  auto items = rig.drain();
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].seq, 0u) << "a refusal, no event";
+  EXPECT_EQ(items[0].command->reply.error.code, ErrorCode::conflict);
+  EXPECT_EQ(rig.core->steps(), 10);
+  rig.apply(R"({"op": "apply", "fault": [0, 1, 1]})");  // motor 1 gives no torque: the platform tilts over
+  run(rig, 3000);
+  ASSERT_TRUE(rig.core->faulted());
+  rig.drain();
+  rig.LoopParts::apply(Reset{true});
+  items = rig.drain();
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].kind, EventKind::reset);
+  EXPECT_TRUE(items[0].command->reply.body["auto"].get<bool>());
+  EXPECT_NE(items[0].command->reply.body["fault"].get<std::string>().find("tilt"), std::string::npos);
+  EXPECT_FALSE(rig.core->faulted());
+  EXPECT_EQ(rig.core->steps(), 0);
+  EXPECT_TRUE(rig.core->step(0));
+}
+
+TEST(LoopCore, ALoadedScenarioReplacesTheRobotsAndPlaysItsTimelineFromZero) {
+  CoreRig rig;
+  rig.apply(R"({"op": "add_ghost", "controller": {"kind": "smc"}})");
+  for (int k = 0; k < 50; ++k) rig.core->step(k);
+  rig.drain();
+  json j = testing::circle_scenario();
+  j["name"] = "next";
+  j["title"] = "The next one";
+  j["trajectory"] = {{"kind", "circle"}, {"radius", 0.02}};
+  j["ghosts"] = json::parse(R"([{"controller": {"kind": "pid"}}, {"controller": {"kind": "sofnn"}}])");
+  j["timeline"] = json::parse(R"([{"time": 0.0055, "payload": 1.2}])");
+  auto start = std::make_shared<ScenarioStart>(prepare_start(parse_live_scenario(j, {}), j["trajectory"]));
+  rig.LoopParts::apply(LoadScenario{start});
+  auto items = rig.drain();
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].kind, EventKind::scenario_loaded);
+  const Reply& reply = items[0].command->reply;
+  EXPECT_EQ(reply.step, 0);
+  EXPECT_EQ(reply.body["scenario"]["title"], "The next one");
+  EXPECT_EQ(reply.body["trajectory"]["radius"], 0.02);
+  ASSERT_EQ(reply.body["robots"].size(), 3u);
+  EXPECT_EQ(reply.body["robots"][1]["robot"], 2) << "ghost ids are never reused";
+  EXPECT_EQ(reply.body["robots"][1]["controller"]["kind"], "pid");
+  EXPECT_EQ(reply.body["robots"][2]["controller"]["kind"], "sofnn");
+  ASSERT_TRUE(items[0].command->view);
+  EXPECT_EQ(items[0].command->view->scenario.name, "next");
+  ASSERT_TRUE(items[0].command->baseline);
+  EXPECT_EQ((*items[0].command->baseline)["trajectory"]["radius"], 0.02);
+  // what it replaced goes back with the command, to be freed off the simulation thread
+  ASSERT_TRUE(start->main && start->ghosts[0]);
+  EXPECT_EQ(start->main->steps(), 50);
+  EXPECT_EQ(start->ghosts[0]->controller(0).kind(), "smc");
+  EXPECT_EQ(rig.core->robot(1), nullptr);
+  EXPECT_EQ(rig.core->steps(), 0);
+  EXPECT_EQ(rig.status.step.load(), 0);
+  bool payload_event = false;
+  for (int k = 0; k < 10; ++k) {
+    ASSERT_TRUE(rig.core->step(k));
+    for (const OutItem& item : rig.drain())
+      if (item.kind == EventKind::change_applied) {
+        payload_event = true;
+        EXPECT_EQ(item.step, 6);
+        EXPECT_TRUE(item.command->from_timeline);
+      }
+    for (RobotId id : {kMainRobot, 2, 3})
+      EXPECT_EQ(static_cast<bool>(rig.core->robot(id)->last_sample().disturbances & kFlagPayload), k >= 6) << "robot " << id << " step " << k;
+  }
+  EXPECT_TRUE(payload_event) << "the timeline entry applied as a change";
 }
 
 TEST(LoopCore, AFullOutboxKeepsEventsInOrderThenCountsTheLostOnes) {

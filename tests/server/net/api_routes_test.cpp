@@ -110,5 +110,30 @@ TEST_F(ApiRoutesTest, QueryAndPathParameters) {
   EXPECT_EQ(json::parse(call("GET", "/api/v1/history?since=0").body)["samples"].size(), 0u);
 }
 
+TEST_F(ApiRoutesTest, APostedScenarioIsValidatedBeforeItIsSubmitted) {
+  const HttpResponse bad = call("POST", "/api/v1/session/scenario", R"({"trajectory": {"kind": "circle", "radius": 0.5}})");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(error_of(bad)["field"], "trajectory.radius");
+  const HttpResponse file = call("POST", "/api/v1/session/scenario",
+                                 R"({"trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},
+                                     "warm_start": {"rules_file": "../../etc/passwd"}})");
+  EXPECT_EQ(file.status, 400);
+  EXPECT_EQ(error_of(file)["field"], "warm_start.rules_file");
+  EXPECT_EQ(call("POST", "/api/v1/session/scenario", "{}", "").status, 401) << "a write";
+  const HttpResponse good = call("POST", "/api/v1/session/scenario", R"({"trajectory": {"kind": "circle"}, "controller": {"kind": "pid"}})");
+  EXPECT_EQ(good.status, 503) << "valid, then submitted to a session that never started";
+}
+
+TEST_F(ApiRoutesTest, APostedScenarioNeedsABody) {
+  EXPECT_EQ(error_of(call("POST", "/api/v1/session/scenario")).at("field"), "body");
+}
+
+TEST_F(ApiRoutesTest, WithoutADemosFolderThereAreNoDemos) {
+  EXPECT_EQ(json::parse(call("GET", "/api/v1/demos").body), json::parse(R"({"demos": []})"));
+  const HttpResponse missing = call("GET", "/api/v1/demos/push");
+  EXPECT_EQ(missing.status, 404);
+  EXPECT_EQ(error_of(missing)["field"], "path.name");
+}
+
 }  // namespace
 }  // namespace psplab::net
