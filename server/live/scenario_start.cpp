@@ -1,6 +1,7 @@
 #include "server/live/scenario_start.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 #include "server/json_input.hpp"
 #include "server/robot_json.hpp"
@@ -17,19 +18,26 @@ static_assert(kMaxScenarioGhosts == static_cast<std::size_t>(kMaxGhosts), "a sce
 constexpr double kLiveDuration = 604800.0;  // a week: the parser's longest; a live session ignores it
 constexpr const char* kRestart = "; another one needs a restart: psplab serve --scenario FILE";
 
+/// A number as the other input errors write it (0.5, 60, 1e-05); other JSON as JSON.
+std::string text(const json& value) {
+  if (!value.is_number()) return value.dump();
+  std::ostringstream os;
+  os << value.get<double>();
+  return os.str();
+}
+
 /// Refuses what a running session cannot change or a posted body must not do.
 void check_posted(const Scenario& s, const Scenario& running) {
   const json mine = robot_to_json(s.robot->params()), theirs = robot_to_json(running.robot->params());
   for (const auto& [name, value] : theirs.items())
     if (mine[name] != value)
-      throw InputError("robot." + name, "the live session's robot has " + name + " = " + value.dump() + ", got " +
-                                            mine[name].dump() + kRestart);
+      throw InputError("robot." + name, "the live session's robot has " + name + " = " + text(value) + ", got " + text(mine[name]) + kRestart);
   if (s.simulation.control_period != running.simulation.control_period)
-    throw InputError("simulation.control_period", "must be the live session's " + json(running.simulation.control_period).dump() +
-                                                      " s, got " + json(s.simulation.control_period).dump() + kRestart);
+    throw InputError("simulation.control_period", "must be the live session's " + text(running.simulation.control_period) + " s, got " +
+                                                      text(s.simulation.control_period) + kRestart);
   if (s.warm_start.learn_for > kMaxPostedLearnFor)
-    throw InputError("warm_start.learn_for", "a posted scenario may learn for at most " + json(kMaxPostedLearnFor).dump() +
-                                                 " s, got " + json(s.warm_start.learn_for).dump());
+    throw InputError("warm_start.learn_for", "a posted scenario may learn for at most " + text(kMaxPostedLearnFor) + " s, got " +
+                                                 text(s.warm_start.learn_for));
 }
 
 }  // namespace
