@@ -13,6 +13,8 @@ import { PlotSet } from "./plots/plot_set.js";
 import { ControlPanel } from "./panel/control_panel.js";
 import { CONTROLLER_NAMES } from "./panel/controller_section.js";
 import { StatusBar } from "./status/status_bar.js";
+import { FaultBanner } from "./status/fault_banner.js";
+import { DemoBanner } from "./status/demo_banner.js";
 import { samplesCsv } from "./export/samples_csv.js";
 import { download } from "./panel/dom.js";
 
@@ -27,6 +29,8 @@ const view = new SceneView($("scene"));
 const plots = new PlotSet($("plot-area"));
 const panel = new ControlPanel({ body: $("panel-body"), lock: $("panel-lock"), log: $("panel-log") }, api);
 const status = new StatusBar(document, api);
+const faults = new FaultBanner($("fault-banner"), api, nameOf);
+const demo = new DemoBanner($("demo-banner"));
 const playback = new Playback();
 
 const app = {
@@ -45,6 +49,34 @@ function labelOf(id) {
   const kind = app.kinds.get(id);
   const name = CONTROLLER_NAMES[kind] ?? kind ?? "?";
   return id === 0 ? name : `ghost ${id} ${name}`;
+}
+
+/** "main robot (DGFNC)", "ghost 2 (PID)": who a fault stopped. */
+function nameOf(id) {
+  const kind = app.kinds.get(id);
+  const name = CONTROLLER_NAMES[kind] ?? kind ?? "?";
+  return id === 0 ? `main robot (${name})` : `ghost ${id} (${name})`;
+}
+
+/** Write access for the panel and the fault banner's reset. */
+function setAccess(writable, reason) {
+  panel.setAccess(writable, reason);
+  faults.setAccess(writable, reason);
+}
+
+/** The main controller's r_max per joint, for the rules readout's "R_max reached". */
+async function refreshRuleLimits() {
+  const r = await api.get("/controller");
+  if (r.ok) status.ruleLimits(r.body.params.map((p) => p.r_max ?? null));
+}
+
+/** A new run from t = 0 (reset, a scenario loaded): the recorded rows, markers and faults go. */
+function restart() {
+  app.store?.clear();
+  playback.reset();
+  plots.clearEvents();
+  view.clearMarkers();
+  faults.clear();
 }
 
 function showLegend() {
@@ -93,13 +125,19 @@ function configure(c) {
     loadEvents(h.last_event_seq);
   }
   setKinds(h.config.robots);
-  if (!h.writes.token_required) panel.setAccess(h.writes.authorized, "this server does not accept changes from this page");
-  else if (!token) panel.setAccess(false, "this server needs a token for changes — open the address psplab serve printed (…/?token=…)");
-  else panel.setAccess(false, "checking the token…");
+  faults.fromConfig(h.config);
+  demo.show(h.config.scenario);
+  refreshRuleLimits();
+  if (!h.writes.token_required) setAccess(h.writes.authorized, "this server does not accept changes from this page");
+  else if (!token) setAccess(false, "this server needs a token for changes — open the address psplab serve printed (…/?token=…)");
+  else setAccess(false, "checking the token…");
 }
 
 /** Event kinds that are someone's change (logged in the panel when another client made them). */
-const CHANGES = new Set(["change_applied", "paused", "resumed", "reset", "speed_changed", "ghost_added", "ghost_removed"]);
+const CHANGES = new Set(["change_applied", "paused", "resumed", "reset", "speed_changed", "ghost_added", "ghost_removed",
+  "scenario_loaded"]);
+/** Timeline actions that change a controller (its kind, a gain, its rules). */
+const CONTROLLER_ACTIONS = new Set(["controller", "controller_param", "rules"]);
 
 function onEvent(e) {
   markEvent(e);
@@ -111,10 +149,11 @@ function onEvent(e) {
         const [key, value] = Object.entries(a)[0] ?? [];
         if (key === "disturbance") app.lastForce = value.channel === "motor_torque" ? null : value.force;
         if (d.robot === 0 && key === "trajectory") panel.trajectory.set(value);
-        if (key === "controller") {
+        if (CONTROLLER_ACTIONS.has(key)) {
           panel.controller.refresh();
-          api.get("/config").then((r) => r.ok && setKinds(r.body.robots));
+          refreshRuleLimits();
         }
+        if (key === "controller") api.get("/config").then((r) => r.ok && setKinds(r.body.robots));
       }
       break;
     case "disturbance_started": {
@@ -126,11 +165,20 @@ function onEvent(e) {
       break;
     }
     case "reset":
-      app.store?.clear();
-      playback.reset();
-      plots.clearEvents();
-      view.clearMarkers();
+      restart();
       break;
+    case "scenario_loaded": {
+      restart();
+      const robots = new Set(d.robots.map((r) => r.robot));
+      for (const id of app.kinds.keys()) if (!robots.has(id)) app.store?.drop(id);
+      setKinds(d.robots);
+      panel.trajectory.set(d.trajectory);
+      panel.controller.refresh();
+      panel.ghosts.refresh();
+      demo.show(d.scenario);
+      refreshRuleLimits();
+      break;
+    }
     case "paused":
       app.paused = true;
       break;
@@ -147,12 +195,14 @@ function onEvent(e) {
       else {
         app.kinds.delete(d.robot);
         app.store?.drop(d.robot);
+        faults.clear(d.robot);
       }
       setKinds([...app.kinds].map(([robot, kind]) => ({ robot, controller: { kind } })));
       panel.ghosts.refresh();
       break;
     case "fault":
-      panel.log(`robot ${d.robot} stopped: ${d.fault}`, false);
+      faults.fault(d.robot, d.text ?? d.fault, e.time);
+      panel.log(`${nameOf(d.robot)} stopped at t = ${e.time.toFixed(3)} s: ${d.text ?? d.fault}`, false);
       break;
     default:
       break;
@@ -173,7 +223,7 @@ function apply(c) {
     case "event":
       return onEvent(c.event);
     case "access":
-      return panel.setAccess(c.authorized, c.reason);
+      return setAccess(c.authorized, c.reason);
     default:
       return undefined;
   }
@@ -254,6 +304,8 @@ window.psplab = {
       fps: app.fps,
       paused: app.paused,
       writable: panel.writable,
+      faults: [...faults.faults.keys()],
+      scenario: demo.scenario?.name ?? null,
     };
   },
   /** Canvas-pixel position of the main platform's centre. */

@@ -1,5 +1,5 @@
-// The control panel, generated from the schema in the hello (GET /api/v1/schema): simulation,
-// trajectory, controller and gains, disturbances, ghosts, rules and the session export. Each change
+// The control panel, generated from the schema in the hello (GET /api/v1/schema): the demos,
+// simulation, trajectory, controller and gains, disturbances, ghosts, rules and the session export. Each change
 // shows the step the server applied it at, or its error verbatim. Without write access every
 // changing control is disabled and the reason shown (?token=… in the page's URL enables them).
 import { h, showResult } from "./dom.js";
@@ -10,6 +10,7 @@ import { controllerSection } from "./controller_section.js";
 import { disturbanceSection } from "./disturbance_section.js";
 import { ghostSection } from "./ghost_section.js";
 import { rulesSection } from "./rules_section.js";
+import { demosSection } from "./demos_section.js";
 
 const LOG_LINES = 60;
 const OWN_REPLY_WAIT_MS = 1500;  // how long a change event waits for this page's reply that claims it
@@ -39,7 +40,10 @@ export class ControlPanel {
     this.disturbances = disturbanceSection(ctx, hello.schema);
     this.ghosts = ghostSection(ctx, hello.schema);
     this.rules = rulesSection(ctx);
-    this.els.body.replaceChildren(this.sim.el, this.trajectory.el, this.controller.el, this.disturbances.el, this.ghosts.el, this.rules.el);
+    this.demos = demosSection(ctx);
+    this.els.body.replaceChildren(this.demos.el, this.sim.el, this.trajectory.el, this.controller.el, this.disturbances.el, this.ghosts.el,
+      this.rules.el);
+    this.demos.refresh();
     this.sim.setSpeed(hello.config.speed);
     this.trajectory.set(hello.config.trajectory);
     this.controller.refresh();
@@ -73,11 +77,15 @@ export class ControlPanel {
     return reply;
   }
 
-  /** Logs a change event of another client (a teacher's push, a colleague's gain). */
+  /** Logs a change event of another client (a teacher's push, a colleague's gain), of a scenario's
+   *  timeline or of the server's auto reset. */
   logEvent(e) {
+    const at = `step ${e.step} (t = ${e.time.toFixed(3)} s)`;
+    if (e.data?.timeline) return this.log(`${at}, the scenario's timeline: ${e.description}`);
+    if (e.data?.auto) return this.log(`${at}, the server: ${e.description}`);
     // The event may arrive before the reply that names it: decide a moment later.
     setTimeout(() => {
-      if (!this.ownEvents.delete(e.seq)) this.log(`step ${e.step} (t = ${e.time.toFixed(3)} s), another client: ${e.description}`);
+      if (!this.ownEvents.delete(e.seq)) this.log(`${at}, another client: ${e.description}`);
     }, OWN_REPLY_WAIT_MS);
   }
 

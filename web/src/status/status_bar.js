@@ -1,6 +1,12 @@
 // The status bar: connection, simulated time, real-time factor, loop jitter (p99 since the last
-// poll of /metrics), rules per joint, WebSocket clients and the current tool error.
+// poll of /metrics), rules per joint (marked where a joint reached its controller's r_max),
+// WebSocket clients and the current tool error.
 import { metricValue, histogramBuckets, quantileBetween } from "./metrics_text.js";
+import { h } from "../panel/dom.js";
+
+const RMAX_TITLE = (joint, r) =>
+  `joint ${joint}: R = R_max = ${r} rules. Its controller adds no more rules, so it cannot learn new regions of ` +
+  "(e, ė) any more; the rules it has still adapt their weights and centres. Raise r_max (Controller gains) to let it grow.";
 
 const POLL_MS = 2000;
 const JITTER = "psplab_loop_period_jitter_seconds";
@@ -13,6 +19,14 @@ export class StatusBar {
       rules: $("st-rules"), clients: $("st-clients"), error: $("st-error"), controller: $("st-controller") };
     this.api = api;
     this.previousJitter = [];
+    this.limits = [null, null, null];  // the main controller's r_max per joint, null when it has none
+    this.shownRules = "";
+  }
+
+  /** The main robot's r_max per joint (GET /controller params; null where the kind has none). */
+  ruleLimits(limits) {
+    this.limits = limits;
+    this.shownRules = "";
   }
 
   /** { state: connecting|live|reconnecting, detail } */
@@ -26,9 +40,22 @@ export class StatusBar {
   /** The newest main-robot row. */
   sample(layout, row, rate, paused) {
     this.el.time.textContent = row[layout.time].toFixed(2);
-    this.el.rules.textContent = layout.rules.map((c) => row[c]).join("/");
+    this.showRules(layout.rules.map((c) => row[c]));
     this.el.error.textContent = (row[layout.error] * 1e6).toFixed(2);
     this.el.rtf.textContent = paused ? "paused" : rate.toFixed(2);
+  }
+
+  /** Rules per joint, a joint at its r_max marked "R_max reached" with what that means. */
+  showRules(rules) {
+    const key = `${rules.join("/")} ${this.limits.join("/")}`;
+    if (key === this.shownRules) return;
+    this.shownRules = key;
+    const parts = rules.map((r, j) => {
+      const limit = this.limits[j];
+      if (limit === null || limit === undefined || r < limit) return h("span", { dataset: { joint: j } }, String(r));
+      return h("span", { className: "rmax", dataset: { joint: j, rmax: limit }, title: RMAX_TITLE(j + 1, r) }, `${r} `, h("em", {}, "R_max reached"));
+    });
+    this.el.rules.replaceChildren(...parts.flatMap((p, j) => (j ? ["/", p] : [p])));
   }
 
   controller(text) {
