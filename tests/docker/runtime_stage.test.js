@@ -124,3 +124,10 @@ test("the page, its npm modules, /api/v1/healthz and a state frame", async () =>
   assert.equal((await api(server, "POST", "/api/v1/sim/pause")).status, 401, "writes need the token");
   assert.equal((await api(server, "POST", "/api/v1/sim/pause", undefined, { token: server.token })).status, 200);
 });
+
+test("the Demos menu's scenarios come from the staged assets", async () => {
+  const demos = (await api(server, "GET", "/api/v1/demos")).json.demos;
+  assert.ok(demos.some((d) => d.name === "push"), JSON.stringify(demos));
+  const push = await api(server, "GET", "/api/v1/demos/push");
+  assert.deepEqual(push.json, JSON.parse(readFileSync(join(stage, "assets/scenarios/push.json"), "utf8")));
+});
