@@ -27,7 +27,14 @@ const file = (name) => JSON.parse(readFileSync(join(repo, "assets/scenarios", `$
 const get = async (path) => (await api(server, "GET", `/api/v1${path}`)).json;
 const count = (list, cls) => list.filter((c) => c === cls).length;
 
-/** Sim time of the page's newest main-robot row once it passed `t` [s]. */
+/** Sim time of the oldest main-robot row the page keeps [s], null while it has none. */
+const firstTime = () => page.evaluate(() => {
+  const { app } = window.psplab;
+  const s = app.store?.robots.get(0);
+  return s && s.length ? s.value(0, app.layout.time) : null;
+});
+
+/** Waits until the page's newest main-robot row passed `t` [s]. */
 const reach = (t, what) => until(page, async () => ((await snapshot(page)).time ?? 0) > t, what ?? `t > ${t} s`);
 
 /**
@@ -36,14 +43,14 @@ const reach = (t, what) => until(page, async () => ((await snapshot(page)).time 
  */
 async function play(name) {
   const scenario = file(name);
-  const before = (await get("/state")).time;
   await page.evaluate(() => (document.querySelector('[data-result="demo"]').textContent = ""));
   await page.click(`[data-demo="${name}"]`);
   await page.waitForFunction(() => document.querySelector('[data-result="demo"]').textContent.length > 0);
   assert.match(await page.textContent('[data-result="demo"]'), new RegExp(`^loaded ${scenario.title.replace(/[()]/g, "\\$&")}: t = 0$`));
+  // The page starts over at the scenario_loaded event: from then on its rows are the new run's, from t = 0.
   const restarted = await until(page, async () => {
     const s = await snapshot(page);
-    return s.scenario === name && s.time !== null && s.time < Math.min(before, 1.5) ? s : null;
+    return s.scenario === name && (await firstTime()) !== null && (await firstTime()) < 0.3 ? s : null;
   }, `${name}: the page's time restarted`);
   assert.equal(await page.textContent("#demo-banner .demo-title"), scenario.title);
   assert.equal(await page.textContent("#demo-banner .demo-description"), scenario.description);
