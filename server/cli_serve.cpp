@@ -96,8 +96,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   std::vector<std::string> args(argv.begin(), argv.end());
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
-  const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed", "auto-reset",
-                               "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout"});
+  const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
+                               "auto-reset", "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(number_option(opts, "port", kDefaultPort, 0, 65535));
@@ -137,13 +137,16 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   live::LiveSession session(config);
   net::NetMetrics metrics;
   net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
-  const std::filesystem::path demos_dir = opts.get("demos") ? std::filesystem::path(*opts.get("demos"))
-                                                            : net::default_demos_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
+  const std::filesystem::path demos_dir = opts.get("demos")
+                                              ? std::filesystem::path(*opts.get("demos"))
+                                              : net::default_demos_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
   if (opts.get("demos") && !std::filesystem::is_directory(demos_dir))
     throw InputError("--demos", "'" + demos_dir.string() + "' is not a folder");
   const net::DemoLibrary demos(
       demos_dir, [&session](const json& scenario) { session.prepare_scenario(scenario); },
-      [&log](const std::filesystem::path& file, const std::string& reason) { log("demo " + file.string() + " left out: " + reason); });
+      [&log](const std::filesystem::path& file, const std::string& reason) {
+        log("demo " + file.string() + " left out: " + reason);
+      });
   net::ApiRoutes api({session, access, limiter, metrics, std::chrono::steady_clock::now(), &demos});
   const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
                                                     : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
@@ -165,9 +168,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   if (access.token() && access.generated()) url += "?token=" + *access.token();
   out << url << std::endl;
   std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
-  log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes + ", web " +
-      web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() + ", loop timing " +
-      opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : "") +
+  log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes +
+      ", web " + web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() +
+      ", loop timing " + opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : "") +
       (config.auto_reset > 0 ? ", auto reset " + json(config.auto_reset).dump() + " s after a fault" : ""));
   if (open_writes && !net::is_loopback_host(host)) log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
 

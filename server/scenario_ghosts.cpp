@@ -7,7 +7,8 @@ namespace psplab {
 std::vector<ControllerChoice> parse_scenario_ghosts(const nlohmann::json& j, const std::string& path) {
   if (!j.is_array()) throw InputError(path, "must be an array of {\"controller\": {\"kind\", \"params\"?}}");
   if (j.size() > kMaxScenarioGhosts)
-    throw InputError(path, "at most " + std::to_string(kMaxScenarioGhosts) + " ghosts, got " + std::to_string(j.size()));
+    throw InputError(path,
+                     "at most " + std::to_string(kMaxScenarioGhosts) + " ghosts, got " + std::to_string(j.size()));
   std::vector<ControllerChoice> ghosts;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string at = path + "[" + std::to_string(i) + "]";

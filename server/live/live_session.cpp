@@ -63,9 +63,10 @@ struct LiveSession::Impl {
     if (!(config.speed == kUnlimitedSpeed || (config.speed >= kMinSpeed && config.speed <= kMaxSpeed)))
       throw InputError("speed", "must be in [0.1, 10] or unlimited");
     if (config.event_log_capacity < 1) throw InputError("event_log_capacity", "must be ≥ 1");
-    if (!(config.auto_reset >= 0 && std::isfinite(config.auto_reset))) throw InputError("auto_reset", "must be ≥ 0 s (0 = off)");
-    parts = std::make_unique<LoopParts>(prepare_start(scenario, config.scenario["trajectory"]), round_up_pow2(config.sample_capacity),
-                                        kOutboxCapacity);
+    if (!(config.auto_reset >= 0 && std::isfinite(config.auto_reset)))
+      throw InputError("auto_reset", "must be ≥ 0 s (0 = off)");
+    parts = std::make_unique<LoopParts>(prepare_start(scenario, config.scenario["trajectory"]),
+                                        round_up_pow2(config.sample_capacity), kOutboxCapacity);
     core = parts->core.get();
     core->set_timing(config.speed, config.start_paused);
     status().speed.store(config.speed);
@@ -180,7 +181,8 @@ struct LiveSession::Impl {
                         std::to_string(item.joint) + " of robot " + std::to_string(item.robot) + ": R = " + std::to_string(item.rules);
         break;
       case EventKind::fault: {
-        const std::string text = to_string(item.fault) + (item.limit == Reach::ok ? "" : std::string(": ") + to_string(item.limit));
+        const std::string text =
+            to_string(item.fault) + (item.limit == Reach::ok ? "" : std::string(": ") + to_string(item.limit));
         e.data = {{"robot", item.robot}, {"fault", to_string(item.fault)},
                   {"limit", item.limit == Reach::ok ? json(nullptr) : json(to_string(item.limit))}, {"text", text}};
         e.description = "robot " + std::to_string(item.robot) + " stopped: " + text;
@@ -194,7 +196,9 @@ struct LiveSession::Impl {
       case EventKind::resumed: e.description = "resumed"; break;
       case EventKind::reset:
         e.data = p->reply.body;
-        e.description = p->reply.body.value("auto", false) ? "auto reset after fault (" + p->reply.body.value("fault", "") + ")" : "reset";
+        e.description = p->reply.body.value("auto", false)
+                            ? "auto reset after fault (" + p->reply.body.value("fault", "") + ")"
+                            : "reset";
         break;
       case EventKind::speed_changed: {
         const double s = std::get<SetSpeed>(p->command).factor;
@@ -262,7 +266,8 @@ struct LiveSession::Impl {
   void follow_faults(const Event& e) {
     if (config.auto_reset <= 0) return;
     if (e.kind == EventKind::fault && e.data.value("robot", -1) == kMainRobot)
-      auto_reset_due = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.auto_reset));
+      auto_reset_due =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.auto_reset));
     if (e.kind == EventKind::reset || e.kind == EventKind::scenario_loaded) auto_reset_due.reset();
   }
 
@@ -389,7 +394,9 @@ void LiveSession::stop() {
   m.log("live session " + m.id + " stopped");
 }
 
-SubmitStatus LiveSession::submit(Command command, ReplyHandler on_reply) { return impl_->enqueue(std::move(command), std::move(on_reply)); }
+SubmitStatus LiveSession::submit(Command command, ReplyHandler on_reply) {
+  return impl_->enqueue(std::move(command), std::move(on_reply));
+}
 
 Reply LiveSession::call(Command command, std::chrono::milliseconds timeout) {
   auto promise = std::make_shared<std::promise<Reply>>();

@@ -169,7 +169,8 @@ std::shared_ptr<const SessionView> LoopCore::make_view() {
   v->version = ++view_version_;
   v->trajectory = trajectory_json_;
   for (const auto& r : robots_)
-    if (r->sim) v->robots.push_back({r->id, controller_view(*r->sim), fault_text(*r->sim), r->sim->steps(), r->sim->time()});
+    if (r->sim)
+      v->robots.push_back({r->id, controller_view(*r->sim), fault_text(*r->sim), r->sim->steps(), r->sim->time()});
   v->disturbances = disturbances_;
   v->conditions = main().conditions();
   v->scenario = info_;
@@ -469,10 +470,12 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                    p.baseline = baseline();
                    p.view = make_view();
                    json robots = json::array();
-                   for (const RobotView& rv : p.view->robots) robots.push_back({{"robot", rv.robot}, {"controller", controller_json(rv.controller)}});
-                   r.body = {{"scenario", {{"name", info_.name}, {"title", info_.title}, {"description", info_.description}}},
-                             {"robots", robots},
-                             {"trajectory", trajectory_json_}};
+                   for (const RobotView& rv : p.view->robots)
+                     robots.push_back({{"robot", rv.robot}, {"controller", controller_json(rv.controller)}});
+                   r.body = {
+                       {"scenario", {{"name", info_.name}, {"title", info_.title}, {"description", info_.description}}},
+                       {"robots", robots},
+                       {"trajectory", trajectory_json_}};
                    event = EventKind::scenario_loaded;
                  },
              },

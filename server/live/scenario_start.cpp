@@ -13,7 +13,8 @@ namespace {
 
 using nlohmann::json;
 
-static_assert(kMaxScenarioGhosts == static_cast<std::size_t>(kMaxGhosts), "a scenario's ghosts must fit the live session");
+static_assert(kMaxScenarioGhosts == static_cast<std::size_t>(kMaxGhosts),
+              "a scenario's ghosts must fit the live session");
 
 constexpr double kLiveDuration = 604800.0;  // a week: the parser's longest; a live session ignores it
 constexpr const char* kRestart = "; another one needs a restart: psplab serve --scenario FILE";
@@ -31,13 +32,15 @@ void check_posted(const Scenario& s, const Scenario& running) {
   const json mine = robot_to_json(s.robot->params()), theirs = robot_to_json(running.robot->params());
   for (const auto& [name, value] : theirs.items())
     if (mine[name] != value)
-      throw InputError("robot." + name, "the live session's robot has " + name + " = " + text(value) + ", got " + text(mine[name]) + kRestart);
+      throw InputError("robot." + name, "the live session's robot has " + name + " = " + text(value) + ", got " +
+                                            text(mine[name]) + kRestart);
   if (s.simulation.control_period != running.simulation.control_period)
-    throw InputError("simulation.control_period", "must be the live session's " + text(running.simulation.control_period) + " s, got " +
+    throw InputError("simulation.control_period", "must be the live session's " +
+                                                      text(running.simulation.control_period) + " s, got " +
                                                       text(s.simulation.control_period) + kRestart);
   if (s.warm_start.learn_for > kMaxPostedLearnFor)
-    throw InputError("warm_start.learn_for", "a posted scenario may learn for at most " + text(kMaxPostedLearnFor) + " s, got " +
-                                                 text(s.warm_start.learn_for));
+    throw InputError("warm_start.learn_for", "a posted scenario may learn for at most " + text(kMaxPostedLearnFor) +
+                                                 " s, got " + text(s.warm_start.learn_for));
 }
 
 }  // namespace
@@ -45,7 +48,8 @@ void check_posted(const Scenario& s, const Scenario& running) {
 Scenario parse_live_scenario(const json& scenario, const LiveScenarioRules& rules) {
   if (!scenario.is_object()) throw InputError("scenario", "must be a JSON object, got " + scenario.dump());
   if (rules.running)
-    if (const auto ws = scenario.find("warm_start"); ws != scenario.end() && ws->is_object() && ws->contains("rules_file"))
+    if (const auto ws = scenario.find("warm_start");
+        ws != scenario.end() && ws->is_object() && ws->contains("rules_file"))
       throw InputError("warm_start.rules_file",
                        "a posted scenario cannot read files on the server: give the rules as a timeline entry "
                        "{\"time\": 0, \"rules\": [3 rule sets]}, or learn them with learn_for");
@@ -57,7 +61,8 @@ Scenario parse_live_scenario(const json& scenario, const LiveScenarioRules& rule
   return s;
 }
 
-Simulation make_ghost(const Simulation& main, const std::string& kind, const std::vector<std::pair<std::string, double>>& params) {
+Simulation make_ghost(const Simulation& main, const std::string& kind,
+                      const std::vector<std::pair<std::string, double>>& params) {
   Simulation ghost(main);
   ghost.apply(SetController{kind});
   for (const auto& [name, value] : params) ghost.apply(SetControllerParam{name, value, -1});

@@ -40,11 +40,11 @@ Scenario parse_live_scenario(const nlohmann::json& j, const LiveScenarioRules& r
 /// here, so that the worker thread, not the simulation thread, frees it.
 struct ScenarioStart {
   ScenarioInfo info;
-  nlohmann::json trajectory;                                ///< the trajectory object as given
-  std::optional<Simulation> main;                           ///< at t = 0, warm start applied
-  std::array<std::optional<Simulation>, kMaxGhosts> ghosts; ///< the scenario's ghosts, in order
-  std::vector<std::unique_ptr<PendingCommand>> timeline;    ///< entries as ApplyActions, by time (stable)
-  std::vector<double> timeline_times;                       ///< their times [s]
+  nlohmann::json trajectory;                                 ///< the trajectory object as given
+  std::optional<Simulation> main;                            ///< at t = 0, warm start applied
+  std::array<std::optional<Simulation>, kMaxGhosts> ghosts;  ///< the scenario's ghosts, in order
+  std::vector<std::unique_ptr<PendingCommand>> timeline;     ///< entries as ApplyActions, by time (stable)
+  std::vector<double> timeline_times;                        ///< their times [s]
 };
 
 /// Builds the start of `scenario` (make_simulation without the timeline, which becomes commands so

@@ -380,7 +380,8 @@ void ApiRoutes::get_events(Call& call) {
 }
 
 void ApiRoutes::post_scenario(Call& call) {
-  if (call.request.body.empty()) throw ApiError(400, "invalid_field", "needs a scenario file's JSON as the body", "body");
+  if (call.request.body.empty())
+    throw ApiError(400, "invalid_field", "needs a scenario file's JSON as the body", "body");
   submit(live::LoadScenario{context_.session.prepare_scenario(call.body)}, std::move(call.done));
 }
 
@@ -390,7 +391,9 @@ void ApiRoutes::get_demos(Call& call) {
 
 void ApiRoutes::get_demo(Call& call) {
   const Demo* demo = context_.demos ? context_.demos->find(call.param) : nullptr;
-  if (!demo) throw ApiError(404, "not_found", "no demo called \"" + call.param + "\" (GET /api/v1/demos lists them)", "path.name");
+  if (!demo)
+    throw ApiError(404, "not_found", "no demo called \"" + call.param + "\" (GET /api/v1/demos lists them)",
+                   "path.name");
   call.done(json_response(200, demo->scenario));
 }
 

@@ -49,6 +49,7 @@ std::string first_sentence(const std::string& text);
 
 /// The default demos folder: the repository's assets/scenarios next to the build tree of
 /// `executable` (…/build/<preset>/server/psplab), else `source_dir`/assets/scenarios.
-std::filesystem::path default_demos_dir(const std::filesystem::path& executable, const std::filesystem::path& source_dir);
+std::filesystem::path default_demos_dir(const std::filesystem::path& executable,
+                                        const std::filesystem::path& source_dir);
 
 }  // namespace psplab::net

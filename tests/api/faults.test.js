@@ -32,7 +32,8 @@ test("a ghost's fault stops that ghost only: the main robot and the other ghost 
   const server = await startServer(["--rate-limit", "0", "--loop-timing", "modelled"]);
   try {
     // kp, kd at the defaults and ki = 10⁴: the integral winds up and the platform tilts over.
-    const lost = (await ok(server, "POST", "/api/v1/ghosts", { controller: { kind: "pid", params: { ki: 10000 } } })).robot;
+    const unstable = { controller: { kind: "pid", params: { ki: 10000 } } };
+    const lost = (await ok(server, "POST", "/api/v1/ghosts", unstable)).robot;
     const steady = (await ok(server, "POST", "/api/v1/ghosts", { controller: { kind: "pid" } })).robot;
     const fault = await eventWhere(server, (e) => e.kind === "fault", "fault");
     assert.equal(fault.data.robot, lost, `only the unstable ghost faults: ${fault.description}`);
@@ -59,7 +60,7 @@ test("a ghost's fault stops that ghost only: the main robot and the other ghost 
   }
 });
 
-test("a main-robot fault stops every robot and is in the hello of a client that joins later, until a reset", async () => {
+test("a main-robot fault stops every robot and is in a later client's hello until a reset", async () => {
   const server = await startServer(["--rate-limit", "0", "--loop-timing", "modelled"]);
   try {
     await ok(server, "POST", "/api/v1/actions", { fault: [0, 1, 1] });  // motor 1 gives no torque: it tilts over
@@ -90,7 +91,8 @@ test("--auto-reset 0.5 resets a faulted session by itself, as an event, and it s
     const c = await connect(server);
     assert.equal(c.hello.config.auto_reset, 0.5);
     await ok(server, "POST", "/api/v1/actions", { fault: [0, 1, 1] });
-    const fault = await c.waitFor((m) => m.type === "event" && m.event.kind === "fault" && m.event.data.robot === 0, TIMEOUT, "fault");
+    const mainFault = (m) => m.type === "event" && m.event.kind === "fault" && m.event.data.robot === 0;
+    const fault = await c.waitFor(mainFault, TIMEOUT, "fault");
     const faultAt = Date.now();
     const reset = await c.waitFor((m) => m.type === "event" && m.event.kind === "reset", TIMEOUT, "auto reset");
     const waited = Date.now() - faultAt;

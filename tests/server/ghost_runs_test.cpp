@@ -10,12 +10,14 @@ namespace {
 using nlohmann::json;
 
 Scenario two_robots() {
-  return parse_scenario(json::parse(R"({"duration": 0.6, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},
+  return parse_scenario(
+      json::parse(R"({"duration": 0.6, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},
       "warm_start": {"learn_for": 0.2},
       "ghosts": [{"controller": {"kind": "pid", "params": {"kp": 0.3}}}, {"controller": {"kind": "smc"}}],
       "timeline": [{"time": 0.1, "payload": 1.0}, {"time": 0.2, "controller_param": {"name": "k1", "value": 30}},
-                   {"time": 0.3, "disturbance": {"channel": "tool_force", "profile": "impulse", "force": [5, 0, 0], "duration": 0.02}}]})"),
-                        ".");
+                   {"time": 0.3, "disturbance": {"channel": "tool_force", "profile": "impulse",
+                                                 "force": [5, 0, 0], "duration": 0.02}}]})"),
+      ".");
 }
 
 TEST(GhostRuns, AGhostIsTheScenarioWithItsControllerAndNoControllerActions) {

@@ -14,7 +14,8 @@ before(async () => {
   // Modelled loop timing: each demo plays the same on a loaded machine.
   session = await startDashboard(["--rate-limit", "0", "--loop-timing", "modelled"]);
   ({ server, page } = session);
-  await until(page, async () => (await snapshot(page)).writable && (await page.$$("[data-demo]")).length > 0, "the Demos menu");
+  await until(page, async () => (await snapshot(page)).writable && (await page.$$("[data-demo]")).length > 0,
+    "the Demos menu");
   await until(page, async () => (await snapshot(page)).time > 1, "a second of the default session");
 });
 after(async () => {
@@ -46,7 +47,8 @@ async function play(name) {
   await page.evaluate(() => (document.querySelector('[data-result="demo"]').textContent = ""));
   await page.click(`[data-demo="${name}"]`);
   await page.waitForFunction(() => document.querySelector('[data-result="demo"]').textContent.length > 0);
-  assert.match(await page.textContent('[data-result="demo"]'), new RegExp(`^loaded ${scenario.title.replace(/[()]/g, "\\$&")}: t = 0$`));
+  const title = scenario.title.replace(/[()]/g, "\\$&");
+  assert.match(await page.textContent('[data-result="demo"]'), new RegExp(`^loaded ${title}: t = 0$`));
   // The page starts over at the scenario_loaded event: from then on its rows are the new run's, from t = 0.
   const restarted = await until(page, async () => {
     const s = await snapshot(page);
@@ -86,7 +88,8 @@ test("the push: its disturbance at t = 3 s, marked in the plots and in 3D", asyn
   assert.ok(await page.evaluate(() => window.psplab.view.markers.items.length > 0), "a marker in 3D");
   const events = (await get("/events?since=0&limit=10000")).events;
   const loaded = events.findLast((e) => e.kind === "scenario_loaded");
-  assert.ok(events.some((e) => e.kind === "disturbance_started" && e.seq > loaded.seq && e.step === 3000), "it started at t = 3 s");
+  const started = events.filter((e) => e.kind === "disturbance_started" && e.seq > loaded.seq);
+  assert.ok(started.some((e) => e.step === 3000), "it started at t = 3 s");
   assert.match(await page.textContent("#panel-log"), /the scenario's timeline: disturbance tool_force impulse/);
   await screenshot(page, "demo-push");
 });
@@ -135,8 +138,8 @@ test("DGFNC vs a PID ghost: the ghost runs beside it, in the 3D view, the legend
 
 test("the paper's helix: the robot is lost, and the banner says so; the next demo clears it", async () => {
   await play("paper-helix");
-  const line = await until(page, async () => page.evaluate(() => document.querySelector('#fault-banner [data-robot="0"]')?.textContent),
-    "the fault banner");
+  const mainFault = () => document.querySelector('#fault-banner [data-robot="0"]')?.textContent;
+  const line = await until(page, async () => page.evaluate(mainFault), "the fault banner");
   assert.match(line, /^main robot \(DGFNC\) stopped at t = \d+\.\d{3} s: .*limit.* — every robot waits for a reset\.$/);
   await screenshot(page, "demo-paper-helix");
   await play("push");

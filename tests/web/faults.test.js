@@ -11,7 +11,8 @@ let session, server, page;
 before(async () => {
   session = await startDashboard(["--rate-limit", "0", "--loop-timing", "modelled"]);
   ({ server, page } = session);
-  await until(page, async () => (await snapshot(page)).writable && (await snapshot(page)).time > 0.5, "a running, writable page");
+  await until(page, async () => (await snapshot(page)).writable && (await snapshot(page)).time > 0.5,
+    "a running, writable page");
 });
 after(async () => {
   const { problems, code } = await session.stop();
@@ -20,21 +21,25 @@ after(async () => {
 });
 
 const bannerShown = (p) => p.evaluate(() => !document.getElementById("fault-banner").hidden);
-const faultLine = (p, robot) => p.evaluate((r) => document.querySelector(`#fault-banner [data-robot="${r}"]`)?.textContent ?? null, robot);
+const faultLine = (p, robot) =>
+  p.evaluate((r) => document.querySelector(`#fault-banner [data-robot="${r}"]`)?.textContent ?? null, robot);
 
 test("a main-robot fault shows who, why and when; a page that joins later sees it; its Reset starts over", async () => {
   assert.equal(await bannerShown(page), false, "no banner while every robot runs");
-  assert.equal((await api(server, "POST", "/api/v1/actions", { fault: [0, 1, 1] })).status, 200);  // motor 1 gives no torque
+  // motor 1 gives no torque: the platform tilts over
+  assert.equal((await api(server, "POST", "/api/v1/actions", { fault: [0, 1, 1] })).status, 200);
   const line = await until(page, async () => faultLine(page, 0), "the fault banner");
   const fault = (await api(server, "GET", "/api/v1/config")).json.robots[0].fault;
   assert.ok(fault, "the server has the fault");
-  assert.equal(line, `main robot (DGFNC) stopped at t = ${fault.time.toFixed(3)} s: ${fault.text} — every robot waits for a reset.`);
+  assert.equal(line,
+    `main robot (DGFNC) stopped at t = ${fault.time.toFixed(3)} s: ${fault.text} — every robot waits for a reset.`);
   assert.match(fault.text, /tilt limit/);
   await screenshot(page, "fault-main");
 
   const late = await openPage(session.browser.context, server.url);
   try {
-    assert.equal(await until(late, async () => faultLine(late, 0), "the banner on a page that joined after the fault"), line);
+    assert.equal(await until(late, async () => faultLine(late, 0), "the banner on a page that joined after the fault"),
+      line);
     await until(late, async () => (await snapshot(late)).writable, "write access on the late page");
     await late.click('#fault-banner [data-action="fault-reset"]');
     await until(late, async () => !(await bannerShown(late)), "the banner gone after the reset");
@@ -56,7 +61,8 @@ test("a ghost's fault names the ghost and its controller; the main robot runs on
   assert.equal(r.status, 200, r.text);
   const ghost = r.json.robot;
   const line = await until(page, async () => faultLine(page, ghost), "the ghost's fault banner");
-  assert.match(line, new RegExp(`^ghost ${ghost} \\(PID\\) stopped at t = \\d+\\.\\d{3} s: .*tilt limit.* — the main robot and the other ghosts run on\\.$`));
+  const stopped = `^ghost ${ghost} \\(PID\\) stopped at t = \\d+\\.\\d{3} s: .*tilt limit.*`;
+  assert.match(line, new RegExp(`${stopped} — the main robot and the other ghosts run on\\.$`));
   assert.equal(await faultLine(page, 0), null);
   const t1 = (await snapshot(page)).time;
   await page.waitForTimeout(1000);
@@ -74,7 +80,8 @@ test("--auto-reset: the banner says the session resets by itself, and goes when 
     await until(auto.page, async () => faultLine(auto.page, 0), "the fault banner");
     assert.match(await auto.page.textContent("#fault-banner"), /resets by itself 1\.5 s after the fault/);
     await until(auto.page, async () => !(await bannerShown(auto.page)), "the banner gone after the auto reset");
-    await until(auto.page, async () => /the server: auto reset after fault/.test(await auto.page.textContent("#panel-log")), "the log line");
+    const logged = async () => /the server: auto reset after fault/.test(await auto.page.textContent("#panel-log"));
+    await until(auto.page, logged, "the log line");
   } finally {
     const { problems, code } = await auto.stop();
     assert.equal(code, 0);
@@ -102,8 +109,9 @@ test("a joint at its controller's r_max is marked 'R_max reached' in the rules r
     // raised again in the panel: the marks go
     await p.fill('[data-param="r_max"]', "25");
     await p.press('[data-param="r_max"]', "Enter");
-    await until(p, async () => (await p.$$("#st-rules .rmax")).length === 0 && /^\d+\/\d+\/\d+$/.test(await p.textContent("#st-rules")),
-      "no mark below r_max");
+    const unmarked = async () => (await p.$$("#st-rules .rmax")).length === 0
+      && /^\d+\/\d+\/\d+$/.test(await p.textContent("#st-rules"));
+    await until(p, unmarked, "no mark below r_max");
   } finally {
     const { problems, code } = await paused.stop();
     assert.equal(code, 0);

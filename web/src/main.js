@@ -129,13 +129,14 @@ function configure(c) {
   demo.show(h.config.scenario);
   refreshRuleLimits();
   if (!h.writes.token_required) setAccess(h.writes.authorized, "this server does not accept changes from this page");
-  else if (!token) setAccess(false, "this server needs a token for changes — open the address psplab serve printed (…/?token=…)");
+  else if (!token) setAccess(false, "this server needs a token for changes — open the address psplab serve printed "
+    + "(…/?token=…)");
   else setAccess(false, "checking the token…");
 }
 
 /** Event kinds that are someone's change (logged in the panel when another client made them). */
-const CHANGES = new Set(["change_applied", "paused", "resumed", "reset", "speed_changed", "ghost_added", "ghost_removed",
-  "scenario_loaded"]);
+const CHANGES = new Set(["change_applied", "paused", "resumed", "reset", "speed_changed", "ghost_added",
+  "ghost_removed", "scenario_loaded"]);
 /** Timeline actions that change a controller (its kind, a gain, its rules). */
 const CONTROLLER_ACTIONS = new Set(["controller", "controller_param", "rules"]);
 

@@ -410,7 +410,8 @@ TEST(LiveSession, APostedScenarioResetsTheSessionIntoItAndItsExportReplaysIt) {
   ok(s, StepN{200});
   bool timeline_change = false;
   for (const Event& e : s.events_since(r.event_seq).events)
-    timeline_change = timeline_change || (e.kind == EventKind::change_applied && e.step == 50 && e.data["timeline"] == true);
+    timeline_change =
+        timeline_change || (e.kind == EventKind::change_applied && e.step == 50 && e.data["timeline"] == true);
   EXPECT_TRUE(timeline_change) << "the posted timeline plays from t = 0";
   EXPECT_GT(samples_of(s, kMainRobot).front().sample.rules[0], 0) << "warm-started: rules from step 0";
   expect_replay_matches(ok(s, ExportScenario{}).body, samples_of(s, kMainRobot));
@@ -455,7 +456,8 @@ TEST(LiveSession, AGhostsFaultIsInItsViewAndStateWhileTheMainRobotRuns) {
   EXPECT_GT(faults[1]["fault"]["time"].get<double>(), 0.0);
   EXPECT_TRUE(faults[2]["fault"].is_null());
   const auto events = s.events_since(1).events;
-  const auto fault = std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::fault; });
+  const auto fault =
+      std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::fault; });
   ASSERT_NE(fault, events.end());
   EXPECT_EQ(fault->data["robot"], 1);
   EXPECT_EQ(fault->data["text"], faults[1]["fault"]["text"]);
@@ -478,7 +480,8 @@ TEST(LiveSession, ResetsItselfAfterAFaultWhenAskedTo) {
   ok(s, StepN{5000});  // stops at the fault
   const auto auto_reset = [&] {
     const std::lock_guard lock(mutex);
-    return std::find_if(seen.begin(), seen.end(), [](const Event& e) { return e.kind == EventKind::reset; }) != seen.end();
+    return std::find_if(seen.begin(), seen.end(), [](const Event& e) { return e.kind == EventKind::reset; }) !=
+           seen.end();
   };
   for (int k = 0; k < 500 && !auto_reset(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_TRUE(auto_reset()) << "no reset within 5 s";
@@ -487,8 +490,10 @@ TEST(LiveSession, ResetsItselfAfterAFaultWhenAskedTo) {
     const std::lock_guard lock(mutex);
     events = seen;
   }
-  const auto fault = std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::fault; });
-  const auto reset = std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::reset; });
+  const auto fault =
+      std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::fault; });
+  const auto reset =
+      std::find_if(events.begin(), events.end(), [](const Event& e) { return e.kind == EventKind::reset; });
   ASSERT_LT(fault, reset);
   EXPECT_EQ(reset->data["auto"], true);
   EXPECT_EQ(reset->data["fault"], fault->data["text"]);

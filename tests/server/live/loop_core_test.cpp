@@ -179,7 +179,8 @@ TEST(LoopCore, ALoadedScenarioReplacesTheRobotsAndPlaysItsTimelineFromZero) {
         EXPECT_TRUE(item.command->from_timeline);
       }
     for (RobotId id : {kMainRobot, 2, 3})
-      EXPECT_EQ(static_cast<bool>(rig.core->robot(id)->last_sample().disturbances & kFlagPayload), k >= 6) << "robot " << id << " step " << k;
+      EXPECT_EQ(static_cast<bool>(rig.core->robot(id)->last_sample().disturbances & kFlagPayload), k >= 6)
+          << "robot " << id << " step " << k;
   }
   EXPECT_TRUE(payload_event) << "the timeline entry applied as a change";
 }

@@ -52,10 +52,11 @@ TEST(ScenarioStart, APostedScenarioReadsNoServerFileAndLearnsBriefly) {
 TEST(ScenarioStart, BadInputIsRefusedNamingTheField) {
   EXPECT_EQ(refused_field(json::array()), "scenario");
   EXPECT_EQ(refused_field(with("/trajectory/radius", 0.5)), "trajectory.radius");
-  EXPECT_EQ(refused_field(with("/ghosts", json::parse(R"([{"controller": {"kind": "lqr"}}])"))), "ghosts[0].controller.kind");
-  EXPECT_EQ(refused_field(with("/ghosts", json::parse(R"([{"controller": {"kind": "pid"}}, {"controller": {"kind": "pid"}},
-                                                          {"controller": {"kind": "pid"}}, {"controller": {"kind": "pid"}}])"))),
-            "ghosts");
+  EXPECT_EQ(refused_field(with("/ghosts", json::parse(R"([{"controller": {"kind": "lqr"}}])"))),
+            "ghosts[0].controller.kind");
+  const json four = json::array({{{"controller", {{"kind", "pid"}}}}, {{"controller", {{"kind", "pid"}}}},
+                                  {{"controller", {{"kind", "pid"}}}}, {{"controller", {{"kind", "pid"}}}}});
+  EXPECT_EQ(refused_field(with("/ghosts", four)), "ghosts");
   EXPECT_EQ(refused_field(with("/launch", true)), "launch");
 }
 

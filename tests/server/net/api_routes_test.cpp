@@ -111,7 +111,8 @@ TEST_F(ApiRoutesTest, QueryAndPathParameters) {
 }
 
 TEST_F(ApiRoutesTest, APostedScenarioIsValidatedBeforeItIsSubmitted) {
-  const HttpResponse bad = call("POST", "/api/v1/session/scenario", R"({"trajectory": {"kind": "circle", "radius": 0.5}})");
+  const HttpResponse bad =
+      call("POST", "/api/v1/session/scenario", R"({"trajectory": {"kind": "circle", "radius": 0.5}})");
   EXPECT_EQ(bad.status, 400);
   EXPECT_EQ(error_of(bad)["field"], "trajectory.radius");
   const HttpResponse file = call("POST", "/api/v1/session/scenario",
@@ -120,7 +121,8 @@ TEST_F(ApiRoutesTest, APostedScenarioIsValidatedBeforeItIsSubmitted) {
   EXPECT_EQ(file.status, 400);
   EXPECT_EQ(error_of(file)["field"], "warm_start.rules_file");
   EXPECT_EQ(call("POST", "/api/v1/session/scenario", "{}", "").status, 401) << "a write";
-  const HttpResponse good = call("POST", "/api/v1/session/scenario", R"({"trajectory": {"kind": "circle"}, "controller": {"kind": "pid"}})");
+  const HttpResponse good =
+      call("POST", "/api/v1/session/scenario", R"({"trajectory": {"kind": "circle"}, "controller": {"kind": "pid"}})");
   EXPECT_EQ(good.status, 503) << "valid, then submitted to a session that never started";
 }
 

@@ -15,8 +15,9 @@ using nlohmann::json;
 
 /// A fresh folder with `files` (name → text).
 fs::path folder(const std::vector<std::pair<std::string, std::string>>& files) {
-  const fs::path dir = fs::temp_directory_path() / ("psplab-demos-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
-                                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path dir =
+      fs::temp_directory_path() / ("psplab-demos-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                   "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const auto& [name, text] : files) std::ofstream(dir / name) << text;
@@ -31,7 +32,9 @@ TEST(DemoLibrary, ListsTheScenariosWithATitleInNameOrder) {
       {"notes.txt", "not json"},
   });
   std::vector<std::string> skipped;
-  const DemoLibrary demos(dir, [](const json&) {}, [&](const fs::path& f, const std::string&) { skipped.push_back(f.filename().string()); });
+  const DemoLibrary demos(
+      dir, [](const json&) {},
+      [&](const fs::path& f, const std::string&) { skipped.push_back(f.filename().string()); });
   ASSERT_EQ(demos.demos().size(), 2u);
   EXPECT_EQ(demos.demos()[0].name, "a-start");
   EXPECT_EQ(demos.demos()[1].title, "A push");
@@ -56,7 +59,10 @@ TEST(DemoLibrary, LeavesOutWhatCannotRunAndSaysWhy) {
   });
   std::map<std::string, std::string> skipped;
   const DemoLibrary demos(
-      dir, [](const json& j) { if (j.contains("robot")) throw InputError("robot.payload_mass", "not this session's robot"); },
+      dir,
+      [](const json& j) {
+        if (j.contains("robot")) throw InputError("robot.payload_mass", "not this session's robot");
+      },
       [&](const fs::path& f, const std::string& why) { skipped[f.filename().string()] = why; });
   ASSERT_EQ(demos.demos().size(), 1u);
   EXPECT_EQ(demos.demos()[0].name, "good");
@@ -68,14 +74,16 @@ TEST(DemoLibrary, LeavesOutWhatCannotRunAndSaysWhy) {
 }
 
 TEST(DemoLibrary, AMissingFolderHasNoDemos) {
-  const DemoLibrary demos("/nonexistent/psplab-demos", [](const json&) {}, [](const fs::path&, const std::string&) {});
+  const DemoLibrary demos(
+      "/nonexistent/psplab-demos", [](const json&) {}, [](const fs::path&, const std::string&) {});
   EXPECT_TRUE(demos.demos().empty());
   EXPECT_EQ(DemoLibrary().list_json(), json::parse(R"({"demos": []})"));
 }
 
 TEST(DemoLibrary, TheDefaultFolderIsTheRepositorysScenarios) {
   const fs::path source = PSPLAB_SOURCE_DIR;
-  EXPECT_EQ(default_demos_dir(source / "build" / "release" / "server" / "psplab", "/elsewhere"), source / "assets" / "scenarios");
+  EXPECT_EQ(default_demos_dir(source / "build" / "release" / "server" / "psplab", "/elsewhere"),
+            source / "assets" / "scenarios");
   EXPECT_EQ(default_demos_dir("/usr/bin/psplab", source), source / "assets" / "scenarios");
 }
 

@@ -41,8 +41,8 @@ export class ControlPanel {
     this.ghosts = ghostSection(ctx, hello.schema);
     this.rules = rulesSection(ctx);
     this.demos = demosSection(ctx);
-    this.els.body.replaceChildren(this.demos.el, this.sim.el, this.trajectory.el, this.controller.el, this.disturbances.el, this.ghosts.el,
-      this.rules.el);
+    this.els.body.replaceChildren(this.demos.el, this.sim.el, this.trajectory.el, this.controller.el,
+      this.disturbances.el, this.ghosts.el, this.rules.el);
     this.demos.refresh();
     this.sim.setSpeed(hello.config.speed);
     this.trajectory.set(hello.config.trajectory);

@@ -14,9 +14,12 @@ export function demosSection(ctx) {
   const refresh = async () => {
     const r = await ctx.api.get("/demos");
     const demos = r.ok ? r.body.demos : [];
-    list.replaceChildren(...demos.map((d) =>
-      h("button", { onclick: () => load(d), dataset: { demo: d.name }, title: `${d.description}\n(resets the session into ${d.name})` }, d.title)));
-    if (!demos.length) list.replaceChildren(h("span", { className: "muted" }, "this server has no demos (psplab serve --demos DIR)"));
+    list.replaceChildren(...demos.map((d) => h("button", {
+      onclick: () => load(d), dataset: { demo: d.name }, title: `${d.description}\n(resets the session into ${d.name})`,
+    }, d.title)));
+    if (!demos.length) {
+      list.replaceChildren(h("span", { className: "muted" }, "this server has no demos (psplab serve --demos DIR)"));
+    }
   };
   const el = h("fieldset", {}, h("legend", {}, "Demos"),
     h("div", { className: "unit" }, "each one restarts the session from t = 0 and plays its story"), list, line);

@@ -17,6 +17,7 @@ export class DemoBanner {
     this.el.hidden = !title;
     if (!title) return this.el.replaceChildren();
     this.el.dataset.scenario = scenario.name;
-    this.el.replaceChildren(h("b", { className: "demo-title" }, title), " ", h("span", { className: "demo-description" }, scenario.description));
+    this.el.replaceChildren(h("b", { className: "demo-title" }, title), " ",
+      h("span", { className: "demo-description" }, scenario.description));
   }
 }

@@ -28,7 +28,8 @@ export class FaultBanner {
   /** Every robot's fault as a config (hello, GET /config) reports it. */
   fromConfig(config) {
     this.autoReset = config.auto_reset ?? null;
-    this.faults = new Map(config.robots.filter((r) => r.fault).map((r) => [r.robot, { text: r.fault.text, time: r.fault.time }]));
+    const faulted = config.robots.filter((r) => r.fault);
+    this.faults = new Map(faulted.map((r) => [r.robot, { text: r.fault.text, time: r.fault.time }]));
     this.render();
   }
 
@@ -69,9 +70,12 @@ export class FaultBanner {
         h("b", {}, this.nameOf(robot)), ` stopped at t = ${Number(time).toFixed(3)} s: `,
         h("span", { className: "fault-text" }, text), ` — ${consequence}.`);
     });
-    const auto = this.autoReset && this.faults.has(0) ? h("span", { className: "muted" }, ` It resets by itself ${this.autoReset} s after the fault.`) : null;
+    const auto = this.autoReset && this.faults.has(0)
+      ? h("span", { className: "muted" }, ` It resets by itself ${this.autoReset} s after the fault.`) : null;
     this.button.disabled = !this.writable;
-    this.button.title = this.writable ? "every robot back to t = 0 (POST /api/v1/sim/reset)" : `changes are disabled: ${this.reason}`;
-    this.el.replaceChildren(h("div", { className: "fault-lines" }, lines), h("div", { className: "row" }, this.button, auto, this.line));
+    this.button.title = this.writable ? "every robot back to t = 0 (POST /api/v1/sim/reset)"
+      : `changes are disabled: ${this.reason}`;
+    this.el.replaceChildren(h("div", { className: "fault-lines" }, lines),
+      h("div", { className: "row" }, this.button, auto, this.line));
   }
 }

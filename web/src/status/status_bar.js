@@ -6,7 +6,8 @@ import { h } from "../panel/dom.js";
 
 const RMAX_TITLE = (joint, r) =>
   `joint ${joint}: R = R_max = ${r} rules. Its controller adds no more rules, so it cannot learn new regions of ` +
-  "(e, ė) any more; the rules it has still adapt their weights and centres. Raise r_max (Controller gains) to let it grow.";
+  "(e, ė) any more; the rules it has still adapt their weights and centres. " +
+  "Raise r_max (Controller gains) to let it grow.";
 
 const POLL_MS = 2000;
 const JITTER = "psplab_loop_period_jitter_seconds";
@@ -53,7 +54,8 @@ export class StatusBar {
     const parts = rules.map((r, j) => {
       const limit = this.limits[j];
       if (limit === null || limit === undefined || r < limit) return h("span", { dataset: { joint: j } }, String(r));
-      return h("span", { className: "rmax", dataset: { joint: j, rmax: limit }, title: RMAX_TITLE(j + 1, r) }, `${r} `, h("em", {}, "R_max reached"));
+      return h("span", { className: "rmax", dataset: { joint: j, rmax: limit }, title: RMAX_TITLE(j + 1, r) },
+        `${r} `, h("em", {}, "R_max reached"));
     });
     this.el.rules.replaceChildren(...parts.flatMap((p, j) => (j ? ["/", p] : [p])));
   }
