@@ -44,7 +44,7 @@ struct ScenarioCase {
 const std::vector<ScenarioCase> kScenarios = {{"circle-dgfnc", "circle", "steady"},
                                               {"helix-dgfnc", "helix", "steady"},
                                               {"payload-step", "payload step 0.5 → 1.5 kg at 4 s", "after"},
-                                              {"push", "push 20 N × 50 ms at 3 s", "after"},
+                                              {"push", "push 40 N × 50 ms at 3 s", "after"},
                                               {"paper-circle", "circle, the paper's jump start", "steady"}};
 
 const std::vector<std::string> kRobustnessSweeps = {"robustness-payload", "robustness-friction", "robustness-noise",
