@@ -40,7 +40,11 @@ test("bench-ws --mode ws counts stamped frames, reads the loop metrics and the s
     assert.ok(report.loop.steps > 0);
     assert.equal(typeof report.loop.overruns, "number");
     assert.equal(typeof report.server_cpu_percent, "number");
-    assert.ok(report.server_ws.frames_sent >= report.frames.total);
+    // The server's counter is read just before and after the window, the clients count what arrives in
+    // it: frames in flight at either edge fall on one side only (a few per client at 30 Hz).
+    const slack = 4 * 30 * 0.25;
+    assert.ok(report.server_ws.frames_sent >= report.frames.total - slack,
+              `server sent ${report.server_ws.frames_sent}, clients counted ${report.frames.total}`);
   } finally {
     assert.equal(await server.stop(), 0);
   }
