@@ -222,8 +222,9 @@ void Report::paper_figures() {
   record("paper-circle", sofnn);
   body_ += "## The paper's figures, regenerated\n\n"
            "Each figure puts the paper's start (`paper-*` scenarios: `ramp_in` 0, the reference speed jumps at t = 0) beside "
-           "psplab's default (the same trajectory leaving rest over `ramp_in` = 0.5 s). DGFNC at the spec's constants "
-           "throughout, starting with no rules unless it is the warm start.\n\n";
+           "psplab's default (the same trajectory leaving rest over `ramp_in` = 0.5 s). DGFNC with the `paper` preset "
+           "(the paper's controller) from the paper's start, at psplab's defaults from the default start, starting with "
+           "no rules unless it is the warm start.\n\n";
 
   const std::string pc = data_file("paper-circle", "dgfnc", false), pcz = data_file("paper-circle", "dgfnc", true);
   const std::string ps = data_file("paper-circle", "sofnn", false), psz = data_file("paper-circle", "sofnn", true);
@@ -323,7 +324,7 @@ void Report::start_map() {
   }
   write_data(o_.out / "data" / "start-map.dat", {"ramp_in_s", "radius_mm", "period_s", "pass"}, data);
   body_ += "## Start-up and robustness\n\n### The start-up as a map (`assets/sweeps/start-map.json`)\n\n"
-           "DGFNC from rest on circles of radius 10–50 mm and period 2–8 s; a run passes when the tool-error RMS over "
+           "DGFNC at psplab's defaults from rest on circles of radius 10–50 mm and period 2–8 s; a run passes when the tool-error RMS over "
            "[2, 8] s is at most 10 µm and no fault stopped it. The paper's jump start (`ramp_in` 0) against the default ramp-in.\n\n";
   auto panel = [](double ramp) {
     const std::string r = fixed(ramp, 1);
@@ -344,7 +345,7 @@ void Report::start_map() {
 
 void Report::robustness() {
   body_ += "### DGFNC under parameter variation (`assets/sweeps/robustness-*.json`)\n\n"
-           "The default circle (ramp-in 0.5 s) at the spec's constants, one condition changed at a time and not told to the "
+           "The default circle (ramp-in 0.5 s) at psplab's defaults, one condition changed at a time and not told to the "
            "controller. Steady RMS over [2, 8] s; the dashed line is the 10 µm bar.\n\n";
   struct Axis { std::string sweep, param, label; double scale; };
   const std::vector<Axis> axes = {{"robustness-payload", "payload_kg", "payload [kg]", 1},
@@ -430,7 +431,11 @@ void Report::interactions() {
   write_data(o_.out / "data" / "interactions.dat", columns, data);
   std::string xtics, plots;
   index = 0;
-  for (const auto& [kind, _] : by_kind) xtics += (xtics.empty() ? "" : ", ") + ("'" + kind + "' " + fixed(index++, 0));
+  for (const auto& [kind, _] : by_kind) {
+    std::string label = kind;
+    std::replace(label.begin(), label.end(), '_', ' ');  // gnuplot's enhanced text reads '_' as a subscript
+    xtics += (xtics.empty() ? "" : ", ") + ("'" + label + "' " + fixed(index++, 0));
+  }
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     plots += std::string(i ? ", " : "") + "'data/interactions.dat' u ($1 + " + fixed(0.25 * (static_cast<double>(i) - 1), 2) +
              "):" + std::to_string(i + 2) + " w boxes fs solid 0.7 title '" + controllers[i] + "'";
@@ -538,7 +543,7 @@ void Report::claims_and_header() {
   t.add({"the circle is tracked (Figs. 4, 5)",
          "steady RMS " + sig(pc_rms) + " µm from the paper's start, " + sig(dc_rms) + " µm from the default start (bar 10 µm)",
          pc["completed"].get<bool>() && pc_rms <= 1e3 * kBarMm
-             ? "supported on the nominal circle; from the paper's start " + std::to_string(map_counts_[0.0].first) + " of " +
+             ? "supported on the nominal circle; at the defaults from the paper's start " + std::to_string(map_counts_[0.0].first) + " of " +
                    std::to_string(map_counts_[0.0].second) + " circles of the start-up map pass (" +
                    std::to_string(map_counts_[0.5].first) + " of " + std::to_string(map_counts_[0.5].second) + " from the default start)"
              : "not supported"});
@@ -573,8 +578,8 @@ void Report::claims_and_header() {
          "interaction sequences that end tracking: paper preset (D1 below the hold torque) " + count("dgfnc (paper)") +
              ", defaults " + count("dgfnc") + ", PID " + count("pid"),
          paper_kept == paper_runs ? "supported"
-                                  : "not with the paper's D1: eq. 11 needs D1 > |δ1|, which a rule base at R_max "
-                                    "breaks (docs/dgfnc-interaction.md); supported with D1 above the load"});
+                                  : "not with the paper's D1: eq. 11 needs D1 above the error δ1 the rules leave, which a rule "
+                                    "base at R_max breaks (docs/dgfnc-interaction.md); supported with D1 above the load"});
 
   std::string head = "# psplab results\n\n"
                      "Made by `" + o_.command + "` with psplab " PSPLAB_VERSION " and MuJoCo " + mujoco_.mujoco_version +
@@ -589,11 +594,15 @@ void Report::claims_and_header() {
   head += t.str() + "\n";
   head += "## What differs from the paper\n\n"
           "- The robot's numbers are psplab's (spec §1–3): the paper does not publish its geometry, masses or drives.\n"
-          "- The gains k1 = 40 s⁻¹, k2 = 400 s⁻², D1 = 0.01 N·m, φ = 2 rad/s and η_ξ = 0.5 are not in the paper (spec §5); "
-          "its other constants are used as printed. The supervisor has a boundary layer (the pure sign chatters).\n"
+          "- The gains k1 = 40 s⁻¹, k2 = 400 s⁻², D1, φ = 2 rad/s and η_ξ = 0.5 are not in the paper (spec §5); its "
+          "other constants are used as printed. The supervisor has a boundary layer (the pure sign chatters). The "
+          "`paper` preset (the `paper-*` scenarios) has D1 = 0.01 N·m, below the hold torque; psplab's defaults have "
+          "D1 = 0.03 N·m and project the rule weights onto ±0.05 N·m, which keeps the robot under interaction "
+          "([docs/dgfnc-interaction.md](../dgfnc-interaction.md)).\n"
           "- psplab's default start leaves rest over `ramp_in` = 0.5 s; the paper's reference speed jumps at t = 0, which the "
-          "`paper-*` scenarios keep. From that jump the start is chaotic at the paper's constants (the map below; "
-          "[docs/dgfnc-startup.md](../dgfnc-startup.md)).\n"
+          "`paper-*` scenarios keep. From that jump the start is chaotic with the paper's controller "
+          "([docs/dgfnc-startup.md](../dgfnc-startup.md)); at psplab's defaults most circles of the map below pass "
+          "even from the jump.\n"
           "- The paper warm-starts with R = 6 trained rules; psplab's warm start takes the rules a cold run learned in its "
           "first 4 s (" + per_joint(pw["rules"]["final"]) + " per joint), integral reset.\n"
           "- The SOFNN with pruning is psplab's reading of the family the paper argues against (spec §5); the paper "
