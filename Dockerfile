@@ -5,11 +5,11 @@
 # Every RUN step is a script that CI runs too (scripts/test.sh; tests/docker/runtime_stage.test.js
 # stages the runtime files and runs them as a non-root user).
 
-# --- build: the README's build script (packages, CMake release preset, npm ci for web/) ---
+# --- build: the README's build script (packages, CMake release preset, npm ci for web/), the binary only ---
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY . .
-RUN bash scripts/build.sh && bash scripts/stage-runtime.sh /stage
+RUN bash scripts/build.sh --app-only && bash scripts/stage-runtime.sh /stage
 
 # --- runtime: the binary, web/ with its npm files, assets/ — nothing else ---
 FROM debian:bookworm

@@ -43,9 +43,6 @@ constexpr std::array<ControllerPreset, 2> kDgfncPresets{
 
 }  // namespace
 
-ParamError::ParamError(std::string field, const std::string& message)
-    : std::invalid_argument(message), field_(std::move(field)) {}
-
 ControlOutput JointController::update(const JointSignals& in) {
   events_.clear();
   ControlOutput out;
@@ -72,8 +69,7 @@ std::size_t JointController::index_of(std::string_view name) const {
   const auto found = std::find_if(specs_.begin(), specs_.end(),
                                   [name](const ParamSpec& spec) { return spec.name == name; });
   if (found == specs_.end()) {
-    throw ParamError(std::string(name), "unknown parameter '" + std::string(name) +
-                                            "' for controller '" + std::string(kind()) + "'");
+    throw ParamError(std::string(name), "unknown parameter for controller '" + std::string(kind()) + "'");
   }
   return static_cast<std::size_t>(found - specs_.begin());
 }
@@ -87,7 +83,7 @@ void JointController::set_param(std::string_view name, double value) {
   const ParamSpec& spec = specs_[index];
   const std::string what = spec.integer ? "an integer" : "a number";
   if (!std::isfinite(value) || !in_range(spec, value) || (spec.integer && std::trunc(value) != value)) {
-    throw ParamError(std::string(name), std::string(name) + ": must be " + what + " in " +
+    throw ParamError(std::string(name), "must be " + what + " in " +
                                             range_text(spec) + ", got " + number_text(value));
   }
   check_param(spec, value);
@@ -96,7 +92,7 @@ void JointController::set_param(std::string_view name, double value) {
 
 void JointController::load_rules(const RuleSet& set) {
   if (!set.rules.empty()) {
-    throw ParamError("rules", "rules: controller '" + std::string(kind()) + "' has no fuzzy rules, got " +
+    throw ParamError("rules", "controller '" + std::string(kind()) + "' has no fuzzy rules, got " +
                                   std::to_string(set.rules.size()));
   }
   load_integral(set.integral);
@@ -104,7 +100,7 @@ void JointController::load_rules(const RuleSet& set) {
 
 void JointController::load_integral(double integral) {
   if (!std::isfinite(integral)) {
-    throw ParamError("integral", "integral: must be finite, got " + number_text(integral));
+    throw ParamError("integral", "must be finite, got " + number_text(integral));
   }
   integral_ = initial_integral_ = integral;
 }
@@ -116,7 +112,7 @@ std::unique_ptr<JointController> make_controller(std::string_view kind) {
   if (kind == "sofnn") return std::make_unique<Sofnn>();
   std::string known;
   for (const std::string_view name : kKinds) known += (known.empty() ? "" : ", ") + std::string(name);
-  throw ParamError("kind", "kind: unknown controller '" + std::string(kind) + "' (known: " + known + ")");
+  throw ParamError("kind", "unknown controller '" + std::string(kind) + "' (known: " + known + ")");
 }
 
 std::span<const std::string_view> controller_kinds() { return kKinds; }
@@ -134,7 +130,7 @@ std::vector<std::pair<std::string, double>> preset_values(std::string_view kind,
   if (preset == presets.end()) {
     std::string known;
     for (const ControllerPreset& p : presets) known += (known.empty() ? "" : ", ") + std::string(p.name);
-    throw ParamError("preset", "preset: unknown preset '" + std::string(name) + "' for controller '" +
+    throw ParamError("preset", "unknown preset '" + std::string(name) + "' for controller '" +
                                    std::string(kind) + "' (known: " + known + ")");
   }
   std::vector<std::pair<std::string, double>> values;

@@ -1,5 +1,5 @@
 #pragma once
-// The per-joint controller interface (spec §5): one MISO controller per motor, in motor-angle
+// The per-joint controller interface (docs/model.md §5): one MISO controller per motor, in motor-angle
 // space. The closed-loop simulation owns three JointController objects (one per motor), feeds
 // each a JointSignals every control period and applies the returned torque (zero-order hold).
 //
@@ -18,6 +18,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "engine/field_error.hpp"
 
 namespace psplab {
 
@@ -84,16 +86,12 @@ struct ParamSpec {
   bool max_exclusive = false;   ///< the range is open at max: …, max)
 };
 
-/// A parameter or argument a controller refuses. what() names the field and the limit, e.g.
-/// "k1: must be in (0, 10000], got 0" or "unknown parameter 'x' for controller 'dgfnc'".
-class ParamError : public std::invalid_argument {
+/// A parameter or argument a controller refuses: field() is a parameter name, "kind", "preset",
+/// "integral", "rules" or "rules[k].<member>"; what() is "<field>: <reason>", e.g.
+/// "k1: must be a number in (0, 10000], got 0" or "x: unknown parameter for controller 'dgfnc'".
+class ParamError : public FieldError {
  public:
-  ParamError(std::string field, const std::string& message);
-  /// The offending field: a parameter name, "kind", "integral" or "rules[k].<member>".
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
+  using FieldError::FieldError;
 };
 
 /// Storage for every parameter of every controller kind. Each kind exposes, validates and uses

@@ -1,5 +1,5 @@
 #pragma once
-// Dynamic Growing Fuzzy-Neural Controller (spec §5, paper §III): the shared fuzzy-neural
+// Dynamic Growing Fuzzy-Neural Controller (docs/model.md §5, paper §III): the shared fuzzy-neural
 // controller of fuzzy_rules.hpp (surface, supervisor, rule base, adaptation; order of operations
 // documented there) with the paper's growth rule and no pruning.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Disturbances of spec §3 as data the simulation step consumes. Force-like disturbances have a
+// Disturbances of docs/model.md §3 as data the simulation step consumes. Force-like disturbances have a
 // time profile (impulse, step, sine); plant changes (payload, friction, fault, sensor noise) are
 // persistent conditions set at a defined step.
 #include <cstdint>

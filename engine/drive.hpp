@@ -1,5 +1,5 @@
 #pragma once
-// Drive model of one actuator: motor → ball screw → carriage (spec §2).
+// Drive model of one actuator: motor → ball screw → carriage (docs/model.md §2).
 #include "engine/robot_model.hpp"
 
 namespace psplab {

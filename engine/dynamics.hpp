@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-body dynamics of the 3-PSP robot in actuator space (spec §3, paper eq. 1):
+// Rigid-body dynamics of the 3-PSP robot in actuator space (docs/model.md §3, paper eq. 1):
 //   M(q)·q̈ + C(q, q̇)·q̇ + G(q) = F_act + F_ext + F_stop,   q = d [m].
 // Bodies: platform (m_p, I_p at P), payload point mass m_t at the tool tip, three carriages m_s,
 // three rotors J_m. Kane's form: M = Σ J_bᵀ M_b J_b + (m_s + J_m κ²)·I, C·q̇ = Σ J_bᵀ(M_b J̇_b q̇ + ω×Iω).
@@ -9,7 +9,7 @@
 namespace psplab {
 
 /// Everything outside the state that the dynamics consume at one instant. The simulation
-/// fills it from the controller output and the active disturbances (spec §3).
+/// fills it from the controller output and the active disturbances (docs/model.md §3).
 struct PlantInputs {
   Vec3 motor_torque = Vec3::Zero();       ///< commanded motor torque [N·m], already saturated.
   Vec3 fault_factor = Vec3::Ones();       ///< actuator health in [0, 1] scaling motor_torque.

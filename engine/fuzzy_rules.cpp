@@ -14,7 +14,7 @@ namespace {
 void require(bool ok, std::size_t index, std::string_view member, std::string_view condition) {
   if (ok) return;
   const std::string field = "rules[" + std::to_string(index) + "]." + std::string(member);
-  throw ParamError(field, field + ": must be " + std::string(condition));
+  throw ParamError(field, "must be " + std::string(condition));
 }
 
 // Projection onto the bounds of the robust adaptation (a bound of 0 is off).
@@ -37,7 +37,7 @@ bool all_finite(const std::array<double, 2>& values) {
 void FuzzyNeuralController::load_rules(const RuleSet& set) {
   const auto r_max = static_cast<std::size_t>(params().r_max);
   if (set.rules.size() > r_max) {
-    throw ParamError("rules", "rules: at most r_max = " + std::to_string(r_max) + " rules, got " +
+    throw ParamError("rules", "at most r_max = " + std::to_string(r_max) + " rules, got " +
                                   std::to_string(set.rules.size()));
   }
   for (std::size_t k = 0; k < set.rules.size(); ++k) {
@@ -62,7 +62,7 @@ void FuzzyNeuralController::check_param(const ParamSpec& spec, double value) con
   if (spec.name != kRMaxParam.spec.name) return;
   const std::size_t needed = std::max(rules_.size(), initial_rules_.size());
   if (value < static_cast<double>(needed)) {
-    throw ParamError(std::string(spec.name), std::string(spec.name) + ": must be >= " +
+    throw ParamError(std::string(spec.name), "must be >= " +
                                                  std::to_string(needed) +
                                                  ", the rules held (current or warm-start set)");
   }

@@ -1,5 +1,5 @@
 #pragma once
-// The Gaussian fuzzy-neural controller that DGFNC and SOFNN share (spec §5, paper eq. 2–3, 18–19):
+// The Gaussian fuzzy-neural controller that DGFNC and SOFNN share (docs/model.md §5, paper eq. 2–3, 18–19):
 // the same sliding surface, supervisor, rule base and adaptation laws; the kinds differ only in
 // structure learning (learn_structure()).
 //

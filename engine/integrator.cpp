@@ -49,6 +49,12 @@ const char* to_string(Fault f) {
   return "unknown";
 }
 
+std::string fault_text(Fault fault, Reach limit) {
+  std::string text = to_string(fault);
+  if (limit != Reach::ok) text += std::string(": ") + to_string(limit);
+  return text;
+}
+
 StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h,
                      Integrator method) {
   StepReport report;

@@ -1,8 +1,10 @@
 #pragma once
-// Fixed-step time integration of the robot's rigid-body state (spec §6).
+// Fixed-step time integration of the robot's rigid-body state (docs/model.md §6).
 #include <array>
+#include <string>
 
 #include "engine/dynamics.hpp"
+#include "engine/kinematics.hpp"
 
 namespace psplab {
 
@@ -28,6 +30,8 @@ enum class Fault {
   out_of_workspace,  ///< tilt or slide limit exceeded, or a stroke stop penetrated too deep
 };
 const char* to_string(Fault f);
+/// "state left the workspace: platform tilt limit exceeded", or the fault alone when `limit` is ok.
+std::string fault_text(Fault fault, Reach limit);
 
 /// What happened during one integration step.
 struct StepReport {

@@ -1,5 +1,5 @@
 #pragma once
-// Joint references from a tool-space trajectory (spec §4): Θ_ref by tool IK (Newton from the
+// Joint references from a tool-space trajectory (docs/model.md §4): Θ_ref by tool IK (Newton from the
 // previous solution), Θ̇_ref and Θ̈_ref from the Jacobian and J̇ḋ — never finite differences.
 #include <optional>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Position, velocity and acceleration kinematics of the 3-PSP robot (spec §1).
+// Position, velocity and acceleration kinematics of the 3-PSP robot (docs/model.md §1).
 // All quantities in the base frame {B} unless said otherwise; d are the actuator positions [m].
 #include <cmath>
 
@@ -26,7 +26,7 @@ struct PlatformPose {
   }
 };
 
-/// Closed-form forward kinematics d → pose (spec §1). Defined for any finite d.
+/// Closed-form forward kinematics d → pose (docs/model.md §1). Defined for any finite d.
 PlatformPose forward_kinematics(const RobotModel& model, const Vec3& d);
 
 /// Closed-form inverse kinematics of the platform: height z of P [m], tilt θ [rad] and

@@ -1,7 +1,7 @@
 #pragma once
 // The minimum-jerk blend s(x) = 10x³ − 15x⁴ + 6x⁵: the smoothest rest-to-rest transition from 0 to 1
 // (zero first and second derivative at both ends). Used for waypoint segment timing and for the
-// ramp-in time warp (spec §4).
+// ramp-in time warp (docs/model.md §4).
 
 namespace psplab {
 

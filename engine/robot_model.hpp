@@ -1,6 +1,6 @@
 #pragma once
 // The unchanging description of the 3-PSP robot: geometry, drives and rigid bodies
-// (spec §1–3). Built once from RobotParams, validated, then passed by const reference to
+// (docs/model.md §1–3). Built once from RobotParams, validated, then passed by const reference to
 // every kinematics and dynamics function, as MuJoCo passes mjModel.
 #include <array>
 #include <string>
@@ -10,9 +10,9 @@
 
 namespace psplab {
 
-/// Every configurable number of the robot, SI units, defaults from spec §1–3.
+/// Every configurable number of the robot, SI units, defaults from docs/model.md §1–3.
 struct RobotParams {
-  // --- geometry (spec §1) ---
+  // --- geometry (docs/model.md §1) ---
   double base_radius = 0.20;      ///< r_b [m]: circumradius of the base triangle of actuator axes.
   double leg_angle_offset = 0.0;  ///< α_1 [rad]: leg i sits at α_i = α_1 + (i−1)·120° about base z.
   double stroke_min = 0.05;       ///< lower end of actuator travel d_i [m].
@@ -23,7 +23,7 @@ struct RobotParams {
   double tool_offset = 0.15;      ///< t_tool [m]: tool tip at (0, 0, t_tool) in {T}.
   double tilt_max = 30.0 * kPi / 180.0;  ///< θ_max [rad]: tilt the spherical joints allow.
 
-  // --- drives (spec §2) ---
+  // --- drives (docs/model.md §2) ---
   double screw_lead = 0.01;        ///< ball-screw lead [m/rev].
   double rotor_inertia = 3e-5;     ///< J_m [kg·m²]: rotor + screw about the screw axis.
   double viscous_friction = 1e-4;  ///< b_m [N·m·s/rad] at the motor.
@@ -31,7 +31,7 @@ struct RobotParams {
   double coulomb_smoothing = 0.5;  ///< ω_c [rad/s]: tanh smoothing rate of Coulomb friction.
   double torque_max = 0.5;         ///< τ_max [N·m]: motor torque saturation.
 
-  // --- rigid bodies (spec §3) ---
+  // --- rigid bodies (docs/model.md §3) ---
   double platform_mass = 1.5;                ///< m_p [kg], centre of mass at P.
   Vec3 platform_inertia{0.02, 0.02, 0.04};   ///< principal inertia in {T} about P [kg·m²].
   double payload_mass = 0.5;                 ///< m_t [kg], point mass at the tool tip.

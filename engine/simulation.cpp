@@ -5,15 +5,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/overloaded.hpp"
+
 namespace psplab {
 namespace {
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;  // clang 14 (the fuzz build) has no aggregate CTAD
 
 void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw SimulationError(field, message);
@@ -57,17 +53,6 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Simulation
     c->set_param("torque_max", model_->params().torque_max);
   }
   place_at_trajectory_start();
-}
-
-Simulation::Simulation(const Simulation& other)
-    : model_(other.model_), config_(other.config_), requested_(other.requested_), trajectory_(other.trajectory_),
-      trajectory_origin_(other.trajectory_origin_), references_(other.references_), state_(other.state_),
-      pose_(other.pose_), nominal_(other.nominal_), conditions_(other.conditions_),
-      disturbances_(other.disturbances_), next_disturbance_id_(other.next_disturbance_id_), noise_(other.noise_),
-      timeline_(other.timeline_), change_log_(other.change_log_), events_(other.events_), command_(other.command_),
-      sample_(other.sample_), fault_(other.fault_), fault_limit_(other.fault_limit_), steps_(other.steps_),
-      last_compute_time_(other.last_compute_time_) {
-  for (int j = 0; j < 3; ++j) controllers_[j] = other.controllers_[j]->clone();
 }
 
 void Simulation::place_at_trajectory_start() {
@@ -252,9 +237,8 @@ void Simulation::schedule(double time, Change change) {
 }
 
 void Simulation::apply_due_changes() {
-  const double now = state_.time + 1e-9 * config_.control_period;
   std::size_t due = 0;
-  while (due < timeline_.size() && timeline_[due].first <= now) ++due;
+  while (due < timeline_.size() && is_due(timeline_[due].first, state_.time, config_.control_period)) ++due;
   for (std::size_t i = 0; i < due; ++i) {
     try {
       apply(timeline_[i].second);

@@ -1,5 +1,5 @@
 #pragma once
-// The closed loop (spec §5–6): robot state, trajectory, three joint controllers, disturbances
+// The closed loop (docs/model.md §5–6): robot state, trajectory, three joint controllers, disturbances
 // and time in one object. step() advances one control period in named stages:
 //   apply_due_changes → sense → reference → control (the one point where the controllers write
 //   the motor command) → integrate (RK4 substeps, command held: zero-order hold) → record.
@@ -13,6 +13,7 @@
 #include <variant>
 #include <vector>
 
+#include "engine/cloning_ptr.hpp"
 #include "engine/field_error.hpp"
 #include "engine/controller.hpp"
 #include "engine/disturbance.hpp"
@@ -27,7 +28,7 @@ enum class LoopTiming {
   measured,  ///< steady-clock time of the previous step's reference + control stages (live server)
 };
 
-/// Timing and numerics of a run (spec §6 defaults).
+/// Timing and numerics of a run (docs/model.md §6 defaults).
 struct SimulationConfig {
   double control_period = 1e-3;      ///< [s], controller rate 1 kHz.
   int substeps = 4;                  ///< RK4 substeps per control period.
@@ -42,6 +43,12 @@ struct SimulationConfig {
 /// Δ metres takes at least 1.875·Δ/kMaxJoinSpeed seconds (a minimum-jerk move of Δ in time T peaks
 /// at 1.875·Δ/T); the two paths' own speeds add to it, weighted by the blend.
 inline constexpr double kMaxJoinSpeed = 0.05;
+
+/// Whether a change scheduled at `time` [s] is due at a step starting at `now` [s]: at the first step
+/// whose time is ≥ `time`, within a billionth of the control period (step times are sums of periods,
+/// so 0.3 s is reached at step 300 although 300·0.001 is 0.30000000000000004). The one rule of every
+/// timeline: Simulation::schedule and the live session's scenario timeline.
+inline bool is_due(double time, double now, double control_period) { return time <= now + 1e-9 * control_period; }
 
 /// Thrown when a change or configuration cannot be applied; the simulation is unchanged.
 class SimulationError : public FieldError {
@@ -129,7 +136,7 @@ class Simulation {
              std::shared_ptr<const Trajectory> trajectory, const std::string& controller_kind = "dgfnc");
   /// An independent copy: same model (shared), state, controllers (cloned), disturbances, timeline
   /// and log; stepping both gives bit-identical samples.
-  Simulation(const Simulation& other);
+  Simulation(const Simulation& other) = default;
   Simulation& operator=(const Simulation&) = delete;
   Simulation(Simulation&&) = default;
   Simulation& operator=(Simulation&&) = default;
@@ -154,6 +161,8 @@ class Simulation {
   std::optional<Fault> fault() const { return fault_; }
   /// Which workspace limit stopped the run (Reach::ok unless fault() is out_of_workspace).
   Reach fault_limit() const { return fault_limit_; }
+  /// What stopped the run, e.g. "state left the workspace: platform tilt limit exceeded"; "" without a fault.
+  std::string fault_text() const { return fault_ ? psplab::fault_text(*fault_, fault_limit_) : std::string(); }
 
   const RobotModel& model() const { return *model_; }
   const SimulationConfig& config() const { return config_; }
@@ -191,7 +200,7 @@ class Simulation {
   std::shared_ptr<const Trajectory> requested_;
   std::shared_ptr<const Trajectory> trajectory_;
   double trajectory_origin_ = 0;  ///< simulated time at which the trajectory's t = 0 is
-  std::array<std::unique_ptr<JointController>, 3> controllers_;
+  std::array<CloningPtr<JointController>, 3> controllers_;  ///< copied by cloning
   ReferenceGenerator references_;
   RobotState state_;
   PlatformPose pose_;

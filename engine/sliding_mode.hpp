@@ -1,5 +1,5 @@
 #pragma once
-// Sliding-mode control alone (spec §5 baseline) and the sliding surface and supervisory term
+// Sliding-mode control alone (docs/model.md §5 baseline) and the sliding surface and supervisory term
 // that DGFNC and SOFNN share with it (paper eq. 5 and 8):
 //   s = ė + k1·e + k2·∫e dt,   u_H = D1·sat(s/φ) (boundary layer on) or D1·sgn(s) (off).
 // With D1 below the 0.017 N·m that holds the robot against gravity, SMC alone sags: the

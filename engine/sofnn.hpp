@@ -1,5 +1,5 @@
 #pragma once
-// Self-organising fuzzy-neural controller with pruning (spec §5 baseline, Hsu/Lin family): the
+// Self-organising fuzzy-neural controller with pruning (docs/model.md §5 baseline, Hsu/Lin family): the
 // shared fuzzy-neural controller of fuzzy_rules.hpp (same surface, supervisor, adaptation laws and
 // defaults as DGFNC; order of operations documented there) with a different structure learning,
 // the kind the paper argues against.

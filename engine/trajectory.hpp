@@ -1,9 +1,9 @@
 #pragma once
-// Tool-space trajectories (spec §4): the desired motion of the tool tip in the base frame {B}.
+// Tool-space trajectories (docs/model.md §4): the desired motion of the tool tip in the base frame {B}.
 // Every kind gives position, velocity and acceleration in closed form, so that the joint references
 // come from tool-space IK and the Jacobian, never from finite differences.
 //
-// Each kind has a params struct (defaults from spec §4) and a constructor that validates it and
+// Each kind has a params struct (defaults from docs/model.md §4) and a constructor that validates it and
 // throws TrajectoryError naming the field. Times t are measured from the trajectory's own start.
 #include <memory>
 #include <span>
@@ -49,14 +49,14 @@ class Trajectory {
 };
 
 /// Default time [s] over which a trajectory leaves rest, and over which a trajectory changed during a
-/// run is joined (spec §4): RampIn and Transition use it unless a scenario or request says otherwise.
+/// run is joined (docs/model.md §4): RampIn and Transition use it unless a scenario or request says otherwise.
 /// 0 is the paper's start, a velocity step at t = 0.
 inline constexpr double kDefaultRampIn = 0.5;
 
 /// Every kind name a Trajectory can report, in a fixed order.
 std::span<const std::string_view> trajectory_kinds();
 
-/// A trajectory of the named kind with its default parameters (spec §4).
+/// A trajectory of the named kind with its default parameters (docs/model.md §4).
 /// Throws TrajectoryError with field "kind" for an unknown name.
 std::unique_ptr<Trajectory> make_trajectory(std::string_view kind);
 
@@ -271,7 +271,7 @@ class RampIn final : public Trajectory {
 
 // ---------------------------------------------------------------------------------------------
 
-/// Joins a running trajectory onto a new one without a step (spec §4: a trajectory changed during a
+/// Joins a running trajectory onto a new one without a step (docs/model.md §4: a trajectory changed during a
 /// run). Over [0, T] the output is (1 − w)·from(from_time + t) + w·to(t) with the minimum-jerk weight
 /// w = s(t/T): w, ẇ and ẅ vanish at both ends, so position, velocity and acceleration are continuous
 /// with `from` at t = 0 and with `to` at t = T; after T the output is `to` itself.

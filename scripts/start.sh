@@ -5,7 +5,7 @@
 # `scripts/start.sh run assets/scenarios/push.json`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+bash scripts/build.sh --app-only
 if (($#)); then
   exec build/release/server/psplab "$@"
 fi

@@ -23,7 +23,7 @@ std::unique_ptr<JointController> probe_controller(const std::string& kind, const
   try {
     return make_controller(kind);
   } catch (const ParamError& e) {
-    throw InputError(path, e.what());
+    throw InputError(path, e.reason());
   }
 }
 
@@ -32,8 +32,7 @@ void check_param(JointController& probe, const std::string& name, double value, 
   try {
     probe.set_param(name, value);
   } catch (const ParamError& e) {
-    const std::string what = e.what(), prefix = e.field() + ": ";
-    throw InputError(path, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+    throw InputError(path, e.reason());
   }
 }
 
@@ -56,17 +55,10 @@ std::vector<std::pair<std::string, double>> read_preset(const json& v, const std
   try {
     return preset_values(kind, name);
   } catch (const ParamError& e) {
-    const std::string what = e.what(), prefix = e.field() + ": ";
-    throw InputError(path, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+    throw InputError(path, e.reason());
   }
 }
 
-/// An integer in [lo, hi].
-int read_int(const json& v, const std::string& path, int lo, int hi) {
-  const double x = read_number(v, path, lo, hi);
-  if (std::trunc(x) != x) throw InputError(path, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
-  return static_cast<int>(x);
-}
 
 std::unique_ptr<JointController> probe_for(const ActionContext& c) {
   return c.controller_kind.empty() ? nullptr : make_controller(c.controller_kind);
@@ -81,7 +73,7 @@ void parse_controller(const json& v, const std::string& f, const ActionContext& 
   }
   require_keys(v, f, {"kind", "preset", "params", "joint"});
   int joint = -1;
-  optional_field(v, "joint", f, [&](const json& x, const std::string& p) { joint = read_int(x, p, 0, 2); });
+  optional_field(v, "joint", f, [&](const json& x, const std::string& p) { joint = static_cast<int>(read_integer(x, p, 0, 2)); });
   std::unique_ptr<JointController> probe;
   if (const auto kind = v.find("kind"); kind != v.end()) {
     if (joint >= 0) throw InputError(join_path(f, "joint"), "a controller kind applies to all joints: leave out joint");
@@ -106,7 +98,7 @@ void parse_controller(const json& v, const std::string& f, const ActionContext& 
 void parse_controller_param(const json& v, const std::string& f, const ActionContext& context, Action& a) {
   require_keys(v, f, {"name", "value", "joint"});
   SetControllerParam c{read_string(required_field(v, "name", f), f + ".name"), read_number(required_field(v, "value", f), f + ".value"), -1};
-  optional_field(v, "joint", f, [&](const json& x, const std::string& p) { c.joint = read_int(x, p, -1, 2); });
+  optional_field(v, "joint", f, [&](const json& x, const std::string& p) { c.joint = static_cast<int>(read_integer(x, p, -1, 2)); });
   if (auto probe = probe_for(context)) check_param(*probe, c.name, c.value, f);
   a.changes.push_back(c);
 }

@@ -1,5 +1,6 @@
 #include "server/cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -52,20 +53,30 @@ constexpr const char* kUsage =
     "                                           load a running `psplab serve`: frames, latency, jitter, CPU\n"
     "common option: --robot FILE.json          robot parameter overrides (RobotParams names, SI units)\n";
 
+/// The lines of `usage` (a list of "  name …" entries with indented continuation lines) that describe
+/// `command`, as its own usage text; empty when the list has no such command.
+std::string command_usage(const std::string& usage, const std::string& command) {
+  std::string text;
+  bool in_entry = false;
+  std::size_t start = 0;
+  while (start < usage.size()) {
+    const std::size_t end = std::min(usage.find('\n', start), usage.size());
+    const std::string line = usage.substr(start, end - start);
+    start = end + 1;
+    const bool head = line.size() > 2 && line.compare(0, 2, "  ") == 0 && line[2] != ' ';
+    if (head) in_entry = line.compare(2, command.size() + 1, command + " ") == 0 || line.substr(2) == command;
+    else if (line.compare(0, 4, "    ") != 0) in_entry = false;
+    if (in_entry) text += line + "\n";
+  }
+  if (text.empty()) return text;
+  const bool robot_option = command == "fk" || command == "ik" || command == "dynamics";
+  return "usage: psplab\n" + text + (robot_option ? "common option: --robot FILE.json          robot parameter overrides\n" : "");
+}
+
 json matrix_json(const Mat3& m) {
   json rows = json::array();
   for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
   return rows;
-}
-
-json read_json_file(const std::string& path, const std::string& option) {
-  std::ifstream in(path);
-  if (!in) throw InputError(option, "cannot open '" + path + "'");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(option, "'" + path + "' is not valid JSON: " + e.what());
-  }
 }
 
 RobotModel robot_option(const CliOptions& opts) {
@@ -194,6 +205,14 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
   }
   const std::string& command = args[0];
   const auto rest = args.subspan(1);
+  const bool help = std::any_of(rest.begin(), rest.end(), [](const std::string& a) { return a == "--help" || a == "-h"; });
+  if (help) {
+    const std::string usage = command_usage(std::string(kUsage) + kServeUsage, command);
+    if (!usage.empty()) {
+      out << usage;
+      return 0;
+    }
+  }
   try {
     if (command == "fk") return cmd_fk(rest, out);
     if (command == "ik") return cmd_ik(rest, out, err);

@@ -110,10 +110,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   auto log_line = [&log](const std::string& line) { log(line); };
   live::LiveConfig config;
   if (const auto file = opts.get("scenario")) {
-    std::ifstream in(*file);
-    if (!in) throw InputError("--scenario", "cannot open '" + *file + "'");
-    config.scenario = json::parse(in, nullptr, false);
-    if (config.scenario.is_discarded()) throw InputError("--scenario", "'" + *file + "' is not valid JSON");
+    config.scenario = read_json_file(*file, "--scenario");
     config.base_dir = std::filesystem::path(*file).parent_path();
   } else {
     config.scenario = default_scenario();

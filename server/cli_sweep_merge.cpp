@@ -40,9 +40,8 @@ std::vector<ShardFile> find_shards(const std::vector<std::string>& dirs) {
       if (std::regex_match(entry.path().filename().string(), name)) files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
-      std::ifstream in(f);
-      json j = json::parse(in, nullptr, false);
-      if (j.is_discarded() || !j.is_object()) throw InputError(f.string(), "is not a shard description (JSON object)");
+      const json j = read_json_file(f, f.string());
+      if (!j.is_object()) throw InputError(f.string(), "is not a shard description (JSON object)");
       for (const char* key : {"fingerprint", "runs_total", "shard", "shards", "rows"})
         if (!j.contains(key)) throw InputError(f.string(), std::string("has no \"") + key + "\": not written by psplab sweep");
       shards.push_back({f, j});

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace psplab {
@@ -14,6 +15,16 @@ const nlohmann::json& required_field(const nlohmann::json& object, const std::st
   const auto it = object.find(key);
   if (it == object.end()) throw InputError(join_path(path, key), "is required");
   return *it;
+}
+
+nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& field) {
+  std::ifstream in(file);
+  if (!in) throw InputError(field, "cannot open '" + file.string() + "'");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(field, "'" + file.string() + "' is not valid JSON: " + e.what());
+  }
 }
 
 double read_number(const nlohmann::json& value, const std::string& path) {
@@ -31,6 +42,17 @@ double read_number(const nlohmann::json& value, const std::string& path, double 
     throw InputError(path, os.str());
   }
   return x;
+}
+
+std::int64_t read_integer(const nlohmann::json& value, const std::string& path, std::int64_t lo, std::int64_t hi) {
+  const auto whole = [&] {
+    return InputError(path, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                                value.dump());
+  };
+  if (!value.is_number()) throw whole();
+  const double x = value.get<double>();
+  if (!std::isfinite(x) || std::trunc(x) != x || x < static_cast<double>(lo) || x > static_cast<double>(hi)) throw whole();
+  return static_cast<std::int64_t>(x);
 }
 
 Vec3 read_vec3(const nlohmann::json& value, const std::string& path) {

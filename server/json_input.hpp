@@ -1,6 +1,8 @@
 #pragma once
 // Validation helpers for JSON read at the boundary (CLI arguments, scenario files, later the
 // REST API). Every failure throws InputError naming the field path, the value and the limit.
+#include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -18,10 +20,15 @@ class InputError : public FieldError {
 /// Joins a parent path and a key: "a" + "b" → "a.b".
 std::string join_path(const std::string& parent, const std::string& key);
 
+/// The JSON document in `file`; throws InputError naming `field` when it cannot be opened or parsed.
+nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& field);
+
 /// A finite number at `path`; throws InputError otherwise.
 double read_number(const nlohmann::json& value, const std::string& path);
 /// A finite number in [lo, hi].
 double read_number(const nlohmann::json& value, const std::string& path, double lo, double hi);
+/// A whole number in [lo, hi] (a JSON number without a fractional part: 3 and 3.0, not 3.5).
+std::int64_t read_integer(const nlohmann::json& value, const std::string& path, std::int64_t lo, std::int64_t hi);
 /// Three finite numbers ([x, y, z]).
 Vec3 read_vec3(const nlohmann::json& value, const std::string& path);
 /// A string at `path`.

@@ -115,11 +115,7 @@ std::string fault_cell(const json& summary) {
 // --- runs -----------------------------------------------------------------------------------
 
 json Report::scenario_json(const std::string& name) const {
-  const fs::path file = o_.assets / "scenarios" / (name + ".json");
-  std::ifstream in(file);
-  if (!in) throw InputError("--assets", "cannot open '" + file.string() + "'");
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw InputError("--assets", "'" + file.string() + "' is not valid JSON");
+  const json j = read_json_file(o_.assets / "scenarios" / (name + ".json"), "--assets");
   return o_.quick ? shorten_scenario(j, kQuickDuration) : j;
 }
 
@@ -174,10 +170,7 @@ void Report::table(const std::string& title, const MarkdownTable& t) {
 std::vector<json> Report::sweep(const std::string& name) {
   if (const auto it = sweeps_.find(name); it != sweeps_.end()) return it->second;
   const fs::path file = o_.assets / "sweeps" / (name + ".json");
-  std::ifstream in(file);
-  if (!in) throw InputError("--assets", "cannot open '" + file.string() + "'");
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw InputError("--assets", "'" + file.string() + "' is not valid JSON");
+  json j = read_json_file(file, "--assets");
   if (o_.quick) j = quicken_sweep(j, file.parent_path(), kQuickDuration);
   const Sweep s = parse_sweep(j, file.parent_path());
   log_ << "report: sweep " << name << " (" << s.run_count() << " runs)\n";
@@ -280,7 +273,7 @@ void Report::paper_figures() {
 
 void Report::comparison() {
   body_ += "## Controllers compared\n\n"
-           "DGFNC against the SOFNN with pruning, SMC alone and PID (spec §5 baselines; each with the controller block of its "
+           "DGFNC against the SOFNN with pruning, SMC alone and PID (docs/model.md §5 baselines; each with the controller block of its "
            "shipped `circle-*` scenario), on the shipped scenarios. Errors are the tool-tip error in the named window (steady: "
            "t ∈ [2, end] s; after: from the disturbance to the end); recovery is the time from the disturbance until the error "
            "stays below 20 µm; saturation is the longest time any motor spent at ±τ_max; rules are per joint at the end, and "
@@ -593,8 +586,8 @@ void Report::claims_and_header() {
                      "(`figures/*.gp`, data in `data/`).\n\n## The paper's claims against psplab's runs\n\n";
   head += t.str() + "\n";
   head += "## What differs from the paper\n\n"
-          "- The robot's numbers are psplab's (spec §1–3): the paper does not publish its geometry, masses or drives.\n"
-          "- The gains k1 = 40 s⁻¹, k2 = 400 s⁻², D1, φ = 2 rad/s and η_ξ = 0.5 are not in the paper (spec §5); its "
+          "- The robot's numbers are psplab's (docs/model.md §1–3): the paper does not publish its geometry, masses or drives.\n"
+          "- The gains k1 = 40 s⁻¹, k2 = 400 s⁻², D1, φ = 2 rad/s and η_ξ = 0.5 are not in the paper (docs/model.md §5); its "
           "other constants are used as printed. The supervisor has a boundary layer (the pure sign chatters). The "
           "`paper` preset (the `paper-*` scenarios) has D1 = 0.01 N·m, below the hold torque; psplab's defaults have "
           "D1 = 0.03 N·m and project the rule weights onto ±0.05 N·m, which keeps the robot under interaction "
@@ -605,7 +598,7 @@ void Report::claims_and_header() {
           "even from the jump.\n"
           "- The paper warm-starts with R = 6 trained rules; psplab's warm start takes the rules a cold run learned in its "
           "first 4 s (" + per_joint(pw["rules"]["final"]) + " per joint), integral reset.\n"
-          "- The SOFNN with pruning is psplab's reading of the family the paper argues against (spec §5); the paper "
+          "- The SOFNN with pruning is psplab's reading of the family the paper argues against (docs/model.md §5); the paper "
           "compares with none.\n"
           "- The paper reports figures only; the numbers here (RMS, maxima, recovery) are psplab's choice of measures.\n\n";
   body_ = head + body_;

@@ -48,8 +48,7 @@ json shorten_scenario(json s, double cap) {
 
 json quicken_sweep(json sweep, const std::filesystem::path& dir, double cap) {
   if (sweep.contains("base_file")) {
-    std::ifstream in(dir / sweep["base_file"].get<std::string>());
-    sweep["base"] = json::parse(in);
+    sweep["base"] = read_json_file(dir / sweep["base_file"].get<std::string>(), "base_file");
     sweep.erase("base_file");
   }
   sweep["base"] = shorten_scenario(sweep["base"], cap);

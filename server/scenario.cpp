@@ -20,8 +20,7 @@ SimulationConfig parse_simulation(const json& j, const std::string& path) {
   SimulationConfig c;
   optional_field(j, "control_period", path, [&](const json& v, const std::string& f) { c.control_period = read_number(v, f, 1e-4, 0.1); });
   optional_field(j, "substeps", path, [&](const json& v, const std::string& f) {
-    c.substeps = static_cast<int>(read_number(v, f, 1, 100));
-    if (c.substeps != v.get<double>()) throw InputError(f, "must be a whole number in [1, 100]");
+    c.substeps = static_cast<int>(read_integer(v, f, 1, 100));
   });
   optional_field(j, "integrator", path, [&](const json& v, const std::string& f) {
     c.integrator = read_enum<Integrator>(v, f, {{"rk4", Integrator::rk4}, {"semi_implicit_euler", Integrator::semi_implicit_euler}});
@@ -97,12 +96,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
       throw InputError("warm_start", "needs exactly one of learn_for (s) or rules_file (path)");
     optional_field(*ws, "learn_for", "warm_start", [&](const json& v, const std::string& f) { s.warm_start.learn_for = read_number(v, f, 1e-3, 3600); });
     optional_field(*ws, "rules_file", "warm_start", [&](const json& v, const std::string& f) {
-      const std::filesystem::path file = base_dir / read_string(v, f);
-      std::ifstream in(file);
-      if (!in) throw InputError(f, "cannot open '" + file.string() + "'");
-      const json rules = json::parse(in, nullptr, false);
-      if (rules.is_discarded()) throw InputError(f, "'" + file.string() + "' is not valid JSON");
-      s.warm_start.rules = parse_rule_sets(rules, f);
+      s.warm_start.rules = parse_rule_sets(read_json_file(base_dir / read_string(v, f), f), f);
     });
     optional_field(*ws, "reset_integral", "warm_start", [&](const json& v, const std::string& f) { s.warm_start.reset_integral = read_bool(v, f); });
     if (s.controller != "dgfnc" && s.controller != "sofnn")
@@ -125,9 +119,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   if (const auto out = j.find("output"); out != j.end()) {
     require_keys(*out, "output", {"decimation", "windows", "recovery_threshold"});
     optional_field(*out, "decimation", "output", [&](const json& v, const std::string& f) {
-      const double d = read_number(v, f, 1, 1e6);
-      if (d != static_cast<int>(d)) throw InputError(f, "must be a whole number in [1, 1000000]");
-      s.decimation = static_cast<int>(d);
+      s.decimation = static_cast<int>(read_integer(v, f, 1, 1'000'000));
     });
     optional_field(*out, "recovery_threshold", "output", [&](const json& v, const std::string& f) { s.recovery_threshold = read_number(v, f, 0, 1); });
     optional_field(*out, "windows", "output", [&](const json& v, const std::string& f) {
@@ -148,14 +140,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const std::optional<std::string>& preset) {
-  std::ifstream in(file);
-  if (!in) throw InputError("scenario", "cannot open '" + file.string() + "'");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError("scenario", "'" + file.string() + "' is not valid JSON: " + e.what());
-  }
+  json j = read_json_file(file, "scenario");
   if (preset && j.is_object() && j.contains("controller") && j["controller"].is_object()) j["controller"]["preset"] = *preset;
   return parse_scenario(j, file.parent_path());
 }

@@ -31,7 +31,7 @@ struct TimedChange {
 struct WarmStart {
   double learn_for = 0;                        ///< > 0: learn the rules in a cold run of this length [s]
   std::optional<std::array<RuleSet, 3>> rules; ///< or: rules read from a file
-  bool reset_integral = true;                  ///< start with ∫e = 0 (the issue's warm start)
+  bool reset_integral = true;                  ///< start with ∫e = 0 (the paper §V warm start)
 };
 
 /// A parsed, validated scenario.

@@ -40,12 +40,6 @@ Simulation cold_start_learning(const Scenario& s) {
   return sim;
 }
 
-/// "state left the workspace: arm slide out of range", or the fault alone.
-std::string fault_text(const Simulation& sim) {
-  std::string text = to_string(*sim.fault());
-  if (sim.fault_limit() != Reach::ok) text += std::string(": ") + to_string(sim.fault_limit());
-  return text;
-}
 
 }  // namespace
 
@@ -166,7 +160,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       {"duration", s.duration},
       {"steps", done},
       {"completed", done == total_steps},
-      {"fault", sim.fault() ? json(fault_text(sim)) : json(nullptr)},
+      {"fault", sim.fault() ? json(sim.fault_text()) : json(nullptr)},
       {"windows", window_json},
       {"tool_error_max_mm", kMm * max_tool},
       {"torque", {{"max_abs", to_json(max_torque)}, {"limit", s.robot->params().torque_max}, {"saturation_time_s", to_json(saturation_time)}}},

@@ -80,13 +80,6 @@ nlohmann::json::json_pointer read_pointer(const json& v, const std::string& path
   }
 }
 
-/// A whole number in [lo, hi].
-long read_count(const json& v, const std::string& path, long lo, long hi) {
-  const double x = read_number(v, path);
-  if (x != std::floor(x) || x < static_cast<double>(lo) || x > static_cast<double>(hi))
-    throw InputError(path, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
-  return static_cast<long>(x);
-}
 
 double read_scale(const json& v, const std::string& path) {
   const double s = read_number(v, path);
@@ -102,7 +95,7 @@ SweepRange parse_range(const json& j, const std::string& path, SweepMode mode) {
   optional_field(j, "log", path, [&](const json& v, const std::string& f) { r.log = read_bool(v, f); });
   if (r.log && !(r.from > 0 && r.to > 0)) throw InputError(path, "a log range needs from > 0 and to > 0");
   if (mode == SweepMode::grid) {
-    r.steps = static_cast<int>(read_count(required_field(j, "steps", path), path + ".steps", 1, static_cast<long>(kMaxSweepValues)));
+    r.steps = static_cast<int>(read_integer(required_field(j, "steps", path), path + ".steps", 1, static_cast<long>(kMaxSweepValues)));
   } else if (j.contains("steps")) {
     throw InputError(path + ".steps", "only a grid sweep takes steps (random mode draws from [from, to])");
   }
@@ -179,15 +172,6 @@ void check_values(const Sweep& s, const SweepParameter& p, const std::string& pa
   }
 }
 
-json load_json(const std::filesystem::path& file, const std::string& field) {
-  std::ifstream in(file);
-  if (!in) throw InputError(field, "cannot open '" + file.string() + "'");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError(field, "'" + file.string() + "' is not valid JSON: " + e.what());
-  }
-}
 
 }  // namespace
 
@@ -272,7 +256,7 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
   optional_field(j, "base", "", [&](const json& v, const std::string&) { s.base = v; });
   optional_field(j, "base_file", "", [&](const json& v, const std::string& f) {
     const std::filesystem::path file = dir / read_string(v, f);
-    s.base = load_json(file, f);
+    s.base = read_json_file(file, f);
     s.base_dir = file.parent_path();
   });
   try {
@@ -284,7 +268,7 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
     s.mode = read_enum<SweepMode>(v, f, {{"grid", SweepMode::grid}, {"random", SweepMode::random}});
   });
   if (s.mode == SweepMode::random) {
-    s.samples = read_count(required_field(j, "samples", ""), "samples", 1, kMaxSweepRuns);
+    s.samples = static_cast<long>(read_integer(required_field(j, "samples", ""), "samples", 1, kMaxSweepRuns));
     optional_field(j, "seed", "", [&](const json& v, const std::string& f) {
       if (!v.is_number_integer() || v.get<std::int64_t>() < 0) throw InputError(f, "must be a non-negative integer, got " + v.dump());
       s.seed = v.get<std::uint64_t>();
@@ -331,6 +315,6 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
   return s;
 }
 
-Sweep load_sweep(const std::filesystem::path& file) { return parse_sweep(load_json(file, "SWEEP.json"), file.parent_path()); }
+Sweep load_sweep(const std::filesystem::path& file) { return parse_sweep(read_json_file(file, "SWEEP.json"), file.parent_path()); }
 
 }  // namespace psplab

@@ -15,16 +15,9 @@ constexpr std::array<std::string_view, 18> kOps = {
     "pause", "resume", "reset", "step", "speed", "add_ghost", "remove_ghost", "get_controller", "get_rules",
     "export_snapshot", "export_scenario"};
 
-/// A whole number in [lo, hi].
-std::int64_t read_integer(const json& v, const std::string& path, double lo, double hi) {
-  const double x = read_number(v, path, lo, hi);
-  if (std::trunc(x) != x) throw InputError(path, "must be a whole number, got " + v.dump());
-  return static_cast<std::int64_t>(x);
-}
-
 RobotId read_robot(const json& body, const std::string& path) {
   RobotId robot = kMainRobot;
-  optional_field(body, "robot", path, [&](const json& v, const std::string& f) { robot = static_cast<RobotId>(read_integer(v, f, 0, 1e9)); });
+  optional_field(body, "robot", path, [&](const json& v, const std::string& f) { robot = static_cast<RobotId>(read_integer(v, f, 0, 1'000'000'000)); });
   return robot;
 }
 
@@ -117,7 +110,7 @@ Command parse_command(std::string_view op, const json& body, const ActionContext
     require_keys(body, path, {"steps"});
     StepN s;
     optional_field(body, "steps", path, [&](const json& v, const std::string& f) {
-      s.steps = read_integer(v, f, 1, static_cast<double>(kMaxStepsPerCommand));
+      s.steps = read_integer(v, f, 1, kMaxStepsPerCommand);
     });
     return s;
   }
@@ -129,7 +122,7 @@ Command parse_command(std::string_view op, const json& body, const ActionContext
   }
   if (op == "remove_ghost") {
     require_keys(body, path, {"robot"});
-    return RemoveGhost{static_cast<RobotId>(read_integer(required_field(body, "robot", path), join_path(path, "robot"), 1, 1e9))};
+    return RemoveGhost{static_cast<RobotId>(read_integer(required_field(body, "robot", path), join_path(path, "robot"), 1, 1'000'000'000))};
   }
   if (op == "get_controller") return robot_op<GetController>(body, path);
   if (op == "get_rules") return robot_op<GetRules>(body, path);

@@ -181,8 +181,7 @@ struct LiveSession::Impl {
                         std::to_string(item.joint) + " of robot " + std::to_string(item.robot) + ": R = " + std::to_string(item.rules);
         break;
       case EventKind::fault: {
-        const std::string text =
-            to_string(item.fault) + (item.limit == Reach::ok ? "" : std::string(": ") + to_string(item.limit));
+        const std::string text = fault_text(item.fault, item.limit);
         e.data = {{"robot", item.robot}, {"fault", to_string(item.fault)},
                   {"limit", item.limit == Reach::ok ? json(nullptr) : json(to_string(item.limit))}, {"text", text}};
         e.description = "robot " + std::to_string(item.robot) + " stopped: " + text;

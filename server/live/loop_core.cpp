@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "engine/overloaded.hpp"
 #include "server/live/live_json.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/live/session_export.hpp"
@@ -16,10 +17,6 @@ using nlohmann::json;
 
 constexpr std::size_t kOverflowCapacity = 4096;
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
 
 bool is_controller_change(const Change& c) {
   return std::holds_alternative<SetController>(c) || std::holds_alternative<SetControllerParam>(c) ||
@@ -27,12 +24,6 @@ bool is_controller_change(const Change& c) {
          std::holds_alternative<LoadRules>(c);
 }
 
-std::string fault_text(const Simulation& sim) {
-  if (!sim.fault()) return "";
-  std::string text = to_string(*sim.fault());
-  if (sim.fault_limit() != Reach::ok) text += std::string(": ") + to_string(sim.fault_limit());
-  return text;
-}
 
 ControllerView controller_view(const Simulation& sim) {
   ControllerView v;
@@ -52,7 +43,6 @@ std::string action_field(const std::string& key, const std::string& field) {
 /// Refusal of a change the engine or a controller turned down, naming "<action>.<field>".
 Reply refused_change(const Action& action, const std::invalid_argument& e) {
   if (const auto* f = dynamic_cast<const FieldError*>(&e)) return refusal(ErrorCode::invalid, action_field(action.key, f->field()), f->reason());
-  if (const auto* p = dynamic_cast<const ParamError*>(&e)) return refusal(ErrorCode::invalid, action_field(action.key, p->field()), e.what());
   return refusal(ErrorCode::invalid, action.key, e.what());
 }
 
@@ -171,7 +161,7 @@ std::shared_ptr<const SessionView> LoopCore::make_view() {
   v->trajectory = trajectory_json_;
   for (const auto& r : robots_)
     if (r->sim)
-      v->robots.push_back({r->id, controller_view(*r->sim), fault_text(*r->sim), r->sim->steps(), r->sim->time()});
+      v->robots.push_back({r->id, controller_view(*r->sim), r->sim->fault_text(), r->sim->steps(), r->sim->time()});
   v->disturbances = disturbances_;
   v->conditions = main().conditions();
   v->scenario = info_;
@@ -489,7 +479,7 @@ Reply LoopCore::reset(const Reset& reset, PendingCommand& p) {
   if (reset.automatic && !faulted()) return refusal(ErrorCode::conflict, "", "no fault to reset: the main robot runs");
   Reply r;
   r.body = {{"auto", reset.automatic}};
-  if (reset.automatic) r.body["fault"] = fault_text(main());
+  if (reset.automatic) r.body["fault"] = main().fault_text();
   reset_all();
   p.baseline = baseline();
   p.view = make_view();
@@ -521,8 +511,9 @@ Reply LoopCore::add_ghost(const AddGhost& g) {
 }
 
 void LoopCore::apply_due_timeline() {
-  const double now = main().time() + 1e-9 * main().config().control_period;  // as Simulation::schedule
-  while (timeline_next_ < timeline_.size() && timeline_times_[timeline_next_] <= now) apply(std::move(timeline_[timeline_next_++]));
+  const Simulation& m = main();
+  while (timeline_next_ < timeline_.size() && is_due(timeline_times_[timeline_next_], m.time(), m.config().control_period))
+    apply(std::move(timeline_[timeline_next_++]));
 }
 
 // --- LoopParts -------------------------------------------------------------------------------

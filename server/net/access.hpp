@@ -1,5 +1,5 @@
 #pragma once
-// Who may change the simulation (issue 7 §8). Reads are open to everyone. Writes (REST methods
+// Who may change the simulation (docs/protocol.md, "Access"). Reads are open to everyone. Writes (REST methods
 // other than GET/HEAD, socket commands that change something) need the bearer token whenever one
 // is set; a token is set when given with --token, or generated when the server listens on a
 // non-loopback address without --token. On loopback without a token writes are open, and

@@ -4,16 +4,21 @@
 
 namespace psplab::net {
 
-std::string error_body(const std::string& code, const std::string& message, const std::string& field) {
+nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& field) {
   nlohmann::json error = {{"code", code}, {"message", message}, {"field", nullptr}};
   if (!field.empty()) error["field"] = field;
-  return nlohmann::json{{"error", error}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return nlohmann::json{{"error", error}};
+}
+
+std::string error_body(const std::string& code, const std::string& message, const std::string& field) {
+  return error_json(code, message, field).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 HttpResponse error_response(int status, const std::string& code, const std::string& message, const std::string& field) {
   HttpResponse r;
   r.status = status;
   r.body = error_body(code, message, field);
+  r.error_message = message;
   return r;
 }
 

@@ -3,6 +3,7 @@
 //   {"error": {"code": "…", "message": "…", "field": "…"}}   (field is null when no field is at fault)
 // with the HTTP status that goes with it.
 #include <stdexcept>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "server/net/http_message.hpp"
@@ -26,7 +27,9 @@ class ApiError : public std::runtime_error {
   std::string field_;
 };
 
-/// The error body {"error": {"code", "message", "field"}} as JSON text.
+/// The error body {"error": {"code", "message", "field"}}.
+nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& field);
+/// error_json() as the text of a response body.
 std::string error_body(const std::string& code, const std::string& message, const std::string& field);
 /// A complete error response.
 HttpResponse error_response(int status, const std::string& code, const std::string& message,

@@ -18,9 +18,14 @@ DemoLibrary::DemoLibrary(const fs::path& dir, const Check& check, const Skip& sk
     if (entry.path().extension() == ".json" && entry.is_regular_file(ec)) files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   for (const fs::path& file : files) {
-    std::ifstream in(file);
-    const json j = json::parse(in, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) {
+    json j;
+    try {
+      j = read_json_file(file, file.string());
+    } catch (const InputError& e) {
+      skip(file, e.reason());
+      continue;
+    }
+    if (!j.is_object()) {
       skip(file, "not a JSON object");
       continue;
     }

@@ -29,6 +29,7 @@ struct HttpResponse {
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;  ///< extra headers (Allow, ETag, …)
   bool head_only = false;  ///< answer a HEAD: send the headers and Content-Length of body, not body
+  std::string error_message;  ///< an error response's message (what the server logs), "" otherwise
 };
 
 /// Decodes %XX escapes (and, when `plus_is_space`, '+' as in query strings). Returns false on a

@@ -1,5 +1,5 @@
 #pragma once
-// What one WebSocket client still has to be sent (issue 7 §7): state frames are latest-value
+// What one WebSocket client still has to be sent (docs/protocol.md, "WebSocket"): state frames are latest-value
 // (a bounded number wait; a newer frame pushes the oldest waiting one out), events and replies
 // are never dropped but their backlog is bounded too: a client that lets it overflow is too slow
 // to follow and gets closed. Not thread-safe: each session touches it only on its strand.

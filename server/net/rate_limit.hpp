@@ -1,5 +1,5 @@
 #pragma once
-// Commands per second per client (issue 7 §8): one token bucket per client key (the remote
+// Commands per second per client (docs/protocol.md, "Limits"): one token bucket per client key (the remote
 // address for REST, the socket for WebSocket commands). Thread-safe; the map is bounded.
 #include <chrono>
 #include <mutex>

@@ -16,7 +16,7 @@
 
 namespace psplab::net {
 
-/// Connection limits (issue 7 §8) and socket timeouts.
+/// Connection limits (docs/protocol.md, "Limits") and socket timeouts.
 struct ServerLimits {
   std::size_t max_body = 1u << 20;         ///< [bytes] request body; larger → 413
   std::size_t max_clients = 256;           ///< open connections (HTTP + WebSocket); more → 503 and close

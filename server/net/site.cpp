@@ -8,13 +8,11 @@ namespace psplab::net {
 
 void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
   auto logged = [this, done = std::move(done), what = request.method + " " + request.path, client = request.client](HttpResponse r) {
-    if (r.status >= 400) {
-      const auto body = nlohmann::json::parse(r.body, nullptr, false);
-      const std::string message = body.is_object() && body.contains("error") ? body["error"].value("message", "") : "";
-      log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + message);
-    }
+    if (r.status >= 400) log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + r.error_message);
     done(std::move(r));
   };
+  // The probes' and Prometheus' default paths answer at the root too, as their /api/v1 twins.
+  if (request.path == "/healthz" || request.path == "/metrics") request.path = std::string(kApiPrefix) + request.path;
   const std::string_view path = request.path;
   if (path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/")) return api_.handle(request, std::move(logged));
   if (path == "/ws") return logged(error_response(426, "upgrade_required", "/ws is a WebSocket endpoint", "path"));

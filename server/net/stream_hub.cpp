@@ -76,8 +76,7 @@ StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, Htt
   static_hello_ = json{{"schema", params_schema_json()},
                        {"robot", live::robot_description_json(session.robot())},
                        {"sample_fields", fields},
-                       {"limits", {{"max_rate", kMaxRate}, {"max_decimation", kMaxDecimation}, {"max_rows_per_frame", kMaxRowsPerFrame}}}}
-                      .dump();
+                       {"limits", {{"max_rate", kMaxRate}, {"max_decimation", kMaxDecimation}, {"max_rows_per_frame", kMaxRowsPerFrame}}}};
 }
 
 std::optional<HttpResponse> StreamHub::check_upgrade(const HttpRequest& request) {
@@ -126,7 +125,7 @@ std::uint64_t StreamHub::join(std::shared_ptr<StreamSink> sink, const HttpReques
 }
 
 std::string StreamHub::hello(const Client& c, std::uint64_t id, std::uint64_t since, const live::EventBatch& replay) const {
-  json h = json::parse(static_hello_);
+  json h = static_hello_;
   h["type"] = "hello";
   h["version"] = kProtocolVersion;
   h["session"] = session_.id();
@@ -240,7 +239,7 @@ void StreamHub::reply(std::uint64_t id, const json& message) {
 
 void StreamHub::refuse(std::uint64_t id, const json& request_id, int status, const std::string& code, const std::string& message,
                        const std::string& field) {
-  json m = json::parse(error_body(code, message, field));
+  json m = error_json(code, message, field);
   m["type"] = "error";
   m["id"] = request_id;
   m["status"] = status;

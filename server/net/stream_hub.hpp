@@ -87,7 +87,7 @@ class StreamHub final : public StreamService {
   HttpHandler& commands_;
   NetMetrics& metrics_;
   std::function<void(const std::string&)> log_;
-  std::string static_hello_;  ///< the hello members that never change (schema, robot, fields), as JSON text
+  nlohmann::json static_hello_;  ///< the hello members that never change (schema, robot, fields)
 
   std::mutex mutex_;
   std::unordered_map<std::uint64_t, Client> clients_;

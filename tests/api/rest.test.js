@@ -51,6 +51,15 @@ test("GET /config, /schema, /healthz, /sim", async () => {
   assert.ok(schema.json.trajectories.includes("helix"));
   const health = await api(server, "GET", "/api/v1/healthz");
   assert.equal(health.json.status, "ok");
+  // where Kubernetes probes and Prometheus look by default
+  const rootHealth = await api(server, "GET", "/healthz");
+  assert.equal(rootHealth.status, 200);
+  assert.equal(rootHealth.json.status, "ok");
+  assert.equal(rootHealth.json.session, health.json.session);
+  const rootMetrics = await api(server, "GET", "/metrics");
+  assert.equal(rootMetrics.status, 200);
+  assert.match(rootMetrics.text, /^# HELP psplab_/m);
+  assert.equal((await api(server, "POST", "/healthz")).status, 405);
   const sim = await api(server, "GET", "/api/v1/sim");
   assert.equal(sim.json.speed, 1);
 });

@@ -21,8 +21,17 @@ function dockerCommand() {
   return [...read("ENTRYPOINT"), ...read("CMD")];
 }
 
+/** The Dockerfile's build stage RUN line. */
+function buildCommand() {
+  return readFileSync(join(repo, "Dockerfile"), "utf8").match(/^FROM debian:bookworm AS build$[\s\S]*?^RUN (.*)$/m)[1];
+}
+
 before(async () => {
   chmodSync(stage, 0o755);
+  // The image's build stage, as the image runs it: the binary only (after test.sh's full build this
+  // only checks that it is current), then the staging.
+  assert.equal(buildCommand(), "bash scripts/build.sh --app-only && bash scripts/stage-runtime.sh /stage");
+  execFileSync("bash", [join(repo, "scripts/build.sh"), "--app-only"], { stdio: "inherit" });
   execFileSync("bash", [join(repo, "scripts/stage-runtime.sh"), stage], { stdio: "inherit" });
   const [entry, ...args] = dockerCommand();
   assert.equal(entry, "/opt/psplab/bin/psplab");

@@ -124,13 +124,14 @@ TEST_P(ControllerKind, IntegerParamsRejectFractions) {
 }
 
 TEST_P(ControllerKind, UnknownParamIsRefusedByName) {
-  const std::string expected = "unknown parameter 'gain' for controller '" + std::string(GetParam()) + "'";
+  const std::string expected = "gain: unknown parameter for controller '" + std::string(GetParam()) + "'";
   try {
     controller_->param("gain");
     FAIL() << "param() of an unknown name returned";
   } catch (const ParamError& error) {
     EXPECT_EQ(error.field(), "gain");
     EXPECT_EQ(error.what(), expected);
+    EXPECT_EQ("gain: " + error.reason(), expected) << "a FieldError: field and reason";
   }
   EXPECT_EQ(set_param_error(*controller_, "gain", 1).what(), expected);
 }

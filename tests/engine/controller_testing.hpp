@@ -1,6 +1,6 @@
 #pragma once
 // Shared by the controller test files: a one-motor plant J·θ̈ = τ − τ_g with the reflected inertia
-// and gravity load of one 3-PSP motor at home (spec §3: M ≈ 12.8 kg in actuator metres, 0.017 N·m),
+// and gravity load of one 3-PSP motor at home (docs/model.md §3: M ≈ 12.8 kg in actuator metres, 0.017 N·m),
 // a closed-loop point hold on it, a varied open-loop input sequence and a bitwise output comparison.
 #include <gtest/gtest.h>
 

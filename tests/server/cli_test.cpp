@@ -24,6 +24,23 @@ CliRun cli(std::initializer_list<std::string> args) {
   return {code, out.str(), err.str()};
 }
 
+TEST(Cli, EverySubcommandAnswersHelpWithItsOwnUsage) {
+  for (const std::string command : {"fk", "ik", "dynamics", "run", "sweep", "sweep-merge", "report", "params", "bench-ws", "serve"}) {
+    for (const std::string flag : {"--help", "-h"}) {
+      const CliRun r = cli({command, flag});
+      EXPECT_EQ(r.code, 0) << command << " " << flag << ": " << r.err;
+      EXPECT_EQ(r.out.rfind("usage: psplab\n  " + command + " ", 0) == 0 || r.out == "usage: psplab\n  " + command + "\n", true)
+          << command << ": " << r.out;
+      EXPECT_EQ(r.out.find("\n  fk ") != std::string::npos, command == "fk") << command << " prints only its own entry";
+    }
+  }
+  EXPECT_NE(cli({"serve", "--help"}).out.find("--auto-reset"), std::string::npos);
+  EXPECT_NE(cli({"sweep", "--help"}).out.find("--scenario K"), std::string::npos) << "both sweep entries";
+  EXPECT_NE(cli({"fk", "--help"}).out.find("--robot"), std::string::npos);
+  EXPECT_EQ(cli({"run", "a.json", "--out", "x", "--help"}).code, 0) << "help wins wherever it stands";
+  EXPECT_EQ(cli({"frobnicate", "--help"}).code, 2);
+}
+
 TEST(Cli, ForwardKinematicsPrintsThePose) {
   const CliRun r = cli({"fk", "--d", "0.25,0.25,0.25"});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -1,4 +1,4 @@
-// The shipped scenarios against the bars (the same numbers `psplab run` reports).
+// The shipped scenarios against their bars (the same numbers `psplab run` reports).
 #include "server/scenario_run.hpp"
 
 #include "server/rules_json.hpp"

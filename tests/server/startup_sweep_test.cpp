@@ -1,4 +1,4 @@
-// Start-up robustness at the defaults (issue: every trajectory leaves rest smoothly): the 105 circles
+// Start-up robustness at the defaults (docs/dgfnc-startup.md: every trajectory leaves rest smoothly): the 105 circles
 // of scripts/circle-sweep.sh and a wider set of circles, helices, figure eights and waypoints, each
 // run headless from rest and passing when the tool-error RMS from 2 s to the end is ≤ 0.010 mm with
 // no fault. The paper's jump start (ramp_in 0) is swept too: with the paper preset it is chaotic

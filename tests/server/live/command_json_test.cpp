@@ -90,7 +90,7 @@ TEST(CommandJson, EveryErrorNamesTheFieldAndTheLimit) {
   EXPECT_EQ(refusal_of(R"({"op": "explode"})").first, "op");
   EXPECT_NE(refusal_of(R"({"op": "explode"})").second.find("one of: apply"), std::string::npos);
   EXPECT_EQ(refusal_of(R"({"op": "pause", "x": 1})").first, "x");
-  EXPECT_EQ(refusal_of(R"({"op": "step", "steps": 0})"), (P{"steps", "must be in [1, 100000], got 0"}));
+  EXPECT_EQ(refusal_of(R"({"op": "step", "steps": 0})"), (P{"steps", "must be a whole number in [1, 100000], got 0"}));
   EXPECT_EQ(refusal_of(R"({"op": "step", "steps": 1.5})").first, "steps");
   EXPECT_EQ(refusal_of(R"({"op": "step", "steps": 200000})").first, "steps");
   EXPECT_EQ(refusal_of(R"({"op": "speed", "speed": 11})"), (P{"speed", "must be in [0.1, 10], got 11"}));

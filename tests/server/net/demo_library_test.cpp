@@ -67,7 +67,7 @@ TEST(DemoLibrary, LeavesOutWhatCannotRunAndSaysWhy) {
   ASSERT_EQ(demos.demos().size(), 1u);
   EXPECT_EQ(demos.demos()[0].name, "good");
   ASSERT_EQ(skipped.size(), 3u);
-  EXPECT_EQ(skipped["broken.json"], "not a JSON object");
+  EXPECT_NE(skipped["broken.json"].find("is not valid JSON"), std::string::npos) << skipped["broken.json"];
   EXPECT_EQ(skipped["refused.json"], "robot.payload_mass: not this session's robot");
   EXPECT_NE(skipped["untitled.json"].find("title"), std::string::npos);
   fs::remove_all(dir);

@@ -1,4 +1,4 @@
-// Closed-form forward kinematics of the 3-PSP robot (spec §1, engine/kinematics.cpp): from the
+// Closed-form forward kinematics of the 3-PSP robot (docs/model.md §1, engine/kinematics.cpp): from the
 // three actuator positions d to the platform pose. State frames carry motor angles Θ; the drive
 // gives d = Θ·lead/2π. Everything comes from the hello's robot description.
 

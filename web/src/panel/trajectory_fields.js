@@ -1,5 +1,5 @@
 // The editable parameters of each trajectory kind, with units, defaults and meanings from
-// engine/trajectory.hpp (spec §4). GET /api/v1/schema lists the kinds but not their parameters,
+// engine/trajectory.hpp (docs/model.md §4). GET /api/v1/schema lists the kinds but not their parameters,
 // so they are described here; the server still validates every value and names what it refuses.
 // "vec3" fields are [x, y, z] in metres of the base frame {B}; the waypoints' list is edited as JSON.
 
