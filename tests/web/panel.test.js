@@ -179,7 +179,8 @@ test("a change by another client shows in the panel's log; the page's own change
 test("a preset chosen in the panel sets every gain: the paper's controller, then the defaults again", async () => {
   const schema = (await api(server, "GET", "/api/v1/schema")).json;
   const presets = schema.presets.dgfnc.map((p) => p.name);
-  assert.deepEqual(await page.$$eval('[name="controller_preset"] option', (os) => os.map((o) => o.value)), presets);
+  assert.deepEqual(await page.$$eval('[name="controller_preset"] option', (os) => os.map((o) => o.value)), [...presets, ""]);
+  assert.equal(await page.inputValue('[name="controller_preset"]'), "default", "the gains are the defaults");
   const paper = schema.presets.dgfnc.find((p) => p.name === "paper").params;
   await page.selectOption('[name="controller_preset"]', "paper");
   await page.click('[data-action="controller_preset"]');
@@ -189,10 +190,15 @@ test("a preset chosen in the panel sets every gain: the paper's controller, then
   assert.equal(paper.D1, 0.01);
   assert.equal(paper.xi_max, 0);
   await until(page, async () => (await page.inputValue('[data-param="D1"]')) === "0.01", "the D1 field showing the paper's value");
+  assert.equal(await page.inputValue('[name="controller_preset"]'), "paper");
+  assert.match(await typeParam("k1", "41"), /^applied at step/);
+  await until(page, async () => (await page.inputValue('[name="controller_preset"]')) === "", "'custom' once a gain differs");
+  assert.equal(await page.textContent('[name="controller_preset"] option:checked'), "custom");
   await page.selectOption('[name="controller_preset"]', "default");
   await page.click('[data-action="controller_preset"]');
   await until(page, async () => (await api(server, "GET", "/api/v1/controller")).json.params[0].D1 ===
     schema.controllers.dgfnc.find((s) => s.name === "D1").default, "the default D1 back on the server");
+  await until(page, async () => (await page.inputValue('[name="controller_preset"]')) === "default", "'default' shown again");
 });
 
 test("reset starts the run again from t = 0: plots and markers start over", async () => {
@@ -202,10 +208,11 @@ test("reset starts the run again from t = 0: plots and markers start over", asyn
   const before = (await snapshot(page)).time;
   assert.ok(before > 3);
   await page.click('[data-action="reset"]');
+  // The new session's samples and the reset event reach the page separately: wait for both.
   const after = await until(page, async () => {
     const s = await snapshot(page);
-    return s.time !== null && s.time < 1.5 ? s : null;
-  }, "the time back near 0");
+    return s.time !== null && s.time < 1.5 && s.events.filter((c) => c !== "rule").length <= 1 ? s : null;
+  }, "the time back near 0 and the markers cleared");
   assert.ok(after.events.filter((c) => c !== "rule").length <= 1, `markers after the reset: ${after.events}`);
   assert.equal(await page.evaluate(() => window.psplab.view.markers.items.length), 0);
   await until(page, async () => (await snapshot(page)).time > 2, "running on after the reset").catch(async (e) => {

@@ -22,7 +22,9 @@ export function controllerSection(ctx, schema) {
     gains.replaceChildren();
     if (!current) return;
     preset.replaceChildren(...(schema.presets?.[current.kind] ?? []).map((p) =>
-      h("option", { value: p.name, title: p.meaning }, p.name)));
+      h("option", { value: p.name, title: p.meaning }, p.name)),
+      h("option", { value: "", disabled: true, title: "the gains match no preset" }, "custom"));
+    showPreset();
     const j = joint.value === "all" ? 0 : Number(joint.value);
     fields = (schema.controllers[current.kind] ?? []).map((spec) => {
       const value = current.params[j]?.[spec.name] ?? spec.default;
@@ -37,6 +39,15 @@ export function controllerSection(ctx, schema) {
     });
   };
 
+  // The preset whose every value the shown joint's gains equal, or "custom".
+  const showPreset = () => {
+    const j = joint.value === "all" ? 0 : Number(joint.value);
+    const gains = current?.params[j] ?? {};
+    const match = (schema.presets?.[current?.kind] ?? []).find((p) =>
+      Object.entries(p.params).every(([name, value]) => gains[name] === value));
+    preset.value = match ? match.name : "";
+  };
+
   const refresh = async () => {
     const r = await ctx.api.get("/controller");
     if (!r.ok) return;
@@ -47,6 +58,7 @@ export function controllerSection(ctx, schema) {
     else {
       const j = joint.value === "all" ? 0 : Number(joint.value);
       for (const { spec, f } of fields) f.set(current.params[j]?.[spec.name] ?? spec.default);
+      showPreset();
     }
   };
 
