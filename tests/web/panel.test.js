@@ -180,7 +180,8 @@ test("a preset chosen in the panel sets every gain: the paper's controller, then
   const schema = (await api(server, "GET", "/api/v1/schema")).json;
   const presets = schema.presets.dgfnc.map((p) => p.name);
   assert.deepEqual(await page.$$eval('[name="controller_preset"] option', (os) => os.map((o) => o.value)), [...presets, ""]);
-  assert.equal(await page.inputValue('[name="controller_preset"]'), "default", "the gains are the defaults");
+  // the previous test's last change (D1 back to its default) reaches the panel as another client's event
+  await until(page, async () => (await page.inputValue('[name="controller_preset"]')) === "default", "'default': the gains are the defaults");
   const paper = schema.presets.dgfnc.find((p) => p.name === "paper").params;
   await page.selectOption('[name="controller_preset"]', "paper");
   await page.click('[data-action="controller_preset"]');
@@ -190,7 +191,7 @@ test("a preset chosen in the panel sets every gain: the paper's controller, then
   assert.equal(paper.D1, 0.01);
   assert.equal(paper.xi_max, 0);
   await until(page, async () => (await page.inputValue('[data-param="D1"]')) === "0.01", "the D1 field showing the paper's value");
-  assert.equal(await page.inputValue('[name="controller_preset"]'), "paper");
+  await until(page, async () => (await page.inputValue('[name="controller_preset"]')) === "paper", "'paper' shown");
   assert.match(await typeParam("k1", "41"), /^applied at step/);
   await until(page, async () => (await page.inputValue('[name="controller_preset"]')) === "", "'custom' once a gain differs");
   assert.equal(await page.textContent('[name="controller_preset"] option:checked'), "custom");
