@@ -92,9 +92,10 @@ const std::vector<std::string>& interaction_kinds() {
 std::vector<std::string> write_interaction_sequence(json& scenario, std::uint64_t seed, double intensity,
                                                     const json& gains_from) {
   RandomStream r(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL);
-  std::string kind, scale_kind;
-  start_values(scenario.at("controller"), kind);
-  std::map<std::string, double> values = start_values(gains_from.is_null() ? scenario.at("controller") : gains_from, scale_kind);
+  const json& controller = scenario.at("controller");
+  const std::string kind = read_string(required_field(controller, "kind", "controller"), "controller.kind");
+  std::string scale_kind;
+  std::map<std::string, double> values = start_values(gains_from.is_null() ? controller : gains_from, scale_kind);
   if (scale_kind != kind)
     throw InputError("gains_from.kind", "must be the scenario's controller kind \"" + kind + "\", got \"" + scale_kind + "\"");
   if (!scenario.contains("timeline")) scenario["timeline"] = json::array();

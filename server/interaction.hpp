@@ -27,8 +27,6 @@ namespace psplab {
 inline constexpr double kInteractionSettle = 5.0;
 /// Length of the closing window "end" [s].
 inline constexpr double kInteractionEndWindow = 2.0;
-/// Tool-error RMS over the window "end" at or below which a run ends tracking [mm].
-inline constexpr double kInteractionTrackingMm = 0.05;
 
 /// The kinds of change, in the order of the file comment.
 const std::vector<std::string>& interaction_kinds();
