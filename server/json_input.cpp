@@ -17,6 +17,25 @@ const nlohmann::json& required_field(const nlohmann::json& object, const std::st
   return *it;
 }
 
+bool nests_deeper_than(std::string_view text, std::size_t limit) {
+  std::size_t depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return true;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return false;
+}
+
 nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& field) {
   std::ifstream in(file);
   if (!in) throw InputError(field, "cannot open '" + file.string() + "'");

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "engine/field_error.hpp"
 #include "engine/types.hpp"
@@ -19,6 +20,14 @@ class InputError : public FieldError {
 
 /// Joins a parent path and a key: "a" + "b" → "a.b".
 std::string join_path(const std::string& parent, const std::string& key);
+
+/// Deepest nesting of arrays and objects any input may have: far beyond any scenario, rule set or
+/// command (they nest at most 5 deep), far below what recursion in parsing or printing can take.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+/// Whether the JSON text nests arrays and objects deeper than `limit` (a scan, no parse: what to
+/// check before parsing untrusted text).
+bool nests_deeper_than(std::string_view text, std::size_t limit);
 
 /// The JSON document in `file`; throws InputError naming `field` when it cannot be opened or parsed.
 nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& field);

@@ -249,6 +249,9 @@ void ApiRoutes::dispatch(const Route& route, Call call) {
       throw ApiError(415, "unsupported_media_type", "request bodies must be JSON (Content-Type: application/json), got '" +
                                                         request.content_type + "'",
                      "content-type");
+    if (nests_deeper_than(request.body, kMaxJsonDepth))
+      throw ApiError(400, "invalid_json", "the request body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
+                     "body");
     call.body = json::parse(request.body, nullptr, false);
     if (call.body.is_discarded()) throw ApiError(400, "invalid_json", "the request body is not valid JSON", "body");
   }

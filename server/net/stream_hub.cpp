@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 
+#include "server/json_input.hpp"
 #include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
 #include "server/params_json.hpp"
@@ -247,6 +248,9 @@ void StreamHub::refuse(std::uint64_t id, const json& request_id, int status, con
 }
 
 void StreamHub::receive(std::uint64_t id, std::string text) {
+  if (nests_deeper_than(text, kMaxJsonDepth))
+    return refuse(id, nullptr, 400, "invalid_message",
+                  "a socket message may nest at most " + std::to_string(kMaxJsonDepth) + " levels deep", "");
   const json message = json::parse(text, nullptr, false);
   if (message.is_discarded() || !message.is_object())
     return refuse(id, nullptr, 400, "invalid_message", "a socket message must be a JSON object (text frame)", "");

@@ -140,6 +140,17 @@ test("GET/PATCH /controller: all joints, one joint, refusals", async () => {
   assert.equal(ghost.status, 404);
 });
 
+test("a body nested 10 000 levels deep is refused and the server stays up", async () => {
+  const body = "[".repeat(10000) + "]".repeat(10000);
+  const r = await fetch(server.origin + "/api/v1/controller", {
+    method: "PATCH", headers: { "Content-Type": "application/json" }, body });
+  assert.equal(r.status, 400);
+  const e = (await r.json()).error;
+  assert.equal(e.field, "body");
+  assert.match(e.message, /nests deeper than 64/);
+  assert.equal((await api(server, "GET", "/api/v1/healthz")).json.status, "ok");
+});
+
 test("PATCH /controller with a preset: the paper's controller on one joint, then everywhere, then the defaults", async () => {
   const schema = (await api(server, "GET", "/api/v1/schema")).json;
   const paper = schema.presets.dgfnc.find((p) => p.name === "paper").params;

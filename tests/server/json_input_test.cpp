@@ -59,3 +59,17 @@ TEST(JsonInput, PathsJoin) {
 
 }  // namespace
 }  // namespace psplab
+
+namespace psplab {
+namespace {
+
+TEST(JsonInput, NestingDepthIsCountedOutsideStringsOnly) {
+  EXPECT_FALSE(nests_deeper_than(R"({"a": [1, {"b": []}]})", 4));
+  EXPECT_TRUE(nests_deeper_than(R"({"a": [1, {"b": []}]})", 3));
+  EXPECT_FALSE(nests_deeper_than(R"({"a": "[[[[[[\"[[["})", 1)) << "brackets inside strings, escaped quotes";
+  EXPECT_FALSE(nests_deeper_than(std::string(64, '[') + std::string(64, ']'), kMaxJsonDepth));
+  EXPECT_TRUE(nests_deeper_than(std::string(100000, '[') + std::string(100000, ']'), kMaxJsonDepth));
+}
+
+}  // namespace
+}  // namespace psplab
