@@ -68,7 +68,7 @@ test("a bad value typed into a field shows the server's error verbatim", async (
 test("a push produces its event, a marker and a visible error spike", async () => {
   const before = count((await snapshot(page)).events, "disturbance");
   assert.equal(await page.inputValue('[name="push_channel"]'), "tool_force");
-  await page.fill('[name="push_force"]', "40");
+  await page.fill('[name="push_force"]', "60");  // well above what the defaults shrug off at any phase
   await page.click('[data-action="push"]');
   await until(page, async () => count((await snapshot(page)).events, "disturbance") > before, "a disturbance marker");
   await page.waitForFunction(() => document.querySelector('[data-result="disturbance"]').textContent.length > 0);
