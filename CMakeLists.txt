@@ -30,6 +30,7 @@ if(PSPLAB_FUZZ)
   return()
 endif()
 add_subdirectory(server)
+add_subdirectory(tools/bench_ws)
 
 if(PSPLAB_BUILD_TESTS)
   enable_testing()

@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "server/live/loop_core.hpp"
-#include "server/scenario.hpp"
+#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 namespace {

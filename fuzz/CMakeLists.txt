@@ -6,15 +6,15 @@
 # libFuzzer's main.
 add_executable(psplab_fuzz
   json_boundary_fuzz.cpp
-  ${PROJECT_SOURCE_DIR}/server/action_json.cpp
-  ${PROJECT_SOURCE_DIR}/server/cli_options.cpp
-  ${PROJECT_SOURCE_DIR}/server/disturbance_json.cpp
-  ${PROJECT_SOURCE_DIR}/server/json_input.cpp
-  ${PROJECT_SOURCE_DIR}/server/robot_json.cpp
-  ${PROJECT_SOURCE_DIR}/server/rules_json.cpp
-  ${PROJECT_SOURCE_DIR}/server/scenario.cpp
-  ${PROJECT_SOURCE_DIR}/server/scenario_ghosts.cpp
-  ${PROJECT_SOURCE_DIR}/server/trajectory_json.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/action_json.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/cli_options.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/disturbance_json.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/json_input.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/robot_json.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/rules_json.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/scenario.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/scenario_ghosts.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/trajectory_json.cpp
   ${PROJECT_SOURCE_DIR}/server/live/command_json.cpp
   ${PROJECT_SOURCE_DIR}/server/net/http_message.cpp)
 target_include_directories(psplab_fuzz PRIVATE ${PROJECT_SOURCE_DIR})

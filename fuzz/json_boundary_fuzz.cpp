@@ -30,16 +30,16 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/simulation.hpp"
-#include "server/action_json.hpp"
-#include "server/cli_options.hpp"
-#include "server/disturbance_json.hpp"
-#include "server/json_input.hpp"
+#include "server/io/action_json.hpp"
+#include "server/io/cli_options.hpp"
+#include "server/io/disturbance_json.hpp"
+#include "server/io/json_input.hpp"
 #include "server/live/command_json.hpp"
 #include "server/net/http_message.hpp"
-#include "server/robot_json.hpp"
-#include "server/rules_json.hpp"
-#include "server/scenario.hpp"
-#include "server/trajectory_json.hpp"
+#include "server/io/robot_json.hpp"
+#include "server/io/rules_json.hpp"
+#include "server/io/scenario.hpp"
+#include "server/io/trajectory_json.hpp"
 
 namespace psplab {
 namespace {

@@ -1,30 +1,69 @@
-# psplab_app: everything the `psplab` binary does besides main(): JSON, files, CLI commands,
-# the live session (live/) and the HTTP/WebSocket server (net/; Boost.Beast is header-only,
-# compiled only in net/http_server.cpp and net/ws_session.cpp).
+# The psplab binary's libraries, one per folder, bottom layer first. Each library links only the
+# layers below it, and cmake/check_layers.cmake fails the build when a source includes a header
+# of a layer above its own (or a crosscheck header outside report/ and cli/), so the layering is
+# what the build enforces, not a convention:
+#
+#   io → batch → live → net → cli       (and tools/bench_ws between net and cli)
+#   crosscheck → report → cli           (report also uses io and batch)
+#
+# Boost.Beast is header-only and compiled only in net/http_server.cpp and net/ws_session.cpp.
+# Only crosscheck links MuJoCo; report and cli get it through crosscheck.
 find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
-file(GLOB PSPLAB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# the live session (simulation thread, commands, ring buffers): server/live/
-file(GLOB PSPLAB_LIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/live/*.cpp)
-list(APPEND PSPLAB_APP_SOURCES ${PSPLAB_LIVE_SOURCES})
-file(GLOB PSPLAB_NET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/*.cpp)
-list(REMOVE_ITEM PSPLAB_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-# The OpenAPI document (net/openapi.json) compiled in as a string; editing the JSON re-runs CMake.
+
+# One static library psplab_<folder> from server/<folder>/*.cpp (plus extra sources), linking
+# the given libraries publicly.
+function(psplab_layer folder)
+  cmake_parse_arguments(PARSE_ARGV 1 layer "" "" "SOURCES;LINK")
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(psplab_${folder} STATIC ${sources} ${layer_SOURCES})
+  target_include_directories(psplab_${folder} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(psplab_${folder} PUBLIC ${layer_LINK} PRIVATE psplab_warnings)
+  add_dependencies(psplab_${folder} psplab_check_layers)
+endfunction()
+
+# The layer check runs whenever a source of engine/, server/ or tools/ changes.
+file(GLOB_RECURSE PSPLAB_LAYERED_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/engine/*.[ch]pp ${PROJECT_SOURCE_DIR}/server/*.[ch]pp ${PROJECT_SOURCE_DIR}/tools/*.[ch]pp)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layers.checked
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/layers.checked
+  DEPENDS ${PSPLAB_LAYERED_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMENT "Checking that every include points down the layers")
+add_custom_target(psplab_check_layers DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/layers.checked)
+
+# io: the input and output formats (JSON, CSV, scenario files, command-line options).
+psplab_layer(io LINK psplab_engine nlohmann_json::nlohmann_json)
+
+# batch: headless runs, sweeps and the interaction generator.
+psplab_layer(batch LINK psplab_io Threads::Threads)
+
+# crosscheck: the MuJoCo model and the dynamics cross-check. MuJoCo (Debian's libmujoco-dev) is
+# found by hand: the package's CMake config names /usr/include/libqhull_r, which no package of
+# Debian 12 installs.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+psplab_layer(crosscheck LINK psplab_engine ${MUJOCO_LIBRARY})
+target_include_directories(psplab_crosscheck SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+
+# report: `psplab report`'s experiments, figures and Markdown.
+psplab_layer(report LINK psplab_batch psplab_crosscheck)
+target_compile_definitions(psplab_report PRIVATE PSPLAB_VERSION="${PROJECT_VERSION}")
+
+# live: the live session (real-time thread, commands, ring buffers, events).
+psplab_layer(live LINK psplab_batch Threads::Threads)
+
+# net: HTTP + WebSocket. The OpenAPI document (net/openapi.json) is compiled in as a string;
+# editing the JSON re-runs CMake.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/net/openapi.json PSPLAB_OPENAPI_JSON)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/openapi.json)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/net/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
-add_library(psplab_app STATIC ${PSPLAB_APP_SOURCES} ${PSPLAB_NET_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp)
-target_include_directories(psplab_app PUBLIC ${PROJECT_SOURCE_DIR})
-# MuJoCo (Debian's libmujoco-dev) for the dynamics cross-check. Found by hand: the package's CMake
-# config names /usr/include/libqhull_r, which no package of Debian 12 installs.
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
-find_library(MUJOCO_LIBRARY mujoco REQUIRED)
-target_include_directories(psplab_app SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
-target_compile_definitions(psplab_app PRIVATE PSPLAB_VERSION="${PROJECT_VERSION}")
-target_link_libraries(psplab_app PUBLIC psplab_engine nlohmann_json::nlohmann_json Boost::headers Threads::Threads ${MUJOCO_LIBRARY}
-                      PRIVATE psplab_warnings)
-# The repository's web/ folder, the default of `psplab serve --web` when the binary is not in a build tree.
-target_compile_definitions(psplab_app PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+psplab_layer(net SOURCES ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp LINK psplab_live Boost::headers)
+
+# cli: the subcommands. The repository's web/ and assets/demos folders are the defaults of
+# `psplab serve` when the binary is not in a build tree.
+psplab_layer(cli LINK psplab_net psplab_report psplab_bench_ws)
+target_compile_definitions(psplab_cli PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(psplab main.cpp)
-target_link_libraries(psplab PRIVATE psplab_app psplab_warnings)
+target_link_libraries(psplab PRIVATE psplab_cli psplab_warnings)

@@ -29,28 +29,36 @@ add_executable(engine_tests ${PSPLAB_ENGINE_TESTS})
 target_link_libraries(engine_tests PRIVATE psplab_engine GTest::gtest_main psplab_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
-file(GLOB_RECURSE PSPLAB_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp)
-# The allocation test replaces the global operator new: its own binary.
+# One test binary per server library, tests/server/<folder>/ (and tests/tools/bench_ws/), linking
+# that library only: a test of a lower layer cannot reach an upper one, and only the crosscheck,
+# report and cli tests link MuJoCo. The allocation test replaces the global operator new: its own
+# binary.
 set(PSPLAB_ALLOC_TEST ${CMAKE_CURRENT_SOURCE_DIR}/server/live/loop_core_alloc_test.cpp)
-list(REMOVE_ITEM PSPLAB_SERVER_TESTS ${PSPLAB_ALLOC_TEST})
+function(psplab_layer_tests name dir library)
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  list(REMOVE_ITEM sources ${PSPLAB_ALLOC_TEST})
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main psplab_warnings)
+  target_compile_definitions(${name} PRIVATE
+    PSPLAB_BINARY="$<TARGET_FILE:psplab>" PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} psplab)  # tests that run the binary or read its assets
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+foreach(layer io batch crosscheck report live net cli)
+  psplab_layer_tests(${layer}_tests ${CMAKE_CURRENT_SOURCE_DIR}/server/${layer} psplab_${layer})
+endforeach()
+psplab_layer_tests(bench_ws_tests ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_ws psplab_bench_ws)
+
 add_executable(live_alloc_tests ${PSPLAB_ALLOC_TEST})
-target_link_libraries(live_alloc_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
+target_link_libraries(live_alloc_tests PRIVATE psplab_live GTest::gtest_main psplab_warnings)
 # g++ 12 sees the replacement operators' malloc/free pair as a new/free mismatch once inlined.
 target_compile_options(live_alloc_tests PRIVATE -Wno-mismatched-new-delete)
 gtest_discover_tests(live_alloc_tests DISCOVERY_TIMEOUT 60)
-if(PSPLAB_SERVER_TESTS)
-add_executable(server_tests ${PSPLAB_SERVER_TESTS})
-target_link_libraries(server_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
-target_compile_definitions(server_tests PRIVATE
-  PSPLAB_BINARY="$<TARGET_FILE:psplab>" PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(server_tests psplab)
-gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60)
-endif()
 
 # deploy/: the Kubernetes manifests (parsed with python3-yaml).
 file(GLOB PSPLAB_DEPLOY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deploy/*.cpp)
 add_executable(deploy_tests ${PSPLAB_DEPLOY_TESTS})
-target_link_libraries(deploy_tests PRIVATE psplab_app GTest::gtest_main psplab_warnings)
+target_link_libraries(deploy_tests PRIVATE psplab_batch GTest::gtest_main psplab_warnings)
 target_compile_definitions(deploy_tests PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(deploy_tests DISCOVERY_TIMEOUT 60)
 

@@ -12,7 +12,7 @@
 #include <variant>
 #include <vector>
 
-#include "server/action_json.hpp"
+#include "server/io/action_json.hpp"
 
 namespace psplab::live {
 

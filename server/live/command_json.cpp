@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 
 namespace psplab::live {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // JSON → Command: the one parser for REST bodies and WebSocket commands. Timeline actions inside
-// go through parse_action() (server/action_json.hpp), the same function scenario files use, so a
+// go through parse_action() (server/io/action_json.hpp), the same function scenario files use, so a
 // field is refused with the same InputError (field path, value, allowed range) everywhere.
 //
 // Ops and their bodies (every body is a JSON object unless said otherwise; unknown keys refused):
@@ -31,7 +31,7 @@ namespace psplab::live {
 /// Every op parse_command() accepts, in the order of the file comment.
 std::span<const std::string_view> command_ops();
 
-/// Parses one command; throws InputError (server/json_input.hpp) naming the field under `path`
+/// Parses one command; throws InputError (server/io/json_input.hpp) naming the field under `path`
 /// (e.g. "body.params.k1"; "" for the top level), the value and the allowed range.
 /// `context` gives the robot model for trajectory reachability (start_time is ignored: live
 /// disturbances start at the step they are applied).

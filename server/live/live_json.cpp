@@ -3,9 +3,9 @@
 #include <array>
 #include <cmath>
 
-#include "server/json_input.hpp"
-#include "server/robot_json.hpp"
-#include "server/rules_json.hpp"
+#include "server/io/json_input.hpp"
+#include "server/io/robot_json.hpp"
+#include "server/io/rules_json.hpp"
 
 namespace psplab::live {
 

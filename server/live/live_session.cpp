@@ -14,11 +14,11 @@
 #include <sstream>
 #include <thread>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 #include "server/live/loop_core.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/live/session_export.hpp"
-#include "server/scenario.hpp"
+#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 namespace {

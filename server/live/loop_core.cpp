@@ -8,7 +8,7 @@
 #include "server/live/live_json.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/live/session_export.hpp"
-#include "server/rules_json.hpp"
+#include "server/io/rules_json.hpp"
 
 namespace psplab::live {
 namespace {

@@ -17,7 +17,7 @@
 #include "server/live/live_session.hpp"
 #include "server/live/loop_metrics.hpp"
 #include "server/live/sample_ring.hpp"
-#include "server/scenario.hpp"
+#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "server/live/loop_core.hpp"
-#include "server/scenario.hpp"
+#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "server/live/live_json.hpp"
-#include "server/robot_json.hpp"
-#include "server/rules_json.hpp"
+#include "server/io/robot_json.hpp"
+#include "server/io/rules_json.hpp"
 
 namespace psplab::live {
 
@@ -28,10 +28,6 @@ json export_baseline(const Simulation& main, const json& trajectory) {
           {"trajectory", trajectory},
           {"controller", {{"kind", main.controller(0).kind()}}},
           {"timeline", timeline}};
-}
-
-bool is_controller_action(const Action& action) {
-  return action.key == "controller" || action.key == "controller_param" || action.key == "rules";
 }
 
 void SessionRecord::restart(json baseline) {

@@ -20,9 +20,6 @@ namespace psplab::live {
 /// {"robot", "simulation", "trajectory", "controller": {"kind"}, "timeline": [t = 0 entries]}.
 nlohmann::json export_baseline(const Simulation& main, const nlohmann::json& trajectory);
 
-/// True for actions that target one robot's controller (controller, controller_param, rules).
-bool is_controller_action(const Action& action);
-
 /// The worker's record of a session for export.
 class SessionRecord {
  public:

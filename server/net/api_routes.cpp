@@ -4,13 +4,13 @@
 #include <cmath>
 #include <sstream>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 #include "server/live/command_json.hpp"
 #include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
 #include "server/net/openapi.hpp"
-#include "server/params_json.hpp"
-#include "server/samples_csv.hpp"
+#include "server/io/params_json.hpp"
+#include "server/io/samples_csv.hpp"
 
 namespace psplab::net {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <fstream>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 
 namespace psplab::net {
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <charconv>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 #include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
-#include "server/params_json.hpp"
+#include "server/io/params_json.hpp"
 
 namespace psplab::net {
 namespace {

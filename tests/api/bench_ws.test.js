@@ -1,4 +1,4 @@
-// `psplab bench-ws` (server/cli_bench_ws.cpp) against a real `psplab serve`: a few clients for a
+// `psplab bench-ws` (tools/bench_ws/bench_ws.cpp) against a real `psplab serve`: a few clients for a
 // second in each mode. Checks that the tool connects, decodes the frames' wall_ns stamps, reads
 // the metrics and the server's CPU — never how fast anything is (docs/load.md has the figures).
 import { test } from "node:test";

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "server/sweep_file.hpp"
+#include "server/batch/sweep_file.hpp"
 
 namespace psplab {
 namespace {

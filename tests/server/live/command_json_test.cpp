@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 
 namespace psplab::live {
 namespace {

@@ -6,12 +6,12 @@
 #include <mutex>
 #include <thread>
 
-#include "server/ghost_runs.hpp"
-#include "server/json_input.hpp"
+#include "server/batch/ghost_runs.hpp"
+#include "server/io/json_input.hpp"
 #include "server/live/live_json.hpp"
 #include "server/live/scenario_start.hpp"
-#include "server/scenario.hpp"
-#include "server/scenario_run.hpp"
+#include "server/io/scenario.hpp"
+#include "server/batch/scenario_run.hpp"
 #include "tests/server/live/live_testing.hpp"
 
 namespace psplab::live {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "server/live/loop_core.hpp"
-#include "server/scenario.hpp"
+#include "server/io/scenario.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 #include "tests/server/live/live_testing.hpp"
 
 namespace psplab::live {

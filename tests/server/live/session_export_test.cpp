@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "server/scenario.hpp"
+#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 namespace {
@@ -49,8 +49,6 @@ TEST(SessionExport, TheRecordKeepsWhatReachedTheMainRobotAtItsStep) {
   const Scenario parsed = parse_scenario(s, ".");
   EXPECT_EQ(parsed.timeline.size(), 5u);
   EXPECT_EQ(record.scenario(0, 1e-4, "x")["duration"], 1e-3);  // the parser's minimum
-  EXPECT_TRUE(is_controller_action(action("rules", json::array())));
-  EXPECT_FALSE(is_controller_action(action("trajectory", json::object())));
 }
 
 }  // namespace

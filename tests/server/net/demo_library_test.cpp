@@ -5,7 +5,7 @@
 #include <fstream>
 #include <map>
 
-#include "server/json_input.hpp"
+#include "server/io/json_input.hpp"
 
 namespace psplab::net {
 namespace {

@@ -1,0 +1,179 @@
+#include "server/batch/scenario_run.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "server/io/json_input.hpp"
+#include "server/io/rules_json.hpp"
+#include "server/io/samples_csv.hpp"
+
+namespace psplab {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kMm = 1e3;
+
+/// Running statistics of one analysis window.
+struct WindowStats {
+  const ReportWindow* window;
+  double sum_sq_tool = 0, max_tool = 0;
+  Vec3 sum_sq_angle = Vec3::Zero();
+  long samples = 0;
+};
+
+/// Response to one perturbing timeline entry: peak error and settling.
+struct Response {
+  const TimedChange* change;
+  double until;                 ///< next perturbation or the end [s]
+  double peak = 0, peak_time = 0;
+  double last_above = -1;       ///< last time the error exceeded the threshold [s]
+};
+
+Simulation cold_start_learning(const Scenario& s) {
+  Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
+  for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
+  for (const TimedChange& tc : s.timeline)
+    for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
+  const auto steps = static_cast<long>(std::llround(s.warm_start.learn_for / s.simulation.control_period));
+  for (long k = 0; k < steps && sim.step();) ++k;
+  return sim;
+}
+
+
+}  // namespace
+
+Simulation make_simulation(const Scenario& s) {
+  std::optional<std::array<RuleSet, 3>> rules = s.warm_start.rules;
+  if (s.warm_start.learn_for > 0) {
+    const Simulation learner = cold_start_learning(s);
+    rules.emplace();
+    for (int j = 0; j < 3; ++j) (*rules)[j] = learner.controller(j).export_rules();
+  }
+  Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
+  for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
+  if (rules) {
+    if (s.warm_start.reset_integral)
+      for (RuleSet& r : *rules) r.integral = 0.0;
+    sim.apply(LoadRules{*rules});
+  }
+  for (const TimedChange& tc : s.timeline)
+    for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
+  return sim;
+}
+
+json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>& out_dir, const StepObserver& observe) {
+  Simulation sim = make_simulation(s);
+  std::ofstream csv;
+  if (out_dir) {
+    std::error_code error;
+    std::filesystem::create_directories(*out_dir, error);
+    if (error) throw InputError("--out", "cannot create '" + out_dir->string() + "': " + error.message());
+    csv.open(*out_dir / "samples.csv");
+    if (!csv) throw InputError("--out", "cannot write '" + (*out_dir / "samples.csv").string() + "'");
+    write_samples_csv_header(csv);
+  }
+
+  std::vector<WindowStats> windows;
+  for (const ReportWindow& w : s.windows) windows.push_back({&w});
+  std::vector<Response> responses;
+  for (const TimedChange& tc : s.timeline)
+    if (tc.action.perturbs) responses.push_back({&tc, s.duration});
+  for (std::size_t i = 0; i + 1 < responses.size(); ++i) responses[i].until = responses[i + 1].change->time;
+
+  const double period = s.simulation.control_period;
+  const auto total_steps = static_cast<long>(std::llround(s.duration / period));
+  Vec3 max_torque = Vec3::Zero();
+  Vec3 saturation_time = Vec3::Zero();
+  std::array<int, 3> added{}, pruned{};
+  double compute_sum = 0, compute_max = 0;
+  double last_rule_change = 0, max_tool = 0;
+  json rules_over_time = json::array();
+  std::array<int, 3> previous_rules{-1, -1, -1};
+  long done = 0;
+  for (; done < total_steps; ++done) {
+    if (!sim.step()) break;
+    const Sample& x = sim.last_sample();
+    if (observe) observe(sim);
+    if (csv.is_open() && done % s.decimation == 0) write_samples_csv_row(csv, x);
+    max_tool = std::max(max_tool, x.tool_error);
+    for (WindowStats& w : windows) {
+      if (x.time < w.window->from || x.time > w.window->to) continue;
+      w.sum_sq_tool += x.tool_error * x.tool_error;
+      w.max_tool = std::max(w.max_tool, x.tool_error);
+      w.sum_sq_angle += x.angle_error.cwiseAbs2();
+      ++w.samples;
+    }
+    for (Response& r : responses) {
+      if (x.time < r.change->time || x.time >= r.until) continue;
+      if (x.tool_error > r.peak) r.peak = x.tool_error, r.peak_time = x.time;
+      if (x.tool_error > s.recovery_threshold) r.last_above = x.time;
+    }
+    max_torque = max_torque.cwiseMax(x.torque.cwiseAbs());
+    for (int j = 0; j < 3; ++j) saturation_time[j] += x.saturated[j] ? period : 0.0;
+    for (const SimulationEvent& e : sim.last_events()) {
+      if (e.event.kind == ControllerEventKind::rule_added) ++added[e.joint], last_rule_change = e.time;
+      if (e.event.kind == ControllerEventKind::rule_pruned) ++pruned[e.joint], last_rule_change = e.time;
+    }
+    if (x.rules != previous_rules) {
+      rules_over_time.push_back({{"time", x.time}, {"rules", x.rules}});
+      previous_rules = x.rules;
+    }
+    compute_sum += x.compute_time;
+    compute_max = std::max(compute_max, x.compute_time);
+  }
+
+  json window_json = json::array();
+  for (const WindowStats& w : windows) {
+    const double n = static_cast<double>(std::max(1L, w.samples));
+    window_json.push_back({{"name", w.window->name},
+                           {"from", w.window->from},
+                           {"to", w.window->to},
+                           {"samples", w.samples},
+                           {"tool_error_rms_mm", kMm * std::sqrt(w.sum_sq_tool / n)},
+                           {"tool_error_max_mm", kMm * w.max_tool},
+                           {"angle_error_rms_rad", to_json((w.sum_sq_angle / n).cwiseSqrt())}});
+  }
+  json response_json = json::array();
+  for (const Response& r : responses) {
+    const bool settled = r.last_above < r.until - period;  // below the threshold at the window's end
+    response_json.push_back({{"time", r.change->time},
+                             {"action", r.change->action.key},
+                             {"peak_error_mm", kMm * r.peak},
+                             {"peak_time", r.peak_time},
+                             {"threshold_mm", kMm * s.recovery_threshold},
+                             {"recovered", settled},
+                             {"recovery_time_s", settled ? json(std::max(0.0, r.last_above + period - r.change->time)) : json(nullptr)}});
+  }
+  std::array<RuleSet, 3> final_rules;
+  std::array<int, 3> final_count{};
+  for (int j = 0; j < 3; ++j) {
+    final_rules[j] = sim.controller(j).export_rules();
+    final_count[j] = static_cast<int>(final_rules[j].rules.size());
+  }
+  json changes = json::array();
+  for (const ChangeRecord& c : sim.change_log()) changes.push_back({{"step", c.step}, {"time", c.time}, {"what", c.what}});
+  const double steps_run = static_cast<double>(std::max(1L, done));
+  json summary = {
+      {"scenario", s.name},
+      {"controller", s.controller},
+      {"duration", s.duration},
+      {"steps", done},
+      {"completed", done == total_steps},
+      {"fault", sim.fault() ? json(sim.fault_text()) : json(nullptr)},
+      {"windows", window_json},
+      {"tool_error_max_mm", kMm * max_tool},
+      {"torque", {{"max_abs", to_json(max_torque)}, {"limit", s.robot->params().torque_max}, {"saturation_time_s", to_json(saturation_time)}}},
+      {"rules", {{"final", final_count}, {"added", added}, {"pruned", pruned}, {"last_change_time", last_rule_change}, {"over_time", rules_over_time}}},
+      {"disturbance_responses", response_json},
+      {"compute_time_us", {{"mean", 1e6 * compute_sum / steps_run}, {"max", 1e6 * compute_max}}},
+      {"changes", changes},
+  };
+  if (out_dir) {
+    std::ofstream(*out_dir / "summary.json") << summary.dump(2) << "\n";
+    std::ofstream(*out_dir / "rules.json") << rule_sets_to_json(final_rules).dump(2) << "\n";
+  }
+  return summary;
+}
+
+}  // namespace psplab

@@ -1,0 +1,24 @@
+#pragma once
+// Runs a parsed scenario headless and reports it: samples.csv (decimated), summary.json and
+// rules.json (the final rules, loadable as a warm start) in the output folder.
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "server/io/scenario.hpp"
+
+namespace psplab {
+
+/// Sees every step of a run: the simulation just after the step (its last_sample() and controllers).
+using StepObserver = std::function<void(const Simulation&)>;
+
+/// Runs `scenario` to its duration (or to a fault). Writes the files when `out_dir` is given
+/// (creating it), calls `observe` after every step when given, and returns the summary.
+nlohmann::json run_scenario(const Scenario& scenario, const std::optional<std::filesystem::path>& out_dir,
+                            const StepObserver& observe = {});
+
+/// Builds the simulation of a scenario at t = 0: config, controller and params, warm start, timeline.
+Simulation make_simulation(const Scenario& scenario);
+
+}  // namespace psplab

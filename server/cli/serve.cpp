@@ -1,0 +1,180 @@
+#include "server/cli/serve.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+
+#include "server/io/cli_options.hpp"
+#include "server/io/json_input.hpp"
+#include "server/live/live_session.hpp"
+#include "server/net/api_routes.hpp"
+#include "server/net/demo_library.hpp"
+#include "server/net/http_server.hpp"
+#include "server/net/site.hpp"
+#include "server/net/stream_hub.hpp"
+
+namespace psplab {
+namespace {
+
+using nlohmann::json;
+
+const char* const kDefaultHost = "127.0.0.1";
+constexpr int kDefaultPort = 8080;
+constexpr double kMinAutoReset = 0.1;   // [s] --auto-reset range
+constexpr double kMaxAutoReset = 3600;
+
+/// The session `psplab serve` starts without --scenario: the paper's circle, DGFNC from rest,
+/// the trajectory's default ramp-in.
+json default_scenario() {
+  return {{"name", "serve-default"},
+          {"duration", 3600},
+          {"trajectory", {{"kind", "circle"}, {"centre", {0, 0, 0.40}}, {"radius", 0.03}, {"period", 4.0}}},
+          {"controller", {{"kind", "dgfnc"}}}};
+}
+
+/// Flags take no value; CliOptions handles the `--name value` rest.
+bool take_flag(std::vector<std::string>& args, const std::string& flag) {
+  const auto it = std::find(args.begin(), args.end(), flag);
+  if (it == args.end()) return false;
+  args.erase(it);
+  return true;
+}
+
+double number_option(const CliOptions& opts, const std::string& name, double fallback, double lo, double hi) {
+  const auto v = opts.get(name);
+  if (!v) return fallback;
+  const json parsed = json::parse(*v, nullptr, false);
+  if (!parsed.is_number()) {
+    std::ostringstream range;
+    range << "must be a number in [" << lo << ", " << hi << "], got '" << *v << "'";
+    throw InputError("--" + name, range.str());
+  }
+  return read_number(parsed, "--" + name, lo, hi);
+}
+
+/// One line on stderr per start, stop, client, change and refusal, from any thread.
+class ServerLog {
+ public:
+  explicit ServerLog(std::ostream& err) : err_(err) {}
+  void operator()(const std::string& line) {
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t t = std::chrono::system_clock::to_time_t(now);
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+    std::tm tm{};
+    localtime_r(&t, &tm);
+    const std::lock_guard lock(mutex_);
+    err_ << std::put_time(&tm, "%H:%M:%S") << '.' << std::setw(3) << std::setfill('0') << ms << std::setfill(' ')
+         << " psplab serve: " << line << std::endl;
+  }
+
+ private:
+  std::ostream& err_;
+  std::mutex mutex_;
+};
+
+/// Events worth a log line (the frequent controller events are left to the stream).
+bool logged(live::EventKind kind) {
+  return kind != live::EventKind::rule_added && kind != live::EventKind::rule_pruned && kind != live::EventKind::hard_stop;
+}
+
+}  // namespace
+
+const char* const kServeUsage =
+    "  serve [--host 127.0.0.1] [--port 8080] [--token T | --open-writes] [--scenario FILE] [--web DIR]\n"
+    "        [--demos DIR] [--loop-timing measured|modelled] [--paused] [--speed F] [--auto-reset S]\n"
+    "        [--rate-limit N] [--max-clients N] [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
+    "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
+    "                                           --port 0 picks a free port; prints the URL on stdout;\n"
+    "                                           --demos: scenario files with a title (default assets/scenarios);\n"
+    "                                           --auto-reset S in [0.1, 3600]: reset S s after the robot faults\n";
+
+int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> args(argv.begin(), argv.end());
+  const bool open_writes = take_flag(args, "--open-writes");
+  const bool paused = take_flag(args, "--paused");
+  const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
+                               "auto-reset", "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout"});
+  if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
+  const std::string host = opts.get("host").value_or(kDefaultHost);
+  const auto port = static_cast<unsigned short>(number_option(opts, "port", kDefaultPort, 0, 65535));
+  const std::optional<std::string> token = opts.get("token");
+  if (token && open_writes) throw InputError("--open-writes", "cannot be combined with --token");
+  if (token && (token->size() < 8 || token->find_first_of(" \t\r\n") != std::string::npos))
+    throw InputError("--token", "must be at least 8 characters without spaces");
+
+  ServerLog log(err);
+  auto log_line = [&log](const std::string& line) { log(line); };
+  live::LiveConfig config;
+  if (const auto file = opts.get("scenario")) {
+    config.scenario = read_json_file(*file, "--scenario");
+    config.base_dir = std::filesystem::path(*file).parent_path();
+  } else {
+    config.scenario = default_scenario();
+  }
+  config.loop_timing = read_enum<LoopTiming>(json(opts.get("loop-timing").value_or("measured")), "--loop-timing",
+                                             {{"measured", LoopTiming::measured}, {"modelled", LoopTiming::modelled}});
+  if (const auto speed = opts.get("speed"); speed && *speed == "max") config.speed = live::kUnlimitedSpeed;
+  else config.speed = number_option(opts, "speed", 1.0, live::kMinSpeed, live::kMaxSpeed);
+  config.start_paused = paused;
+  config.log = log_line;
+  config.auto_reset = number_option(opts, "auto-reset", 0, kMinAutoReset, kMaxAutoReset);
+
+  net::ServerLimits limits;
+  limits.max_clients = static_cast<std::size_t>(number_option(opts, "max-clients", static_cast<double>(limits.max_clients), 1, 10000));
+  limits.max_body = static_cast<std::size_t>(number_option(opts, "max-body", static_cast<double>(limits.max_body), 64, 64 << 20));
+  limits.idle_timeout = std::chrono::seconds(static_cast<long>(number_option(opts, "ws-idle-timeout", 30, 2, 3600)));
+  const double rate = number_option(opts, "rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
+  const int threads = static_cast<int>(number_option(opts, "threads", 1, 1, 16));
+
+  const net::AccessPolicy access(token, open_writes, net::is_loopback_host(host));
+  live::LiveSession session(config);
+  net::NetMetrics metrics;
+  net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
+  const std::filesystem::path demos_dir = opts.get("demos")
+                                              ? std::filesystem::path(*opts.get("demos"))
+                                              : net::default_demos_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
+  if (opts.get("demos") && !std::filesystem::is_directory(demos_dir))
+    throw InputError("--demos", "'" + demos_dir.string() + "' is not a folder");
+  const net::DemoLibrary demos(
+      demos_dir, [&session](const json& scenario) { session.prepare_scenario(scenario); },
+      [&log](const std::filesystem::path& file, const std::string& reason) {
+        log("demo " + file.string() + " left out: " + reason);
+      });
+  net::ApiRoutes api({session, access, limiter, metrics, std::chrono::steady_clock::now(), &demos});
+  const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
+                                                    : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
+  net::Site site(api, net::StaticFiles(web), log_line);
+  net::StreamHub hub(session, access, site, metrics, log_line);
+  session.set_event_handler([&hub, &log](const live::Event& e) {
+    hub.publish(e);
+    if (logged(e.kind)) log("event " + std::to_string(e.seq) + " at step " + std::to_string(e.step) + ": " + e.description);
+  });
+
+  std::unique_ptr<net::HttpServer> server;
+  try {
+    server = std::make_unique<net::HttpServer>(host, port, net::ServerServices{site, hub, metrics, limits, log_line});
+  } catch (const std::runtime_error& e) {
+    throw InputError("--host/--port", e.what());
+  }
+  session.start();
+  std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" + std::to_string(server->port()) + "/";
+  if (access.token() && access.generated()) url += "?token=" + *access.token();
+  out << url << std::endl;
+  std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
+  log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes +
+      ", web " + web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() +
+      ", loop timing " + opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : "") +
+      (config.auto_reset > 0 ? ", auto reset " + json(config.auto_reset).dump() + " s after a fault" : ""));
+  if (open_writes && !net::is_loopback_host(host)) log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
+
+  server->run(threads, [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });
+  session.stop();
+  log("stopped after " + std::to_string(session.state().step) + " steps");
+  return 0;
+}
+
+}  // namespace psplab

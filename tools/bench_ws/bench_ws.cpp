@@ -1,0 +1,542 @@
+// `psplab bench-ws`: a load tool of ours for a running `psplab serve` (docs/load.md).
+//
+//   --mode ws     N WebSocket clients (one io_context, one thread) subscribe to state frames at a
+//                 rate; the tool counts the frames each client gets in D seconds against rate × D,
+//                 the latency from a sample's production (the steady-clock time the server stamps
+//                 on each sample; same machine, same clock) to its receipt, and bytes/s.
+//   --mode state  N keep-alive HTTP connections send GET /api/v1/state back to back for D
+//                 seconds: requests per second and their latency.
+// Both read the server's CPU time from /proc/<pid>/stat and /api/v1/metrics before and after
+// the measured window (loop overruns, p99 period jitter, frames dropped). The report is JSON.
+// Boost.Beast is compiled in this one translation unit.
+#include "tools/bench_ws/bench_ws.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <sys/resource.h>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <nlohmann/json.hpp>
+
+#include "tools/bench_ws/stats.hpp"
+#include "server/io/cli_options.hpp"
+#include "server/io/json_input.hpp"
+
+namespace psplab {
+namespace {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+using tcp = asio::ip::tcp;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+// Series of /api/v1/metrics the report reads (docs/protocol.md, "metrics").
+constexpr const char* kOverruns = "psplab_loop_overruns_total";
+constexpr const char* kSteps = "psplab_loop_steps_total";
+constexpr const char* kJitter = "psplab_loop_period_jitter_seconds";
+constexpr const char* kFramesSent = "psplab_ws_frames_sent_total";
+constexpr const char* kFramesDropped = "psplab_ws_frames_dropped_total";
+constexpr const char* kBytesSent = "psplab_ws_bytes_sent_total";
+
+/// What the command line asks for.
+struct BenchOptions {
+  std::string mode = "ws";       ///< "ws" or "state"
+  std::string host = "127.0.0.1";
+  std::string port = "8080";
+  int clients = 100;             ///< WebSocket clients or HTTP connections
+  double rate = 60;              ///< state frames per second asked by each client [Hz]
+  double duration = 10;          ///< measured window [s]
+  double warmup = 1;             ///< time between the last client's hello and the window [s]
+  std::string format = "binary"; ///< state frame encoding asked for
+  int server_pid = 0;            ///< 0: no CPU figure
+};
+
+double number_option(const CliOptions& o, const std::string& name, double fallback, double lo, double hi) {
+  const auto text = o.get(name);
+  if (!text) return fallback;
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(*text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text->size() || !(x >= lo && x <= hi)) {
+    std::ostringstream os;
+    os << "must be a number in [" << lo << ", " << hi << "], got '" << *text << "'";
+    throw InputError("--" + name, os.str());
+  }
+  return x;
+}
+
+int int_option(const CliOptions& o, const std::string& name, int fallback, int lo, int hi) {
+  const double x = number_option(o, name, fallback, lo, hi);
+  if (x != static_cast<int>(x)) throw InputError("--" + name, "must be a whole number");
+  return static_cast<int>(x);
+}
+
+BenchOptions parse_options(std::span<const std::string> args) {
+  const CliOptions o(args, {"mode", "host", "port", "clients", "rate", "duration", "warmup", "format", "server-pid"});
+  if (!o.positional().empty()) throw InputError(o.positional()[0], "unexpected argument");
+  BenchOptions b;
+  b.mode = o.get("mode").value_or(b.mode);
+  if (b.mode != "ws" && b.mode != "state") throw InputError("--mode", "must be ws or state, got '" + b.mode + "'");
+  b.host = o.get("host").value_or(b.host);
+  b.port = std::to_string(int_option(o, "port", 8080, 1, 65535));
+  b.clients = int_option(o, "clients", b.mode == "ws" ? 100 : 32, 1, 10000);
+  b.rate = number_option(o, "rate", b.rate, 1, 250);
+  b.duration = number_option(o, "duration", b.duration, 0.1, 3600);
+  b.warmup = number_option(o, "warmup", b.warmup, 0, 60);
+  b.format = o.get("format").value_or(b.format);
+  if (b.format != "binary" && b.format != "json") throw InputError("--format", "must be binary or json, got '" + b.format + "'");
+  b.server_pid = int_option(o, "server-pid", 0, 0, 1 << 30);
+  return b;
+}
+
+/// One blocking GET on its own connection (for /api/v1/metrics around the window).
+std::optional<std::string> http_get(const std::string& host, const std::string& port, const std::string& target) {
+  try {
+    asio::io_context ioc;
+    tcp::resolver resolver(ioc);
+    beast::tcp_stream stream(ioc);
+    stream.expires_after(std::chrono::seconds(5));
+    stream.connect(resolver.resolve(host, port));
+    http::request<http::empty_body> req{http::verb::get, target, 11};
+    req.set(http::field::host, host);
+    http::write(stream, req);
+    beast::flat_buffer buffer;
+    http::response<http::string_body> res;
+    http::read(stream, buffer, res);
+    beast::error_code ignored;
+    stream.socket().shutdown(tcp::socket::shutdown_both, ignored);
+    if (res.result() != http::status::ok) return std::nullopt;
+    return res.body();
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// ---- state frames -------------------------------------------------------------------------
+
+/// Where the production time sits in a state frame row (from the hello's list of row fields).
+struct RowLayout {
+  std::size_t row_size = 0;              ///< numbers per row
+  std::optional<std::size_t> produced;   ///< column of the steady-clock production time
+  double produced_to_ns = 1;             ///< factor from that column's unit to ns
+};
+
+/// Finds the list of row field names in a hello (an array of strings starting with "step").
+const json* find_fields(const json& j) {
+  if (j.is_array() && !j.empty() && j[0] == "step") return &j;
+  if (j.is_structured())
+    for (const auto& v : j)
+      if (const json* f = find_fields(v)) return f;
+  return nullptr;
+}
+
+RowLayout layout_from_hello(const json& hello) {
+  RowLayout layout;
+  const json* fields = hello.contains("sample_fields") ? &hello["sample_fields"] : find_fields(hello);
+  if (!fields) return layout;
+  layout.row_size = fields->size();
+  for (std::size_t i = 0; i < fields->size(); ++i) {
+    const std::string name = (*fields)[i].is_string() ? (*fields)[i].get<std::string>() : "";
+    const bool stamp = name.find("wall") != std::string::npos || name.find("produced") != std::string::npos ||
+                       name.find("monotonic") != std::string::npos;
+    if (!stamp) continue;
+    layout.produced = i;
+    const bool ns = name.size() > 3 && name.compare(name.size() - 3, 3, "_ns") == 0;
+    layout.produced_to_ns = ns ? 1.0 : 1e9;
+    break;
+  }
+  return layout;
+}
+
+/// The production times [ns] of the oldest and newest sample of the main robot in one frame.
+struct FrameStamps {
+  std::int64_t oldest = 0, newest = 0;
+};
+
+template <class T>
+T read_le(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);  // x86-64 is little-endian, as the frames are
+  return v;
+}
+
+/// Binary frame: "PSF1", u32 robots, f64 seq, then per robot u32 id, u32 rows, rows × row_size f64.
+std::optional<FrameStamps> binary_stamps(std::string_view frame, const RowLayout& layout) {
+  if (!layout.produced || frame.size() < 16 || frame.substr(0, 4) != "PSF1") return std::nullopt;
+  const auto robots = read_le<std::uint32_t>(frame.data() + 4);
+  std::size_t at = 16;
+  for (std::uint32_t r = 0; r < robots && at + 8 <= frame.size(); ++r) {
+    const auto id = read_le<std::uint32_t>(frame.data() + at);
+    const auto rows = read_le<std::uint32_t>(frame.data() + at + 4);
+    at += 8;
+    const std::size_t row_bytes = layout.row_size * 8;
+    if (at + rows * row_bytes > frame.size()) return std::nullopt;
+    if (id == 0 && rows > 0) {
+      const auto stamp = [&](std::size_t row) {
+        const double v = read_le<double>(frame.data() + at + row * row_bytes + *layout.produced * 8);
+        return static_cast<std::int64_t>(v * layout.produced_to_ns);
+      };
+      return FrameStamps{stamp(0), stamp(rows - 1)};
+    }
+    at += rows * row_bytes;
+  }
+  return std::nullopt;
+}
+
+/// JSON frame: {"type":"state","seq":…,"robots":[{"robot":id,"rows":[[…],…]},…]}.
+std::optional<FrameStamps> json_stamps(const json& frame, const RowLayout& layout) {
+  if (!layout.produced || !frame.contains("robots")) return std::nullopt;
+  for (const auto& robot : frame["robots"]) {
+    if (robot.value("robot", -1) != 0) continue;
+    const json& rows = robot["rows"];
+    if (!rows.is_array() || rows.empty()) return std::nullopt;
+    const auto stamp = [&](const json& row) {
+      return static_cast<std::int64_t>(row.at(*layout.produced).get<double>() * layout.produced_to_ns);
+    };
+    return FrameStamps{stamp(rows.front()), stamp(rows.back())};
+  }
+  return std::nullopt;
+}
+
+// ---- the measured window -----------------------------------------------------------------
+
+/// The window all clients count in, shared by the single-threaded clients.
+struct Window {
+  Clock::time_point start = Clock::time_point::max(), end = Clock::time_point::max();
+  bool contains(Clock::time_point t) const { return t >= start && t < end; }
+};
+
+/// What one client saw inside the window.
+struct ClientStats {
+  std::uint64_t frames = 0;         ///< state frames (ws) or 200 responses (state)
+  std::uint64_t bytes = 0;          ///< payload bytes of those frames / bodies
+  std::uint64_t events = 0;         ///< other text messages (events, replies)
+  std::uint64_t failures = 0;       ///< frames without a stamp, non-200 responses
+  std::vector<double> latency_ms;   ///< newest sample's age at receipt (ws), request latency (state)
+  std::vector<double> oldest_ms;    ///< oldest sample's age at receipt (ws)
+};
+
+/// One WebSocket subscriber.
+class WsClient : public std::enable_shared_from_this<WsClient> {
+ public:
+  WsClient(asio::io_context& ioc, const BenchOptions& options, const Window& window)
+      : ws_(ioc), options_(options), window_(window) {}
+
+  void start(const tcp::resolver::results_type& endpoints) {
+    beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(10));
+    beast::get_lowest_layer(ws_).async_connect(endpoints, beast::bind_front_handler(&WsClient::on_connect, shared_from_this()));
+  }
+
+  void close() {
+    closing_ = true;
+    if (state_ != State::open) return;
+    state_ = State::closing;
+    ws_.async_close(websocket::close_code::normal, [self = shared_from_this()](beast::error_code) { self->state_ = State::closed; });
+  }
+
+  bool ready() const { return hello_ || state_ == State::closed; }
+  bool closed() const { return state_ == State::closed; }
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+  const ClientStats& stats() const { return stats_; }
+
+ private:
+  enum class State { connecting, open, closing, closed };
+
+  void fail(const std::string& what, beast::error_code ec) {
+    if (!closing_ && error_.empty()) error_ = what + ": " + ec.message();
+    state_ = State::closed;
+  }
+
+  void on_connect(beast::error_code ec, const tcp::endpoint&) {
+    if (ec) return fail("connect", ec);
+    beast::get_lowest_layer(ws_).expires_never();
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
+    const std::string target = "/ws?rate=" + std::to_string(static_cast<int>(options_.rate)) + "&format=" + options_.format;
+    ws_.async_handshake(options_.host + ":" + options_.port, target,
+                        beast::bind_front_handler(&WsClient::on_handshake, shared_from_this()));
+  }
+
+  void on_handshake(beast::error_code ec) {
+    if (ec) return fail("handshake", ec);
+    state_ = State::open;
+    do_read();
+  }
+
+  void do_read() { ws_.async_read(buffer_, beast::bind_front_handler(&WsClient::on_read, shared_from_this())); }
+
+  void on_read(beast::error_code ec, std::size_t bytes) {
+    const Clock::time_point now = Clock::now();
+    if (ec) return fail("read", ec);
+    const std::string_view message(static_cast<const char*>(buffer_.cdata().data()), buffer_.size());
+    if (!hello_) {
+      hello_ = true;
+      layout_ = layout_from_hello(json::parse(message, nullptr, false));
+    } else if (window_.contains(now)) {
+      count(message, bytes, now);
+    }
+    buffer_.consume(buffer_.size());
+    if (state_ == State::open) do_read();
+  }
+
+  void count(std::string_view message, std::size_t bytes, Clock::time_point now) {
+    std::optional<FrameStamps> stamps;
+    if (!ws_.got_text()) {
+      stamps = binary_stamps(message, layout_);
+    } else {
+      const json j = json::parse(message, nullptr, false);
+      if (!j.is_object() || j.value("type", "") != "state") {
+        ++stats_.events;
+        return;
+      }
+      stamps = json_stamps(j, layout_);
+    }
+    ++stats_.frames;
+    stats_.bytes += bytes;
+    if (!stamps) {
+      ++stats_.failures;
+      return;
+    }
+    const auto at = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
+    stats_.latency_ms.push_back(static_cast<double>(at - stamps->newest) * 1e-6);
+    stats_.oldest_ms.push_back(static_cast<double>(at - stamps->oldest) * 1e-6);
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  beast::flat_buffer buffer_;
+  const BenchOptions& options_;
+  const Window& window_;
+  State state_ = State::connecting;
+  bool closing_ = false;  ///< close() was called: errors from here on are the end of the run
+  bool hello_ = false;
+  RowLayout layout_;
+  std::string error_;
+  ClientStats stats_;
+};
+
+/// One keep-alive HTTP connection sending GET /api/v1/state back to back.
+class StateClient : public std::enable_shared_from_this<StateClient> {
+ public:
+  StateClient(asio::io_context& ioc, const BenchOptions& options, const Window& window)
+      : stream_(ioc), window_(window), request_{http::verb::get, "/api/v1/state", 11} {
+    request_.set(http::field::host, options.host + ":" + options.port);
+    request_.keep_alive(true);
+  }
+
+  void start(const tcp::resolver::results_type& endpoints) {
+    stream_.expires_after(std::chrono::seconds(10));
+    stream_.async_connect(endpoints, beast::bind_front_handler(&StateClient::on_connect, shared_from_this()));
+  }
+
+  void close() {
+    stopping_ = true;
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+  }
+
+  bool ready() const { return connected_ || done_; }
+  bool closed() const { return done_; }
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+  const ClientStats& stats() const { return stats_; }
+
+ private:
+  void fail(const std::string& what, beast::error_code ec) {
+    if (!stopping_ && error_.empty()) error_ = what + ": " + ec.message();
+    done_ = true;
+  }
+
+  void on_connect(beast::error_code ec, const tcp::endpoint&) {
+    if (ec) return fail("connect", ec);
+    connected_ = true;
+    send();
+  }
+
+  void send() {
+    if (stopping_) {
+      done_ = true;
+      return;
+    }
+    stream_.expires_after(std::chrono::seconds(10));
+    sent_ = Clock::now();
+    http::async_write(stream_, request_, beast::bind_front_handler(&StateClient::on_write, shared_from_this()));
+  }
+
+  void on_write(beast::error_code ec, std::size_t) {
+    if (ec) return fail("write", ec);
+    response_ = {};
+    http::async_read(stream_, buffer_, response_, beast::bind_front_handler(&StateClient::on_read, shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    const Clock::time_point now = Clock::now();
+    if (ec) return fail("read", ec);
+    if (window_.contains(sent_)) {
+      if (response_.result() == http::status::ok) {
+        ++stats_.frames;
+        stats_.bytes += response_.body().size();
+        stats_.latency_ms.push_back(std::chrono::duration<double, std::milli>(now - sent_).count());
+      } else {
+        ++stats_.failures;
+      }
+    }
+    if (!response_.keep_alive()) {
+      error_ = "server closed the keep-alive connection";
+      done_ = true;
+      return;
+    }
+    send();
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  const Window& window_;
+  http::request<http::empty_body> request_;
+  http::response<http::string_body> response_;
+  Clock::time_point sent_;
+  bool connected_ = false, done_ = false, stopping_ = false;
+  std::string error_;
+  ClientStats stats_;
+};
+
+/// CPU time this process used so far [s].
+double own_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6; };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+/// Runs the clients through connect → warm-up → window → close and builds the report.
+template <class Client>
+json run_clients(const BenchOptions& options, std::ostream& err) {
+  asio::io_context ioc;
+  Window window;
+  const auto endpoints = tcp::resolver(ioc).resolve(options.host, options.port);
+  std::vector<std::shared_ptr<Client>> clients;
+  for (int i = 0; i < options.clients; ++i) {
+    clients.push_back(std::make_shared<Client>(ioc, options, window));
+    clients.back()->start(endpoints);
+  }
+  const auto run_until = [&](const std::function<bool()>& done, Clock::time_point deadline) {
+    while (!done() && Clock::now() < deadline) {
+      ioc.run_for(std::min<Clock::duration>(deadline - Clock::now(), std::chrono::milliseconds(20)));
+      if (ioc.stopped()) {  // out of work (every client gone): let the clock run without spinning
+        ioc.restart();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+  };
+  const auto all = [&](bool (Client::*test)() const) {
+    return [&clients, test] {
+      for (const auto& c : clients)
+        if (!((*c).*test)()) return false;
+      return true;
+    };
+  };
+  run_until(all(&Client::ready), Clock::now() + std::chrono::seconds(15));
+  run_until([] { return false; }, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.warmup)));
+
+  const std::string metrics_url = "/api/v1/metrics";
+  const MetricSamples before = parse_prometheus(http_get(options.host, options.port, metrics_url).value_or(""));
+  const auto cpu_before = options.server_pid ? read_process_cpu(options.server_pid) : std::nullopt;
+  const double own_before = own_cpu_seconds();
+  window.start = Clock::now();
+  window.end = window.start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.duration));
+  run_until([] { return false; }, window.end);
+  const double measured = std::chrono::duration<double>(Clock::now() - window.start).count();
+  const auto cpu_after = options.server_pid ? read_process_cpu(options.server_pid) : std::nullopt;
+  const double own_used = own_cpu_seconds() - own_before;
+  const MetricSamples after = parse_prometheus(http_get(options.host, options.port, metrics_url).value_or(""));
+  for (const auto& c : clients) c->close();
+  run_until(all(&Client::closed), Clock::now() + std::chrono::seconds(3));
+
+  std::vector<std::uint64_t> frames;
+  std::vector<double> latency, oldest;
+  std::uint64_t bytes = 0, events = 0, failures = 0;
+  std::size_t connect_errors = 0;
+  for (const auto& c : clients) {
+    const ClientStats& s = c->stats();
+    frames.push_back(s.frames);
+    latency.insert(latency.end(), s.latency_ms.begin(), s.latency_ms.end());
+    oldest.insert(oldest.end(), s.oldest_ms.begin(), s.oldest_ms.end());
+    bytes += s.bytes;
+    events += s.events;
+    failures += s.failures;
+    if (c->failed()) {
+      if (connect_errors == 0) err << "bench-ws: a client failed: " << c->error() << "\n";
+      ++connect_errors;
+    }
+  }
+
+  if (connect_errors == clients.size())
+    throw InputError("--port", "no client could connect to " + options.host + ":" + options.port);
+
+  json report = {{"mode", options.mode}, {"host", options.host}, {"port", options.port}, {"clients", options.clients},
+                 {"duration_s", measured}, {"clients_failed", connect_errors}, {"bytes_per_s", static_cast<double>(bytes) / measured}};
+  const auto delta = [&](const char* series) -> json {
+    const auto d = counter_delta(before, after, series);
+    return d ? json(*d) : json(nullptr);
+  };
+  if (options.mode == "ws") {
+    const double expected = options.rate * options.duration;
+    const Delivery d = delivery(frames, expected);
+    report["rate_hz"] = options.rate;
+    report["format"] = options.format;
+    report["frames"] = {{"expected_per_client", expected}, {"min_ratio", d.min_ratio}, {"mean_ratio", d.mean_ratio},
+                        {"total", d.total_frames}, {"clients_below_99_percent", d.clients_below_99},
+                        {"without_stamp", failures}, {"other_messages", events}};
+    report["latency_ms"] = to_json(summarize(latency));
+    report["oldest_sample_age_ms"] = to_json(summarize(oldest));
+    report["server_ws"] = {{"frames_sent", delta(kFramesSent)}, {"frames_dropped", delta(kFramesDropped)},
+                           {"bytes_sent_per_s", after.count(kBytesSent) ? json(*counter_delta(before, after, kBytesSent) / measured) : json(nullptr)}};
+  } else {
+    const Distribution d = summarize(latency);
+    report["requests_per_s"] = static_cast<double>(d.count) / measured;
+    report["non_200"] = failures;
+    report["latency_ms"] = to_json(d);
+  }
+  const auto jitter = histogram_quantile_delta(before, after, kJitter, 0.99);
+  report["loop"] = {{"steps", delta(kSteps)}, {"overruns", delta(kOverruns)},
+                    {"jitter_p99_us", jitter ? json(*jitter * 1e6) : json(nullptr)}, {"metrics_read", !after.empty()}};
+  if (cpu_before && cpu_after)
+    report["server_cpu_percent"] = 100.0 * (cpu_after->total() - cpu_before->total()) / measured;
+  report["bench_cpu_percent"] = 100.0 * own_used / measured;
+  return report;
+}
+
+}  // namespace
+
+int cmd_bench_ws(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+  const BenchOptions options = parse_options(args);
+  json report;
+  try {
+    report = options.mode == "ws" ? run_clients<WsClient>(options, err) : run_clients<StateClient>(options, err);
+  } catch (const boost::system::system_error& e) {
+    throw InputError("--host", "cannot reach " + options.host + ":" + options.port + " (" + e.code().message() + ")");
+  }
+  out << report.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace psplab
