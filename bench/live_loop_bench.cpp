@@ -2,7 +2,7 @@
 // and whole single-step commands through a running session (queue, simulation thread, worker).
 #include <benchmark/benchmark.h>
 
-#include "server/live/loop_core.hpp"
+#include "server/live/loop_parts.hpp"
 #include "server/io/scenario.hpp"
 
 namespace psplab::live {

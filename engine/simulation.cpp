@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/overloaded.hpp"
+#include "engine/trajectory_blend.hpp"
 
 namespace psplab {
 namespace {

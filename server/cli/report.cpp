@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "server/cli/exit_code.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
 #include "server/report/report.hpp"
@@ -16,8 +17,7 @@ int cmd_report(std::span<const std::string> args, std::ostream& out, std::ostrea
   o.quick = opts.flag("quick");
   if (const auto dir = opts.get("out")) o.out = *dir;
   if (const auto dir = opts.get("assets")) o.assets = *dir;
-  o.jobs = static_cast<int>(opts.get("jobs") ? parse_integer_argument(*opts.get("jobs"), "--jobs", 1, 1024)
-                                             : std::max(1U, std::thread::hardware_concurrency()));
+  o.jobs = static_cast<int>(opts.integer("jobs", std::max(1U, std::thread::hardware_concurrency()), 1, 1024));
   // The command as the report names it: what reproduces it (the thread count changes no number).
   o.command = "psplab report";
   if (o.quick) o.command += " --quick";
@@ -31,7 +31,7 @@ int cmd_report(std::span<const std::string> args, std::ostream& out, std::ostrea
     err << "psplab report: missing:";
     for (const std::string& m : r.missing) err << " [" << m << "]";
     err << "\n";
-    return 4;
+    return exit_code::internal;
   }
   return 0;
 }

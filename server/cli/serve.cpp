@@ -44,18 +44,6 @@ bool take_flag(std::vector<std::string>& args, const std::string& flag) {
   return true;
 }
 
-double number_option(const CliOptions& opts, const std::string& name, double fallback, double lo, double hi) {
-  const auto v = opts.get(name);
-  if (!v) return fallback;
-  const json parsed = json::parse(*v, nullptr, false);
-  if (!parsed.is_number()) {
-    std::ostringstream range;
-    range << "must be a number in [" << lo << ", " << hi << "], got '" << *v << "'";
-    throw InputError("--" + name, range.str());
-  }
-  return read_number(parsed, "--" + name, lo, hi);
-}
-
 /// One line on stderr per start, stop, client, change and refusal, from any thread.
 class ServerLog {
  public:
@@ -100,7 +88,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                                "auto-reset", "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
-  const auto port = static_cast<unsigned short>(number_option(opts, "port", kDefaultPort, 0, 65535));
+  const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
   const std::optional<std::string> token = opts.get("token");
   if (token && open_writes) throw InputError("--open-writes", "cannot be combined with --token");
   if (token && (token->size() < 8 || token->find_first_of(" \t\r\n") != std::string::npos))
@@ -118,17 +106,17 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   config.loop_timing = read_enum<LoopTiming>(json(opts.get("loop-timing").value_or("measured")), "--loop-timing",
                                              {{"measured", LoopTiming::measured}, {"modelled", LoopTiming::modelled}});
   if (const auto speed = opts.get("speed"); speed && *speed == "max") config.speed = live::kUnlimitedSpeed;
-  else config.speed = number_option(opts, "speed", 1.0, live::kMinSpeed, live::kMaxSpeed);
+  else config.speed = opts.number("speed", 1.0, live::kMinSpeed, live::kMaxSpeed);
   config.start_paused = paused;
   config.log = log_line;
-  config.auto_reset = number_option(opts, "auto-reset", 0, kMinAutoReset, kMaxAutoReset);
+  config.auto_reset = opts.number("auto-reset", 0, kMinAutoReset, kMaxAutoReset);
 
   net::ServerLimits limits;
-  limits.max_clients = static_cast<std::size_t>(number_option(opts, "max-clients", static_cast<double>(limits.max_clients), 1, 10000));
-  limits.max_body = static_cast<std::size_t>(number_option(opts, "max-body", static_cast<double>(limits.max_body), 64, 64 << 20));
-  limits.idle_timeout = std::chrono::seconds(static_cast<long>(number_option(opts, "ws-idle-timeout", 30, 2, 3600)));
-  const double rate = number_option(opts, "rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
-  const int threads = static_cast<int>(number_option(opts, "threads", 1, 1, 16));
+  limits.max_clients = static_cast<std::size_t>(opts.integer("max-clients", static_cast<std::int64_t>(limits.max_clients), 1, 10000));
+  limits.max_body = static_cast<std::size_t>(opts.integer("max-body", static_cast<std::int64_t>(limits.max_body), 64, 64 << 20));
+  limits.idle_timeout = std::chrono::seconds(opts.integer("ws-idle-timeout", 30, 2, 3600));
+  const double rate = opts.number("rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
+  const int threads = static_cast<int>(opts.integer("threads", 1, 1, 16));
 
   const net::AccessPolicy access(token, open_writes, net::is_loopback_host(host));
   live::LiveSession session(config);

@@ -83,7 +83,7 @@ int cmd_sweep(std::span<const std::string> args, std::ostream& out, std::ostream
   const std::filesystem::path dir = opts.require("out");
   const SweepShard shard = shard_option(opts);
   const long hardware = std::max(1L, static_cast<long>(std::thread::hardware_concurrency()));
-  const int jobs = static_cast<int>(opts.get("jobs") ? parse_integer_argument(*opts.get("jobs"), "--jobs", 1, kMaxJobs) : hardware);
+  const int jobs = static_cast<int>(opts.integer("jobs", hardware, 1, kMaxJobs));
 
   std::error_code error;
   std::filesystem::create_directories(dir, error);

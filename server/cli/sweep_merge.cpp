@@ -135,8 +135,7 @@ int cmd_sweep_merge(std::span<const std::string> args, std::ostream& out, std::o
     err << "sweep-merge: " << shards.size() << " shard(s), " << rows.size() << " runs\n";
     return 0;
   }
-  const long top = opts.get("top") ? parse_integer_argument(*opts.get("top"), "--top", 1, static_cast<long>(rows.size()) + 1)
-                                   : static_cast<long>(rows.size());
+  const auto top = opts.integer("top", static_cast<std::int64_t>(rows.size()), 1, static_cast<std::int64_t>(rows.size()) + 1);
   std::vector<std::pair<double, const Row*>> ranked;
   std::vector<const Row*> unranked;
   for (const Row& r : rows) {

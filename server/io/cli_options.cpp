@@ -37,4 +37,14 @@ const std::string& CliOptions::require(const std::string& name) const {
   return it->second;
 }
 
+double CliOptions::number(const std::string& name, double fallback, double lo, double hi) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? fallback : parse_number_argument(it->second, "--" + name, lo, hi);
+}
+
+std::int64_t CliOptions::integer(const std::string& name, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? fallback : parse_integer_argument(it->second, "--" + name, lo, hi);
+}
+
 }  // namespace psplab

@@ -130,11 +130,23 @@ Vec3 parse_vec3_argument(const std::string& text, const std::string& option, dou
   return v;
 }
 
-long parse_integer_argument(const std::string& text, const std::string& option, long lo, long hi) {
-  long x = 0;
+std::int64_t parse_integer_argument(std::string_view text, const std::string& field, std::int64_t lo, std::int64_t hi) {
+  std::int64_t x = 0;
   const auto [next, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
   if (ec != std::errc() || next != text.data() + text.size() || x < lo || x > hi)
-    throw InputError(option, "expects a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + text + "'");
+    throw InputError(field, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
+                                std::string(text) + "'");
+  return x;
+}
+
+double parse_number_argument(std::string_view text, const std::string& field, double lo, double hi) {
+  double x = 0;
+  const auto [next, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (ec != std::errc() || next != text.data() + text.size() || !(x >= lo && x <= hi)) {
+    std::ostringstream os;
+    os << "must be a number in [" << lo << ", " << hi << "], got '" << text << "'";
+    throw InputError(field, os.str());
+  }
   return x;
 }
 

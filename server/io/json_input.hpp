@@ -73,8 +73,13 @@ E read_enum(const nlohmann::json& value, const std::string& path,
 /// Parses "a,b,c" (a command-line vector) into three finite numbers, each within ±limit.
 Vec3 parse_vec3_argument(const std::string& text, const std::string& option, double limit);
 
-/// Parses a whole number in [lo, hi] from a command-line argument.
-long parse_integer_argument(const std::string& text, const std::string& option, long lo, long hi);
+/// Parses a whole number in [lo, hi] from text (a command-line argument, a query or path parameter):
+/// throws InputError(field, "must be a whole number in [lo, hi], got 'text'") otherwise.
+std::int64_t parse_integer_argument(std::string_view text, const std::string& field, std::int64_t lo, std::int64_t hi);
+
+/// Parses a finite number in [lo, hi] from text: throws InputError(field, "must be a number in
+/// [lo, hi], got 'text'") otherwise.
+double parse_number_argument(std::string_view text, const std::string& field, double lo, double hi);
 
 nlohmann::json to_json(const Vec3& v);
 

@@ -1,5 +1,6 @@
 #include "server/io/trajectory_json.hpp"
 
+#include "engine/trajectory_blend.hpp"
 #include "server/io/json_input.hpp"
 
 namespace psplab {

@@ -1,8 +1,9 @@
 #pragma once
 // The simulation thread's state and work, without the thread: the robots (main + ghosts), command
-// application at a step boundary, one lockstep step of every robot, sample publication and event
-// emission. LiveSession runs it on its real-time thread; tests drive it directly (e.g. to count
-// allocations of the steady-state step). Everything here runs on one thread at a time.
+// application at a step boundary (loop_commands.cpp), one lockstep step of every robot, sample
+// publication and event emission (loop_core.cpp). LiveSession runs it on its real-time thread;
+// tests drive it directly through LoopParts (e.g. to count allocations of the steady-state step).
+// Everything here runs on one thread at a time.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -11,43 +12,20 @@
 #include <string>
 #include <vector>
 
-#include "server/live/bounded_queue.hpp"
+#include "server/io/scenario.hpp"
 #include "server/live/command.hpp"
 #include "server/live/event.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/loop_metrics.hpp"
+#include "server/live/outbox.hpp"
 #include "server/live/sample_ring.hpp"
-#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 
-/// A command on its way through the simulation thread and back to the worker.
-struct PendingCommand {
-  Command command;
-  ReplyHandler handler;                         ///< may be empty (scenario timeline entries)
-  Reply reply;                                  ///< filled by the simulation thread
-  std::vector<std::string> what;                ///< engine descriptions of the applied changes
-  std::shared_ptr<const SessionView> view;      ///< the view after the command, null if unchanged
-  std::optional<nlohmann::json> baseline;       ///< after a reset: the new export baseline
-  bool from_timeline = false;                   ///< a scenario timeline entry (its event says so)
-};
+struct ScenarioStart;
 
-/// One item the simulation thread sends to the worker: an event (seq ≠ 0), a command's reply
-/// (command ≠ null), or both (a command that produced an event). Moving it never allocates.
-struct OutItem {
-  std::uint64_t seq = 0;                   ///< event sequence number, 0 = no event
-  EventKind kind = EventKind::change_applied;
-  std::int64_t step = 0;                   ///< session step of the event
-  double time = 0;                         ///< its simulated time [s]
-  RobotId robot = kMainRobot;              ///< rule_added/pruned, fault, hard_stop
-  int joint = -1;                          ///< rule_added/pruned, hard_stop
-  int rules = 0;                           ///< rule_added/pruned: R after
-  std::uint64_t id = 0;                    ///< disturbance id; events_lost: the count
-  Fault fault = Fault::none;               ///< fault
-  Reach limit = Reach::ok;                 ///< fault
-  std::unique_ptr<PendingCommand> command; ///< the reply, if this is one
-  std::shared_ptr<const SessionView> view; ///< fault: the view with the robot's fault in it
-};
+/// The controller kind and every joint's parameters of `sim`, as views and replies show them.
+ControllerView controller_view(const Simulation& sim);
 
 /// The session state the simulation thread publishes for lock-free reads.
 struct SharedStatus {
@@ -56,30 +34,6 @@ struct SharedStatus {
   std::atomic<double> speed{1.0};
   std::atomic<bool> faulted{false};
   std::atomic<std::uint32_t> wake{0};  ///< bumped by submit(): wakes a paused simulation thread
-};
-
-/// Queues OutItems for the worker without ever blocking or allocating: if the queue is full, items
-/// wait in a reserved overflow buffer; if that is full too, events are counted as lost and an
-/// events_lost event follows once there is room.
-class Outbox {
- public:
-  Outbox(std::size_t capacity, LoopCounters& counters);
-  /// Sends an event (assigns its seq) or a reply.
-  void send(OutItem item, bool is_event);
-  /// Retries what waits in the overflow buffer.
-  void flush();
-  /// Room for at least `n` more items now (queue free cells + overflow space).
-  bool has_room(std::size_t n) const;
-  BoundedQueue<OutItem>& queue() { return queue_; }
-  std::uint64_t last_seq() const { return seq_; }
-
- private:
-  BoundedQueue<OutItem> queue_;
-  std::vector<OutItem> overflow_;  ///< reserved once; never grows
-  std::size_t overflow_head_ = 0;
-  LoopCounters& counters_;
-  std::uint64_t seq_ = 0;
-  std::uint64_t lost_ = 0;         ///< events lost since the last events_lost event
 };
 
 class LoopCore {
@@ -117,7 +71,14 @@ class LoopCore {
   const Simulation* robot(RobotId id) const;
 
  private:
-  struct Robot;
+  /// One robot slot: the main robot (slot 0) or a ghost.
+    struct Robot {
+    RobotId id = kMainRobot;
+    std::optional<Simulation> sim;  ///< empty: a free ghost slot
+    SampleRing* ring = nullptr;
+    std::array<bool, 3> at_stop{};  ///< at a hard stop in the last published sample
+    bool fault_sent = false;
+  };
   Robot* find(RobotId id);
   std::vector<Robot*> active();
   void publish(Robot& r, std::int64_t wall_ns);
@@ -158,27 +119,6 @@ class LoopCore {
   double speed_ = 1.0;
   bool timing_changed_ = false;
   std::int64_t step_wall_ns_ = 0;               ///< wall stamp of the current step (StepN reuses it)
-};
-
-/// Everything the simulation thread works on, built together for a scenario: counters, outbox,
-/// shared status, one ring per robot slot and the core. LiveSession owns one; tests and benchmarks
-/// drive one directly on their own thread.
-struct LoopParts {
-  /// The parts for `start` (prepare_start()); capacities are powers of two.
-  LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity);
-  /// The parts for `scenario` (prepare_start() here); `trajectory` is its trajectory object.
-  LoopParts(const Scenario& scenario, const nlohmann::json& trajectory, std::size_t sample_capacity,
-            std::size_t outbox_capacity);
-  /// Applies a command at once (no handler; the reply goes to the outbox).
-  void apply(Command command);
-  /// Takes everything out of the outbox (what the worker would receive), in order.
-  std::vector<OutItem> drain();
-
-  LoopCounters counters;
-  Outbox outbox;
-  SharedStatus status;
-  std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
-  std::unique_ptr<LoopCore> core;
 };
 
 }  // namespace psplab::live

@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "server/live/loop_core.hpp"
+#include "server/live/outbox.hpp"
 #include "server/io/scenario.hpp"
 
 namespace psplab::live {

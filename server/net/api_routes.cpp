@@ -57,25 +57,11 @@ bool is_json_type(std::string_view content_type) {
 /// An integer query parameter in [lo, hi], or `fallback` when absent.
 std::int64_t query_integer(const HttpRequest& r, const std::string& name, std::int64_t lo, std::int64_t hi, std::int64_t fallback) {
   const auto it = r.query.find(name);
-  if (it == r.query.end()) return fallback;
-  std::int64_t v = 0;
-  const std::string& text = it->second;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || v < lo || v > hi)
-    throw ApiError(400, "invalid_field",
-                   "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got \"" + text + "\"",
-                   "query." + name);
-  return v;
+  return it == r.query.end() ? fallback : parse_integer_argument(it->second, "query." + name, lo, hi);
 }
 
 /// The path parameter {id} as a whole number ≥ 1.
-std::int64_t path_id(const std::string& param) {
-  std::int64_t v = 0;
-  const auto [end, ec] = std::from_chars(param.data(), param.data() + param.size(), v);
-  if (ec != std::errc{} || end != param.data() + param.size() || v < 1)
-    throw ApiError(400, "invalid_field", "must be a whole number ≥ 1, got \"" + param + "\"", "path.id");
-  return v;
-}
+std::int64_t path_id(const std::string& param) { return parse_integer_argument(param, "path.id", 1, INT64_MAX); }
 
 /// {"robot": n} from ?robot=, or {} for the main robot.
 json robot_query_body(const HttpRequest& r) {

@@ -17,25 +17,10 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kIdleTick = std::chrono::milliseconds(50);  // timer period with no subscriber
 constexpr auto kMinTick = std::chrono::milliseconds(1);
 
-int read_int_text(std::string_view text, const std::string& field, int lo, int hi) {
-  int v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size() || v < lo || v > hi)
-    throw ApiError(400, "invalid_field",
-                   "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got \"" + std::string(text) + "\"",
-                   field);
-  return v;
-}
-
-int read_int_json(const json& v, const std::string& field, int lo, int hi) {
-  if (!v.is_number_integer()) throw ApiError(400, "invalid_field", "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", field);
-  return read_int_text(std::to_string(v.get<std::int64_t>()), field, lo, hi);
-}
-
 FrameFormat read_format(const std::string& text, const std::string& field) {
   if (text == "binary") return FrameFormat::binary;
   if (text == "json") return FrameFormat::json;
-  throw ApiError(400, "invalid_field", "must be binary or json, got \"" + text + "\"", field);
+  throw InputError(field, "must be binary or json, got \"" + text + "\"");
 }
 
 std::shared_ptr<const std::string> shared_text(std::string text) { return std::make_shared<const std::string>(std::move(text)); }
@@ -47,9 +32,9 @@ OutboundMessage text_message(std::string text, OutboundMessage::Kind kind) {
 }  // namespace
 
 Subscription parse_subscription(const std::map<std::string, std::string>& query, Subscription s) {
-  if (const auto it = query.find("rate"); it != query.end()) s.rate = read_int_text(it->second, "query.rate", 1, kMaxRate);
+  if (const auto it = query.find("rate"); it != query.end()) s.rate = static_cast<int>(parse_integer_argument(it->second, "query.rate", 1, kMaxRate));
   if (const auto it = query.find("decimation"); it != query.end())
-    s.decimation = read_int_text(it->second, "query.decimation", 1, kMaxDecimation);
+    s.decimation = static_cast<int>(parse_integer_argument(it->second, "query.decimation", 1, kMaxDecimation));
   if (const auto it = query.find("format"); it != query.end()) s.format = read_format(it->second, "query.format");
   return s;
 }
@@ -57,10 +42,10 @@ Subscription parse_subscription(const std::map<std::string, std::string>& query,
 Subscription parse_subscription(const json& message, Subscription s) {
   for (const auto& [key, value] : message.items()) {
     if (key == "type" || key == "id") continue;
-    if (key == "rate") s.rate = read_int_json(value, "rate", 1, kMaxRate);
-    else if (key == "decimation") s.decimation = read_int_json(value, "decimation", 1, kMaxDecimation);
+    if (key == "rate") s.rate = static_cast<int>(read_integer(value, "rate", 1, kMaxRate));
+    else if (key == "decimation") s.decimation = static_cast<int>(read_integer(value, "decimation", 1, kMaxDecimation));
     else if (key == "format") s.format = read_format(value.is_string() ? value.get<std::string>() : value.dump(), "format");
-    else throw ApiError(400, "invalid_field", "unknown member (subscribe takes rate, decimation, format)", key);
+    else throw InputError(key, "unknown member (subscribe takes rate, decimation, format)");
   }
   return s;
 }
@@ -84,11 +69,13 @@ std::optional<HttpResponse> StreamHub::check_upgrade(const HttpRequest& request)
   try {
     parse_subscription(request.query);
     if (const auto since = request.query.find("since"); since != request.query.end())
-      read_int_text(since->second, "query.since", 0, INT32_MAX);
+      parse_integer_argument(since->second, "query.since", 0, INT32_MAX);
     if (const auto token = request.query.find("token"); token != request.query.end() && access_.check_token(token->second) == "invalid")
       throw ApiError(403, "forbidden", "the token is not valid for this server", "query.token");
   } catch (const ApiError& e) {
     return error_response(e);
+  } catch (const InputError& e) {
+    return error_response(400, "invalid_field", e.what(), e.field());
   }
   return std::nullopt;
 }
@@ -284,6 +271,8 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
     throw ApiError(400, "invalid_message", "expected {\"type\": \"subscribe\"|\"auth\"|\"ping\", …} or {\"id\", \"method\", \"path\", \"body\"}", "type");
   } catch (const ApiError& e) {
     refuse(id, request_id, e.status(), e.code(), e.what(), e.field());
+  } catch (const InputError& e) {
+    refuse(id, request_id, 400, "invalid_field", e.what(), e.field());
   } catch (const json::exception& e) {
     refuse(id, request_id, 400, "invalid_message", e.what(), "");
   }

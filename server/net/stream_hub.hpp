@@ -37,7 +37,7 @@ inline constexpr int kMaxDecimation = 1000;
 inline constexpr std::size_t kMaxRowsPerFrame = 4096;
 
 /// Reads rate/decimation/format from a ?query or a subscribe message, on top of `base`.
-/// Throws ApiError (400) naming the field ("query.rate", "rate", …).
+/// Throws InputError naming the field ("query.rate", "rate", …).
 Subscription parse_subscription(const std::map<std::string, std::string>& query, Subscription base = {});
 Subscription parse_subscription(const nlohmann::json& message, Subscription base);
 nlohmann::json to_json(const Subscription& s);

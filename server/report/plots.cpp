@@ -94,4 +94,20 @@ std::string gnuplot_version() {
   return v;
 }
 
+std::string angle_panel(const std::string& file, const std::string& title, const std::string& range) {
+  return "set title '" + title + "'\nset xlabel 't [s]'\nset ylabel 'motor angle [rad]'\n" + range +
+         "plot for [j=1:3] '" + file + "' u 1:(column(8+j)) w l lt j dt 2 title sprintf('Θ_{ref,%d}', j), " + "for [j=1:3] '" +
+         file + "' u 1:(column(11+j)) w l lt j title sprintf('Θ_%d', j)\n";
+}
+
+std::string error_panel(const std::string& file, const std::string& title) {
+  return "set title '" + title + "'\nset xlabel 't [s]'\nset ylabel 'e = Θ_{ref} − Θ [mrad]'\nset xrange [*:*]\n"
+         "plot for [j=1:3] '" + file + "' u 1:(column(14+j)) w l lt j title sprintf('joint %d', j)\n";
+}
+
+std::string path_panel(const std::string& file, const std::string& title) {
+  return "set title '" + title + "'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset zlabel 'z [mm]' rotate\nset view 60, 35\n"
+         "set ticslevel 0\nsplot '" + file + "' u 2:3:4 w l lt 1 dt 2 title 'desired', '' u 5:6:7 w l lt 2 title 'actual'\n";
+}
+
 }  // namespace psplab

@@ -30,4 +30,14 @@ std::string plot(const std::filesystem::path& dir, const std::string& name, int 
 /// `gnuplot --version`, or "" when it cannot be run.
 std::string gnuplot_version();
 
+/// The gnuplot commands of one panel of a write_trace file: the three joints' desired (dashed)
+/// and actual motor angles, under `title`, with `range` (e.g. "set xrange [0:4]\n").
+std::string angle_panel(const std::string& file, const std::string& title, const std::string& range);
+
+/// One panel of the three joints' angle errors [mrad] of a write_trace file.
+std::string error_panel(const std::string& file, const std::string& title);
+
+/// One 3D panel of the desired (dashed) and actual tool paths [mm] of a write_trace file.
+std::string path_panel(const std::string& file, const std::string& title);
+
 }  // namespace psplab

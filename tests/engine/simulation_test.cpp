@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/trajectory_blend.hpp"
+
 namespace psplab {
 namespace {
 

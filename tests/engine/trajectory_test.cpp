@@ -9,94 +9,12 @@
 #include <limits>
 #include <vector>
 
+#include "tests/engine/trajectory_expect.hpp"
+
 namespace psplab {
 namespace {
 
-constexpr double kTol = 1e-12;  // [m], [m/s], [m/s²]: exact formulas
-
-/// Evenly spread times in [t0, t1], offset so that they avoid round numbers.
-std::vector<double> times_between(double t0, double t1, int count) {
-  std::vector<double> times;
-  for (int i = 0; i < count; ++i) times.push_back(t0 + (t1 - t0) * (i + 0.318) / count);
-  return times;
-}
-
-/// Velocity and acceleration agree with central differences of position and velocity.
-void expect_derivatives_match(const Trajectory& trajectory, const std::vector<double>& times) {
-  const double h = 1e-7;   // [s]
-  const double tol = 1e-6;  // absolute [m/s], [m/s²], plus the same relative
-  for (double t : times) {
-    const ToolSample s = trajectory.sample(t);
-    const ToolSample before = trajectory.sample(t - h);
-    const ToolSample after = trajectory.sample(t + h);
-    const Vec3 velocity_fd = (after.position - before.position) / (2 * h);
-    const Vec3 acceleration_fd = (after.velocity - before.velocity) / (2 * h);
-    EXPECT_LE((s.velocity - velocity_fd).norm(), tol * (1 + s.velocity.norm()))
-        << trajectory.kind() << " t = " << t << ": v = " << s.velocity.transpose()
-        << ", finite difference " << velocity_fd.transpose();
-    EXPECT_LE((s.acceleration - acceleration_fd).norm(), tol * (1 + s.acceleration.norm()))
-        << trajectory.kind() << " t = " << t << ": a = " << s.acceleration.transpose()
-        << ", finite difference " << acceleration_fd.transpose();
-  }
-}
-
-void expect_vec_near(const Vec3& actual, const Vec3& expected, double tol) {
-  EXPECT_LE((actual - expected).norm(), tol)
-      << "actual " << actual.transpose() << ", expected " << expected.transpose();
-}
-
-void expect_same_sample(const ToolSample& actual, const ToolSample& expected, double tol) {
-  expect_vec_near(actual.position, expected.position, tol);
-  expect_vec_near(actual.velocity, expected.velocity, tol);
-  expect_vec_near(actual.acceleration, expected.acceleration, tol);
-}
-
-/// Largest distance from a position visited in [0, horizon] to the positions visited in
-/// [0, covered], and the spacing of the covered samples (the resolution of that distance).
-struct CoverageGap {
-  double gap;
-  double spacing;
-};
-
-CoverageGap coverage_gap(const Trajectory& trajectory, double covered, double horizon) {
-  const int covered_samples = 5000;
-  std::vector<Vec3> covered_set;
-  for (int i = 0; i <= covered_samples; ++i)
-    covered_set.push_back(trajectory.sample(covered * i / covered_samples).position);
-  double spacing = 0.0;
-  for (std::size_t i = 1; i < covered_set.size(); ++i)
-    spacing = std::max(spacing, (covered_set[i] - covered_set[i - 1]).norm());
-  double gap = 0.0;
-  for (double t : times_between(0.0, horizon, 2000)) {
-    const Vec3 p = trajectory.sample(t).position;
-    double nearest_squared = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : covered_set)
-      nearest_squared = std::min(nearest_squared, (p - q).squaredNorm());
-    gap = std::max(gap, std::sqrt(nearest_squared));
-  }
-  return {gap, spacing};
-}
-
-/// coverage_time() covers every position up to several times longer, and a quarter less does not.
-void expect_coverage_is_tight(const Trajectory& trajectory) {
-  const double coverage = trajectory.coverage_time();
-  const double horizon = 4 * coverage + 7.3;
-  const CoverageGap full = coverage_gap(trajectory, coverage, horizon);
-  EXPECT_LE(full.gap, full.spacing + 1e-12) << trajectory.kind() << " coverage " << coverage;
-  const CoverageGap short_span = coverage_gap(trajectory, 0.75 * coverage, horizon);
-  EXPECT_GT(short_span.gap, 10 * full.spacing) << trajectory.kind() << " coverage " << coverage;
-}
-
-/// Runs `make` and expects a TrajectoryError naming `field`.
-void expect_error(const std::function<void()>& make, const std::string& field) {
-  try {
-    make();
-    ADD_FAILURE() << "no error, expected one for " << field;
-  } catch (const TrajectoryError& e) {
-    EXPECT_EQ(e.field(), field) << e.what();
-    EXPECT_EQ(std::string(e.what()).rfind(field + ": ", 0), 0u) << e.what();
-  }
-}
+using namespace trajectory_expect;
 
 /// A circle whose acceleration has the wrong sign: the derivative check must catch it.
 class CircleWithWrongAcceleration final : public Trajectory {
@@ -320,16 +238,6 @@ TEST(Point, HoldsItsPositionAtRest) {
 }
 
 // --- Waypoints ------------------------------------------------------------------------------
-
-WaypointsParams three_point_path() {
-  WaypointsParams params;
-  params.start = Vec3(0.0, 0.0, 0.40);
-  params.points = {{Vec3(0.04, 0.0, 0.40), 1.5, 0.5},
-                   {Vec3(0.04, 0.02, 0.36), 0.8, 0.0},
-                   {Vec3(-0.01, 0.0, 0.42), 2.0, 1.0}};
-  return params;
-}
-
 TEST(Waypoints, PassesThroughEveryPointAtRestAtTheCumulativeTimes) {
   const WaypointsParams params = three_point_path();
   const Waypoints path(params);
@@ -414,93 +322,6 @@ TEST(FigureEight, DerivativesMatchFiniteDifferences) {
   expect_derivatives_match(FigureEight(params), times_between(0.0, 4.0, 100));
 }
 
-// --- RampIn ---------------------------------------------------------------------------------
-
-TEST(RampIn, StartsAtRestAtTheInnerStart) {
-  const RampIn ramp(std::make_unique<Circle>(), 2.0);
-  expect_same_sample(ramp.sample(0.0), {Vec3(0.03, 0.0, 0.40), Vec3::Zero(), Vec3::Zero()}, kTol);
-  // The speed grows monotonically to the circle's speed over the ramp.
-  double previous_speed = 0.0;
-  for (double t : times_between(0.0, 2.0, 50)) {
-    const double speed = ramp.sample(t).velocity.norm();
-    EXPECT_GT(speed, previous_speed);
-    previous_speed = speed;
-  }
-  EXPECT_NEAR(ramp.sample(2.0).velocity.norm(), 2 * kPi * 0.03 / 4.0, kTol);
-}
-
-TEST(RampIn, MatchesTheInnerTrajectoryDelayedByHalfTheRampAfterIt) {
-  const Circle circle;
-  const RampIn ramp(circle.clone(), 2.0);
-  for (double t : times_between(2.0, 20.0, 100))
-    expect_same_sample(ramp.sample(t), circle.sample(t - 1.0), 1e-12);
-  const Waypoints path(three_point_path());
-  const RampIn ramped_path(path.clone(), 0.6);
-  for (double t : times_between(0.6, 8.0, 100))
-    expect_same_sample(ramped_path.sample(t), path.sample(t - 0.3), 1e-12);
-}
-
-TEST(RampIn, DerivativesMatchFiniteDifferencesThroughTheRampEnd) {
-  const double ramp_time = 1.7;
-  std::vector<double> times = times_between(0.0, 6.0, 300);
-  for (double offset : {-3e-7, -5e-8, 0.0, 5e-8, 3e-7}) times.push_back(ramp_time + offset);
-  for (double near_start : {2e-7, 1e-6, 1e-4}) times.push_back(near_start);
-  expect_derivatives_match(RampIn(std::make_unique<Circle>(), ramp_time), times);
-  expect_derivatives_match(RampIn(std::make_unique<FigureEight>(), ramp_time), times);
-  expect_derivatives_match(RampIn(std::make_unique<Waypoints>(three_point_path()), ramp_time), times);
-}
-
-TEST(RampIn, ReportsTheInnerKindAndClonesDeeply) {
-  auto ramp = std::make_unique<RampIn>(std::make_unique<Helix>(), 1.0);
-  EXPECT_EQ(ramp->kind(), "helix");
-  EXPECT_DOUBLE_EQ(ramp->ramp_time(), 1.0);
-  const std::unique_ptr<Trajectory> copy = ramp->clone();
-  const ToolSample expected = ramp->sample(3.3);
-  ramp.reset();
-  expect_same_sample(copy->sample(3.3), expected, 0.0);
-}
-
-// --- Transition -----------------------------------------------------------------------------
-
-TEST(Transition, StartsOnTheOldPathAndEndsOnTheNewOneWithContinuousDerivatives) {
-  auto from = std::make_shared<const Circle>();
-  FigureEightParams eight;
-  eight.centre = Vec3(0.01, 0.02, 0.39);
-  auto to = std::make_shared<const FigureEight>(eight);
-  const double from_time = 2.7, duration = 0.5;
-  const Transition join(from, from_time, to, duration);
-  expect_same_sample(join.sample(0.0), from->sample(from_time), 1e-15);
-  for (double t : times_between(duration, 10.0, 100)) expect_same_sample(join.sample(t), to->sample(t), 0.0);
-  // Just inside each end the blend agrees to first order in h: no step in p, v or a.
-  const double h = 1e-6;
-  const ToolSample start = join.sample(h), old_path = from->sample(from_time + h);
-  expect_vec_near(start.position, old_path.position, 1e-12);
-  expect_vec_near(start.velocity, old_path.velocity, 1e-9);
-  expect_vec_near(start.acceleration, old_path.acceleration, 1e-4);  // ẅ·Δp ≈ 60·(h/T)/T²·Δp
-  const ToolSample end = join.sample(duration - h), new_path = to->sample(duration - h);
-  expect_vec_near(end.position, new_path.position, 1e-12);
-  expect_vec_near(end.velocity, new_path.velocity, 1e-9);
-  expect_vec_near(end.acceleration, new_path.acceleration, 1e-4);
-  std::vector<double> times = times_between(0.0, 1.0, 300);
-  for (double t : {1e-6, 0.25, duration - 1e-6}) times.push_back(t);
-  expect_derivatives_match(join, times);
-  EXPECT_EQ(join.kind(), "figure_eight");
-  EXPECT_DOUBLE_EQ(join.coverage_time(), duration + to->coverage_time());
-}
-
-TEST(Transition, NestsAtMostKMaxDepthDeep) {
-  std::shared_ptr<const Trajectory> current = std::make_shared<const Circle>();
-  for (int depth = 1; depth <= Transition::kMaxDepth; ++depth) {
-    auto next = std::make_shared<const Transition>(current, 0.1, std::make_shared<const Point>(), 0.5);
-    EXPECT_EQ(next->depth(), depth);
-    current = next;
-  }
-  expect_error([&] { Transition(current, 0.1, std::make_shared<const Point>(), 0.5); }, "transition.depth");
-  expect_error([] { Transition(nullptr, 0.0, std::make_shared<const Point>(), 0.5); }, "transition.from");
-  expect_error([] { Transition(std::make_shared<const Point>(), 0.0, std::make_shared<const Point>(), 0.0); },
-               "transition.duration");
-}
-
 // --- All kinds ------------------------------------------------------------------------------
 
 TEST(TrajectoryKinds, FactoryMakesEveryKindWithDefaults) {
@@ -526,8 +347,6 @@ TEST(TrajectoryCoverage, ValuesPerKind) {
   EXPECT_DOUBLE_EQ(Point{}.coverage_time(), 0.0);
   EXPECT_DOUBLE_EQ(Waypoints(three_point_path()).coverage_time(), 4.8);
   EXPECT_DOUBLE_EQ(FigureEight{}.coverage_time(), 6.0);
-  EXPECT_DOUBLE_EQ(RampIn(std::make_unique<Circle>(), 2.0).coverage_time(), 5.0);
-  EXPECT_DOUBLE_EQ(RampIn(std::make_unique<Point>(), 2.0).coverage_time(), 2.0);
 }
 
 TEST(TrajectoryCoverage, CoversEveryLaterPositionAndIsTight) {
@@ -542,7 +361,6 @@ TEST(TrajectoryCoverage, CoversEveryLaterPositionAndIsTight) {
   expect_coverage_is_tight(Helix(params));
   expect_coverage_is_tight(Waypoints(three_point_path()));
   expect_coverage_is_tight(FigureEight{});
-  expect_coverage_is_tight(RampIn(std::make_unique<Circle>(), 2.0));
   const Point point;
   const CoverageGap gap = coverage_gap(point, point.coverage_time(), 10.0);
   EXPECT_EQ(gap.gap, 0.0);
@@ -613,9 +431,6 @@ TEST(TrajectoryErrors, BadParametersNameTheField) {
                "figure_eight.y_amplitude");
   expect_error([&] { FigureEightParams p; p.period = 0.0; FigureEight{p}; }, "figure_eight.period");
 
-  expect_error([] { RampIn(std::make_unique<Circle>(), 0.0); }, "ramp_in.ramp_time");
-  expect_error([&] { RampIn(std::make_unique<Circle>(), nan); }, "ramp_in.ramp_time");
-  expect_error([] { RampIn(nullptr, 1.0); }, "ramp_in.inner");
 }
 
 TEST(TrajectoryErrors, AcceptsTheEdgesOfTheRanges) {

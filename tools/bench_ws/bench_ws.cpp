@@ -67,30 +67,6 @@ struct BenchOptions {
   int server_pid = 0;            ///< 0: no CPU figure
 };
 
-double number_option(const CliOptions& o, const std::string& name, double fallback, double lo, double hi) {
-  const auto text = o.get(name);
-  if (!text) return fallback;
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(*text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text->size() || !(x >= lo && x <= hi)) {
-    std::ostringstream os;
-    os << "must be a number in [" << lo << ", " << hi << "], got '" << *text << "'";
-    throw InputError("--" + name, os.str());
-  }
-  return x;
-}
-
-int int_option(const CliOptions& o, const std::string& name, int fallback, int lo, int hi) {
-  const double x = number_option(o, name, fallback, lo, hi);
-  if (x != static_cast<int>(x)) throw InputError("--" + name, "must be a whole number");
-  return static_cast<int>(x);
-}
-
 BenchOptions parse_options(std::span<const std::string> args) {
   const CliOptions o(args, {"mode", "host", "port", "clients", "rate", "duration", "warmup", "format", "server-pid"});
   if (!o.positional().empty()) throw InputError(o.positional()[0], "unexpected argument");
@@ -98,14 +74,14 @@ BenchOptions parse_options(std::span<const std::string> args) {
   b.mode = o.get("mode").value_or(b.mode);
   if (b.mode != "ws" && b.mode != "state") throw InputError("--mode", "must be ws or state, got '" + b.mode + "'");
   b.host = o.get("host").value_or(b.host);
-  b.port = std::to_string(int_option(o, "port", 8080, 1, 65535));
-  b.clients = int_option(o, "clients", b.mode == "ws" ? 100 : 32, 1, 10000);
-  b.rate = number_option(o, "rate", b.rate, 1, 250);
-  b.duration = number_option(o, "duration", b.duration, 0.1, 3600);
-  b.warmup = number_option(o, "warmup", b.warmup, 0, 60);
+  b.port = std::to_string(o.integer("port", 8080, 1, 65535));
+  b.clients = static_cast<int>(o.integer("clients", b.mode == "ws" ? 100 : 32, 1, 10000));
+  b.rate = o.number("rate", b.rate, 1, 250);
+  b.duration = o.number("duration", b.duration, 0.1, 3600);
+  b.warmup = o.number("warmup", b.warmup, 0, 60);
   b.format = o.get("format").value_or(b.format);
   if (b.format != "binary" && b.format != "json") throw InputError("--format", "must be binary or json, got '" + b.format + "'");
-  b.server_pid = int_option(o, "server-pid", 0, 0, 1 << 30);
+  b.server_pid = static_cast<int>(o.integer("server-pid", 0, 0, 1 << 30));
   return b;
 }
 

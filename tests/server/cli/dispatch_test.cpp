@@ -125,7 +125,7 @@ TEST(Cli, TheBinaryExitsWithTheDocumentedCodes) {
 TEST(Cli, ServeChecksAutoResetAndDemosBeforeItListens) {
   CliRun r = cli({"serve", "--port", "0", "--auto-reset", "0"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--auto-reset: must be in [0.1, 3600], got 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--auto-reset: must be a number in [0.1, 3600], got '0'"), std::string::npos) << r.err;
   r = cli({"serve", "--port", "0", "--auto-reset", "soon"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--auto-reset: must be a number in [0.1, 3600], got 'soon'"), std::string::npos) << r.err;

@@ -12,7 +12,7 @@ namespace {
 TEST(CliReport, BadOptionsAndMissingAssetsAreInputErrors) {
   for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"report", "extra"}, "extra: report takes no positional arguments"},
-           {{"report", "--jobs", "0"}, "--jobs: expects a whole number"},
+           {{"report", "--jobs", "0"}, "--jobs: must be a whole number"},
            {{"report", "--bogus", "1"}, "--bogus: unknown option"},
            {{"report", "--quick", "--assets", "/nonexistent", "--out", "/tmp/psplab-cli-report"}, "--assets: cannot open"},
        }) {

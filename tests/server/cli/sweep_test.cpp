@@ -85,15 +85,15 @@ TEST_F(CliSweep, ShardFromTheOptionOrFromTheJobIndex) {
   ::setenv("JOB_COMPLETION_INDEX", "3", 1);
   const CliResult bad = cli({"sweep", sweep_file(), "--out", dir_.string()});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("JOB_COMPLETION_INDEX: expects a whole number in [0, 2], got '3'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("JOB_COMPLETION_INDEX: must be a whole number in [0, 2], got '3'"), std::string::npos) << bad.err;
 }
 
 TEST_F(CliSweep, BadInputIsNamed) {
   for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"sweep", sweep_file()}, "--out: is required"},
-           {{"sweep", sweep_file(), "--out", "x", "--shard", "4/4"}, "--shard: expects a whole number in [0, 3]"},
+           {{"sweep", sweep_file(), "--out", "x", "--shard", "4/4"}, "--shard: must be a whole number in [0, 3]"},
            {{"sweep", sweep_file(), "--out", "x", "--shard", "1"}, "--shard: expects I/N"},
-           {{"sweep", sweep_file(), "--out", "x", "--jobs", "0"}, "--jobs: expects a whole number in [1, 1024]"},
+           {{"sweep", sweep_file(), "--out", "x", "--jobs", "0"}, "--jobs: must be a whole number in [1, 1024]"},
            {{"sweep", sweep_file(), "--out", "x", "--shards", "2"}, "--shards: needs JOB_COMPLETION_INDEX"},
            {{"sweep", (dir_ / "none.json").string(), "--out", "x"}, "SWEEP.json: cannot open"},
        }) {

@@ -8,7 +8,7 @@
 #include <new>
 #include <vector>
 
-#include "server/live/loop_core.hpp"
+#include "server/live/loop_parts.hpp"
 #include "server/io/scenario.hpp"
 
 namespace {

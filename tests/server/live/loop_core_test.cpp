@@ -1,4 +1,4 @@
-#include "server/live/loop_core.hpp"
+#include "server/live/loop_parts.hpp"
 
 #include <gtest/gtest.h>
 

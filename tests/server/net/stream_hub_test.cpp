@@ -4,6 +4,7 @@
 
 #include <thread>
 
+#include "server/io/json_input.hpp"
 #include "server/net/api_error.hpp"
 #include "tests/server/net/session_testing.hpp"
 
@@ -77,12 +78,11 @@ TEST(Subscription, ParsesAndRefuses) {
     try {
       parse_subscription(std::map<std::string, std::string>{{key, value}});
       ADD_FAILURE() << key << "=" << value;
-    } catch (const ApiError& e) {
-      EXPECT_EQ(e.status(), 400);
+    } catch (const InputError& e) {
       EXPECT_EQ(e.field(), "query." + key);
     }
   }
-  EXPECT_THROW(parse_subscription(json{{"speed", 1}}, {}), ApiError);
+  EXPECT_THROW(parse_subscription(json{{"speed", 1}}, {}), InputError);
   EXPECT_EQ(parse_subscription(json{{"type", "subscribe"}, {"decimation", 5}}, s).decimation, 5);
 }
 

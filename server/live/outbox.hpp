@@ -1,0 +1,70 @@
+#pragma once
+// What the simulation thread sends to the worker thread: command replies and events, queued without
+// ever blocking or allocating on the simulation thread (LoopCore sends, LiveSession's worker drains).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/live/bounded_queue.hpp"
+#include "server/live/command.hpp"
+#include "server/live/event.hpp"
+#include "server/live/live_session.hpp"
+#include "server/live/loop_metrics.hpp"
+
+namespace psplab::live {
+
+/// A command on its way through the simulation thread and back to the worker.
+struct PendingCommand {
+  Command command;
+  ReplyHandler handler;                         ///< may be empty (scenario timeline entries)
+  Reply reply;                                  ///< filled by the simulation thread
+  std::vector<std::string> what;                ///< engine descriptions of the applied changes
+  std::shared_ptr<const SessionView> view;      ///< the view after the command, null if unchanged
+  std::optional<nlohmann::json> baseline;       ///< after a reset: the new export baseline
+  bool from_timeline = false;                   ///< a scenario timeline entry (its event says so)
+};
+
+/// One item the simulation thread sends to the worker: an event (seq ≠ 0), a command's reply
+/// (command ≠ null), or both (a command that produced an event). Moving it never allocates.
+struct OutItem {
+  std::uint64_t seq = 0;                   ///< event sequence number, 0 = no event
+  EventKind kind = EventKind::change_applied;
+  std::int64_t step = 0;                   ///< session step of the event
+  double time = 0;                         ///< its simulated time [s]
+  RobotId robot = kMainRobot;              ///< rule_added/pruned, fault, hard_stop
+  int joint = -1;                          ///< rule_added/pruned, hard_stop
+  int rules = 0;                           ///< rule_added/pruned: R after
+  std::uint64_t id = 0;                    ///< disturbance id; events_lost: the count
+  Fault fault = Fault::none;               ///< fault
+  Reach limit = Reach::ok;                 ///< fault
+  std::unique_ptr<PendingCommand> command; ///< the reply, if this is one
+  std::shared_ptr<const SessionView> view; ///< fault: the view with the robot's fault in it
+};
+
+/// Queues OutItems for the worker without ever blocking or allocating: if the queue is full, items
+/// wait in a reserved overflow buffer; if that is full too, events are counted as lost and an
+/// events_lost event follows once there is room.
+class Outbox {
+ public:
+  Outbox(std::size_t capacity, LoopCounters& counters);
+  /// Sends an event (assigns its seq) or a reply.
+  void send(OutItem item, bool is_event);
+  /// Retries what waits in the overflow buffer.
+  void flush();
+  /// Room for at least `n` more items now (queue free cells + overflow space).
+  bool has_room(std::size_t n) const;
+  BoundedQueue<OutItem>& queue() { return queue_; }
+  std::uint64_t last_seq() const { return seq_; }
+
+ private:
+  BoundedQueue<OutItem> queue_;
+  std::vector<OutItem> overflow_;  ///< reserved once; never grows
+  std::size_t overflow_head_ = 0;
+  LoopCounters& counters_;
+  std::uint64_t seq_ = 0;
+  std::uint64_t lost_ = 0;         ///< events lost since the last events_lost event
+};
+
+}  // namespace psplab::live

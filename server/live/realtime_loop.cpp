@@ -1,0 +1,86 @@
+// LiveSession's simulation thread (session_impl.hpp): steps every robot on its deadline, applies
+// commands at step boundaries, never blocks on the worker or a client.
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+#include "server/live/session_impl.hpp"
+
+namespace psplab::live {
+namespace {
+
+std::int64_t now_ns() { return Clock::now().time_since_epoch().count(); }
+
+/// Sleeps until `deadline_ns` on CLOCK_MONOTONIC (the clock of steady_clock), absolute.
+void sleep_until(std::int64_t deadline_ns) {
+  timespec ts{static_cast<time_t>(deadline_ns / 1'000'000'000), static_cast<long>(deadline_ns % 1'000'000'000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+}  // namespace
+
+void LiveSession::Impl::realtime_setup() {
+  if (!config.realtime_priority) return;
+  sched_param param{};
+  param.sched_priority = std::max(1, sched_get_priority_max(SCHED_FIFO) / 2);
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  counters().set_realtime(err == 0);
+  realtime_granted = err == 0;
+  realtime_param = param;
+  realtime_message = err == 0 ? "simulation thread runs with SCHED_FIFO priority " + std::to_string(param.sched_priority)
+                              : std::string("SCHED_FIFO not allowed (") + std::strerror(err) + "): simulation thread runs with normal priority";
+}
+
+void LiveSession::Impl::follow_speed(double speed) {
+  if (!realtime_granted) return;
+  const bool fifo = !std::isinf(speed);
+  const sched_param normal{};
+  pthread_setschedparam(pthread_self(), fifo ? SCHED_FIFO : SCHED_OTHER, fifo ? &realtime_param : &normal);
+}
+
+void LiveSession::Impl::drain_commands() {
+  std::unique_ptr<PendingCommand> p;
+  while (outbox().has_room(4) && inbox.try_pop(p)) core->apply(std::move(p));
+}
+
+void LiveSession::Impl::run_loop() {
+  realtime_setup();
+  follow_speed(core->speed());
+  realtime_ready.store(true, std::memory_order_release);
+  std::int64_t deadline = now_ns();
+  while (!stopping.load(std::memory_order_acquire)) {
+    const std::int64_t woke = now_ns();
+    outbox().flush();
+    drain_commands();
+    if (core->take_timing_change()) {
+      deadline = woke;
+      follow_speed(core->speed());
+    }
+    if (core->paused() || core->faulted()) {
+      const std::uint32_t seen = status().wake.load();  // submit() and stop() bump it after their change
+      if (stopping.load()) break;
+      if (inbox_empty_hint()) status().wake.wait(seen);
+      deadline = now_ns();
+      continue;
+    }
+    const double speed = core->speed();
+    const bool realtime = !std::isinf(speed);
+    if (realtime) counters().record_jitter(woke - deadline);
+    core->step(woke);
+    const std::int64_t done = now_ns();
+    counters().record_compute(done - woke);
+    if (!realtime) continue;
+    const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * scenario.simulation.control_period / speed));
+    deadline += period_ns;
+    if (done > deadline) {
+      counters().count_overrun();
+      if (done > deadline + period_ns) deadline = done;  // far behind: restart the clock, no burst of catch-up steps
+    }
+    sleep_until(deadline);
+  }
+}
+
+}  // namespace psplab::live

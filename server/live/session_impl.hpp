@@ -1,0 +1,92 @@
+#pragma once
+// LiveSession's insides (live_session.hpp), shared by the files that implement it:
+// live_session.cpp (construction, the API, reads), realtime_loop.cpp (the simulation thread) and
+// session_worker.cpp (the worker thread: events, export record, replies, auto reset).
+#include <pthread.h>
+#include <sched.h>
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "server/live/bounded_queue.hpp"
+#include "server/live/event_log.hpp"
+#include "server/live/live_session.hpp"
+#include "server/live/loop_parts.hpp"
+#include "server/live/session_export.hpp"
+
+namespace psplab::live {
+
+using Clock = std::chrono::steady_clock;
+
+struct LiveSession::Impl {
+  /// Parses the start scenario and builds the loop's parts; throws InputError naming a bad setting.
+  explicit Impl(LiveConfig c);
+
+  void log(const std::string& line) const {
+    if (config.log) config.log(line);
+  }
+
+  // --- simulation thread (realtime_loop.cpp) ---
+  /// Asks for SCHED_FIFO when configured; records whether it was granted.
+  void realtime_setup();
+  /// With SCHED_FIFO granted: FIFO while stepping in real time, normal priority while stepping as
+  /// fast as possible (which never sleeps and would otherwise starve the other threads of its core).
+  void follow_speed(double speed);
+  /// Applies queued commands while the outbox has room for their replies and events.
+  void drain_commands();
+  /// Steps on deadlines (or as fast as possible) until stop().
+  void run_loop();
+  bool inbox_empty_hint() const { return inbox.free_cells() == inbox.capacity(); }
+
+  // --- worker thread (session_worker.cpp) ---
+  /// Handles one item: view, export record, event log, handlers, the auto reset's deadline.
+  void handle(OutItem& item);
+  /// With auto_reset on: a fault of the main robot sets the deadline of the session's own reset; a
+  /// reset or a loaded scenario (by anyone) clears it.
+  void follow_faults(const Event& e);
+  /// Submits the automatic reset once it is due (through the queue like any client: the loop never
+  /// waits for it; refused if someone reset first). A full queue is retried on the next pass.
+  void auto_reset_if_due();
+  /// LiveSession::submit() (any thread).
+  SubmitStatus enqueue(Command command, ReplyHandler on_reply);
+  /// Drains the outbox until the loop has ended, then refuses the commands it never took.
+  void run_worker();
+
+  LiveConfig config;
+  Scenario scenario;
+  BoundedQueue<std::unique_ptr<PendingCommand>> inbox;
+  std::unique_ptr<LoopParts> parts;
+  LoopCore* core = nullptr;
+  LoopCounters& counters() { return parts->counters; }
+  const LoopCounters& counters() const { return parts->counters; }
+  Outbox& outbox() { return parts->outbox; }
+  SharedStatus& status() { return parts->status; }
+  const SharedStatus& status() const { return parts->status; }
+  const std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts>& rings() const { return parts->rings; }
+  std::string id;
+
+  mutable std::mutex view_mutex;
+  std::shared_ptr<const SessionView> view;
+  SessionRecord record;  ///< worker only
+  EventLog events;
+  EventHandler event_handler;
+  std::optional<Clock::time_point> auto_reset_due;  ///< worker only: when to reset after a main-robot fault
+
+  std::atomic<bool> accepting{false};
+  std::atomic<int> submitting{0};
+  std::atomic<bool> stopping{false};
+  std::atomic<bool> loop_done{false};
+  std::atomic<bool> realtime_ready{false};
+  std::string realtime_message;
+  bool realtime_granted = false;  ///< simulation thread only
+  sched_param realtime_param{};
+  std::thread loop_thread, worker_thread;
+  bool started = false, stopped = false;
+};
+
+}  // namespace psplab::live
