@@ -265,26 +265,34 @@ const JointReference& Simulation::reference() {
   return references_.update(trajectory_->sample(state_.time - trajectory_origin_));
 }
 
-void Simulation::control(const Measurement& measured, const JointReference& ref) {
+bool Simulation::control(const Measurement& measured, const JointReference& ref) {
   int total_rules = 0;
   for (const auto& c : controllers_) total_rules += static_cast<int>(c->rules().size());
   const double loop_time = config_.loop_timing == LoopTiming::modelled
                                ? config_.loop_time_base + config_.loop_time_per_rule * total_rules
                                : last_compute_time_;
-  sample_.loop_time = loop_time;
+  std::array<ControlOutput, 3> out;
   for (int j = 0; j < 3; ++j) {
     const JointSignals in{ref.angle[j], ref.rate[j], ref.angular_acceleration[j], measured.angle[j],
                           measured.rate[j], config_.control_period, loop_time};
-    const ControlOutput out = controllers_[j]->update(in);
-    command_[j] = saturate_torque(*model_, out.torque);  // the drive's own limit
-    sample_.torque[j] = command_[j];
-    sample_.u_fnn[j] = out.u_fnn;
-    sample_.u_smc[j] = out.u_smc;
-    sample_.surface[j] = out.s;
-    sample_.saturated[j] = out.saturated || command_[j] != out.torque;
-    sample_.rules[j] = static_cast<int>(controllers_[j]->rules().size());
+    out[j] = controllers_[j]->update(in);
     for (const ControllerEvent& e : controllers_[j]->events()) events_.push_back({state_.time, j, e});
   }
+  // A gain at the edge of its range (h → 0, say) can overflow a law: no such number leaves the step.
+  for (const ControlOutput& o : out)
+    if (!std::isfinite(o.torque) || !std::isfinite(o.u_fnn) || !std::isfinite(o.u_smc) || !std::isfinite(o.s))
+      return false;
+  sample_.loop_time = loop_time;
+  for (int j = 0; j < 3; ++j) {
+    command_[j] = saturate_torque(*model_, out[j].torque);  // the drive's own limit
+    sample_.torque[j] = command_[j];
+    sample_.u_fnn[j] = out[j].u_fnn;
+    sample_.u_smc[j] = out[j].u_smc;
+    sample_.surface[j] = out[j].s;
+    sample_.saturated[j] = out[j].saturated || command_[j] != out[j].torque;
+    sample_.rules[j] = static_cast<int>(controllers_[j]->rules().size());
+  }
+  return true;
 }
 
 PlantInputs Simulation::plant_inputs(double t) const {
@@ -358,7 +366,11 @@ bool Simulation::step() {
   const auto begin = std::chrono::steady_clock::now();
   const Measurement measured = sense();
   const JointReference& ref = reference();
-  control(measured, ref);
+  if (!control(measured, ref)) {  // the last good state and sample stay
+    fault_ = Fault::non_finite;
+    fault_limit_ = Reach::ok;
+    return false;
+  }
   last_compute_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   sample_.compute_time = last_compute_time_;
   record(ref);

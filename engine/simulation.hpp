@@ -186,7 +186,9 @@ class Simulation {
   void apply_due_changes();
   Measurement sense();
   const JointReference& reference();
-  void control(const Measurement& measured, const JointReference& ref);
+  /// The controllers' stage: writes command_ and the sample's control fields. False, writing
+  /// nothing, when a controller's output is not finite (the step faults, the state stays).
+  bool control(const Measurement& measured, const JointReference& ref);
   StepReport integrate_period();
   void record(const JointReference& ref);
   PlantInputs plant_inputs(double t) const;

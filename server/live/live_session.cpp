@@ -125,8 +125,7 @@ SessionState LiveSession::state() const {
   s.time = static_cast<double>(s.step) * m.scenario.simulation.control_period;
   s.paused = m.status().paused.load(std::memory_order_acquire);
   s.speed = m.status().speed.load(std::memory_order_acquire);
-  s.faulted = m.status().faulted.load(std::memory_order_acquire);
-  const auto v = view();
+  const auto v = view();  // the one source of faults: the view the worker publishes with each fault event
   for (const RobotView& r : v->robots) {
     RobotStatus rs;
     rs.robot = r.robot;
@@ -136,6 +135,7 @@ SessionState LiveSession::state() const {
         if (rs.latest && rs.latest->robot != r.robot) rs.latest.reset();
       }
     rs.faulted = !r.fault.empty();
+    if (r.robot == kMainRobot) s.faulted = rs.faulted;
     s.robots.push_back(std::move(rs));
   }
   return s;

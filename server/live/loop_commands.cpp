@@ -136,7 +136,6 @@ void LoopCore::reset_all() {
   }
   disturbances_.clear();
   tracks_.clear();
-  status_.faulted.store(false, std::memory_order_release);
   status_.step.store(0, std::memory_order_release);
 }
 

@@ -48,7 +48,6 @@ void LoopCore::install(ScenarioStart& start) {
   timeline_next_ = 0;
   disturbances_.clear();
   tracks_.clear();
-  status_.faulted.store(false, std::memory_order_release);
   status_.step.store(0, std::memory_order_release);
 }
 
@@ -157,7 +156,6 @@ bool LoopCore::step(std::int64_t wall_ns) {
     item.limit = r->sim->fault_limit();
     item.view = make_view();  // GET /ghosts, /state and a late client's hello name the fault (a rare allocation)
     emit(std::move(item));
-    if (r->id == kMainRobot) status_.faulted.store(true, std::memory_order_release);
   }
   // disturbances of the main robot starting or ending at this step's time
   const Simulation& m = main();

@@ -32,7 +32,6 @@ struct SharedStatus {
   std::atomic<std::int64_t> step{0};
   std::atomic<bool> paused{false};
   std::atomic<double> speed{1.0};
-  std::atomic<bool> faulted{false};
   std::atomic<std::uint32_t> wake{0};  ///< bumped by submit(): wakes a paused simulation thread
 };
 

@@ -187,6 +187,28 @@ TEST(Simulation, AFaultStopsTheLoopCleanly) {
   EXPECT_EQ(sim.time(), t);
 }
 
+TEST(Simulation, ANonFiniteControllerOutputFaultsTheStepAndKeepsTheLastGoodSample) {
+  Simulation sim(default_model(), {}, circle(), "dgfnc");
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(sim.step());
+  const Sample good = sim.last_sample();
+  const RobotState state = sim.state();
+  sim.apply(SetControllerParam{"h", 1e-308});  // inside the schema, but u = Σ ξΓ / h overflows
+  sim.apply(SetControllerParam{"D1", 10.0});
+  int steps = 0;
+  while (sim.step() && steps < 1000) ++steps;
+  ASSERT_TRUE(sim.fault().has_value()) << "ran " << steps << " steps with h = 1e-308";
+  EXPECT_EQ(*sim.fault(), Fault::non_finite);
+  EXPECT_EQ(sim.fault_limit(), Reach::ok);
+  const Sample& last = sim.last_sample();
+  for (const Vec3* v : {&last.torque, &last.u_fnn, &last.u_smc, &last.surface, &last.tool_actual})
+    EXPECT_TRUE(v->allFinite()) << v->transpose();
+  EXPECT_TRUE(sim.state().position.allFinite());
+  if (steps == 0) {
+    EXPECT_EQ(last.step, good.step) << "the faulted step wrote nothing";
+    EXPECT_EQ(sim.state().position, state.position);
+  }
+}
+
 TEST(Simulation, ResetReturnsToTheStart) {
   Simulation sim(default_model(), {}, circle());
   for (int k = 0; k < 300; ++k) sim.step();

@@ -465,6 +465,39 @@ TEST(LiveSession, AGhostsFaultIsInItsViewAndStateWhileTheMainRobotRuns) {
   EXPECT_TRUE(config_json(s)["robots"][1]["fault"].is_null()) << "a reset clears it";
 }
 
+TEST(LiveSession, AMainRobotsFaultIsOneTruthInStateAndView) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, command(s, R"({"op": "apply", "fault": [0, 1, 1]})"));
+  ok(s, StepN{5000});  // stops at the fault
+  const SessionState state = s.state();
+  EXPECT_TRUE(state.faulted);
+  ASSERT_EQ(state.robots.size(), 1u);
+  EXPECT_TRUE(state.robots[0].faulted);
+  EXPECT_FALSE(config_json(s)["robots"][0]["fault"].is_null());
+  ok(s, Reset{});
+  EXPECT_FALSE(s.state().faulted);
+  EXPECT_FALSE(s.state().robots[0].faulted);
+  EXPECT_TRUE(config_json(s)["robots"][0]["fault"].is_null());
+}
+
+TEST(LiveSession, GainsThatOverflowTheLawFaultTheRobotAndPublishNoNonFiniteNumber) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, StepN{50});
+  ok(s, command(s, R"({"op": "apply", "controller": {"params": {"h": 1e-308, "D1": 10}}})"));
+  ok(s, StepN{1000});
+  const SessionState state = s.state();
+  EXPECT_TRUE(state.faulted);
+  EXPECT_NE(config_json(s)["robots"][0]["fault"]["text"].get<std::string>().find("non-finite"), std::string::npos);
+  std::vector<StampedSample> samples;
+  s.copy_since(kMainRobot, 0, samples, 100000);
+  ASSERT_FALSE(samples.empty());
+  for (const StampedSample& x : samples)
+    for (const Vec3* v : {&x.sample.torque, &x.sample.u_fnn, &x.sample.u_smc, &x.sample.surface})
+      ASSERT_TRUE(v->allFinite()) << "step " << x.sample.step << ": " << v->transpose();
+}
+
 TEST(LiveSession, ResetsItselfAfterAFaultWhenAskedTo) {
   LiveConfig c = testing::paused_config();
   c.auto_reset = 0.05;

@@ -68,12 +68,10 @@ TEST(LoopCore, AFaultStopsTheLoopUntilReset) {
   rig.drain();
   const auto seen = run(rig, 2000);
   EXPECT_TRUE(rig.core->faulted());
-  EXPECT_TRUE(rig.status.faulted.load());
   EXPECT_NE(std::find(seen.begin(), seen.end(), std::pair{EventKind::fault, kMainRobot}), seen.end());
   EXPECT_FALSE(rig.core->step(0));
   rig.apply(R"({"op": "reset"})");
   EXPECT_FALSE(rig.core->faulted());
-  EXPECT_FALSE(rig.status.faulted.load());
   EXPECT_TRUE(rig.core->step(0));
 }
 
@@ -93,7 +91,6 @@ TEST(LoopCore, AGhostsFaultStopsThatGhostOnly) {
       }
   }
   EXPECT_FALSE(rig.core->faulted());
-  EXPECT_FALSE(rig.status.faulted.load());
   EXPECT_EQ(rig.core->steps(), 2000);
   ASSERT_TRUE(rig.core->robot(1) && rig.core->robot(2));
   EXPECT_TRUE(rig.core->robot(1)->fault());
