@@ -8,19 +8,19 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "server/io/sample_fields.hpp"
 #include "server/live/command.hpp"
 
 namespace psplab::live {
 
-/// A sample as published by the simulation thread.
-struct StampedSample {
-  RobotId robot = kMainRobot;  ///< whose sample
-  std::int64_t wall_ns = 0;    ///< std::chrono::steady_clock time of publication [ns since its epoch]
-  Sample sample;
-};
+/// A sample as published by the simulation thread: robot, wall_ns and the sample (the record the
+/// sample field table reads, server/io/sample_fields.hpp).
+using StampedSample = psplab::StampedSample;
+static_assert(std::is_same_v<decltype(StampedSample::robot), RobotId>);
 
 /// What copy_since() found.
 struct RingRead {
