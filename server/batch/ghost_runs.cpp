@@ -27,7 +27,7 @@ nlohmann::json run_ghosts(const Scenario& s, const std::optional<std::filesystem
     if (out_dir) dir = *out_dir / ("ghost-" + std::to_string(k + 1));
     runs.push_back({{"ghost", k + 1},
                     {"controller", {{"kind", s.ghosts[k].kind}, {"params", params}}},
-                    {"summary", run_scenario(ghost_scenario(s, k), dir)}});
+                    {"summary", run_scenario(ghost_scenario(s, k), dir, {}, static_cast<int>(k + 1))}});
   }
   return runs;
 }

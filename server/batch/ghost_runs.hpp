@@ -17,7 +17,8 @@ Scenario ghost_scenario(const Scenario& s, std::size_t k);
 
 /// Runs every ghost of `s` (run_scenario() on ghost_scenario()) and returns
 /// [{"ghost": k + 1, "controller": {"kind", "params"}, "summary": run_scenario's summary}], writing
-/// each ghost's files to `out_dir`/ghost-<k + 1> when `out_dir` is given. A ghost's fault ends its
+/// each ghost's files to `out_dir`/ghost-<k + 1> when `out_dir` is given (its samples.csv with
+/// robot k + 1, the id the ghost has in a live session started with `s`). A ghost's fault ends its
 /// own run only.
 nlohmann::json run_ghosts(const Scenario& s, const std::optional<std::filesystem::path>& out_dir);
 

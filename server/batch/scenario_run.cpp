@@ -1,5 +1,6 @@
 #include "server/batch/scenario_run.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 
@@ -62,7 +63,8 @@ Simulation make_simulation(const Scenario& s) {
   return sim;
 }
 
-json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>& out_dir, const StepObserver& observe) {
+json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>& out_dir, const StepObserver& observe,
+                  int robot) {
   Simulation sim = make_simulation(s);
   std::ofstream csv;
   if (out_dir) {
@@ -95,7 +97,10 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     if (!sim.step()) break;
     const Sample& x = sim.last_sample();
     if (observe) observe(sim);
-    if (csv.is_open() && done % s.decimation == 0) write_samples_csv_row(csv, x);
+    if (csv.is_open() && done % s.decimation == 0) {
+      const auto now = std::chrono::steady_clock::now().time_since_epoch();
+      write_samples_csv_row(csv, {robot, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(), x});
+    }
     max_tool = std::max(max_tool, x.tool_error);
     for (WindowStats& w : windows) {
       if (x.time < w.window->from || x.time > w.window->to) continue;

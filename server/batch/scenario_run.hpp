@@ -14,9 +14,10 @@ namespace psplab {
 using StepObserver = std::function<void(const Simulation&)>;
 
 /// Runs `scenario` to its duration (or to a fault). Writes the files when `out_dir` is given
-/// (creating it), calls `observe` after every step when given, and returns the summary.
+/// (creating it), calls `observe` after every step when given, and returns the summary. `robot` is
+/// whose run it is (0 = main robot, k = ghost k): samples.csv's `robot` column.
 nlohmann::json run_scenario(const Scenario& scenario, const std::optional<std::filesystem::path>& out_dir,
-                            const StepObserver& observe = {});
+                            const StepObserver& observe = {}, int robot = 0);
 
 /// Builds the simulation of a scenario at t = 0: config, controller and params, warm start, timeline.
 Simulation make_simulation(const Scenario& scenario);

@@ -1,5 +1,6 @@
 #include "server/live/live_json.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -15,12 +16,13 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 19> kSampleFields = {
-    "wall_ns", "time", "tool_desired", "tool_actual", "tool_error", "angle_desired", "angle_actual", "angle_error",
-    "rate_error", "torque", "u_fnn", "u_smc", "surface", "rules", "saturated", "at_stop", "disturbances",
-    "loop_time", "compute_time"};
-
 json speed_json(double speed) { return std::isinf(speed) ? json("max") : json(speed); }
+
+/// One field of a sample: an integer when the field is always whole, else the double.
+json field_json(const SampleField& f, const StampedSample& sample) {
+  const double value = f.get(sample);
+  return f.whole ? json(static_cast<std::int64_t>(value)) : json(value);
+}
 
 json histogram_json(const TimingHistogram& h) {
   json bounds = json::array();
@@ -30,38 +32,17 @@ json histogram_json(const TimingHistogram& h) {
 
 }  // namespace
 
-json sample_json(const StampedSample& x) {
-  const Sample& s = x.sample;
-  return {{"robot", x.robot},
-          {"wall_ns", x.wall_ns},
-          {"step", s.step},
-          {"time", s.time},
-          {"tool_desired", to_json(s.tool_desired)},
-          {"tool_actual", to_json(s.tool_actual)},
-          {"tool_error", s.tool_error},
-          {"angle_desired", to_json(s.angle_desired)},
-          {"angle_actual", to_json(s.angle_actual)},
-          {"angle_error", to_json(s.angle_error)},
-          {"rate_error", to_json(s.rate_error)},
-          {"torque", to_json(s.torque)},
-          {"u_fnn", to_json(s.u_fnn)},
-          {"u_smc", to_json(s.u_smc)},
-          {"surface", to_json(s.surface)},
-          {"rules", s.rules},
-          {"saturated", s.saturated},
-          {"at_stop", s.at_stop},
-          {"disturbances", s.disturbances},
-          {"loop_time", s.loop_time},
-          {"compute_time", s.compute_time}};
+json sample_json(const StampedSample& sample) {
+  json out = json::object();
+  for (const SampleField& f : kSampleFieldTable) out[std::string(f.name)] = field_json(f, sample);
+  return out;
 }
 
-std::span<const std::string_view> sample_fields() { return kSampleFields; }
-
 json sample_json(const StampedSample& sample, std::span<const std::string> fields) {
-  const json all = sample_json(sample);
-  json out = {{"robot", sample.robot}, {"step", sample.sample.step}};
-  for (const std::string& f : fields)
-    if (const auto it = all.find(f); it != all.end()) out[f] = *it;
+  json out = json::object();
+  for (const SampleField& f : kSampleFieldTable)
+    if (f.name == "robot" || f.name == "step" || std::find(fields.begin(), fields.end(), f.name) != fields.end())
+      out[std::string(f.name)] = field_json(f, sample);
   return out;
 }
 

@@ -5,17 +5,16 @@
 #include <nlohmann/json.hpp>
 #include <span>
 
+#include "server/io/sample_fields.hpp"
 #include "server/live/live_session.hpp"
 
 namespace psplab::live {
 
-/// One sample: {"robot", "wall_ns", "step", "time", "tool_desired", "tool_actual", "tool_error",
-/// "angle_desired", "angle_actual", "angle_error", "rate_error", "torque", "u_fnn", "u_smc",
-/// "surface", "rules", "saturated", "at_stop", "disturbances", "loop_time", "compute_time"}.
+/// One sample (GET /history, GET /state): {name: value} for every field of the sample field table
+/// (server/io/sample_fields.hpp), whole fields as integers, the others as doubles.
 nlohmann::json sample_json(const StampedSample& sample);
-/// The sample fields of sample_json() by name, for ?fields= selection.
-std::span<const std::string_view> sample_fields();
-/// sample_json() restricted to `fields` (names from sample_fields(); "robot" and "step" always kept).
+/// sample_json() restricted to the table's fields named in `fields` ("robot" and "step" always kept;
+/// other names are ignored).
 nlohmann::json sample_json(const StampedSample& sample, std::span<const std::string> fields);
 
 /// {"step", "time", "paused", "speed" (number or "max"), "faulted", "robots": [{"robot", "faulted",

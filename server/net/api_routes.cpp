@@ -295,16 +295,14 @@ void ApiRoutes::get_history(Call& call) {
   std::vector<std::string> fields;
   if (const auto it = r.query.find("fields"); it != r.query.end()) {
     if (format == "csv") throw ApiError(400, "invalid_field", "fields selects JSON members; CSV has every column", "query.fields");
-    const auto known = live::sample_fields();
     std::string_view list = it->second;
     while (!list.empty()) {
       const std::string_view name = list.substr(0, list.find(','));
       list.remove_prefix(std::min(list.size(), name.size() + 1));
-      if (std::find(known.begin(), known.end(), name) == known.end()) {
-        std::string names;
-        for (std::string_view k : known) names += (names.empty() ? "" : ", ") + std::string(k);
-        throw ApiError(400, "invalid_field", "unknown field \"" + std::string(name) + "\" (one of: " + names + ")", "query.fields");
-      }
+      if (sample_field_index(name) == kSampleFieldCount)
+        throw ApiError(400, "invalid_field",
+                       "unknown field \"" + std::string(name) + "\" (one of: " + sample_fields_csv_header() + ")",
+                       "query.fields");
       fields.emplace_back(name);
     }
   }
@@ -317,7 +315,7 @@ void ApiRoutes::get_history(Call& call) {
   if (format == "csv") {
     std::ostringstream csv;
     write_samples_csv_header(csv);
-    for (const live::StampedSample& s : samples) write_samples_csv_row(csv, s.sample);
+    for (const live::StampedSample& s : samples) write_samples_csv_row(csv, s);
     response.content_type = "text/csv; charset=utf-8";
     response.body = csv.str();
     return call.done(std::move(response));

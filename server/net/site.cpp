@@ -66,8 +66,11 @@ async function poll() {
     for (const r of s.robots) {
       const x = r.sample;
       if (!x) continue;
-      const mm = (v) => v.map((c) => (c * 1e3).toFixed(3)).join(", ");
-      lines.push(`robot ${r.robot}: tool [${mm(x.tool_actual)}] mm   error ${(x.tool_error * 1e3).toFixed(4)} mm   rules ${x.rules.join("/")}${r.faulted ? "   FAULT" : ""}`);
+      const tool = [x.tool_x, x.tool_y, x.tool_z].map((c) => (c * 1e3).toFixed(3)).join(", ");
+      const rules = [x.rules_1, x.rules_2, x.rules_3].join("/");
+      const error = (x.tool_error * 1e3).toFixed(4);
+      const fault = r.faulted ? "   FAULT" : "";
+      lines.push(`robot ${r.robot}: tool [${tool}] mm   error ${error} mm   rules ${rules}${fault}`);
     }
     out.textContent = lines.join("\n");
   } catch (e) {

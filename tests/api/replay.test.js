@@ -18,8 +18,15 @@ function baseScenario() {
   return s;
 }
 
-/** CSV lines without the last column (compute_time_s, the one wall-clock column). */
-const withoutComputeTime = (lines) => lines.map((l) => l.slice(0, l.lastIndexOf(",")));
+/** The columns that differ between reruns: the wall-clock times. */
+const WALL_CLOCK = ["compute_time", "wall_ns"];
+
+/** CSV lines without the columns named (the header line names them). */
+function without(lines, names) {
+  const drop = new Set(names.map((n) => lines[0].split(",").indexOf(n)));
+  assert.ok(!drop.has(-1), `${names} in ${lines[0]}`);
+  return lines.map((l) => l.split(",").filter((_, i) => !drop.has(i)).join(","));
+}
 
 async function historyCsv(server, robot = 0, count = STEPS) {
   const r = await api(server, "GET", `/api/v1/history?since=0&limit=${count}&format=csv&robot=${robot}`);
@@ -44,11 +51,13 @@ test("a paused session stepped by /sim/step equals psplab run, sample for sample
     await ok(server, "POST", "/api/v1/sim/step", { steps: STEPS - 250 });
     const got = await historyCsv(server);
     assert.equal(got[0], expected[0], "same columns");
-    assert.deepEqual(withoutComputeTime(got), withoutComputeTime(expected));
+    assert.deepEqual(without(got, WALL_CLOCK), without(expected, WALL_CLOCK));
     // JSON history holds the same doubles (full precision)
-    const json = await api(server, "GET", `/api/v1/history?since=${STEPS - 1}&fields=tool_actual,torque`);
+    const tool = ["tool_x", "tool_y", "tool_z"];
+    const json = await api(server, "GET", `/api/v1/history?since=${STEPS - 1}&fields=${tool}`);
     const last = expected.at(-1).split(",").map(Number);
-    assert.deepEqual(json.json.samples[0].tool_actual, last.slice(5, 8));
+    const header = expected[0].split(",");
+    assert.deepEqual(tool.map((k) => json.json.samples[0][k]), tool.map((k) => last[header.indexOf(k)]));
   } finally {
     assert.equal(await server.stop(), 0);
   }
@@ -73,7 +82,7 @@ test("the exported session replays bit-identically with psplab run", async () =>
     const replay = runScenario(replayFile, join(dir, "replay"));
     const live = await historyCsv(server);
     assert.equal(replay.length, live.length);
-    assert.deepEqual(withoutComputeTime(replay), withoutComputeTime(live));
+    assert.deepEqual(without(replay, WALL_CLOCK), without(live, WALL_CLOCK));
   } finally {
     assert.equal(await server.stop(), 0);
   }
@@ -90,7 +99,7 @@ test("ghosts run in lockstep: same steps, trajectory and disturbances; the same 
     await ok(server, "POST", "/api/v1/sim/step", { steps: 200 });
     const main = await historyCsv(server, 0, 400);
     const same = await historyCsv(server, twin, 400);
-    assert.deepEqual(withoutComputeTime(same), withoutComputeTime(main));
+    assert.deepEqual(without(same, [...WALL_CLOCK, "robot"]), without(main, [...WALL_CLOCK, "robot"]));
     const other = (await historyCsv(server, pid, 400)).slice(1).map((l) => l.split(","));
     const mainRows = main.slice(1).map((l) => l.split(","));
     assert.equal(other.length, mainRows.length);

@@ -30,7 +30,8 @@ test("GET /state: the newest sample of the main robot", async () => {
   assert.ok(r.json.step > 0);
   assert.equal(r.json.paused, false);
   assert.equal(r.json.robots[0].robot, 0);
-  assert.equal(r.json.robots[0].sample.tool_actual.length, 3);
+  const sample = r.json.robots[0].sample;
+  assert.ok(["tool_x", "tool_y", "tool_z"].every((k) => typeof sample[k] === "number"), JSON.stringify(sample));
 });
 
 test("HEAD answers like GET without a body", async () => {
@@ -84,14 +85,14 @@ test("GET /history: JSON, field selection, CSV, errors", async () => {
   const steps = all.json.samples.map((s) => s.step);
   assert.deepEqual(steps, [...steps].sort((a, b) => a - b));
   assert.equal(all.json.next_step, steps[4] + 1);
-  const some = await api(server, "GET", `/api/v1/history?since=${steps[0]}&limit=3&fields=tool_error,rules`);
-  assert.deepEqual(Object.keys(some.json.samples[0]).sort(), ["robot", "rules", "step", "tool_error"]);
+  const some = await api(server, "GET", `/api/v1/history?since=${steps[0]}&limit=3&fields=tool_error,rules_1`);
+  assert.deepEqual(Object.keys(some.json.samples[0]).sort(), ["robot", "rules_1", "step", "tool_error"]);
   const decimated = await api(server, "GET", "/api/v1/history?since=0&limit=4&decimation=10");
   assert.ok(decimated.json.samples.every((s) => s.step % 10 === 0));
   const csv = await api(server, "GET", "/api/v1/history?since=0&limit=3&format=csv");
   assert.match(csv.headers.get("content-type"), /text\/csv/);
   const lines = csv.text.trimEnd().split("\n");
-  assert.ok(lines[0].startsWith("step,time_s,tool_des_x_m"));
+  assert.ok(lines[0].startsWith("step,time,tool_des_x,"), lines[0]);
   assert.equal(lines.length, 4);
   for (const [query, field, status] of [
     ["fields=nope", "query.fields", 400],

@@ -114,9 +114,10 @@ for (const name of ["circle-warmstart", "paper-warmstart"]) {
   test(`${name}: the rules learned beforehand are loaded at t = 0`, async () => {
     const { scenario } = await play(name);
     assert.equal(scenario.warm_start.learn_for, 4);
-    const first = (await get("/history?since=0&limit=1&fields=rules")).samples[0];
+    const first = (await get("/history?since=0&limit=1&fields=rules_1,rules_2,rules_3")).samples[0];
     assert.equal(first.step, 0);
-    assert.ok(first.rules.every((r) => r >= 1), `rules at step 0: ${first.rules}`);
+    const rules = [first.rules_1, first.rules_2, first.rules_3];
+    assert.ok(rules.every((r) => r >= 1), `rules at step 0: ${rules}`);
     const shown = (await page.textContent("#st-rules")).match(/\d+/g).map(Number);
     assert.ok(shown.every((r) => r >= 1), `the readout: ${shown}`);
   });

@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include "server/batch/scenario_run.hpp"
+#include "tests/server/io/sample_testing.hpp"
 
 namespace psplab {
 namespace {
@@ -44,6 +49,25 @@ TEST(GhostRuns, EachGhostIsRunAndSummarised) {
   EXPECT_EQ(runs[0]["summary"]["windows"], alone["windows"]);
   EXPECT_EQ(runs[0]["summary"]["steps"], 600);
   EXPECT_NE(runs[0]["summary"]["windows"], run_scenario(s, std::nullopt)["windows"]) << "not the main robot's run";
+}
+
+TEST(GhostRuns, AGhostsSamplesCarryItsRobotId) {
+  const auto dir = std::filesystem::temp_directory_path() / "psplab-ghost-runs-test";
+  std::filesystem::remove_all(dir);
+  Scenario s = two_robots();
+  s.duration = 0.05;
+  run_ghosts(s, dir);
+  for (int ghost : {1, 2}) {
+    std::ifstream csv(dir / ("ghost-" + std::to_string(ghost)) / "samples.csv");
+    std::string header, line;
+    ASSERT_TRUE(std::getline(csv, header));
+    EXPECT_EQ(header, sample_fields_csv_header());
+    int rows = 0;
+    for (; std::getline(csv, line); ++rows)
+      EXPECT_EQ(testing::split_csv_line(line).at(sample_field_index("robot")), std::to_string(ghost)) << line;
+    EXPECT_GT(rows, 0);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

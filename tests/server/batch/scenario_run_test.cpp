@@ -7,6 +7,8 @@
 
 #include <fstream>
 
+#include "tests/server/io/sample_testing.hpp"
+
 namespace psplab {
 namespace {
 
@@ -113,9 +115,16 @@ TEST(ScenarioRun, WritesSamplesSummaryAndLoadableRules) {
   std::ifstream csv(dir / "samples.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.rfind("step,time_s,tool_des_x_m", 0), 0u);
+  EXPECT_EQ(header, sample_fields_csv_header());
   int rows = 0;
-  for (std::string line; std::getline(csv, line);) ++rows;
+  for (std::string line; std::getline(csv, line);) {
+    const auto cells = testing::split_csv_line(line);
+    ASSERT_EQ(cells.size(), kSampleFieldCount) << line;
+    EXPECT_EQ(std::stod(cells[sample_field_index("step")]), 5 * rows) << "decimation 5";
+    EXPECT_EQ(cells[sample_field_index("robot")], "0") << "the main robot";
+    EXPECT_GT(std::stod(cells[sample_field_index("wall_ns")]), 0) << "stamped when written";
+    ++rows;
+  }
   EXPECT_EQ(rows, 100);
   std::ifstream rules_file(dir / "rules.json");
   const auto rules = parse_rule_sets(json::parse(rules_file), "rules");

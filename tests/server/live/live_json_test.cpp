@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/server/io/sample_testing.hpp"
 #include "tests/server/live/live_testing.hpp"
 
 namespace psplab::live {
@@ -9,17 +10,26 @@ namespace {
 
 using nlohmann::json;
 
-TEST(LiveJson, SampleHasEveryFieldAndCanBeNarrowed) {
+TEST(LiveJson, ASampleIsEveryFieldOfTheTableByName) {
+  const StampedSample x = psplab::testing::distinct_sample();
+  const json j = sample_json(x);
+  ASSERT_EQ(j.size(), kSampleFieldCount);
+  const auto values = sample_values(x);
+  for (std::size_t i = 0; i < kSampleFieldCount; ++i) {
+    const SampleField& f = kSampleFieldTable[i];
+    ASSERT_TRUE(j.contains(f.name)) << f.name;
+    EXPECT_EQ(j[f.name].get<double>(), values[i]) << f.name;
+    EXPECT_EQ(j[f.name].is_number_integer(), f.whole) << f.name << ": whole fields are integers";
+  }
+  EXPECT_EQ(j["tool_y"], x.sample.tool_actual.y());
+  EXPECT_EQ(j["rules_3"], 6);
+  EXPECT_EQ(j["saturated"], 5);
+}
+
+TEST(LiveJson, ASampleCanBeNarrowedToNamedFields) {
   StampedSample x;
   x.robot = 2;
-  x.wall_ns = 123;
   x.sample.step = 9;
-  x.sample.tool_actual = Vec3(0.01, 0.02, 0.4);
-  x.sample.rules = {1, 2, 3};
-  const json j = sample_json(x);
-  for (std::string_view f : sample_fields()) EXPECT_TRUE(j.contains(f)) << f;
-  EXPECT_EQ(j["tool_actual"], json::array({0.01, 0.02, 0.4}));
-  EXPECT_EQ(j["rules"], json::array({1, 2, 3}));
   const std::vector<std::string> fields = {"tool_error", "nonsense"};
   EXPECT_EQ(sample_json(x, fields), json::parse(R"({"robot": 2, "step": 9, "tool_error": 0.0})"));
 }

@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <optional>
+#include <sstream>
+#include <string>
 
+#include "server/io/sample_fields.hpp"
 #include "server/net/api_error.hpp"
+#include "tests/server/io/sample_testing.hpp"
 #include "tests/server/net/session_testing.hpp"
 
 namespace psplab::net {
@@ -15,6 +19,9 @@ using nlohmann::json;
 /// Routes over a session that is built but not started: reads work, commands answer "stopped".
 class ApiRoutesTest : public ::testing::Test {
  protected:
+  ApiRoutesTest() = default;
+  /// A session that starts paused once started (tests that start it step it by hand).
+  explicit ApiRoutesTest(bool start_paused) : session_{test_session_config(start_paused)} {}
 
   HttpResponse call(const std::string& method, const std::string& target, const std::string& body = {},
                     const std::string& authorization = "Bearer secret-token", const std::string& type = "application/json") {
@@ -39,7 +46,7 @@ class ApiRoutesTest : public ::testing::Test {
     return {};
   }
 
-  live::LiveSession session_{test_session_config(false)};
+  live::LiveSession session_{test_session_config()};
   AccessPolicy access_{std::string("secret-token"), false, true};
   RateLimiter limiter_{1, 3};
   NetMetrics metrics_;
@@ -135,6 +142,39 @@ TEST_F(ApiRoutesTest, WithoutADemosFolderThereAreNoDemos) {
   const HttpResponse missing = call("GET", "/api/v1/demos/push");
   EXPECT_EQ(missing.status, 404);
   EXPECT_EQ(error_of(missing)["field"], "path.name");
+}
+
+/// Routes over a started, paused session stepped by hand.
+class ApiRoutesHistoryTest : public ApiRoutesTest {
+ protected:
+  ApiRoutesHistoryTest() : ApiRoutesTest(true) {}
+  void SetUp() override { session_.start(); }
+  void TearDown() override { session_.stop(); }
+};
+
+TEST_F(ApiRoutesHistoryTest, JsonAndCsvHaveEveryFieldOfTheTableUnderItsName) {
+  ASSERT_TRUE(session_.call(live::StepN{5}).ok);
+  const json samples = json::parse(call("GET", "/api/v1/history?since=0").body).at("samples");
+  ASSERT_EQ(samples.size(), 5u);
+  const HttpResponse csv = call("GET", "/api/v1/history?since=0&format=csv");
+  EXPECT_EQ(csv.content_type, "text/csv; charset=utf-8");
+  std::istringstream lines(csv.body);
+  std::string header;
+  std::getline(lines, header);
+  EXPECT_EQ(header, sample_fields_csv_header());
+  for (const json& sample : samples) {
+    ASSERT_EQ(sample.size(), kSampleFieldCount);
+    std::string line;
+    ASSERT_TRUE(std::getline(lines, line));
+    const auto cells = psplab::testing::split_csv_line(line);
+    ASSERT_EQ(cells.size(), kSampleFieldCount) << line;
+    for (std::size_t i = 0; i < kSampleFieldCount; ++i) {
+      ASSERT_TRUE(sample.contains(kSampleFieldNames[i])) << kSampleFieldNames[i];
+      EXPECT_EQ(std::stod(cells[i]), sample[kSampleFieldNames[i]].get<double>()) << kSampleFieldNames[i] << " in both";
+    }
+  }
+  const json latest = json::parse(call("GET", "/api/v1/state").body)["robots"][0]["sample"];
+  EXPECT_EQ(latest, samples.back()) << "GET /state's sample is the same object";
 }
 
 }  // namespace

@@ -1,0 +1,27 @@
+#include "server/net/openapi.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "server/io/sample_fields.hpp"
+
+namespace psplab::net {
+namespace {
+
+TEST(OpenApi, TheSampleSchemaIsTheSampleFieldTable) {
+  const auto doc = nlohmann::ordered_json::parse(openapi_document());
+  const auto& properties = doc.at("components").at("schemas").at("Sample").at("properties");
+  ASSERT_EQ(properties.size(), kSampleFieldCount);
+  std::size_t i = 0;
+  for (const auto& [name, schema] : properties.items()) {
+    const SampleField& f = kSampleFieldTable[i++];
+    EXPECT_EQ(name, f.name) << "in the table's order";
+    EXPECT_EQ(schema.at("type"), f.whole ? "integer" : "number") << f.name;
+    EXPECT_EQ(schema.at("description"), std::string(f.meaning) + " [" + std::string(f.unit) + "]") << f.name;
+  }
+}
+
+}  // namespace
+}  // namespace psplab::net
