@@ -1,35 +1,23 @@
 #pragma once
-// State frames (docs/protocol.md "state frames"): the samples of every robot since the group's
-// previous frame, one row of kSampleFields numbers per sample, in one of two encodings:
+// State frames (docs/protocol.md "State frames"): the samples of every robot since the group's
+// previous frame, one row per sample of the sample field table's values (server/io/sample_fields.hpp,
+// kSampleFieldCount numbers in table order, the hello's `sample_fields`), in one of two encodings:
 //   binary (default): little-endian; "PSF1", u32 robot count, f64 seq, then per robot
-//                     u32 robot id, u32 row count, rows × kSampleFields f64 (8-byte aligned);
+//                     u32 robot id, u32 row count, rows × kSampleFieldCount f64 (8-byte aligned);
 //   json:             {"type":"state","seq":…,"robots":[{"robot":id,"rows":[[…],…]},…]}.
 // Both carry the full double precision; a frame is built once and shared by all its clients.
-#include <array>
+// decode_state_frame() reads both back, for the clients of this code base (tools/bench_ws).
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "server/io/sample_fields.hpp"
 #include "server/live/sample_ring.hpp"
 
 namespace psplab::net {
-
-/// Column names of one row, in order (units in docs/protocol.md).
-inline constexpr std::array<std::string_view, 42> kSampleFields = {
-    "step",          "time",          "tool_des_x",    "tool_des_y",    "tool_des_z",    "tool_x",
-    "tool_y",        "tool_z",        "tool_error",    "theta_ref_1",   "theta_ref_2",   "theta_ref_3",
-    "theta_1",       "theta_2",       "theta_3",       "e_1",           "e_2",           "e_3",
-    "edot_1",        "edot_2",        "edot_3",        "tau_1",         "tau_2",         "tau_3",
-    "u_fnn_1",       "u_fnn_2",       "u_fnn_3",       "u_smc_1",       "u_smc_2",       "u_smc_3",
-    "s_1",           "s_2",           "s_3",           "rules_1",       "rules_2",       "rules_3",
-    "saturated",     "at_stop",       "disturbances",  "loop_time",     "compute_time",  "wall_ns"};
-inline constexpr std::size_t kRowSize = kSampleFields.size();
-
-/// One row of a sample (saturated and at_stop as bit masks: bit j for joint j + 1; wall_ns the
-/// publication time on the server's steady clock, CLOCK_MONOTONIC, for latency measurements).
-std::array<double, kRowSize> sample_row(const live::StampedSample& s);
 
 /// The samples of one robot in a frame.
 struct RobotRows {
@@ -45,5 +33,29 @@ std::string encode_state_frame(FrameFormat format, std::uint64_t seq, std::span<
 
 /// Magic of binary state frames.
 inline constexpr std::string_view kBinaryMagic = "PSF1";
+
+/// The rows of one robot in a decoded state frame.
+struct DecodedRows {
+  std::uint32_t robot = 0;     ///< 0 = main robot, k = ghost k
+  std::size_t row_size = 0;    ///< numbers per row (the hello's sample_fields.size())
+  std::vector<double> values;  ///< the rows one after the other, row_size numbers each
+
+  /// Rows held.
+  std::size_t count() const { return row_size ? values.size() / row_size : 0; }
+  /// Column `column` of row `row` (the column of a name: its index in the hello's sample_fields).
+  double at(std::size_t row, std::size_t column) const { return values[row * row_size + column]; }
+};
+
+/// A state frame read back: its sequence number and the rows of each robot, in the frame's order.
+struct DecodedStateFrame {
+  std::uint64_t seq = 0;
+  std::vector<DecodedRows> robots;
+};
+
+/// Reads a state frame in `format` (a binary message, or a text message for json) whose rows have
+/// `row_size` numbers; nullopt unless the message is exactly such a frame (binary: magic, counts and
+/// length agree; json: a "state" message, every row `row_size` numbers).
+std::optional<DecodedStateFrame> decode_state_frame(FrameFormat format, std::string_view message,
+                                                    std::size_t row_size);
 
 }  // namespace psplab::net

@@ -73,7 +73,7 @@ StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, Htt
                      std::function<void(const std::string&)> log)
     : session_(session), access_(access), commands_(commands), metrics_(metrics), log_(std::move(log)) {
   json fields = json::array();
-  for (std::string_view f : kSampleFields) fields.push_back(f);
+  for (std::string_view f : kSampleFieldNames) fields.push_back(f);
   static_hello_ = json{{"schema", params_schema_json()},
                        {"robot", live::robot_description_json(session.robot())},
                        {"sample_fields", fields},

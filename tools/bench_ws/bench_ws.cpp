@@ -3,7 +3,8 @@
 //   --mode ws     N WebSocket clients (one io_context, one thread) subscribe to state frames at a
 //                 rate; the tool counts the frames each client gets in D seconds against rate × D,
 //                 the latency from a sample's production (the steady-clock time the server stamps
-//                 on each sample; same machine, same clock) to its receipt, and bytes/s.
+//                 on each sample, its wall_ns; same machine, same clock) to its receipt, and bytes/s.
+//                 Frames are read with the server's own decoder (server/net/frame_codec.hpp).
 //   --mode state  N keep-alive HTTP connections send GET /api/v1/state back to back for D
 //                 seconds: requests per second and their latency.
 // Both read the server's CPU time from /proc/<pid>/stat and /api/v1/metrics before and after
@@ -13,7 +14,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -31,9 +31,10 @@
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
-#include "tools/bench_ws/stats.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
+#include "server/net/frame_codec.hpp"
+#include "tools/bench_ws/stats.hpp"
 
 namespace psplab {
 namespace {
@@ -134,38 +135,26 @@ std::optional<std::string> http_get(const std::string& host, const std::string& 
 
 // ---- state frames -------------------------------------------------------------------------
 
-/// Where the production time sits in a state frame row (from the hello's list of row fields).
+/// What the tool reads of a state frame row, from the hello's list of row fields.
 struct RowLayout {
-  std::size_t row_size = 0;              ///< numbers per row
-  std::optional<std::size_t> produced;   ///< column of the steady-clock production time
-  double produced_to_ns = 1;             ///< factor from that column's unit to ns
+  std::size_t row_size = 0;           ///< numbers per row (the hello's sample_fields)
+  std::optional<std::size_t> wall_ns; ///< column of the server's steady-clock publication time [ns]
 };
-
-/// Finds the list of row field names in a hello (an array of strings starting with "step").
-const json* find_fields(const json& j) {
-  if (j.is_array() && !j.empty() && j[0] == "step") return &j;
-  if (j.is_structured())
-    for (const auto& v : j)
-      if (const json* f = find_fields(v)) return f;
-  return nullptr;
-}
 
 RowLayout layout_from_hello(const json& hello) {
   RowLayout layout;
-  const json* fields = hello.contains("sample_fields") ? &hello["sample_fields"] : find_fields(hello);
-  if (!fields) return layout;
-  layout.row_size = fields->size();
-  for (std::size_t i = 0; i < fields->size(); ++i) {
-    const std::string name = (*fields)[i].is_string() ? (*fields)[i].get<std::string>() : "";
-    const bool stamp = name.find("wall") != std::string::npos || name.find("produced") != std::string::npos ||
-                       name.find("monotonic") != std::string::npos;
-    if (!stamp) continue;
-    layout.produced = i;
-    const bool ns = name.size() > 3 && name.compare(name.size() - 3, 3, "_ns") == 0;
-    layout.produced_to_ns = ns ? 1.0 : 1e9;
-    break;
-  }
+  if (!hello.is_object() || !hello.contains("sample_fields") || !hello["sample_fields"].is_array()) return layout;
+  const json& fields = hello["sample_fields"];
+  layout.row_size = fields.size();
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    if (fields[i] == "wall_ns") layout.wall_ns = i;
   return layout;
+}
+
+/// Whether a text message that is no valid state frame claims to be one (else: an event, a reply).
+bool is_state_message(std::string_view text) {
+  const json j = json::parse(text, nullptr, false);
+  return j.is_object() && j.contains("type") && j["type"] == "state";
 }
 
 /// The production times [ns] of the oldest and newest sample of the main robot in one frame.
@@ -173,47 +162,16 @@ struct FrameStamps {
   std::int64_t oldest = 0, newest = 0;
 };
 
-template <class T>
-T read_le(const char* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);  // x86-64 is little-endian, as the frames are
-  return v;
-}
-
-/// Binary frame: "PSF1", u32 robots, f64 seq, then per robot u32 id, u32 rows, rows × row_size f64.
-std::optional<FrameStamps> binary_stamps(std::string_view frame, const RowLayout& layout) {
-  if (!layout.produced || frame.size() < 16 || frame.substr(0, 4) != "PSF1") return std::nullopt;
-  const auto robots = read_le<std::uint32_t>(frame.data() + 4);
-  std::size_t at = 16;
-  for (std::uint32_t r = 0; r < robots && at + 8 <= frame.size(); ++r) {
-    const auto id = read_le<std::uint32_t>(frame.data() + at);
-    const auto rows = read_le<std::uint32_t>(frame.data() + at + 4);
-    at += 8;
-    const std::size_t row_bytes = layout.row_size * 8;
-    if (at + rows * row_bytes > frame.size()) return std::nullopt;
-    if (id == 0 && rows > 0) {
-      const auto stamp = [&](std::size_t row) {
-        const double v = read_le<double>(frame.data() + at + row * row_bytes + *layout.produced * 8);
-        return static_cast<std::int64_t>(v * layout.produced_to_ns);
-      };
-      return FrameStamps{stamp(0), stamp(rows - 1)};
-    }
-    at += rows * row_bytes;
-  }
-  return std::nullopt;
-}
-
-/// JSON frame: {"type":"state","seq":…,"robots":[{"robot":id,"rows":[[…],…]},…]}.
-std::optional<FrameStamps> json_stamps(const json& frame, const RowLayout& layout) {
-  if (!layout.produced || !frame.contains("robots")) return std::nullopt;
-  for (const auto& robot : frame["robots"]) {
-    if (robot.value("robot", -1) != 0) continue;
-    const json& rows = robot["rows"];
-    if (!rows.is_array() || rows.empty()) return std::nullopt;
-    const auto stamp = [&](const json& row) {
-      return static_cast<std::int64_t>(row.at(*layout.produced).get<double>() * layout.produced_to_ns);
-    };
-    return FrameStamps{stamp(rows.front()), stamp(rows.back())};
+/// The stamps of the main robot's rows in a decoded frame; nullopt without a frame, without a
+/// wall_ns column in the hello or without rows of the main robot.
+std::optional<FrameStamps> main_robot_stamps(const std::optional<net::DecodedStateFrame>& frame,
+                                             const RowLayout& layout) {
+  if (!frame || !layout.wall_ns) return std::nullopt;
+  for (const net::DecodedRows& r : frame->robots) {
+    if (r.robot != 0) continue;
+    if (r.count() == 0) return std::nullopt;
+    const auto stamp = [&](std::size_t row) { return static_cast<std::int64_t>(r.at(row, *layout.wall_ns)); };
+    return FrameStamps{stamp(0), stamp(r.count() - 1)};
   }
   return std::nullopt;
 }
@@ -300,17 +258,13 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   }
 
   void count(std::string_view message, std::size_t bytes, Clock::time_point now) {
-    std::optional<FrameStamps> stamps;
-    if (!ws_.got_text()) {
-      stamps = binary_stamps(message, layout_);
-    } else {
-      const json j = json::parse(message, nullptr, false);
-      if (!j.is_object() || j.value("type", "") != "state") {
-        ++stats_.events;
-        return;
-      }
-      stamps = json_stamps(j, layout_);
+    const auto format = ws_.got_text() ? net::FrameFormat::json : net::FrameFormat::binary;
+    const std::optional<net::DecodedStateFrame> frame = net::decode_state_frame(format, message, layout_.row_size);
+    if (!frame && ws_.got_text() && !is_state_message(message)) {
+      ++stats_.events;
+      return;
     }
+    const std::optional<FrameStamps> stamps = main_robot_stamps(frame, layout_);
     ++stats_.frames;
     stats_.bytes += bytes;
     if (!stamps) {

@@ -94,7 +94,7 @@ TEST_F(StreamHubTest, HelloFirst) {
   EXPECT_EQ(hello["type"], "hello");
   EXPECT_EQ(hello["version"], kProtocolVersion);
   EXPECT_EQ(hello["subscription"]["rate"], 30);
-  EXPECT_EQ(hello["sample_fields"].size(), kRowSize);
+  EXPECT_EQ(hello["sample_fields"], json(kSampleFieldNames)) << "the table's names, in its order";
   EXPECT_EQ(hello["writes"]["authorized"], false);
   const auto refused = hub_.check_upgrade(upgrade("/ws?token=bad"));
   ASSERT_TRUE(refused);
