@@ -4,7 +4,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
-import { api } from "../api/lib/server.js";
+import { api, connect } from "../api/lib/server.js";
 import { startDashboard, screenshot, snapshot, until, paintedPixels } from "./lib/browser.js";
 
 let session, server, page;
@@ -64,11 +64,22 @@ test("camera presets and the ×1000 error magnifier", async () => {
   assert.equal(await page.isVisible("#exaggeration-label"), false);
 });
 
-test("exports: recent samples as CSV, the plots as PNG", async () => {
+test("exports: recent samples as CSV with the hello's names (GET /history's columns), the plots as PNG", async () => {
+  const c = await connect(server);
+  const fields = c.hello.sample_fields;
+  await c.close();
   const [csv] = await Promise.all([page.waitForEvent("download"), page.click("#export-csv")]);
   const text = readFileSync(await csv.path(), "utf8").trim().split("\n");
-  assert.match(text[0], /^robot,step,time,/);
+  assert.equal(text[0], fields.join(","), "the hello's sample_fields, comma-joined");
+  const history = (await api(server, "GET", "/api/v1/history?since=0&limit=1&format=csv")).text.split("\n")[0];
+  assert.equal(text[0], history, "the header of GET /history?format=csv");
   assert.ok(text.length > 100, `${text.length} CSV lines`);
+  const robot = fields.indexOf("robot");
+  for (const line of text.slice(1)) {
+    const cells = line.split(",");
+    assert.equal(cells.length, fields.length, line);
+    assert.equal(cells[robot], "0", "the main robot's rows (no ghost)");
+  }
   const [png] = await Promise.all([page.waitForEvent("download"), page.click("#export-png")]);
   const bytes = readFileSync(await png.path());
   assert.deepEqual([...bytes.subarray(1, 4)], [0x50, 0x4e, 0x47], "a PNG file");

@@ -1,16 +1,15 @@
-// The recent samples of every robot as CSV: one row per sample, a "robot" column then the
-// server's row fields in their order and units (docs/protocol.md), full precision.
+// The recent samples of every robot as CSV, the columns of GET /api/v1/history?format=csv and
+// `psplab run`'s samples.csv: the header is the hello's sample_fields comma-joined (the server's
+// sample field table, docs/protocol.md "Sample fields"), then one line per row as the server sent
+// it (a row names its robot), every number at full precision.
 
 /** CSV text of the rows in `store` with time ≥ from [s]. */
 export function samplesCsv(store, from = -Infinity) {
   const L = store.layout;
-  const lines = [["robot", ...L.names].join(",")];
+  const lines = [L.names.join(",")];
   for (const id of [...store.robots.keys()].sort((a, b) => a - b)) {
     const r = store.robots.get(id);
-    for (let i = r.lowerBound(L.time, from); i < r.length; i++) {
-      const row = r.row(i);
-      lines.push(`${id},${Array.from(row, (v) => String(v)).join(",")}`);
-    }
+    for (let i = r.lowerBound(L.time, from); i < r.length; i++) lines.push(Array.from(r.row(i), String).join(","));
   }
   return lines.join("\n") + "\n";
 }

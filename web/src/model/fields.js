@@ -1,8 +1,9 @@
 // Column indices of a state row, looked up once by name in hello.sample_fields, so the page
 // follows the server's row layout instead of assuming it.
 
-/** { step, time, tool_des: [x,y,z], tool: [x,y,z], error, theta_ref[3], theta[3], tau[3], u_fnn[3],
- *    u_smc[3], s[3], rules[3], disturbances, wall_ns, size } — indices into a row. */
+/** { names: hello.sample_fields (the CSV export's header), size, and indices into a row: step, time,
+ *    tool_des: [x,y,z], tool: [x,y,z], error, theta_ref[3], theta[3], tau[3], u_fnn[3], u_smc[3], s[3],
+ *    rules[3], disturbances, wall_ns }. */
 export function sampleLayout(fields) {
   const at = (name) => {
     const i = fields.indexOf(name);
