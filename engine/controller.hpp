@@ -125,7 +125,7 @@ struct ControllerParams {
   double centre_max = 0;      ///< [σ]: projection of every centre onto |m_ik| ≤ centre_max·σ_ik.
   double e_leakage = 0;       ///< ν [1/(N·m)]: e-modification, ξ̇_k = η_ξ·Γ_k·(s − ν·|s|·ξ_k).
   double dead_zone = 0;       ///< s_0 [rad/s]: no adaptation of ξ or m while |s| ≤ s_0.
-  double anti_windup = 0;     ///< 1: while the command is clipped, ∫e and the adaptation hold in the clipping direction.
+  double anti_windup = 0;  ///< 1: while the command is clipped, ∫e and the adaptation hold in the clipping direction.
   // SOFNN pruning
   double tau_p = 0;           ///< τ_p [-]: significance decay per step of a weakly firing rule.
   double gamma_prune = 0;     ///< Γ_prune [-]: firing below which a rule's significance decays.

@@ -63,16 +63,26 @@ inline constexpr ParamField kHParam{
 // switches off at 0, which is the paper's law; DGFNC's table lists them, SOFNN's does not (always off).
 // DGFNC's defaults turn on only the weight projection, the one the interaction sweeps show to matter.
 inline constexpr ParamField kXiMaxParam{
-    {.name = "xi_max", .unit = "N·m", .min = 0, .max = 100, .default_value = 0.05,
-     .meaning = "projection: every rule weight stays in [-xi_max, xi_max] (0: off); default twice the hold torque at 2 kg"},
+    {.name = "xi_max",
+     .unit = "N·m",
+     .min = 0,
+     .max = 100,
+     .default_value = 0.05,
+     .meaning =
+         "projection: every rule weight stays in [-xi_max, xi_max] (0: off); default twice the hold torque at 2 kg"},
     &ControllerParams::xi_max};
 inline constexpr ParamField kCentreMaxParam{
     {.name = "centre_max", .unit = "σ", .min = 0, .max = 1e3, .default_value = 0,
      .meaning = "projection: every rule centre stays in |m| <= centre_max·σ of its rule (0: off)"},
     &ControllerParams::centre_max};
 inline constexpr ParamField kELeakageParam{
-    {.name = "e_leakage", .unit = "1/(N·m)", .min = 0, .max = 1e4, .default_value = 0,
-     .meaning = "e-modification: dξ/dt = eta_xi·Γ·(s − e_leakage·|s|·ξ) pulls weights back while |s| is large (0: off)"},
+    {.name = "e_leakage",
+     .unit = "1/(N·m)",
+     .min = 0,
+     .max = 1e4,
+     .default_value = 0,
+     .meaning =
+         "e-modification: dξ/dt = eta_xi·Γ·(s − e_leakage·|s|·ξ) pulls weights back while |s| is large (0: off)"},
     &ControllerParams::e_leakage};
 inline constexpr ParamField kDeadZoneParam{
     {.name = "dead_zone", .unit = "rad/s", .min = 0, .max = 1e3, .default_value = 0,

@@ -116,7 +116,8 @@ void Simulation::validate(const Change& change) const {
                    for (int j = 0; j < 3; ++j) {
                      if (c.joint >= 0 && c.joint != j) continue;
                      const auto probe = controllers_[j]->clone();
-                     for (const auto& [name, value] : preset_values(probe->kind(), c.name)) probe->set_param(name, value);
+                     for (const auto& [name, value] : preset_values(probe->kind(), c.name))
+                       probe->set_param(name, value);
                    }
                  },
                  [&](const LoadRules& c) {
@@ -142,7 +143,8 @@ void Simulation::validate(const Change& change) const {
                    require(in_range(c.coulomb, 0.0, 1.0), "friction.coulomb", "must be in [0, 1] N·m");
                  },
                  [&](const SetFault& c) {
-                   for (int i = 0; i < 3; ++i) require(in_range(c.factor[i], 0.0, 1.0), "fault", "each factor must be in [0, 1]");
+                   for (int i = 0; i < 3; ++i)
+                     require(in_range(c.factor[i], 0.0, 1.0), "fault", "each factor must be in [0, 1]");
                  },
                  [&](const SetSensorNoise& c) {
                    require(in_range(c.noise.angle_std, 0.0, 10.0), "noise.angle_std", "must be in [0, 10] rad");
@@ -173,7 +175,8 @@ std::string Simulation::describe_and_apply(const Change& change) {
                  [&](const SetControllerParam& c) {
                    for (int j = 0; j < 3; ++j)
                      if (c.joint < 0 || c.joint == j) controllers_[j]->set_param(c.name, c.value);
-                   os << "param " << c.name << " = " << c.value << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
+                   os << "param " << c.name << " = " << c.value
+                      << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
                  },
                  [&](const SetControllerPreset& c) {
                    for (int j = 0; j < 3; ++j) {
@@ -321,7 +324,8 @@ std::uint32_t Simulation::disturbance_flags(double t) const {
   for (const Disturbance& d : disturbances_)
     if (d.active(t)) flags |= 1u << static_cast<int>(d.channel);
   if (conditions_.payload_mass != nominal_.payload_mass) flags |= kFlagPayload;
-  if (conditions_.friction.viscous != nominal_.friction.viscous || conditions_.friction.coulomb != nominal_.friction.coulomb)
+  if (conditions_.friction.viscous != nominal_.friction.viscous ||
+      conditions_.friction.coulomb != nominal_.friction.coulomb)
     flags |= kFlagFriction;
   if (conditions_.fault_factor.minCoeff() < 1.0) flags |= kFlagFault;
   if (conditions_.noise.angle_std > 0 || conditions_.noise.rate_std > 0) flags |= kFlagNoise;

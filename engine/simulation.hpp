@@ -76,8 +76,9 @@ struct SetPayload { double mass; };                          ///< m_t [kg], in [
 struct SetFriction { double viscous; double coulomb; };      ///< b_m [N·m·s/rad], τ_c [N·m]
 struct SetFault { Vec3 factor; };                            ///< each in [0, 1]
 struct SetSensorNoise { SensorNoise noise; };
-using Change = std::variant<SetTrajectory, SetController, SetControllerParam, SetControllerPreset, LoadRules, AddDisturbance,
-                            RemoveDisturbance, ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
+using Change =
+    std::variant<SetTrajectory, SetController, SetControllerParam, SetControllerPreset, LoadRules, AddDisturbance,
+                 RemoveDisturbance, ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
 
 /// One line of the change log: what was applied, at which step.
 struct ChangeRecord {

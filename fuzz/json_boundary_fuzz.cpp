@@ -153,7 +153,8 @@ void run_scenario_briefly(const Scenario& s) {
 
 /// Applies parsed changes to a fresh simulation of the circle and steps it.
 void run_changes_briefly(const std::vector<Change>& changes) {
-  Simulation sim(std::make_shared<const RobotModel>(), SimulationConfig{}, parse_trajectory(json{{"kind", "circle"}}, "t"));
+  Simulation sim(std::make_shared<const RobotModel>(), SimulationConfig{},
+                 parse_trajectory(json{{"kind", "circle"}}, "t"));
   for (const Change& c : changes) {
     check_change(c);
     if (worth_applying(c)) try {
@@ -293,7 +294,8 @@ void fuzz_value(const json& v, bool files_ok) {
   attempt([&] {
     const auto rules = parse_rule_sets(v, "rules");
     require_finite(rule_sets_to_json(rules), "rules");
-    Simulation sim(std::make_shared<const RobotModel>(), SimulationConfig{}, parse_trajectory(json{{"kind", "circle"}}, "t"));
+    Simulation sim(std::make_shared<const RobotModel>(), SimulationConfig{},
+                   parse_trajectory(json{{"kind", "circle"}}, "t"));
     sim.apply(SetControllerParam{"r_max", 200, -1});  // room for any rule count the parser allows
     sim.apply(LoadRules{rules});  // a ParamError here: the parser accepted rules no controller loads
     run_steps(sim);

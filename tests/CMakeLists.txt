@@ -69,3 +69,8 @@ psplab_node_tests(api ${CMAKE_CURRENT_SOURCE_DIR}/api)
 # README.md's folder table names every source file in its folder's row (cmake/check_folder_table.cmake).
 add_test(NAME docs.folder_table
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_folder_table.cmake)
+
+# No C++ or JavaScript line is longer than .clang-format's 120 columns.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME style.line_length COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/style/line_length_test.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

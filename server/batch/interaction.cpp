@@ -77,7 +77,8 @@ std::map<std::string, double> start_values(const json& controller, std::string& 
   const ControllerChoice choice = parse_controller_choice(controller, "controller");
   kind = choice.kind;
   std::map<std::string, double> values;
-  for (const ParamSpec& spec : make_controller(kind)->param_specs()) values[std::string(spec.name)] = spec.default_value;
+  for (const ParamSpec& spec : make_controller(kind)->param_specs())
+    values[std::string(spec.name)] = spec.default_value;
   for (const auto& [name, value] : choice.params) values[name] = value;
   return values;
 }
@@ -97,7 +98,8 @@ std::vector<std::string> write_interaction_sequence(json& scenario, std::uint64_
   std::string scale_kind;
   std::map<std::string, double> values = start_values(gains_from.is_null() ? controller : gains_from, scale_kind);
   if (scale_kind != kind)
-    throw InputError("gains_from.kind", "must be the scenario's controller kind \"" + kind + "\", got \"" + scale_kind + "\"");
+    throw InputError("gains_from.kind",
+                     "must be the scenario's controller kind \"" + kind + "\", got \"" + scale_kind + "\"");
   if (!scenario.contains("timeline")) scenario["timeline"] = json::array();
   std::vector<std::string> kinds;
   const auto changes = 2 + r.index(3);
@@ -117,7 +119,8 @@ std::vector<std::string> write_interaction_sequence(json& scenario, std::uint64_
   }
   const double duration = time + kInteractionSettle;
   scenario["duration"] = duration;
-  scenario["output"]["windows"] = json::array({{{"name", "end"}, {"from", duration - kInteractionEndWindow}, {"to", duration}}});
+  scenario["output"]["windows"] =
+      json::array({{{"name", "end"}, {"from", duration - kInteractionEndWindow}, {"to", duration}}});
   return kinds;
 }
 

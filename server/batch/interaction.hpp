@@ -40,7 +40,7 @@ inline constexpr double kMaxInteractionIntensity = 4.0;
 /// (kind, preset, params) starts with; pushes, payloads and torque steps by `intensity`. Returns the
 /// kinds of its changes, in time order. With `gains_from` (a controller object {"kind", "preset"?,
 /// "params"?} of the same kind), gain changes scale its values instead of the scenario's.
-std::vector<std::string> write_interaction_sequence(nlohmann::json& scenario, std::uint64_t seed, double intensity = 1.0,
-                                                    const nlohmann::json& gains_from = nullptr);
+std::vector<std::string> write_interaction_sequence(nlohmann::json& scenario, std::uint64_t seed,
+                                                    double intensity = 1.0, const nlohmann::json& gains_from = nullptr);
 
 }  // namespace psplab

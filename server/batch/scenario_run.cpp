@@ -142,13 +142,14 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   json response_json = json::array();
   for (const Response& r : responses) {
     const bool settled = r.last_above < r.until - period;  // below the threshold at the window's end
-    response_json.push_back({{"time", r.change->time},
-                             {"action", r.change->action.key},
-                             {"peak_error_mm", kMm * r.peak},
-                             {"peak_time", r.peak_time},
-                             {"threshold_mm", kMm * s.recovery_threshold},
-                             {"recovered", settled},
-                             {"recovery_time_s", settled ? json(std::max(0.0, r.last_above + period - r.change->time)) : json(nullptr)}});
+    response_json.push_back(
+        {{"time", r.change->time},
+         {"action", r.change->action.key},
+         {"peak_error_mm", kMm * r.peak},
+         {"peak_time", r.peak_time},
+         {"threshold_mm", kMm * s.recovery_threshold},
+         {"recovered", settled},
+         {"recovery_time_s", settled ? json(std::max(0.0, r.last_above + period - r.change->time)) : json(nullptr)}});
   }
   std::array<RuleSet, 3> final_rules;
   std::array<int, 3> final_count{};
@@ -157,7 +158,8 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     final_count[j] = static_cast<int>(final_rules[j].rules.size());
   }
   json changes = json::array();
-  for (const ChangeRecord& c : sim.change_log()) changes.push_back({{"step", c.step}, {"time", c.time}, {"what", c.what}});
+  for (const ChangeRecord& c : sim.change_log())
+    changes.push_back({{"step", c.step}, {"time", c.time}, {"what", c.what}});
   const double steps_run = static_cast<double>(std::max(1L, done));
   json summary = {
       {"scenario", s.name},
@@ -168,8 +170,16 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       {"fault", sim.fault() ? json(sim.fault_text()) : json(nullptr)},
       {"windows", window_json},
       {"tool_error_max_mm", kMm * max_tool},
-      {"torque", {{"max_abs", to_json(max_torque)}, {"limit", s.robot->params().torque_max}, {"saturation_time_s", to_json(saturation_time)}}},
-      {"rules", {{"final", final_count}, {"added", added}, {"pruned", pruned}, {"last_change_time", last_rule_change}, {"over_time", rules_over_time}}},
+      {"torque",
+       {{"max_abs", to_json(max_torque)},
+        {"limit", s.robot->params().torque_max},
+        {"saturation_time_s", to_json(saturation_time)}}},
+      {"rules",
+       {{"final", final_count},
+        {"added", added},
+        {"pruned", pruned},
+        {"last_change_time", last_rule_change},
+        {"over_time", rules_over_time}}},
       {"disturbance_responses", response_json},
       {"compute_time_us", {{"mean", 1e6 * compute_sum / steps_run}, {"max", 1e6 * compute_max}}},
       {"changes", changes},

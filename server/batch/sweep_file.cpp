@@ -72,7 +72,8 @@ void write_value(json& scenario, const SweepParameter& p, const json& value, con
 
 nlohmann::json::json_pointer read_pointer(const json& v, const std::string& path) {
   const std::string text = read_string(v, path);
-  if (text.empty() || text[0] != '/') throw InputError(path, "must be a JSON pointer such as \"/trajectory/radius\", got \"" + text + "\"");
+  if (text.empty() || text[0] != '/')
+    throw InputError(path, "must be a JSON pointer such as \"/trajectory/radius\", got \"" + text + "\"");
   try {
     return json::json_pointer(text);
   } catch (const json::exception& e) {
@@ -95,7 +96,8 @@ SweepRange parse_range(const json& j, const std::string& path, SweepMode mode) {
   optional_field(j, "log", path, [&](const json& v, const std::string& f) { r.log = read_bool(v, f); });
   if (r.log && !(r.from > 0 && r.to > 0)) throw InputError(path, "a log range needs from > 0 and to > 0");
   if (mode == SweepMode::grid) {
-    r.steps = static_cast<int>(read_integer(required_field(j, "steps", path), path + ".steps", 1, static_cast<long>(kMaxSweepValues)));
+    r.steps = static_cast<int>(
+        read_integer(required_field(j, "steps", path), path + ".steps", 1, static_cast<long>(kMaxSweepValues)));
   } else if (j.contains("steps")) {
     throw InputError(path + ".steps", "only a grid sweep takes steps (random mode draws from [from, to])");
   }
@@ -107,7 +109,8 @@ SweepParameter parse_parameter(const json& j, const std::string& path, SweepMode
   require_keys(j, path, {"name", "path", "set", "generate", "intensity", "gains_from", "values", "range"});
   SweepParameter p;
   if (j.contains("path") + j.contains("set") + j.contains("generate") != 1)
-    throw InputError(path, "needs exactly one of path (a JSON pointer), set (a list of targets) or generate (\"interactions\")");
+    throw InputError(
+        path, "needs exactly one of path (a JSON pointer), set (a list of targets) or generate (\"interactions\")");
   optional_field(j, "generate", path, [&](const json& v, const std::string& f) {
     if (read_string(v, f) != "interactions") throw InputError(f, "must be \"interactions\", got " + v.dump());
     p.generate = true;
@@ -141,8 +144,10 @@ SweepParameter parse_parameter(const json& j, const std::string& path, SweepMode
     if (p.name.empty() || p.name.size() > 64) throw InputError(f, "must be 1 to 64 characters");
   });
   if (p.name.empty()) throw InputError(path + ".name", "is required with set or generate");
-  if (p.generate && mode == SweepMode::random) throw InputError(path + ".generate", "needs a grid sweep (its values are the seeds)");
-  if (j.contains("values") == j.contains("range")) throw InputError(path, "needs exactly one of values (a list) or range ({from, to, …})");
+  if (p.generate && mode == SweepMode::random)
+    throw InputError(path + ".generate", "needs a grid sweep (its values are the seeds)");
+  if (j.contains("values") == j.contains("range"))
+    throw InputError(path, "needs exactly one of values (a list) or range ({from, to, …})");
   optional_field(j, "values", path, [&](const json& v, const std::string& f) {
     if (!v.is_array() || v.empty() || v.size() > kMaxSweepValues)
       throw InputError(f, "must be an array of 1 to " + std::to_string(kMaxSweepValues) + " values");
@@ -201,7 +206,8 @@ json Sweep::run_parameters(long run) const {
       index[i] = static_cast<std::size_t>(rest % n);
       rest /= n;
     }
-    for (std::size_t i = 0; i < parameters.size(); ++i) values[parameters[i].name] = grid_json_value(parameters[i], index[i]);
+    for (std::size_t i = 0; i < parameters.size(); ++i)
+      values[parameters[i].name] = grid_json_value(parameters[i], index[i]);
     return values;
   }
   RandomStream stream(seed ^ (static_cast<std::uint64_t>(run) + 1) * 0xD1B54A32D192ED03ULL);
@@ -223,20 +229,29 @@ json Sweep::run_scenario(long run, std::vector<std::string>* sequence) const {
   for (const bool generated : {false, true}) {  // sequences last: they read the controller written before
     for (std::size_t i = 0; i < parameters.size(); ++i) {
       if (parameters[i].generate != generated) continue;
-      write_value(scenario, parameters[i], values[parameters[i].name], "parameters[" + std::to_string(i) + "]", sequence);
+      write_value(scenario, parameters[i], values[parameters[i].name], "parameters[" + std::to_string(i) + "]",
+                  sequence);
     }
   }
   return scenario;
 }
 
 std::string Sweep::fingerprint() const {
-  json canonical = {{"base", base}, {"mode", mode == SweepMode::grid ? "grid" : "random"}, {"seed", seed}, {"samples", samples}};
+  json canonical = {
+      {"base", base}, {"mode", mode == SweepMode::grid ? "grid" : "random"}, {"seed", seed}, {"samples", samples}};
   json params = json::array();
   for (const SweepParameter& p : parameters) {
     json targets = json::array();
-    for (const SweepTarget& t : p.targets) targets.push_back({t.path.to_string(), t.scale ? json(*t.scale) : json(nullptr)});
-    params.push_back({{"name", p.name}, {"targets", targets}, {"generate", p.generate}, {"intensity", p.intensity}, {"gains_from", p.gains_from}, {"values", p.values},
-                      {"range", p.range ? json{p.range->from, p.range->to, p.range->steps, p.range->log} : json(nullptr)}});
+    for (const SweepTarget& t : p.targets)
+      targets.push_back({t.path.to_string(), t.scale ? json(*t.scale) : json(nullptr)});
+    params.push_back(
+        {{"name", p.name},
+         {"targets", targets},
+         {"generate", p.generate},
+         {"intensity", p.intensity},
+         {"gains_from", p.gains_from},
+         {"values", p.values},
+         {"range", p.range ? json{p.range->from, p.range->to, p.range->steps, p.range->log} : json(nullptr)}});
   }
   canonical["parameters"] = params;
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -252,7 +267,8 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
   Sweep s;
   s.base_dir = dir;
   optional_field(j, "name", "", [&](const json& v, const std::string& f) { s.name = read_string(v, f); });
-  if (j.contains("base") == j.contains("base_file")) throw InputError("base", "needs exactly one of base (a scenario object) or base_file (a path)");
+  if (j.contains("base") == j.contains("base_file"))
+    throw InputError("base", "needs exactly one of base (a scenario object) or base_file (a path)");
   optional_field(j, "base", "", [&](const json& v, const std::string&) { s.base = v; });
   optional_field(j, "base_file", "", [&](const json& v, const std::string& f) {
     const std::filesystem::path file = dir / read_string(v, f);
@@ -270,7 +286,8 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
   if (s.mode == SweepMode::random) {
     s.samples = static_cast<long>(read_integer(required_field(j, "samples", ""), "samples", 1, kMaxSweepRuns));
     optional_field(j, "seed", "", [&](const json& v, const std::string& f) {
-      if (!v.is_number_integer() || v.get<std::int64_t>() < 0) throw InputError(f, "must be a non-negative integer, got " + v.dump());
+      if (!v.is_number_integer() || v.get<std::int64_t>() < 0)
+        throw InputError(f, "must be a non-negative integer, got " + v.dump());
       s.seed = v.get<std::uint64_t>();
     });
   } else {
@@ -286,7 +303,8 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
     const std::string path = "parameters[" + std::to_string(i) + "]";
     s.parameters.push_back(parse_parameter(params[i], path, s.mode));
     for (std::size_t k = 0; k + 1 < s.parameters.size(); ++k)
-      if (s.parameters[k].name == s.parameters.back().name) throw InputError(path + ".name", "repeats \"" + s.parameters[k].name + "\"");
+      if (s.parameters[k].name == s.parameters.back().name)
+        throw InputError(path + ".name", "repeats \"" + s.parameters[k].name + "\"");
     runs *= static_cast<double>(grid_size(s.parameters.back()));
   }
   if (s.mode == SweepMode::grid && runs > static_cast<double>(kMaxSweepRuns)) {
@@ -294,7 +312,8 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
     os << "the grid has " << runs << " runs, more than the limit of " << kMaxSweepRuns;
     throw InputError("parameters", os.str());
   }
-  for (std::size_t i = 0; i < s.parameters.size(); ++i) check_values(s, s.parameters[i], "parameters[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < s.parameters.size(); ++i)
+    check_values(s, s.parameters[i], "parameters[" + std::to_string(i) + "]");
 
   if (const auto pass = j.find("pass"); pass != j.end()) {
     require_keys(*pass, "pass", {"metric", "max"});
@@ -315,6 +334,8 @@ Sweep parse_sweep(const json& j, const std::filesystem::path& dir) {
   return s;
 }
 
-Sweep load_sweep(const std::filesystem::path& file) { return parse_sweep(read_json_file(file, "SWEEP.json"), file.parent_path()); }
+Sweep load_sweep(const std::filesystem::path& file) {
+  return parse_sweep(read_json_file(file, "SWEEP.json"), file.parent_path());
+}
 
 }  // namespace psplab

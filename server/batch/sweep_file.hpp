@@ -27,8 +27,8 @@
 // sequence (server/batch/interaction.hpp) written into the scenario after the other parameters: its timeline,
 // duration and window "end"; the row lists the sequence's kinds. "intensity" (0.1–4, default 1) scales
 // its pushes, payloads and torque steps; "gains_from" (a controller object) is the controller whose
-// values its gain changes scale, instead of the scenario's. Ranges: grid takes `steps` evenly spaced values from..to (geometric with "log": true);
-// random draws uniformly (log-uniformly) in [from, to].
+// values its gain changes scale, instead of the scenario's. Ranges: grid takes `steps` evenly spaced values from..to
+// (geometric with "log": true); random draws uniformly (log-uniformly) in [from, to].
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -58,7 +58,7 @@ struct SweepParameter {
   std::vector<SweepTarget> targets;    ///< one or more, or none when `generate`
   bool generate = false;               ///< each value seeds an interaction sequence (server/batch/interaction.hpp)
   double intensity = 1;                ///< of the generated sequences
-  nlohmann::json gains_from;           ///< the controller whose gains the sequences' gain changes scale (null: the scenario's)
+  nlohmann::json gains_from;  ///< the controller whose gains the sequences' gain changes scale (null: the scenario's)
   std::vector<nlohmann::json> values;  ///< explicit values, or empty when `range` is given
   std::optional<SweepRange> range;
 };

@@ -78,7 +78,8 @@ SweepRow run_sweep_row(const Sweep& sweep, long run) {
   }
   json summary = run_scenario(scenario, std::nullopt);
   r.row["metrics"] = sweep_metrics(summary, sweep.pass);
-  r.simulated = (summary["steps"].get<double>() + std::round(scenario.warm_start.learn_for / scenario.simulation.control_period)) *
+  r.simulated = (summary["steps"].get<double>() +
+                 std::round(scenario.warm_start.learn_for / scenario.simulation.control_period)) *
                 scenario.simulation.control_period;
   return r;
 }

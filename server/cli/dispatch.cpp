@@ -54,7 +54,8 @@ std::string command_usage(const std::string& usage, const std::string& command) 
   }
   if (text.empty()) return text;
   const bool robot_option = command == "fk" || command == "ik" || command == "dynamics";
-  return "usage: psplab\n" + text + (robot_option ? "common option: --robot FILE.json          robot parameter overrides\n" : "");
+  return "usage: psplab\n" + text +
+         (robot_option ? "common option: --robot FILE.json          robot parameter overrides\n" : "");
 }
 
 }  // namespace
@@ -66,7 +67,8 @@ int run_cli(std::span<const std::string> args, std::ostream& out, std::ostream& 
   }
   const std::string& command = args[0];
   const auto rest = args.subspan(1);
-  const bool help = std::any_of(rest.begin(), rest.end(), [](const std::string& a) { return a == "--help" || a == "-h"; });
+  const bool help =
+      std::any_of(rest.begin(), rest.end(), [](const std::string& a) { return a == "--help" || a == "-h"; });
   if (help) {
     const std::string usage = command_usage(std::string(kUsage) + kServeUsage, command);
     if (!usage.empty()) {

@@ -25,7 +25,8 @@ int cmd_report(std::span<const std::string> args, std::ostream& out, std::ostrea
   if (opts.get("assets")) o.command += " --assets " + *opts.get("assets");
 
   const ReportOutcome r = write_report(o, err);
-  const nlohmann::json j = {{"out", o.out.string()}, {"figures", r.figures}, {"tables", r.tables}, {"missing", r.missing}};
+  const nlohmann::json j = {
+      {"out", o.out.string()}, {"figures", r.figures}, {"tables", r.tables}, {"missing", r.missing}};
   out << j.dump(2) << "\n";
   if (!r.missing.empty()) {
     err << "psplab report: missing:";

@@ -66,7 +66,8 @@ class ServerLog {
 
 /// Events worth a log line (the frequent controller events are left to the stream).
 bool logged(live::EventKind kind) {
-  return kind != live::EventKind::rule_added && kind != live::EventKind::rule_pruned && kind != live::EventKind::hard_stop;
+  return kind != live::EventKind::rule_added && kind != live::EventKind::rule_pruned &&
+         kind != live::EventKind::hard_stop;
 }
 
 }  // namespace
@@ -112,8 +113,10 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   config.auto_reset = opts.number("auto-reset", 0, kMinAutoReset, kMaxAutoReset);
 
   net::ServerLimits limits;
-  limits.max_clients = static_cast<std::size_t>(opts.integer("max-clients", static_cast<std::int64_t>(limits.max_clients), 1, 10000));
-  limits.max_body = static_cast<std::size_t>(opts.integer("max-body", static_cast<std::int64_t>(limits.max_body), 64, 64 << 20));
+  limits.max_clients =
+      static_cast<std::size_t>(opts.integer("max-clients", static_cast<std::int64_t>(limits.max_clients), 1, 10000));
+  limits.max_body =
+      static_cast<std::size_t>(opts.integer("max-body", static_cast<std::int64_t>(limits.max_body), 64, 64 << 20));
   limits.idle_timeout = std::chrono::seconds(opts.integer("ws-idle-timeout", 30, 2, 3600));
   const double rate = opts.number("rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
   const int threads = static_cast<int>(opts.integer("threads", 1, 1, 16));
@@ -139,7 +142,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   net::StreamHub hub(session, access, site, metrics, log_line);
   session.set_event_handler([&hub, &log](const live::Event& e) {
     hub.publish(e);
-    if (logged(e.kind)) log("event " + std::to_string(e.seq) + " at step " + std::to_string(e.step) + ": " + e.description);
+    if (logged(e.kind))
+      log("event " + std::to_string(e.seq) + " at step " + std::to_string(e.step) + ": " + e.description);
   });
 
   std::unique_ptr<net::HttpServer> server;
@@ -149,7 +153,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
     throw InputError("--host/--port", e.what());
   }
   session.start();
-  std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" + std::to_string(server->port()) + "/";
+  std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" +
+                    std::to_string(server->port()) + "/";
   if (access.token() && access.generated()) url += "?token=" + *access.token();
   out << url << std::endl;
   std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
@@ -157,9 +162,11 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
       ", web " + web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() +
       ", loop timing " + opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : "") +
       (config.auto_reset > 0 ? ", auto reset " + json(config.auto_reset).dump() + " s after a fault" : ""));
-  if (open_writes && !net::is_loopback_host(host)) log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
+  if (open_writes && !net::is_loopback_host(host))
+    log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
 
-  server->run(threads, [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });
+  server->run(threads,
+              [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });
   session.stop();
   log("stopped after " + std::to_string(session.state().step) + " steps");
   return 0;

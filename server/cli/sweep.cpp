@@ -35,7 +35,8 @@ SweepShard shard_option(const CliOptions& opts) {
   const auto shard = opts.get("shard");
   const auto shards = opts.get("shards");
   if (shard) {
-    if (shards) throw InputError("--shards", "give either --shard I/N or --shards N (with JOB_COMPLETION_INDEX), not both");
+    if (shards)
+      throw InputError("--shards", "give either --shard I/N or --shards N (with JOB_COMPLETION_INDEX), not both");
     return parse_shard(*shard);
   }
   const char* index = std::getenv("JOB_COMPLETION_INDEX");
@@ -45,7 +46,8 @@ SweepShard shard_option(const CliOptions& opts) {
     return {};
   }
   if (!shards && !count_env)
-    throw InputError("JOB_COMPLETION_INDEX", "is set, but the shard count is not: give --shards N or set PSPLAB_SHARDS");
+    throw InputError("JOB_COMPLETION_INDEX",
+                     "is set, but the shard count is not: give --shards N or set PSPLAB_SHARDS");
   SweepShard s;
   s.count = shards ? parse_integer_argument(*shards, "--shards", 1, kMaxShards)
                    : parse_integer_argument(count_env, "PSPLAB_SHARDS", 1, kMaxShards);

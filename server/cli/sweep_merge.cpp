@@ -43,7 +43,8 @@ std::vector<ShardFile> find_shards(const std::vector<std::string>& dirs) {
       const json j = read_json_file(f, f.string());
       if (!j.is_object()) throw InputError(f.string(), "is not a shard description (JSON object)");
       for (const char* key : {"fingerprint", "runs_total", "shard", "shards", "rows"})
-        if (!j.contains(key)) throw InputError(f.string(), std::string("has no \"") + key + "\": not written by psplab sweep");
+        if (!j.contains(key))
+          throw InputError(f.string(), std::string("has no \"") + key + "\": not written by psplab sweep");
       shards.push_back({f, j});
     }
   }
@@ -59,14 +60,17 @@ long check_complete(const std::vector<ShardFile>& shards) {
   for (const ShardFile& s : shards) {
     const json& d = s.description;
     if (d["fingerprint"] != first["fingerprint"])
-      throw InputError(s.info.string(), "belongs to another sweep (fingerprint " + d["fingerprint"].get<std::string>() + ", " +
-                                            shards[0].info.string() + " has " + first["fingerprint"].get<std::string>() + ")");
+      throw InputError(s.info.string(), "belongs to another sweep (fingerprint " + d["fingerprint"].get<std::string>() +
+                                            ", " + shards[0].info.string() + " has " +
+                                            first["fingerprint"].get<std::string>() + ")");
     if (d["shards"].get<long>() != count)
-      throw InputError(s.info.string(), "is a shard of " + d["shards"].dump() + ", " + shards[0].info.string() + " of " + std::to_string(count));
+      throw InputError(s.info.string(), "is a shard of " + d["shards"].dump() + ", " + shards[0].info.string() +
+                                            " of " + std::to_string(count));
     const long index = d["shard"].get<long>();
     if (index < 0 || index >= count) throw InputError(s.info.string(), "shard index out of range");
     auto& slot = seen[static_cast<std::size_t>(index)];
-    if (!slot.empty()) throw InputError(s.info.string(), "repeats shard " + std::to_string(index) + " (also in " + slot + ")");
+    if (!slot.empty())
+      throw InputError(s.info.string(), "repeats shard " + std::to_string(index) + " (also in " + slot + ")");
     slot = s.info.string();
   }
   std::string missing;
@@ -90,7 +94,8 @@ std::vector<Row> read_rows(const std::vector<ShardFile>& shards, long total) {
       if (j.is_discarded() || !j.is_object() || !j.contains("run") || !j["run"].is_number_integer())
         throw InputError(where, "is not a sweep row");
       const long run = j["run"].get<long>();
-      if (run < 0 || run >= total || run % count != index) throw InputError(where, "run " + std::to_string(run) + " does not belong to this shard");
+      if (run < 0 || run >= total || run % count != index)
+        throw InputError(where, "run " + std::to_string(run) + " does not belong to this shard");
       rows.push_back({run, line, std::move(j)});
     }
   }
@@ -135,7 +140,8 @@ int cmd_sweep_merge(std::span<const std::string> args, std::ostream& out, std::o
     err << "sweep-merge: " << shards.size() << " shard(s), " << rows.size() << " runs\n";
     return 0;
   }
-  const auto top = opts.integer("top", static_cast<std::int64_t>(rows.size()), 1, static_cast<std::int64_t>(rows.size()) + 1);
+  const auto top =
+      opts.integer("top", static_cast<std::int64_t>(rows.size()), 1, static_cast<std::int64_t>(rows.size()) + 1);
   std::vector<std::pair<double, const Row*>> ranked;
   std::vector<const Row*> unranked;
   for (const Row& r : rows) {
@@ -150,10 +156,12 @@ int cmd_sweep_merge(std::span<const std::string> args, std::ostream& out, std::o
           if (v.is_number()) names += (names.empty() ? "" : ", ") + key;
         break;
       }
-    throw InputError("--rank", "no completed run has a number for \"" + *metric + "\" (numeric metrics: " + names + ")");
+    throw InputError("--rank",
+                     "no completed run has a number for \"" + *metric + "\" (numeric metrics: " + names + ")");
   }
   const bool descending = opts.flag("descending");
-  std::stable_sort(ranked.begin(), ranked.end(), [&](const auto& a, const auto& b) { return descending ? a.first > b.first : a.first < b.first; });
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [&](const auto& a, const auto& b) { return descending ? a.first > b.first : a.first < b.first; });
   long printed = 0;
   for (std::size_t i = 0; i < ranked.size() && printed < top; ++i, ++printed) {
     json j = ranked[i].second->value;
@@ -162,8 +170,8 @@ int cmd_sweep_merge(std::span<const std::string> args, std::ostream& out, std::o
   }
   for (const Row* r : unranked)
     if (printed++ < top) out << r->line << '\n';
-  err << "sweep-merge: " << shards.size() << " shard(s), " << rows.size() << " runs, " << ranked.size() << " ranked by " << *metric
-      << (descending ? " (largest first)" : " (smallest first)") << ", " << unranked.size() << " unranked\n";
+  err << "sweep-merge: " << shards.size() << " shard(s), " << rows.size() << " runs, " << ranked.size() << " ranked by "
+      << *metric << (descending ? " (largest first)" : " (smallest first)") << ", " << unranked.size() << " unranked\n";
   return 0;
 }
 

@@ -26,7 +26,8 @@ RobotModel comparison_model(const CrossCheckConfig& c) {
 
 Vec3 torque_at(const CrossCheckConfig& c, const Vec3& hold, double t) {
   Vec3 tau;
-  for (int i = 0; i < 3; ++i) tau[i] = hold[i] + c.torque_amplitude[i] * std::sin(2 * kPi * c.torque_frequency[i] * t + i);
+  for (int i = 0; i < 3; ++i)
+    tau[i] = hold[i] + c.torque_amplitude[i] * std::sin(2 * kPi * c.torque_frequency[i] * t + i);
   return tau;
 }
 
@@ -89,7 +90,8 @@ CrossCheckRun run_mujoco(const RobotModel& model, const CrossCheckConfig& c, con
     for (int i = 0; i < 3; ++i) data->ctrl[i] = tau[i];
     for (long s = 0; s < steps; ++s) {
       mj_step(m.get(), data.get());
-      for (int e = 0; e < data->nefc; ++e) run.constraint_gap = std::max(run.constraint_gap, std::abs(data->efc_pos[e]));
+      for (int e = 0; e < data->nefc; ++e)
+        run.constraint_gap = std::max(run.constraint_gap, std::abs(data->efc_pos[e]));
     }
     for (int i = 0; i < 3; ++i) {
       run.position_error = std::max(run.position_error, std::abs(c.start[i] + data->qpos[qadr[i]] - ref.d[k][i]));
@@ -101,7 +103,8 @@ CrossCheckRun run_mujoco(const RobotModel& model, const CrossCheckConfig& c, con
 
 }  // namespace
 
-CrossCheckResult cross_check_mujoco(const CrossCheckConfig& c, const std::vector<std::pair<double, double>>& stiffnesses) {
+CrossCheckResult cross_check_mujoco(const CrossCheckConfig& c,
+                                    const std::vector<std::pair<double, double>>& stiffnesses) {
   const RobotModel model = comparison_model(c);
   const Vec3 hold = evaluate_dynamics(model, c.start, Vec3::Zero(), c.payload_mass).terms.gravity / model.screw_ratio();
   const Track ref = run_psplab(model, c, hold);

@@ -50,7 +50,8 @@ std::string robot_mjcf(const RobotModel& model, const Vec3& d0, const MjcfOption
   x << "    <body name=\"platform\" pos=\"" << triple(pose.centre) << "\" quat=\"" << q.w() << ' ' << q.x() << ' '
     << q.y() << ' ' << q.z() << "\">\n"
     << "      <freejoint name=\"platform\"/>\n"
-    << "      <inertial pos=\"0 0 " << com << "\" mass=\"" << mass << "\" diaginertia=\"" << triple(inertia) << "\"/>\n";
+    << "      <inertial pos=\"0 0 " << com << "\" mass=\"" << mass << "\" diaginertia=\"" << triple(inertia)
+    << "\"/>\n";
   for (int i = 0; i < 3; ++i) {
     x << "      <body name=\"slider" << i << "\" pos=\"" << triple(pose.slide[i] * model.arm_dir(i)) << "\">\n"
       << "        <inertial pos=\"0 0 0\" mass=\"" << o.slider_mass << "\" diaginertia=\"" << slider_inertia << ' '

@@ -37,7 +37,8 @@ void check_param(JointController& probe, const std::string& name, double value, 
 }
 
 /// {name: value}, each checked against `probe` when there is one.
-std::vector<std::pair<std::string, double>> parse_params(const json& j, const std::string& path, JointController* probe) {
+std::vector<std::pair<std::string, double>> parse_params(const json& j, const std::string& path,
+                                                         JointController* probe) {
   if (!j.is_object()) throw InputError(path, "must be an object {name: value}, got " + j.dump());
   std::vector<std::pair<std::string, double>> params;
   for (const auto& [name, v] : j.items()) {
@@ -50,7 +51,8 @@ std::vector<std::pair<std::string, double>> parse_params(const json& j, const st
 }
 
 /// Every parameter of `kind` under the preset named by `v` (a string).
-std::vector<std::pair<std::string, double>> read_preset(const json& v, const std::string& path, const std::string& kind) {
+std::vector<std::pair<std::string, double>> read_preset(const json& v, const std::string& path,
+                                                        const std::string& kind) {
   const std::string name = read_string(v, path);
   try {
     return preset_values(kind, name);
@@ -58,7 +60,6 @@ std::vector<std::pair<std::string, double>> read_preset(const json& v, const std
     throw InputError(path, e.reason());
   }
 }
-
 
 std::unique_ptr<JointController> probe_for(const ActionContext& c) {
   return c.controller_kind.empty() ? nullptr : make_controller(c.controller_kind);
@@ -73,7 +74,8 @@ void parse_controller(const json& v, const std::string& f, const ActionContext& 
   }
   require_keys(v, f, {"kind", "preset", "params", "joint"});
   int joint = -1;
-  optional_field(v, "joint", f, [&](const json& x, const std::string& p) { joint = static_cast<int>(read_integer(x, p, 0, 2)); });
+  optional_field(v, "joint", f,
+                 [&](const json& x, const std::string& p) { joint = static_cast<int>(read_integer(x, p, 0, 2)); });
   std::unique_ptr<JointController> probe;
   if (const auto kind = v.find("kind"); kind != v.end()) {
     if (joint >= 0) throw InputError(join_path(f, "joint"), "a controller kind applies to all joints: leave out joint");
@@ -97,15 +99,18 @@ void parse_controller(const json& v, const std::string& f, const ActionContext& 
 
 void parse_controller_param(const json& v, const std::string& f, const ActionContext& context, Action& a) {
   require_keys(v, f, {"name", "value", "joint"});
-  SetControllerParam c{read_string(required_field(v, "name", f), f + ".name"), read_number(required_field(v, "value", f), f + ".value"), -1};
-  optional_field(v, "joint", f, [&](const json& x, const std::string& p) { c.joint = static_cast<int>(read_integer(x, p, -1, 2)); });
+  SetControllerParam c{read_string(required_field(v, "name", f), f + ".name"),
+                       read_number(required_field(v, "value", f), f + ".value"), -1};
+  optional_field(v, "joint", f,
+                 [&](const json& x, const std::string& p) { c.joint = static_cast<int>(read_integer(x, p, -1, 2)); });
   if (auto probe = probe_for(context)) check_param(*probe, c.name, c.value, f);
   a.changes.push_back(c);
 }
 
 }  // namespace
 
-std::shared_ptr<const Trajectory> parse_reachable_trajectory(const json& j, const std::string& path, const RobotModel& robot) {
+std::shared_ptr<const Trajectory> parse_reachable_trajectory(const json& j, const std::string& path,
+                                                             const RobotModel& robot) {
   auto trajectory = parse_trajectory(j, path);
   if (const auto bad = find_unreachable(robot, *trajectory)) {
     std::ostringstream os;
@@ -121,9 +126,11 @@ ControllerChoice parse_controller_choice(const json& j, const std::string& path)
   ControllerChoice c;
   c.kind = read_string(required_field(j, "kind", path), join_path(path, "kind"));
   auto probe = probe_controller(c.kind, join_path(path, "kind"));
-  if (const auto preset = j.find("preset"); preset != j.end()) c.params = read_preset(*preset, join_path(path, "preset"), c.kind);
+  if (const auto preset = j.find("preset"); preset != j.end())
+    c.params = read_preset(*preset, join_path(path, "preset"), c.kind);
   if (const auto params = j.find("params"); params != j.end()) {
-    for (auto& param : parse_params(*params, join_path(path, "params"), probe.get())) c.params.push_back(std::move(param));
+    for (auto& param : parse_params(*params, join_path(path, "params"), probe.get()))
+      c.params.push_back(std::move(param));
   }
   return c;
 }
@@ -166,14 +173,17 @@ Action parse_action(std::string_view key, const json& v, const std::string& f, c
     const Vec3 factor = read_vec3(v, f);
     for (int i = 0; i < 3; ++i)
       if (factor[i] < 0 || factor[i] > 1)
-        throw InputError(f + "[" + std::to_string(i) + "]", "each factor must be in [0, 1], got " + json(factor[i]).dump());
+        throw InputError(f + "[" + std::to_string(i) + "]",
+                         "each factor must be in [0, 1], got " + json(factor[i]).dump());
     a.changes.push_back(SetFault{factor});
     a.perturbs = true;
   } else if (key == "noise") {
     require_keys(v, f, {"angle_std", "rate_std"});
     SensorNoise n;
-    optional_field(v, "angle_std", f, [&](const json& x, const std::string& p) { n.angle_std = read_number(x, p, 0, 10); });
-    optional_field(v, "rate_std", f, [&](const json& x, const std::string& p) { n.rate_std = read_number(x, p, 0, 1000); });
+    optional_field(v, "angle_std", f,
+                   [&](const json& x, const std::string& p) { n.angle_std = read_number(x, p, 0, 10); });
+    optional_field(v, "rate_std", f,
+                   [&](const json& x, const std::string& p) { n.rate_std = read_number(x, p, 0, 1000); });
     a.changes.push_back(SetSensorNoise{n});
   } else {
     std::string keys;

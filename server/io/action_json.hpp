@@ -32,7 +32,7 @@ struct Action {
   std::string key;             ///< the action's name ("payload", "disturbance", …)
   nlohmann::json value;        ///< its value as given (what a timeline entry or an export writes back)
   std::vector<Change> changes; ///< applied in order at one step (a controller kind + its params: several)
-  bool perturbs = false;       ///< counts as a disturbance for recovery reporting (disturbance, payload, friction, fault)
+  bool perturbs = false;  ///< counts as a disturbance for recovery reporting (disturbance, payload, friction, fault)
 };
 
 /// What parse_action() needs to know about the simulation it targets.
@@ -68,6 +68,7 @@ bool is_controller_action(const Action& action);
 
 /// Parses the action `key` with `value`; `path` names the value in errors ("timeline[2].payload").
 /// Throws InputError naming the field, the value and the allowed range; an unknown key lists action_keys().
-Action parse_action(std::string_view key, const nlohmann::json& value, const std::string& path, const ActionContext& context);
+Action parse_action(std::string_view key, const nlohmann::json& value, const std::string& path,
+                    const ActionContext& context);
 
 }  // namespace psplab

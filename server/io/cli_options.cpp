@@ -42,7 +42,8 @@ double CliOptions::number(const std::string& name, double fallback, double lo, d
   return it == values_.end() ? fallback : parse_number_argument(it->second, "--" + name, lo, hi);
 }
 
-std::int64_t CliOptions::integer(const std::string& name, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+std::int64_t CliOptions::integer(const std::string& name, std::int64_t fallback, std::int64_t lo,
+                                 std::int64_t hi) const {
   const auto it = values_.find(name);
   return it == values_.end() ? fallback : parse_integer_argument(it->second, "--" + name, lo, hi);
 }

@@ -21,23 +21,27 @@ Disturbance parse_disturbance(const json& j, const std::string& path, double sta
                                               {"step", DisturbanceProfile::step},
                                               {"sine", DisturbanceProfile::sine}});
   d.duration = d.profile == DisturbanceProfile::impulse ? 0.05 : std::numeric_limits<double>::infinity();
-  optional_field(j, "duration", path, [&](const json& v, const std::string& f) { d.duration = read_number(v, f, 1e-4, 1e6); });
+  optional_field(j, "duration", path,
+                 [&](const json& v, const std::string& f) { d.duration = read_number(v, f, 1e-4, 1e6); });
   const bool torque = d.channel == DisturbanceChannel::motor_torque;
   const char* amplitude = torque ? "torque" : "force";
   if (j.contains(torque ? "force" : "torque"))
-    throw InputError(join_path(path, torque ? "force" : "torque"),
-                     std::string("does not apply to channel ") + std::string(to_string(d.channel)) + " (use \"" + amplitude + "\")");
+    throw InputError(
+        join_path(path, torque ? "force" : "torque"),
+        std::string("does not apply to channel ") + std::string(to_string(d.channel)) + " (use \"" + amplitude + "\")");
   d.force = read_vec3(required_field(j, amplitude, path), join_path(path, amplitude));
   const double limit = torque ? 10.0 : 1000.0;
   if (d.force.cwiseAbs().maxCoeff() > limit)
-    throw InputError(join_path(path, amplitude), "each component must be within ±" + std::to_string(static_cast<int>(limit)) +
-                                                     (torque ? " N·m" : " N"));
+    throw InputError(
+        join_path(path, amplitude),
+        "each component must be within ±" + std::to_string(static_cast<int>(limit)) + (torque ? " N·m" : " N"));
   optional_field(j, "moment", path, [&](const json& v, const std::string& f) {
     if (d.channel != DisturbanceChannel::platform_wrench) throw InputError(f, "only for channel platform_wrench");
     d.moment = read_vec3(v, f);
     if (d.moment.cwiseAbs().maxCoeff() > 100.0) throw InputError(f, "each component must be within ±100 N·m");
   });
-  optional_field(j, "frequency", path, [&](const json& v, const std::string& f) { d.frequency = read_number(v, f, 1e-3, 500); });
+  optional_field(j, "frequency", path,
+                 [&](const json& v, const std::string& f) { d.frequency = read_number(v, f, 1e-3, 500); });
   return d;
 }
 

@@ -70,7 +70,8 @@ std::int64_t read_integer(const nlohmann::json& value, const std::string& path, 
   };
   if (!value.is_number()) throw whole();
   const double x = value.get<double>();
-  if (!std::isfinite(x) || std::trunc(x) != x || x < static_cast<double>(lo) || x > static_cast<double>(hi)) throw whole();
+  if (!std::isfinite(x) || std::trunc(x) != x || x < static_cast<double>(lo) || x > static_cast<double>(hi))
+    throw whole();
   return static_cast<std::int64_t>(x);
 }
 
@@ -134,8 +135,8 @@ std::int64_t parse_integer_argument(std::string_view text, const std::string& fi
   std::int64_t x = 0;
   const auto [next, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
   if (ec != std::errc() || next != text.data() + text.size() || x < lo || x > hi)
-    throw InputError(field, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
-                                std::string(text) + "'");
+    throw InputError(field, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                "], got '" + std::string(text) + "'");
   return x;
 }
 

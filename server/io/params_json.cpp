@@ -38,7 +38,10 @@ json params_schema_json() {
   }
   json trajectories = json::array();
   for (std::string_view kind : trajectory_kinds()) trajectories.push_back(kind);
-  return {{"controllers", controllers}, {"presets", presets}, {"robot", robot_to_json(RobotParams{})}, {"trajectories", trajectories}};
+  return {{"controllers", controllers},
+          {"presets", presets},
+          {"robot", robot_to_json(RobotParams{})},
+          {"trajectories", trajectories}};
 }
 
 }  // namespace psplab

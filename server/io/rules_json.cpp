@@ -13,11 +13,13 @@ std::array<RuleSet, 3> parse_rule_sets(const json& j, const std::string& path) {
   for (std::size_t k = 0; k < 3; ++k) {
     const std::string p = path + "[" + std::to_string(k) + "]";
     require_keys(j[k], p, {"integral", "rules"});
-    optional_field(j[k], "integral", p, [&](const json& v, const std::string& f) { sets[k].integral = read_number(v, f); });
+    optional_field(j[k], "integral", p,
+                   [&](const json& v, const std::string& f) { sets[k].integral = read_number(v, f); });
     const json& rules = required_field(j[k], "rules", p);
     if (!rules.is_array()) throw InputError(p + ".rules", "must be an array");
     if (rules.size() > static_cast<std::size_t>(kRMaxParam.spec.max))
-      throw InputError(p + ".rules", "at most " + std::to_string(static_cast<int>(kRMaxParam.spec.max)) + " rules (the largest r_max)");
+      throw InputError(p + ".rules", "at most " + std::to_string(static_cast<int>(kRMaxParam.spec.max)) +
+                                         " rules (the largest r_max)");
     for (std::size_t r = 0; r < rules.size(); ++r) {
       const std::string rp = p + ".rules[" + std::to_string(r) + "]";
       require_keys(rules[r], rp, {"centre", "width", "weight", "firing", "significance"});
@@ -27,7 +29,8 @@ std::array<RuleSet, 3> parse_rule_sets(const json& j, const std::string& path) {
         if (!v.is_array() || v.size() != 2) throw InputError(rp + "." + key, "must be an array of 2 numbers");
         auto& target = std::string(key) == "centre" ? rule.centre : rule.width;
         target = {read_number(v[0], rp + "." + key + "[0]"), read_number(v[1], rp + "." + key + "[1]")};
-        if (std::string(key) == "width" && !(target[0] > 0 && target[1] > 0)) throw InputError(rp + ".width", "each width must be > 0");
+        if (std::string(key) == "width" && !(target[0] > 0 && target[1] > 0))
+          throw InputError(rp + ".width", "each width must be > 0");
       }
       rule.weight = read_number(required_field(rules[r], "weight", rp), rp + ".weight");
       optional_field(rules[r], "significance", rp, [&](const json& v, const std::string& f) {
@@ -45,7 +48,8 @@ json rule_sets_to_json(const std::array<RuleSet, 3>& sets) {
   for (const RuleSet& s : sets) {
     json rules = json::array();
     for (const FuzzyRule& r : s.rules)
-      rules.push_back({{"centre", r.centre}, {"width", r.width}, {"weight", r.weight}, {"significance", r.significance}});
+      rules.push_back(
+          {{"centre", r.centre}, {"width", r.width}, {"weight", r.weight}, {"significance", r.significance}});
     out.push_back({{"integral", s.integral}, {"rules", rules}});
   }
   return out;

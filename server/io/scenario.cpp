@@ -18,22 +18,27 @@ SimulationConfig parse_simulation(const json& j, const std::string& path) {
   require_keys(j, path, {"control_period", "substeps", "integrator", "loop_timing", "noise_seed",
                          "loop_time_base", "loop_time_per_rule"});
   SimulationConfig c;
-  optional_field(j, "control_period", path, [&](const json& v, const std::string& f) { c.control_period = read_number(v, f, 1e-4, 0.1); });
+  optional_field(j, "control_period", path,
+                 [&](const json& v, const std::string& f) { c.control_period = read_number(v, f, 1e-4, 0.1); });
   optional_field(j, "substeps", path, [&](const json& v, const std::string& f) {
     c.substeps = static_cast<int>(read_integer(v, f, 1, 100));
   });
   optional_field(j, "integrator", path, [&](const json& v, const std::string& f) {
-    c.integrator = read_enum<Integrator>(v, f, {{"rk4", Integrator::rk4}, {"semi_implicit_euler", Integrator::semi_implicit_euler}});
+    c.integrator = read_enum<Integrator>(
+        v, f, {{"rk4", Integrator::rk4}, {"semi_implicit_euler", Integrator::semi_implicit_euler}});
   });
   optional_field(j, "loop_timing", path, [&](const json& v, const std::string& f) {
-    c.loop_timing = read_enum<LoopTiming>(v, f, {{"modelled", LoopTiming::modelled}, {"measured", LoopTiming::measured}});
+    c.loop_timing =
+        read_enum<LoopTiming>(v, f, {{"modelled", LoopTiming::modelled}, {"measured", LoopTiming::measured}});
   });
   optional_field(j, "noise_seed", path, [&](const json& v, const std::string& f) {
     if (!v.is_number_unsigned()) throw InputError(f, "must be a non-negative integer");
     c.noise_seed = v.get<std::uint64_t>();
   });
-  optional_field(j, "loop_time_base", path, [&](const json& v, const std::string& f) { c.loop_time_base = read_number(v, f, 0, 1); });
-  optional_field(j, "loop_time_per_rule", path, [&](const json& v, const std::string& f) { c.loop_time_per_rule = read_number(v, f, 0, 1); });
+  optional_field(j, "loop_time_base", path,
+                 [&](const json& v, const std::string& f) { c.loop_time_base = read_number(v, f, 0, 1); });
+  optional_field(j, "loop_time_per_rule", path,
+                 [&](const json& v, const std::string& f) { c.loop_time_per_rule = read_number(v, f, 0, 1); });
   return c;
 }
 
@@ -82,8 +87,10 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   optional_field(j, "name", "", [&](const json& v, const std::string& f) { s.name = read_string(v, f); });
   optional_field(j, "title", "", [&](const json& v, const std::string& f) { s.title = read_string(v, f); });
   optional_field(j, "description", "", [&](const json& v, const std::string& f) { s.description = read_string(v, f); });
-  s.duration = read_number(required_field(j, "duration", ""), "duration", 1e-3, 604800.0);  // up to a week: exported live sessions
-  s.robot = std::make_shared<const RobotModel>(j.contains("robot") ? robot_from_json(j["robot"], "robot") : RobotModel{});
+  s.duration = read_number(required_field(j, "duration", ""), "duration", 1e-3,
+                           604800.0);  // up to a week: exported live sessions
+  s.robot =
+      std::make_shared<const RobotModel>(j.contains("robot") ? robot_from_json(j["robot"], "robot") : RobotModel{});
   if (j.contains("simulation")) s.simulation = parse_simulation(j["simulation"], "simulation");
   s.trajectory = parse_reachable_trajectory(required_field(j, "trajectory", ""), "trajectory", *s.robot);
   ControllerChoice controller = parse_controller_choice(required_field(j, "controller", ""), "controller");
@@ -94,11 +101,14 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
     require_keys(*ws, "warm_start", {"learn_for", "rules_file", "reset_integral"});
     if (ws->contains("learn_for") == ws->contains("rules_file"))
       throw InputError("warm_start", "needs exactly one of learn_for (s) or rules_file (path)");
-    optional_field(*ws, "learn_for", "warm_start", [&](const json& v, const std::string& f) { s.warm_start.learn_for = read_number(v, f, 1e-3, 3600); });
+    optional_field(*ws, "learn_for", "warm_start", [&](const json& v, const std::string& f) {
+      s.warm_start.learn_for = read_number(v, f, 1e-3, 3600);
+    });
     optional_field(*ws, "rules_file", "warm_start", [&](const json& v, const std::string& f) {
       s.warm_start.rules = parse_rule_sets(read_json_file(base_dir / read_string(v, f), f), f);
     });
-    optional_field(*ws, "reset_integral", "warm_start", [&](const json& v, const std::string& f) { s.warm_start.reset_integral = read_bool(v, f); });
+    optional_field(*ws, "reset_integral", "warm_start",
+                   [&](const json& v, const std::string& f) { s.warm_start.reset_integral = read_bool(v, f); });
     if (s.controller != "dgfnc" && s.controller != "sofnn")
       throw InputError("warm_start", "needs a rule-based controller (dgfnc or sofnn), not " + s.controller);
     if (s.warm_start.rules) {  // the controller's own checks, e.g. no more rules than its r_max
@@ -121,7 +131,8 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
     optional_field(*out, "decimation", "output", [&](const json& v, const std::string& f) {
       s.decimation = static_cast<int>(read_integer(v, f, 1, 1'000'000));
     });
-    optional_field(*out, "recovery_threshold", "output", [&](const json& v, const std::string& f) { s.recovery_threshold = read_number(v, f, 0, 1); });
+    optional_field(*out, "recovery_threshold", "output",
+                   [&](const json& v, const std::string& f) { s.recovery_threshold = read_number(v, f, 0, 1); });
     optional_field(*out, "windows", "output", [&](const json& v, const std::string& f) {
       if (!v.is_array()) throw InputError(f, "must be an array of {name, from, to}");
       s.windows.clear();
@@ -141,7 +152,8 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
 
 Scenario load_scenario(const std::filesystem::path& file, const std::optional<std::string>& preset) {
   json j = read_json_file(file, "scenario");
-  if (preset && j.is_object() && j.contains("controller") && j["controller"].is_object()) j["controller"]["preset"] = *preset;
+  if (preset && j.is_object() && j.contains("controller") && j["controller"].is_object())
+    j["controller"]["preset"] = *preset;
   return parse_scenario(j, file.parent_path());
 }
 

@@ -21,7 +21,9 @@ std::shared_ptr<const Trajectory> build(const P& params, const std::string& path
 }
 
 std::shared_ptr<const Trajectory> parse_shape(const json& j, const std::string& kind, const std::string& path) {
-  auto num = [](double& target) { return [&target](const json& v, const std::string& p) { target = read_number(v, p); }; };
+  auto num = [](double& target) {
+    return [&target](const json& v, const std::string& p) { target = read_number(v, p); };
+  };
   auto vec = [](Vec3& target) { return [&target](const json& v, const std::string& p) { target = read_vec3(v, p); }; };
   auto flag = [](bool& target) { return [&target](const json& v, const std::string& p) { target = read_bool(v, p); }; };
   if (kind == "circle") {

@@ -18,7 +18,8 @@ class BoundedQueue {
  public:
   /// `capacity`: a power of two ≥ 2.
   explicit BoundedQueue(std::size_t capacity) : cells_(new Cell[capacity]), mask_(capacity - 1) {
-    if (capacity < 2 || (capacity & mask_) != 0) throw std::invalid_argument("queue capacity must be a power of two ≥ 2");
+    if (capacity < 2 || (capacity & mask_) != 0)
+      throw std::invalid_argument("queue capacity must be a power of two ≥ 2");
     for (std::size_t i = 0; i < capacity; ++i) cells_[i].seq.store(i, std::memory_order_relaxed);
   }
 

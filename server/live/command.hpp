@@ -53,8 +53,12 @@ struct AddGhost {
 };
 struct RemoveGhost { RobotId robot = 0; };
 struct GetController { RobotId robot = kMainRobot; };  ///< reply: {"kind", "params": [per joint {name: value}]}
-struct GetRules { RobotId robot = kMainRobot; };       ///< reply: the rules of each joint with firing (rules_json + firing)
-struct ExportSnapshot { RobotId robot = kMainRobot; }; ///< reply: rules.json of each joint (loadable by a "rules" action)
+struct GetRules {
+  RobotId robot = kMainRobot;
+};  ///< reply: the rules of each joint with firing (rules_json + firing)
+struct ExportSnapshot {
+  RobotId robot = kMainRobot;
+};  ///< reply: rules.json of each joint (loadable by a "rules" action)
 /// Reply: the session since the start or the last reset as a scenario (session_export.hpp).
 struct ExportScenario {};
 struct ScenarioStart;  // scenario_start.hpp

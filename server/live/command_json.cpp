@@ -17,7 +17,9 @@ constexpr std::array<std::string_view, 18> kOps = {
 
 RobotId read_robot(const json& body, const std::string& path) {
   RobotId robot = kMainRobot;
-  optional_field(body, "robot", path, [&](const json& v, const std::string& f) { robot = static_cast<RobotId>(read_integer(v, f, 0, 1'000'000'000)); });
+  optional_field(body, "robot", path, [&](const json& v, const std::string& f) {
+    robot = static_cast<RobotId>(read_integer(v, f, 0, 1'000'000'000));
+  });
   return robot;
 }
 
@@ -56,7 +58,8 @@ Command parse_controller_op(const json& body, const std::string& path, const Act
 Command parse_snapshot(const json& body, const std::string& path, const ActionContext& context) {
   if (body.is_array()) return one_action("rules", body, path, context);
   require_keys(body, path, {"rules", "robot"});
-  return one_action("rules", required_field(body, "rules", path), join_path(path, "rules"), context, read_robot(body, path));
+  return one_action("rules", required_field(body, "rules", path), join_path(path, "rules"), context,
+                    read_robot(body, path));
 }
 
 Command parse_speed(const json& body, const std::string& path) {
@@ -117,12 +120,14 @@ Command parse_command(std::string_view op, const json& body, const ActionContext
   if (op == "speed") return parse_speed(body, path);
   if (op == "add_ghost") {
     require_keys(body, path, {"controller"});
-    ControllerChoice c = parse_controller_choice(required_field(body, "controller", path), join_path(path, "controller"));
+    ControllerChoice c =
+        parse_controller_choice(required_field(body, "controller", path), join_path(path, "controller"));
     return AddGhost{std::move(c.kind), std::move(c.params)};
   }
   if (op == "remove_ghost") {
     require_keys(body, path, {"robot"});
-    return RemoveGhost{static_cast<RobotId>(read_integer(required_field(body, "robot", path), join_path(path, "robot"), 1, 1'000'000'000))};
+    return RemoveGhost{static_cast<RobotId>(
+        read_integer(required_field(body, "robot", path), join_path(path, "robot"), 1, 1'000'000'000))};
   }
   if (op == "get_controller") return robot_op<GetController>(body, path);
   if (op == "get_rules") return robot_op<GetRules>(body, path);
@@ -134,7 +139,8 @@ Command parse_command(std::string_view op, const json& body, const ActionContext
 }
 
 Command parse_command(const json& message, const ActionContext& context) {
-  if (!message.is_object()) throw InputError("", "a command must be an object {\"op\": name, …}, got " + message.dump());
+  if (!message.is_object())
+    throw InputError("", "a command must be an object {\"op\": name, …}, got " + message.dump());
   const std::string op = read_string(required_field(message, "op", ""), "op");
   json body = message;
   body.erase("op");

@@ -30,13 +30,15 @@ Event describe_event(const OutItem& item) {
     case EventKind::disturbance_started:
     case EventKind::disturbance_ended:
       e.data = {{"id", item.id}};
-      e.description = "disturbance " + std::to_string(item.id) + (item.kind == EventKind::disturbance_started ? " started" : " ended");
+      e.description = "disturbance " + std::to_string(item.id) +
+                      (item.kind == EventKind::disturbance_started ? " started" : " ended");
       break;
     case EventKind::rule_added:
     case EventKind::rule_pruned:
       e.data = {{"robot", item.robot}, {"joint", item.joint}, {"rules", item.rules}};
       e.description = std::string(item.kind == EventKind::rule_added ? "rule added" : "rule pruned") + " on joint " +
-                      std::to_string(item.joint) + " of robot " + std::to_string(item.robot) + ": R = " + std::to_string(item.rules);
+                      std::to_string(item.joint) + " of robot " + std::to_string(item.robot) +
+                      ": R = " + std::to_string(item.rules);
       break;
     case EventKind::fault: {
       const std::string text = fault_text(item.fault, item.limit);
@@ -47,7 +49,8 @@ Event describe_event(const OutItem& item) {
     }
     case EventKind::hard_stop:
       e.data = {{"robot", item.robot}, {"joint", item.joint}};
-      e.description = "robot " + std::to_string(item.robot) + " actuator " + std::to_string(item.joint) + " on a hard stop";
+      e.description =
+          "robot " + std::to_string(item.robot) + " actuator " + std::to_string(item.joint) + " on a hard stop";
       break;
     case EventKind::paused: e.description = "paused"; break;
     case EventKind::resumed: e.description = "resumed"; break;

@@ -49,7 +49,8 @@ json sample_json(const StampedSample& sample, std::span<const std::string> field
 json state_json(const SessionState& state) {
   json robots = json::array();
   for (const RobotStatus& r : state.robots)
-    robots.push_back({{"robot", r.robot}, {"faulted", r.faulted}, {"sample", r.latest ? sample_json(*r.latest) : json(nullptr)}});
+    robots.push_back(
+        {{"robot", r.robot}, {"faulted", r.faulted}, {"sample", r.latest ? sample_json(*r.latest) : json(nullptr)}});
   return {{"step", state.step},     {"time", state.time},       {"paused", state.paused},
           {"speed", speed_json(state.speed)}, {"faulted", state.faulted}, {"robots", robots}};
 }
@@ -70,7 +71,11 @@ json rules_with_firing_json(const Simulation& sim) {
     const JointController& c = sim.controller(j);
     json rules = json::array();
     for (const FuzzyRule& r : c.rules())
-      rules.push_back({{"centre", r.centre}, {"width", r.width}, {"weight", r.weight}, {"firing", r.firing}, {"significance", r.significance}});
+      rules.push_back({{"centre", r.centre},
+                       {"width", r.width},
+                       {"weight", r.weight},
+                       {"firing", r.firing},
+                       {"significance", r.significance}});
     out.push_back({{"integral", c.export_rules().integral}, {"rules", rules}});
   }
   return out;
@@ -88,7 +93,9 @@ json disturbance_json(const DisturbanceView& d, double now) {
 json view_json(const SessionView& view, double now) {
   json robots = json::array();
   for (const RobotView& r : view.robots)
-    robots.push_back({{"robot", r.robot}, {"controller", controller_json(r.controller)}, {"fault", r.fault.empty() ? json(nullptr) : json(r.fault)}});
+    robots.push_back({{"robot", r.robot},
+                      {"controller", controller_json(r.controller)},
+                      {"fault", r.fault.empty() ? json(nullptr) : json(r.fault)}});
   json disturbances = json::array();
   for (const DisturbanceView& d : view.disturbances) disturbances.push_back(disturbance_json(d, now));
   const PlantConditions& c = view.conditions;

@@ -1,7 +1,8 @@
 #pragma once
 // JSON of what a live session exposes for reading: state, samples, configuration, the robot's
-// geometry for drawing, metrics (the parameter schema is params_schema_json(), server/io/params_json.hpp). Used by the REST routes and the WebSocket
-// hello/state frames. Units are SI throughout; vectors are [x, y, z] in the base frame {B}.
+// geometry for drawing, metrics (the parameter schema is params_schema_json(), server/io/params_json.hpp). Used by the
+// REST routes and the WebSocket hello/state frames. Units are SI throughout; vectors are [x, y, z] in the base frame
+// {B}.
 #include <nlohmann/json.hpp>
 #include <span>
 

@@ -141,12 +141,14 @@ SessionState LiveSession::state() const {
   return s;
 }
 
-RingRead LiveSession::copy_since(RobotId robot, std::int64_t since, std::vector<StampedSample>& out, std::size_t max) const {
+RingRead LiveSession::copy_since(RobotId robot, std::int64_t since, std::vector<StampedSample>& out,
+                                 std::size_t max) const {
   for (const auto& ring : impl_->rings())
     if (ring->robot() == robot) {
       const std::size_t before = out.size();
       RingRead r = ring->copy_since(since, out, max);
-      std::erase_if(out, [&, i = std::size_t{0}](const StampedSample& s) mutable { return i++ >= before && s.robot != robot; });
+      std::erase_if(
+          out, [&, i = std::size_t{0}](const StampedSample& s) mutable { return i++ >= before && s.robot != robot; });
       r.copied = out.size() - before;
       return r;
     }

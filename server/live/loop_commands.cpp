@@ -30,7 +30,8 @@ std::string action_field(const std::string& key, const std::string& field) {
 
 /// Refusal of a change the engine or a controller turned down, naming "<action>.<field>".
 Reply refused_change(const Action& action, const std::invalid_argument& e) {
-  if (const auto* f = dynamic_cast<const FieldError*>(&e)) return refusal(ErrorCode::invalid, action_field(action.key, f->field()), f->reason());
+  if (const auto* f = dynamic_cast<const FieldError*>(&e))
+    return refusal(ErrorCode::invalid, action_field(action.key, f->field()), f->reason());
   return refusal(ErrorCode::invalid, action.key, e.what());
 }
 
@@ -46,7 +47,8 @@ void LoopCore::sync_disturbances(const std::vector<std::uint64_t>& ids_before, c
     disturbances_.push_back({d.id, value, d.start, d.start + d.duration, false});
   }
   for (DisturbanceView& v : disturbances_) {
-    const bool held = std::any_of(m.disturbances().begin(), m.disturbances().end(), [&](const Disturbance& d) { return d.id == v.id; });
+    const bool held = std::any_of(m.disturbances().begin(), m.disturbances().end(),
+                                  [&](const Disturbance& d) { return d.id == v.id; });
     if (!v.removed && !held) {
       v.removed = true;
       v.end = std::min(v.end, m.time());
@@ -71,8 +73,10 @@ Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
   for (const Disturbance& d : main().disturbances()) ids_before.push_back(d.id);
   for (const Action& action : a.actions)
     for (const Change& c : action.changes)
-      if (const auto* rm = std::get_if<RemoveDisturbance>(&c); rm && std::find(ids_before.begin(), ids_before.end(), rm->id) == ids_before.end())
-        return refusal(ErrorCode::not_found, action.key, "no disturbance with id " + std::to_string(rm->id) + " since the start or the last reset");
+      if (const auto* rm = std::get_if<RemoveDisturbance>(&c);
+          rm && std::find(ids_before.begin(), ids_before.end(), rm->id) == ids_before.end())
+        return refusal(ErrorCode::not_found, action.key,
+                       "no disturbance with id " + std::to_string(rm->id) + " since the start or the last reset");
   // Apply to copies first, so that a refusal on any robot leaves every robot as it was.
   std::vector<std::pair<Robot*, Simulation>> copies;
   copies.reserve(robots_.size());
@@ -255,7 +259,8 @@ Reply LoopCore::add_ghost(const AddGhost& g) {
   Robot* slot = nullptr;
   for (std::size_t k = 1; k < robots_.size() && !slot; ++k)
     if (!robots_[k]->sim) slot = robots_[k].get();
-  if (!slot) return refusal(ErrorCode::conflict, "robot", "at most " + std::to_string(kMaxGhosts) + " ghosts; remove one first");
+  if (!slot)
+    return refusal(ErrorCode::conflict, "robot", "at most " + std::to_string(kMaxGhosts) + " ghosts; remove one first");
   if (faulted()) return refusal(ErrorCode::conflict, "robot", "the main robot stopped on a fault: reset first");
   std::optional<Simulation> ghost;
   try {
@@ -277,7 +282,8 @@ Reply LoopCore::add_ghost(const AddGhost& g) {
 
 void LoopCore::apply_due_timeline() {
   const Simulation& m = main();
-  while (timeline_next_ < timeline_.size() && is_due(timeline_times_[timeline_next_], m.time(), m.config().control_period))
+  while (timeline_next_ < timeline_.size() &&
+         is_due(timeline_times_[timeline_next_], m.time(), m.config().control_period))
     apply(std::move(timeline_[timeline_next_++]));
 }
 

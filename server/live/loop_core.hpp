@@ -46,8 +46,8 @@ class LoopCore {
 
   /// Applies one command at the current step boundary, fills its reply and sends it.
   void apply(std::unique_ptr<PendingCommand> command);
-  /// Applies the scenario timeline entries that are due, then steps every running robot once and publishes; `wall_ns` stamps the samples. Returns false
-  /// (doing nothing) while the main robot is faulted. No allocation in steady state.
+  /// Applies the scenario timeline entries that are due, then steps every running robot once and publishes; `wall_ns`
+  /// stamps the samples. Returns false (doing nothing) while the main robot is faulted. No allocation in steady state.
   bool step(std::int64_t wall_ns);
 
   /// Initial speed and pause state (before the thread starts).

@@ -9,13 +9,15 @@
 namespace psplab::live {
 
 /// Upper bounds of the histogram buckets [ns]; a last bucket holds everything above.
-inline constexpr std::array<std::int64_t, 13> kTimingBucketsNs = {
-    1'000, 2'000, 5'000, 10'000, 20'000, 50'000, 100'000, 200'000, 500'000, 1'000'000, 2'000'000, 5'000'000, 10'000'000};
+inline constexpr std::array<std::int64_t, 13> kTimingBucketsNs = {1'000,     2'000,     5'000,     10'000,  20'000,
+                                                                  50'000,    100'000,   200'000,   500'000, 1'000'000,
+                                                                  2'000'000, 5'000'000, 10'000'000};
 inline constexpr std::size_t kTimingBuckets = kTimingBucketsNs.size() + 1;
 
 /// A fixed-bucket histogram snapshot (counts per bucket, not cumulative).
 struct TimingHistogram {
-  std::array<std::uint64_t, kTimingBuckets> counts{};  ///< counts[i]: values ≤ kTimingBucketsNs[i] (and > the bound before); last: above all
+  std::array<std::uint64_t, kTimingBuckets>
+      counts{};  ///< counts[i]: values ≤ kTimingBucketsNs[i] (and > the bound before); last: above all
   std::uint64_t count = 0;                             ///< sum of counts
   double sum_s = 0;                                    ///< sum of the values [s]
   double max_s = 0;                                    ///< largest value [s]

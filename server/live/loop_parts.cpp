@@ -4,7 +4,8 @@ namespace psplab::live {
 
 using nlohmann::json;
 
-LoopParts::LoopParts(const Scenario& scenario, const json& trajectory, std::size_t sample_capacity, std::size_t outbox_capacity)
+LoopParts::LoopParts(const Scenario& scenario, const json& trajectory, std::size_t sample_capacity,
+                     std::size_t outbox_capacity)
     : LoopParts(prepare_start(scenario, trajectory), sample_capacity, outbox_capacity) {}
 
 LoopParts::LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity)

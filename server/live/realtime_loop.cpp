@@ -30,8 +30,10 @@ void LiveSession::Impl::realtime_setup() {
   counters().set_realtime(err == 0);
   realtime_granted = err == 0;
   realtime_param = param;
-  realtime_message = err == 0 ? "simulation thread runs with SCHED_FIFO priority " + std::to_string(param.sched_priority)
-                              : std::string("SCHED_FIFO not allowed (") + std::strerror(err) + "): simulation thread runs with normal priority";
+  realtime_message = err == 0
+                         ? "simulation thread runs with SCHED_FIFO priority " + std::to_string(param.sched_priority)
+                         : std::string("SCHED_FIFO not allowed (") + std::strerror(err) +
+                               "): simulation thread runs with normal priority";
 }
 
 void LiveSession::Impl::follow_speed(double speed) {

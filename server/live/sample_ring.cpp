@@ -5,7 +5,8 @@
 namespace psplab::live {
 
 SampleRing::SampleRing(std::size_t capacity) : slots_(new Slot[capacity]), mask_(capacity - 1) {
-  if (capacity < 2 || (capacity & mask_) != 0) throw std::invalid_argument("sample ring capacity must be a power of two ≥ 2");
+  if (capacity < 2 || (capacity & mask_) != 0)
+    throw std::invalid_argument("sample ring capacity must be a power of two ≥ 2");
 }
 
 void SampleRing::begin_run(RobotId robot, std::int64_t first_step) {

@@ -20,7 +20,8 @@ std::string_view AccessPolicy::check_header(std::string_view authorization) cons
   constexpr std::string_view kBearer = "Bearer ";
   if (authorization.size() < kBearer.size()) return "missing";
   for (std::size_t i = 0; i < kBearer.size(); ++i)  // the scheme is case-insensitive (RFC 7235)
-    if (std::tolower(static_cast<unsigned char>(authorization[i])) != std::tolower(static_cast<unsigned char>(kBearer[i])))
+    if (std::tolower(static_cast<unsigned char>(authorization[i])) !=
+        std::tolower(static_cast<unsigned char>(kBearer[i])))
       return "missing";
   return check_token(authorization.substr(kBearer.size()));
 }
@@ -51,7 +52,8 @@ std::string generate_token() {
 bool constant_time_equal(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;  // the length of a token is no secret
   unsigned diff = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i]) ^ static_cast<unsigned char>(b[i]);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    diff |= static_cast<unsigned char>(a[i]) ^ static_cast<unsigned char>(b[i]);
   return diff == 0;
 }
 

@@ -49,13 +49,15 @@ bool match(std::string_view pattern, std::string_view path, std::string& param) 
 
 bool is_json_type(std::string_view content_type) {
   std::string lower;
-  for (char c : content_type.substr(0, content_type.find(';'))) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  for (char c : content_type.substr(0, content_type.find(';')))
+    lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
   while (!lower.empty() && lower.back() == ' ') lower.pop_back();
   return lower == "application/json" || (lower.starts_with("application/") && lower.ends_with("+json"));
 }
 
 /// An integer query parameter in [lo, hi], or `fallback` when absent.
-std::int64_t query_integer(const HttpRequest& r, const std::string& name, std::int64_t lo, std::int64_t hi, std::int64_t fallback) {
+std::int64_t query_integer(const HttpRequest& r, const std::string& name, std::int64_t lo, std::int64_t hi,
+                           std::int64_t fallback) {
   const auto it = r.query.find(name);
   return it == r.query.end() ? fallback : parse_integer_argument(it->second, "query." + name, lo, hi);
 }
@@ -85,7 +87,8 @@ const live::RobotView* find_robot(const live::SessionView& view, live::RobotId i
   return nullptr;
 }
 
-void write_histogram(PrometheusText& out, std::string_view name, std::string_view help, const live::TimingHistogram& h) {
+void write_histogram(PrometheusText& out, std::string_view name, std::string_view help,
+                     const live::TimingHistogram& h) {
   std::array<double, live::kTimingBucketsNs.size()> upper{};
   for (std::size_t i = 0; i < upper.size(); ++i) upper[i] = static_cast<double>(live::kTimingBucketsNs[i]) * 1e-9;
   out.histogram(name, help, upper, h.counts, h.sum_s);
@@ -115,7 +118,8 @@ HttpResponse json_response(int status, const json& body) {
 }
 
 HttpResponse command_error_response(const live::CommandError& error) {
-  return error_response(live::http_status(error.code), std::string(live::to_string(error.code)), error.message, error.field);
+  return error_response(live::http_status(error.code), std::string(live::to_string(error.code)), error.message,
+                        error.field);
 }
 
 ApiRoutes::ApiRoutes(ApiContext context) : context_(context) {
@@ -124,7 +128,8 @@ ApiRoutes::ApiRoutes(ApiContext context) : context_(context) {
   };
   const auto robot_op = [](std::string_view name) {
     return [name](ApiRoutes& r, Call& c) {
-      r.command(name, robot_query_body(c.request), std::move(c.done), [](const live::Reply& reply) { return reply.body; });
+      r.command(name, robot_query_body(c.request), std::move(c.done),
+                [](const live::Reply& reply) { return reply.body; });
     };
   };
   const auto document = [](std::string text) {
@@ -150,7 +155,9 @@ ApiRoutes::ApiRoutes(ApiContext context) : context_(context) {
       {"POST", "/disturbances", Access::write, &ApiRoutes::post_disturbance},
       {"DELETE", "/disturbances", Access::write, op("clear_disturbances")},
       {"DELETE", "/disturbances/{id}", Access::write,
-       [](ApiRoutes& r, Call& c) { r.command("remove_disturbance", {{"id", path_id(c.param)}}, std::move(c.done)); }},
+       [](ApiRoutes& r, Call& c) {
+         r.command("remove_disturbance", {{"id", path_id(c.param)}}, std::move(c.done));
+       }},
       {"POST", "/actions", Access::write, op("apply")},
       {"GET", "/sim", Access::read, &ApiRoutes::get_sim},
       {"PATCH", "/sim", Access::write, op("speed")},
@@ -161,10 +168,13 @@ ApiRoutes::ApiRoutes(ApiContext context) : context_(context) {
       {"GET", "/ghosts", Access::read, &ApiRoutes::get_ghosts},
       {"POST", "/ghosts", Access::write, op("add_ghost")},
       {"DELETE", "/ghosts/{id}", Access::write,
-       [](ApiRoutes& r, Call& c) { r.command("remove_ghost", {{"robot", path_id(c.param)}}, std::move(c.done)); }},
+       [](ApiRoutes& r, Call& c) {
+         r.command("remove_ghost", {{"robot", path_id(c.param)}}, std::move(c.done));
+       }},
       {"GET", "/session/scenario", Access::command,
        [](ApiRoutes& r, Call& c) {
-         r.command("export_scenario", json::object(), std::move(c.done), [](const live::Reply& reply) { return reply.body; });
+         r.command("export_scenario", json::object(), std::move(c.done),
+                   [](const live::Reply& reply) { return reply.body; });
        }},
       {"POST", "/session/scenario", Access::write, &ApiRoutes::post_scenario},
       {"GET", "/demos", Access::read, &ApiRoutes::get_demos},
@@ -192,7 +202,8 @@ void ApiRoutes::handle(const HttpRequest& request, Done done) {
   }
   if (!found) {
     if (allow.empty()) return done(error_response(404, "not_found", "no such endpoint: " + request.path, "path"));
-    HttpResponse r = error_response(405, "method_not_allowed", request.method + " is not allowed here (allowed: " + allow + ")", "method");
+    HttpResponse r = error_response(405, "method_not_allowed",
+                                    request.method + " is not allowed here (allowed: " + allow + ")", "method");
     r.headers.emplace_back("Allow", allow);
     return done(std::move(r));
   }
@@ -217,11 +228,13 @@ void ApiRoutes::dispatch(const Route& route, Call call) {
   if (route.access == Access::write) {
     const std::string_view refusal = context_.access.check_header(request.authorization);
     if (refusal == "missing") {
-      HttpResponse r = error_response(401, "unauthorized", "writes on this server need 'Authorization: Bearer <token>'", "authorization");
+      HttpResponse r = error_response(401, "unauthorized", "writes on this server need 'Authorization: Bearer <token>'",
+                                      "authorization");
       r.headers.emplace_back("WWW-Authenticate", "Bearer");
       return call.done(std::move(r));
     }
-    if (refusal == "invalid") throw ApiError(403, "forbidden", "the bearer token is not valid for this server", "authorization");
+    if (refusal == "invalid")
+      throw ApiError(403, "forbidden", "the bearer token is not valid for this server", "authorization");
   }
   if (route.access != Access::read && !context_.limiter.allow(request.client_key)) {
     std::ostringstream message;
@@ -232,19 +245,20 @@ void ApiRoutes::dispatch(const Route& route, Call call) {
   }
   if (!request.body.empty()) {
     if (!is_json_type(request.content_type))
-      throw ApiError(415, "unsupported_media_type", "request bodies must be JSON (Content-Type: application/json), got '" +
-                                                        request.content_type + "'",
+      throw ApiError(415, "unsupported_media_type",
+                     "request bodies must be JSON (Content-Type: application/json), got '" + request.content_type + "'",
                      "content-type");
     if (nests_deeper_than(request.body, kMaxJsonDepth))
-      throw ApiError(400, "invalid_json", "the request body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
-                     "body");
+      throw ApiError(400, "invalid_json",
+                     "the request body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels", "body");
     call.body = json::parse(request.body, nullptr, false);
     if (call.body.is_discarded()) throw ApiError(400, "invalid_json", "the request body is not valid JSON", "body");
   }
   route.run(*this, call);
 }
 
-void ApiRoutes::command(std::string_view op, const json& body, Done done, std::function<json(const live::Reply&)> shape) {
+void ApiRoutes::command(std::string_view op, const json& body, Done done,
+                        std::function<json(const live::Reply&)> shape) {
   submit(live::parse_command(op, body, context_.session.action_context(), ""), std::move(done), std::move(shape));
 }
 
@@ -270,7 +284,8 @@ void ApiRoutes::get_history(Call& call) {
   const HttpRequest& r = call.request;
   const auto robot = static_cast<live::RobotId>(query_integer(r, "robot", 0, 1'000'000'000, live::kMainRobot));
   const live::SessionState state = context_.session.state();
-  if (std::none_of(state.robots.begin(), state.robots.end(), [&](const live::RobotStatus& s) { return s.robot == robot; }))
+  if (std::none_of(state.robots.begin(), state.robots.end(),
+                   [&](const live::RobotStatus& s) { return s.robot == robot; }))
     throw ApiError(404, "not_found", "no robot " + std::to_string(robot), "query.robot");
   const std::int64_t since = query_integer(r, "since", 0, INT64_MAX / 2, 0);
   const auto limit = static_cast<std::size_t>(query_integer(r, "limit", 1, kHistoryMaxLimit, kHistoryDefaultLimit));
@@ -280,7 +295,8 @@ void ApiRoutes::get_history(Call& call) {
     throw ApiError(400, "invalid_field", "must be json or csv, got \"" + format + "\"", "query.format");
   std::vector<std::string> fields;
   if (const auto it = r.query.find("fields"); it != r.query.end()) {
-    if (format == "csv") throw ApiError(400, "invalid_field", "fields selects JSON members; CSV has every column", "query.fields");
+    if (format == "csv")
+      throw ApiError(400, "invalid_field", "fields selects JSON members; CSV has every column", "query.fields");
     std::string_view list = it->second;
     while (!list.empty()) {
       const std::string_view name = list.substr(0, list.find(','));
@@ -294,7 +310,8 @@ void ApiRoutes::get_history(Call& call) {
   }
 
   std::vector<live::StampedSample> samples;
-  const live::RingRead read = context_.session.copy_since(robot, since, samples, limit * static_cast<std::size_t>(decimation));
+  const live::RingRead read =
+      context_.session.copy_since(robot, since, samples, limit * static_cast<std::size_t>(decimation));
   std::erase_if(samples, [&](const live::StampedSample& s) { return s.sample.step % decimation != 0; });
   HttpResponse response;
   response.headers = {{"X-Next-Step", std::to_string(read.next_step)}, {"X-Missed", std::to_string(read.missed)}};
@@ -307,8 +324,12 @@ void ApiRoutes::get_history(Call& call) {
     return call.done(std::move(response));
   }
   json rows = json::array();
-  for (const live::StampedSample& s : samples) rows.push_back(fields.empty() ? live::sample_json(s) : live::sample_json(s, fields));
-  response.body = json{{"robot", robot}, {"since", since}, {"next_step", read.next_step}, {"missed", read.missed}, {"samples", rows}}.dump();
+  for (const live::StampedSample& s : samples)
+    rows.push_back(fields.empty() ? live::sample_json(s) : live::sample_json(s, fields));
+  response.body =
+      json{
+          {"robot", robot}, {"since", since}, {"next_step", read.next_step}, {"missed", read.missed}, {"samples", rows}}
+          .dump();
   call.done(std::move(response));
 }
 
@@ -317,7 +338,8 @@ void ApiRoutes::get_config(Call& call) { call.done(json_response(200, live::conf
 void ApiRoutes::get_trajectory(Call& call) { call.done(json_response(200, context_.session.view()->trajectory)); }
 
 void ApiRoutes::get_controller(Call& call) {
-  const auto robot = static_cast<live::RobotId>(query_integer(call.request, "robot", 0, 1'000'000'000, live::kMainRobot));
+  const auto robot =
+      static_cast<live::RobotId>(query_integer(call.request, "robot", 0, 1'000'000'000, live::kMainRobot));
   const auto view = context_.session.view();
   const live::RobotView* r = find_robot(*view, robot);
   if (!r) throw ApiError(404, "not_found", "no robot " + std::to_string(robot), "query.robot");
@@ -329,14 +351,16 @@ void ApiRoutes::get_controller(Call& call) {
 void ApiRoutes::get_disturbances(Call& call) {
   const double now = context_.session.state().time;
   json list = json::array();
-  for (const live::DisturbanceView& d : context_.session.view()->disturbances) list.push_back(live::disturbance_json(d, now));
+  for (const live::DisturbanceView& d : context_.session.view()->disturbances)
+    list.push_back(live::disturbance_json(d, now));
   call.done(json_response(200, {{"disturbances", list}}));
 }
 
 void ApiRoutes::post_disturbance(Call& call) {
   command("disturbance", call.body, std::move(call.done), [](const live::Reply& reply) {
     json body = change_body(reply);
-    if (const auto ids = reply.body.find("disturbance_ids"); ids != reply.body.end() && ids->is_array() && !ids->empty())
+    if (const auto ids = reply.body.find("disturbance_ids");
+        ids != reply.body.end() && ids->is_array() && !ids->empty())
       body["id"] = ids->front();
     return body;
   });
@@ -346,7 +370,9 @@ void ApiRoutes::get_ghosts(Call& call) {
   json list = json::array();
   for (const live::RobotView& r : context_.session.view()->robots) {
     if (r.robot == live::kMainRobot) continue;
-    list.push_back({{"robot", r.robot}, {"controller", live::controller_json(r.controller)}, {"fault", r.fault.empty() ? json(nullptr) : json(r.fault)}});
+    list.push_back({{"robot", r.robot},
+                    {"controller", live::controller_json(r.controller)},
+                    {"fault", r.fault.empty() ? json(nullptr) : json(r.fault)}});
   }
   call.done(json_response(200, {{"ghosts", list}, {"max", live::kMaxGhosts}}));
 }
@@ -354,7 +380,8 @@ void ApiRoutes::get_ghosts(Call& call) {
 void ApiRoutes::get_sim(Call& call) {
   const live::SessionState s = context_.session.state();
   json speed = std::isinf(s.speed) ? json("max") : json(s.speed);
-  call.done(json_response(200, {{"step", s.step}, {"time", s.time}, {"paused", s.paused}, {"speed", speed}, {"faulted", s.faulted}}));
+  call.done(json_response(
+      200, {{"step", s.step}, {"time", s.time}, {"paused", s.paused}, {"speed", speed}, {"faulted", s.faulted}}));
 }
 
 void ApiRoutes::get_events(Call& call) {
@@ -387,25 +414,34 @@ void ApiRoutes::get_demo(Call& call) {
 void ApiRoutes::get_healthz(Call& call) {
   const live::SessionState s = context_.session.state();
   const double uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - context_.started).count();
-  call.done(json_response(200, {{"status", "ok"}, {"session", context_.session.id()}, {"step", s.step}, {"uptime_s", uptime}}));
+  call.done(json_response(
+      200, {{"status", "ok"}, {"session", context_.session.id()}, {"step", s.step}, {"uptime_s", uptime}}));
 }
 
 void ApiRoutes::get_metrics(Call& call) {
   PrometheusText out;
   const live::LoopMetrics m = context_.session.metrics();
   write_histogram(out, "psplab_loop_period_jitter_seconds", "Wake-up minus deadline of real-time steps.", m.jitter);
-  write_histogram(out, "psplab_loop_step_compute_seconds", "Wall time of one loop iteration (commands, every robot's step).", m.compute);
-  out.scalar("psplab_loop_steps_total", "counter", "Loop iterations that stepped the robots.", static_cast<double>(m.steps));
-  out.scalar("psplab_loop_overruns_total", "counter", "Real-time steps that finished after the next deadline.", static_cast<double>(m.overruns));
-  out.scalar("psplab_loop_commands_total", "counter", "Commands the simulation thread applied or answered.", static_cast<double>(m.commands));
-  out.scalar("psplab_loop_commands_busy_total", "counter", "Commands refused because the queue was full.", static_cast<double>(m.refused_busy));
-  out.scalar("psplab_loop_events_lost_total", "counter", "Events the simulation thread could not queue.", static_cast<double>(m.events_lost));
-  out.scalar("psplab_loop_realtime_priority", "gauge", "1 when SCHED_FIFO was granted to the simulation thread.", m.realtime_priority ? 1 : 0);
+  write_histogram(out, "psplab_loop_step_compute_seconds",
+                  "Wall time of one loop iteration (commands, every robot's step).", m.compute);
+  out.scalar("psplab_loop_steps_total", "counter", "Loop iterations that stepped the robots.",
+             static_cast<double>(m.steps));
+  out.scalar("psplab_loop_overruns_total", "counter", "Real-time steps that finished after the next deadline.",
+             static_cast<double>(m.overruns));
+  out.scalar("psplab_loop_commands_total", "counter", "Commands the simulation thread applied or answered.",
+             static_cast<double>(m.commands));
+  out.scalar("psplab_loop_commands_busy_total", "counter", "Commands refused because the queue was full.",
+             static_cast<double>(m.refused_busy));
+  out.scalar("psplab_loop_events_lost_total", "counter", "Events the simulation thread could not queue.",
+             static_cast<double>(m.events_lost));
+  out.scalar("psplab_loop_realtime_priority", "gauge", "1 when SCHED_FIFO was granted to the simulation thread.",
+             m.realtime_priority ? 1 : 0);
   const live::SessionState s = context_.session.state();
   out.scalar("psplab_sim_step", "gauge", "Steps since the start or the last reset.", static_cast<double>(s.step));
   out.scalar("psplab_sim_paused", "gauge", "1 while paused.", s.paused ? 1 : 0);
   out.scalar("psplab_sim_speed", "gauge", "Real-time factor (+Inf: as fast as possible).", s.speed);
-  out.scalar("psplab_sim_robots", "gauge", "Robots stepped: the main one and the ghosts.", static_cast<double>(s.robots.size()));
+  out.scalar("psplab_sim_robots", "gauge", "Robots stepped: the main one and the ghosts.",
+             static_cast<double>(s.robots.size()));
   write_net_metrics(context_.metrics, out);
   HttpResponse r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";

@@ -68,15 +68,17 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
 
   void on_read(beast::error_code ec, std::size_t) {
     if (ec == http::error::body_limit)
-      return reply(error_response(413, "body_too_large",
-                                  "request body over the limit of " + std::to_string(context_.services.limits.max_body) + " bytes",
-                                  "body"),
-                   11, false);
+      return reply(
+          error_response(
+              413, "body_too_large",
+              "request body over the limit of " + std::to_string(context_.services.limits.max_body) + " bytes", "body"),
+          11, false);
     if (ec == http::error::header_limit)
-      return reply(error_response(431, "headers_too_large", "request headers over " + std::to_string(kHeaderLimit) + " bytes"),
-                   11, false);
-    if (ec && ec.category() == http::make_error_code(http::error::bad_method).category() && ec != http::error::end_of_stream &&
-        ec != http::error::partial_message)
+      return reply(
+          error_response(431, "headers_too_large", "request headers over " + std::to_string(kHeaderLimit) + " bytes"),
+          11, false);
+    if (ec && ec.category() == http::make_error_code(http::error::bad_method).category() &&
+        ec != http::error::end_of_stream && ec != http::error::partial_message)
       return reply(error_response(400, "bad_request", "malformed HTTP request: " + ec.message()), 11, false);
     if (ec) return close();
 
@@ -91,17 +93,21 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
     const unsigned version = req.version();
     const bool keep_alive = req.keep_alive();
     if (!parse_target(req.target(), request.path, request.query))
-      return reply(error_response(400, "bad_target", "the request target must be a path ('/…') with valid %-escapes", "target"),
-                   version, false);
+      return reply(
+          error_response(400, "bad_target", "the request target must be a path ('/…') with valid %-escapes", "target"),
+          version, false);
 
     if (websocket::is_upgrade(req)) {
-      if (request.path != "/ws") return reply(error_response(404, "not_found", "WebSocket endpoint is /ws", "path"), version, false);
-      if (auto refusal = context_.services.stream.check_upgrade(request)) return reply(std::move(*refusal), version, false);
+      if (request.path != "/ws")
+        return reply(error_response(404, "not_found", "WebSocket endpoint is /ws", "path"), version, false);
+      if (auto refusal = context_.services.stream.check_upgrade(request))
+        return reply(std::move(*refusal), version, false);
       context_.registry.remove(this);
       return start_ws_session(std::move(stream_), std::move(req), std::move(request), context_);
     }
     request.body = std::move(req.body());
-    context_.services.http.handle(std::move(request), [self = shared_from_this(), version, keep_alive](HttpResponse response) {
+    context_.services.http.handle(std::move(request), [self = shared_from_this(), version,
+                                                       keep_alive](HttpResponse response) {
       asio::post(self->stream_.get_executor(), [self, version, keep_alive, r = std::move(response)]() mutable {
         self->reply(std::move(r), version, keep_alive);
       });
@@ -144,12 +150,13 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
 void refuse_connection(tcp::socket socket, TransportContext& context) {
   context.services.metrics.clients_refused.fetch_add(1);
   context.services.metrics.count_response(503);
-  context.services.log("refused " + endpoint_text(socket) + ": client limit " + std::to_string(context.services.limits.max_clients) +
-                       " reached");
+  context.services.log("refused " + endpoint_text(socket) + ": client limit " +
+                       std::to_string(context.services.limits.max_clients) + " reached");
   const std::string body = error_body("too_many_clients", "the server is at its client limit", "");
-  auto text = std::make_shared<std::string>("HTTP/1.1 503 Service Unavailable\r\nServer: psplab\r\nContent-Type: application/json\r\n"
-                                            "Connection: close\r\nContent-Length: " +
-                                            std::to_string(body.size()) + "\r\n\r\n" + body);
+  auto text = std::make_shared<std::string>(
+      "HTTP/1.1 503 Service Unavailable\r\nServer: psplab\r\nContent-Type: application/json\r\n"
+      "Connection: close\r\nContent-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body);
   auto s = std::make_shared<tcp::socket>(std::move(socket));
   asio::async_write(*s, asio::buffer(*text), [s, text](beast::error_code, std::size_t) {
     beast::error_code ec;

@@ -7,7 +7,8 @@
 namespace psplab::net {
 
 void NetMetrics::count_response(int status) {
-  const std::size_t i = status >= 0 && status < static_cast<int>(requests_by_status.size()) ? static_cast<std::size_t>(status) : 500;
+  const std::size_t i =
+      status >= 0 && status < static_cast<int>(requests_by_status.size()) ? static_cast<std::size_t>(status) : 500;
   requests_by_status[i].fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -29,11 +30,18 @@ void PrometheusText::scalar(std::string_view name, std::string_view type, std::s
   text_.append(name).append(" ").append(prometheus_number(value)).append("\n");
 }
 
-void PrometheusText::labelled(std::string_view name, std::string_view type, std::string_view help, std::string_view label,
-                              std::span<const std::pair<std::string, double>> samples) {
+void PrometheusText::labelled(std::string_view name, std::string_view type, std::string_view help,
+                              std::string_view label, std::span<const std::pair<std::string, double>> samples) {
   header(name, type, help);
   for (const auto& [value, v] : samples)
-    text_.append(name).append("{").append(label).append("=\"").append(value).append("\"} ").append(prometheus_number(v)).append("\n");
+    text_.append(name)
+        .append("{")
+        .append(label)
+        .append("=\"")
+        .append(value)
+        .append("\"} ")
+        .append(prometheus_number(v))
+        .append("\n");
 }
 
 void PrometheusText::histogram(std::string_view name, std::string_view help, std::span<const double> upper,
@@ -44,7 +52,12 @@ void PrometheusText::histogram(std::string_view name, std::string_view help, std
   for (std::size_t i = 0; i <= upper.size() && i < counts.size(); ++i) {
     cumulative += counts[i];
     const std::string le = i < upper.size() ? prometheus_number(upper[i]) : "+Inf";
-    text_.append(base).append("_bucket{le=\"").append(le).append("\"} ").append(std::to_string(cumulative)).append("\n");
+    text_.append(base)
+        .append("_bucket{le=\"")
+        .append(le)
+        .append("\"} ")
+        .append(std::to_string(cumulative))
+        .append("\n");
   }
   text_.append(base).append("_sum ").append(prometheus_number(sum)).append("\n");
   text_.append(base).append("_count ").append(std::to_string(cumulative)).append("\n");
@@ -56,13 +69,14 @@ void write_net_metrics(const NetMetrics& m, PrometheusText& out) {
   out.scalar("psplab_ws_clients", "gauge", "Open WebSocket sessions.", get(m.ws_clients));
   out.scalar("psplab_ws_connects_total", "counter", "WebSocket sessions accepted since start.", get(m.ws_connects));
   out.scalar("psplab_ws_frames_sent_total", "counter", "State frames written to clients.", get(m.frames_sent));
-  out.scalar("psplab_ws_frames_dropped_total", "counter", "State frames dropped from full client queues (slow clients).",
-             get(m.frames_dropped));
+  out.scalar("psplab_ws_frames_dropped_total", "counter",
+             "State frames dropped from full client queues (slow clients).", get(m.frames_dropped));
   out.scalar("psplab_ws_frames_serialised_total", "counter", "State frames built (once per rate/decimation group).",
              get(m.frames_serialised));
   out.scalar("psplab_ws_events_sent_total", "counter", "Event messages written to clients.", get(m.events_sent));
   out.scalar("psplab_ws_bytes_sent_total", "counter", "WebSocket payload bytes written.", get(m.bytes_sent));
-  out.scalar("psplab_clients_refused_total", "counter", "Connections refused at the client limit.", get(m.clients_refused));
+  out.scalar("psplab_clients_refused_total", "counter", "Connections refused at the client limit.",
+             get(m.clients_refused));
   out.scalar("psplab_ws_slow_clients_closed_total", "counter", "Sockets closed because their event backlog overflowed.",
              get(m.slow_clients_closed));
   std::vector<std::pair<std::string, double>> by_status;

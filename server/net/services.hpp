@@ -23,7 +23,7 @@ struct ServerLimits {
   std::size_t max_ws_message = 64u << 10;  ///< [bytes] one incoming WebSocket message; larger → close 1009
   std::size_t max_waiting_states = 2;      ///< state frames waiting behind the one being written, per client
   std::size_t max_backlog = 1024;          ///< events + replies waiting per client; more → the client is closed
-  std::chrono::seconds idle_timeout{30};   ///< WebSocket: no frame from the peer for this long → closed (pinged at half)
+  std::chrono::seconds idle_timeout{30};  ///< WebSocket: no frame from the peer for this long → closed (pinged at half)
   std::chrono::seconds http_timeout{30};   ///< HTTP: a request must arrive within this on a kept-alive connection
 };
 

@@ -7,21 +7,25 @@
 namespace psplab::net {
 
 void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
-  auto logged = [this, done = std::move(done), what = request.method + " " + request.path, client = request.client](HttpResponse r) {
-    if (r.status >= 400) log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + r.error_message);
+  auto logged = [this, done = std::move(done), what = request.method + " " + request.path,
+                 client = request.client](HttpResponse r) {
+    if (r.status >= 400)
+      log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + r.error_message);
     done(std::move(r));
   };
   // The probes' and Prometheus' default paths answer at the root too, as their /api/v1 twins.
   if (request.path == "/healthz" || request.path == "/metrics") request.path = std::string(kApiPrefix) + request.path;
   const std::string_view path = request.path;
-  if (path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/")) return api_.handle(request, std::move(logged));
+  if (path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/"))
+    return api_.handle(request, std::move(logged));
   if (path == "/ws") return logged(error_response(426, "upgrade_required", "/ws is a WebSocket endpoint", "path"));
   logged(serve_file(request));
 }
 
 HttpResponse Site::serve_file(const HttpRequest& request) const {
   if (request.method != "GET" && request.method != "HEAD") {
-    HttpResponse r = error_response(405, "method_not_allowed", request.method + " is not allowed on static files", "method");
+    HttpResponse r =
+        error_response(405, "method_not_allowed", request.method + " is not allowed on static files", "method");
     r.headers.emplace_back("Allow", "GET, HEAD");
     return r;
   }
@@ -43,7 +47,10 @@ std::string_view fallback_index_page() {
 <head>
 <meta charset="utf-8">
 <title>psplab</title>
-<style>body{font:15px/1.5 system-ui,sans-serif;max-width:46em;margin:2em auto;padding:0 1em}pre{background:#f4f4f4;padding:1em}</style>
+<style>
+body{font:15px/1.5 system-ui,sans-serif;max-width:46em;margin:2em auto;padding:0 1em}
+pre{background:#f4f4f4;padding:1em}
+</style>
 </head>
 <body>
 <h1>psplab</h1>
@@ -62,7 +69,8 @@ const out = document.getElementById("state");
 async function poll() {
   try {
     const s = await (await fetch("/api/v1/state")).json();
-    const lines = [`step ${s.step}   t = ${s.time.toFixed(3)} s   ${s.paused ? "paused" : "running"}   speed ${s.speed}`];
+    const run = s.paused ? "paused" : "running";
+    const lines = [`step ${s.step}   t = ${s.time.toFixed(3)} s   ${run}   speed ${s.speed}`];
     for (const r of s.robots) {
       const x = r.sample;
       if (!x) continue;

@@ -17,7 +17,8 @@ namespace {
 constexpr std::uintmax_t kMaxFileSize = 64u << 20;  // [bytes] a bigger file is not a web asset
 
 std::string http_date(fs::file_time_type when) {
-  const auto system = std::chrono::time_point_cast<std::chrono::system_clock::duration>(fs::file_time_type::clock::to_sys(when));
+  const auto system =
+      std::chrono::time_point_cast<std::chrono::system_clock::duration>(fs::file_time_type::clock::to_sys(when));
   const std::time_t t = std::chrono::system_clock::to_time_t(system);
   std::tm tm{};
   gmtime_r(&t, &tm);

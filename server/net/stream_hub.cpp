@@ -23,7 +23,9 @@ FrameFormat read_format(const std::string& text, const std::string& field) {
   throw InputError(field, "must be binary or json, got \"" + text + "\"");
 }
 
-std::shared_ptr<const std::string> shared_text(std::string text) { return std::make_shared<const std::string>(std::move(text)); }
+std::shared_ptr<const std::string> shared_text(std::string text) {
+  return std::make_shared<const std::string>(std::move(text));
+}
 
 OutboundMessage text_message(std::string text, OutboundMessage::Kind kind) {
   return {shared_text(std::move(text)), kind, false};
@@ -32,7 +34,8 @@ OutboundMessage text_message(std::string text, OutboundMessage::Kind kind) {
 }  // namespace
 
 Subscription parse_subscription(const std::map<std::string, std::string>& query, Subscription s) {
-  if (const auto it = query.find("rate"); it != query.end()) s.rate = static_cast<int>(parse_integer_argument(it->second, "query.rate", 1, kMaxRate));
+  if (const auto it = query.find("rate"); it != query.end())
+    s.rate = static_cast<int>(parse_integer_argument(it->second, "query.rate", 1, kMaxRate));
   if (const auto it = query.find("decimation"); it != query.end())
     s.decimation = static_cast<int>(parse_integer_argument(it->second, "query.decimation", 1, kMaxDecimation));
   if (const auto it = query.find("format"); it != query.end()) s.format = read_format(it->second, "query.format");
@@ -44,14 +47,16 @@ Subscription parse_subscription(const json& message, Subscription s) {
     if (key == "type" || key == "id") continue;
     if (key == "rate") s.rate = static_cast<int>(read_integer(value, "rate", 1, kMaxRate));
     else if (key == "decimation") s.decimation = static_cast<int>(read_integer(value, "decimation", 1, kMaxDecimation));
-    else if (key == "format") s.format = read_format(value.is_string() ? value.get<std::string>() : value.dump(), "format");
+    else if (key == "format")
+      s.format = read_format(value.is_string() ? value.get<std::string>() : value.dump(), "format");
     else throw InputError(key, "unknown member (subscribe takes rate, decimation, format)");
   }
   return s;
 }
 
 json to_json(const Subscription& s) {
-  return {{"rate", s.rate}, {"decimation", s.decimation}, {"format", s.format == FrameFormat::binary ? "binary" : "json"}};
+  return {
+      {"rate", s.rate}, {"decimation", s.decimation}, {"format", s.format == FrameFormat::binary ? "binary" : "json"}};
 }
 
 StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, HttpHandler& commands, NetMetrics& metrics,
@@ -59,10 +64,12 @@ StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, Htt
     : session_(session), access_(access), commands_(commands), metrics_(metrics), log_(std::move(log)) {
   json fields = json::array();
   for (std::string_view f : kSampleFieldNames) fields.push_back(f);
-  static_hello_ = json{{"schema", params_schema_json()},
-                       {"robot", live::robot_description_json(session.robot())},
-                       {"sample_fields", fields},
-                       {"limits", {{"max_rate", kMaxRate}, {"max_decimation", kMaxDecimation}, {"max_rows_per_frame", kMaxRowsPerFrame}}}};
+  static_hello_ =
+      json{{"schema", params_schema_json()},
+           {"robot", live::robot_description_json(session.robot())},
+           {"sample_fields", fields},
+           {"limits",
+            {{"max_rate", kMaxRate}, {"max_decimation", kMaxDecimation}, {"max_rows_per_frame", kMaxRowsPerFrame}}}};
 }
 
 std::optional<HttpResponse> StreamHub::check_upgrade(const HttpRequest& request) {
@@ -70,7 +77,8 @@ std::optional<HttpResponse> StreamHub::check_upgrade(const HttpRequest& request)
     parse_subscription(request.query);
     if (const auto since = request.query.find("since"); since != request.query.end())
       parse_integer_argument(since->second, "query.since", 0, INT32_MAX);
-    if (const auto token = request.query.find("token"); token != request.query.end() && access_.check_token(token->second) == "invalid")
+    if (const auto token = request.query.find("token");
+        token != request.query.end() && access_.check_token(token->second) == "invalid")
       throw ApiError(403, "forbidden", "the token is not valid for this server", "query.token");
   } catch (const ApiError& e) {
     return error_response(e);
@@ -104,15 +112,18 @@ std::uint64_t StreamHub::join(std::shared_ptr<StreamSink> sink, const HttpReques
     c.next_event_seq = resume ? replay.next_seq : session_.last_event_seq() + 1;
     sink->send(text_message(hello(c, id, since, replay), OutboundMessage::Kind::event));
     for (const live::Event& e : replay.events)
-      sink->send(text_message(json{{"type", "event"}, {"event", live::to_json(e)}}.dump(), OutboundMessage::Kind::event));
+      sink->send(
+          text_message(json{{"type", "event"}, {"event", live::to_json(e)}}.dump(), OutboundMessage::Kind::event));
     add_to_group(id, c.subscription);
     clients_.emplace(id, std::move(c));
   }
-  log_("ws client " + std::to_string(id) + " joined from " + upgrade.client + (resume ? " (resuming after event " + std::to_string(since) + ")" : ""));
+  log_("ws client " + std::to_string(id) + " joined from " + upgrade.client +
+       (resume ? " (resuming after event " + std::to_string(since) + ")" : ""));
   return id;
 }
 
-std::string StreamHub::hello(const Client& c, std::uint64_t id, std::uint64_t since, const live::EventBatch& replay) const {
+std::string StreamHub::hello(const Client& c, std::uint64_t id, std::uint64_t since,
+                             const live::EventBatch& replay) const {
   json h = static_hello_;
   h["type"] = "hello";
   h["version"] = kProtocolVersion;
@@ -160,7 +171,8 @@ Clock::duration StreamHub::tick() {
   std::optional<live::SessionState> state;
   Clock::time_point next = now + kIdleTick;
   for (auto& [key, group] : groups_) {
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / group.subscription.rate));
+    const auto period =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / group.subscription.rate));
     if (group.due <= now) {
       if (!state) state = session_.state();
       send_frame(group, *state);
@@ -187,7 +199,8 @@ void StreamHub::send_frame(Group& group, const live::SessionState& state) {
       continue;
     }
     const std::int64_t latest = robot.latest->sample.step;
-    std::int64_t from = known == group.next_step.end() ? latest : known->second;  // a new robot starts at its newest sample
+    std::int64_t from =
+        known == group.next_step.end() ? latest : known->second;  // a new robot starts at its newest sample
     if (from > latest + 1) from = 0;  // the run restarted (reset): take it from its start
     from = std::max(from, latest - static_cast<std::int64_t>(kMaxRowsPerFrame) * decimation + 1);
     const live::RingRead read = session_.copy_since(robot.robot, from, samples, SIZE_MAX);
@@ -207,7 +220,8 @@ void StreamHub::send_frame(Group& group, const live::SessionState& state) {
 }
 
 void StreamHub::publish(const live::Event& event) {
-  const auto m = text_message(json{{"type", "event"}, {"event", live::to_json(event)}}.dump(), OutboundMessage::Kind::event);
+  const auto m =
+      text_message(json{{"type", "event"}, {"event", live::to_json(event)}}.dump(), OutboundMessage::Kind::event);
   const std::lock_guard lock(mutex_);
   for (auto& [id, client] : clients_) {
     if (event.seq < client.next_event_seq) continue;  // already replayed at join
@@ -222,11 +236,13 @@ void StreamHub::reply(std::uint64_t id, const json& message) {
     const std::lock_guard lock(mutex_);
     if (const auto it = clients_.find(id); it != clients_.end()) sink = it->second.sink.lock();
   }
-  if (sink) sink->send(text_message(message.dump(-1, ' ', false, json::error_handler_t::replace), OutboundMessage::Kind::reply));
+  if (sink)
+    sink->send(
+        text_message(message.dump(-1, ' ', false, json::error_handler_t::replace), OutboundMessage::Kind::reply));
 }
 
-void StreamHub::refuse(std::uint64_t id, const json& request_id, int status, const std::string& code, const std::string& message,
-                       const std::string& field) {
+void StreamHub::refuse(std::uint64_t id, const json& request_id, int status, const std::string& code,
+                       const std::string& message, const std::string& field) {
   json m = error_json(code, message, field);
   m["type"] = "error";
   m["id"] = request_id;
@@ -243,7 +259,8 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
     return refuse(id, nullptr, 400, "invalid_message", "a socket message must be a JSON object (text frame)", "");
   const json request_id = message.value("id", json());
   try {
-    const std::string type = message.contains("type") && message["type"].is_string() ? message["type"].get<std::string>() : "";
+    const std::string type =
+        message.contains("type") && message["type"].is_string() ? message["type"].get<std::string>() : "";
     if (type == "subscribe") {
       Subscription s;
       {
@@ -259,7 +276,8 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
     }
     if (type == "auth") {
       const std::string token = message.value("token", "");
-      if (access_.check_token(token) == "invalid") throw ApiError(403, "forbidden", "the token is not valid for this server", "token");
+      if (access_.check_token(token) == "invalid")
+        throw ApiError(403, "forbidden", "the token is not valid for this server", "token");
       {
         const std::lock_guard lock(mutex_);
         if (const auto it = clients_.find(id); it != clients_.end()) it->second.token = token;
@@ -268,7 +286,9 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
     }
     if (type == "ping") return reply(id, {{"type", "pong"}, {"id", request_id}});
     if (type.empty() && message.contains("method") && message.contains("path")) return command(id, message);
-    throw ApiError(400, "invalid_message", "expected {\"type\": \"subscribe\"|\"auth\"|\"ping\", …} or {\"id\", \"method\", \"path\", \"body\"}", "type");
+    throw ApiError(
+        400, "invalid_message",
+        "expected {\"type\": \"subscribe\"|\"auth\"|\"ping\", …} or {\"id\", \"method\", \"path\", \"body\"}", "type");
   } catch (const ApiError& e) {
     refuse(id, request_id, e.status(), e.code(), e.what(), e.field());
   } catch (const InputError& e) {
@@ -288,7 +308,8 @@ void StreamHub::command(std::uint64_t id, const json& message) {
   request.method = message["method"].get<std::string>();
   if (!parse_target(message["path"].get<std::string>(), request.path, request.query))
     throw ApiError(400, "invalid_field", "must be a path '/api/v1/…' with valid %-escapes", "path");
-  if (!request.path.starts_with("/api/")) throw ApiError(404, "not_found", "socket commands reach /api/v1/… only", "path");
+  if (!request.path.starts_with("/api/"))
+    throw ApiError(404, "not_found", "socket commands reach /api/v1/… only", "path");
   if (const auto body = message.find("body"); body != message.end() && !body->is_null()) {
     request.body = body->dump();
     request.content_type = "application/json";

@@ -22,7 +22,7 @@
 namespace psplab::net {
 
 /// Version of the wire protocol in the hello (docs/protocol.md).
-inline constexpr int kProtocolVersion = 1;
+inline constexpr int kProtocolVersion = 2;
 
 /// What a client asked to receive.
 struct Subscription {

@@ -32,11 +32,13 @@ class WsSession final : public StreamSink, public Connection, public std::enable
   }
 
   void send(OutboundMessage message) override {
-    asio::post(ws_.get_executor(), [self = shared_from_this(), m = std::move(message)]() mutable { self->on_send(std::move(m)); });
+    asio::post(ws_.get_executor(),
+               [self = shared_from_this(), m = std::move(message)]() mutable { self->on_send(std::move(m)); });
   }
 
   void close(std::uint16_t code, std::string reason) override {
-    asio::post(ws_.get_executor(), [self = shared_from_this(), code, r = std::move(reason)] { self->do_close(code, r); });
+    asio::post(ws_.get_executor(),
+               [self = shared_from_this(), code, r = std::move(reason)] { self->do_close(code, r); });
   }
 
   void shutdown() override { close(websocket::close_code::going_away, "server shutting down"); }
@@ -73,8 +75,10 @@ class WsSession final : public StreamSink, public Connection, public std::enable
     joined_ = false;
     context_.services.metrics.ws_clients.fetch_sub(1);
     context_.services.stream.leave(id_);
-    if (ec == websocket::error::message_too_big) context_.services.log("ws client " + std::to_string(id_) + " closed: message over the size limit");
-    else if (ec == beast::error::timeout) context_.services.log("ws client " + std::to_string(id_) + " closed: idle timeout");
+    if (ec == websocket::error::message_too_big)
+      context_.services.log("ws client " + std::to_string(id_) + " closed: message over the size limit");
+    else if (ec == beast::error::timeout)
+      context_.services.log("ws client " + std::to_string(id_) + " closed: idle timeout");
   }
 
   void on_send(OutboundMessage message) {
@@ -106,7 +110,8 @@ class WsSession final : public StreamSink, public Connection, public std::enable
   void do_close(std::uint16_t code, const std::string& reason) {
     if (closing_) return;
     closing_ = true;
-    ws_.async_close(websocket::close_reason(static_cast<websocket::close_code>(code), reason), [self = shared_from_this()](beast::error_code) {});
+    ws_.async_close(websocket::close_reason(static_cast<websocket::close_code>(code), reason),
+                    [self = shared_from_this()](beast::error_code) {});
   }
 
   websocket::stream<beast::tcp_stream> ws_;

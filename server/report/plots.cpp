@@ -20,7 +20,8 @@ std::string shell_quote(const std::string& s) {
 
 }  // namespace
 
-void write_data(const fs::path& file, const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows) {
+void write_data(const fs::path& file, const std::vector<std::string>& columns,
+                const std::vector<std::vector<double>>& rows) {
   fs::create_directories(file.parent_path());
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write " + file.string());
@@ -62,7 +63,8 @@ std::string plot(const fs::path& dir, const std::string& name, int width, int he
   {
     std::ofstream out(dir / script);
     if (!out) throw std::runtime_error("cannot write " + (dir / script).string());
-    out << "# " << name << ": written by psplab report; rerun from the report's folder with `gnuplot " << script << "`.\n"
+    out << "# " << name << ": written by psplab report; rerun from the report's folder with `gnuplot " << script
+        << "`.\n"
         << "set terminal svg size " << width << "," << height << " font 'Helvetica,12' background rgb 'white'\n"
         << "set output '" << svg << "'\n"
         << "set grid lc rgb '#dddddd'\nset key noautotitle\n"
@@ -96,8 +98,8 @@ std::string gnuplot_version() {
 
 std::string angle_panel(const std::string& file, const std::string& title, const std::string& range) {
   return "set title '" + title + "'\nset xlabel 't [s]'\nset ylabel 'motor angle [rad]'\n" + range +
-         "plot for [j=1:3] '" + file + "' u 1:(column(8+j)) w l lt j dt 2 title sprintf('Θ_{ref,%d}', j), " + "for [j=1:3] '" +
-         file + "' u 1:(column(11+j)) w l lt j title sprintf('Θ_%d', j)\n";
+         "plot for [j=1:3] '" + file + "' u 1:(column(8+j)) w l lt j dt 2 title sprintf('Θ_{ref,%d}', j), " +
+         "for [j=1:3] '" + file + "' u 1:(column(11+j)) w l lt j title sprintf('Θ_%d', j)\n";
 }
 
 std::string error_panel(const std::string& file, const std::string& title) {
@@ -106,8 +108,10 @@ std::string error_panel(const std::string& file, const std::string& title) {
 }
 
 std::string path_panel(const std::string& file, const std::string& title) {
-  return "set title '" + title + "'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset zlabel 'z [mm]' rotate\nset view 60, 35\n"
-         "set ticslevel 0\nsplot '" + file + "' u 2:3:4 w l lt 1 dt 2 title 'desired', '' u 5:6:7 w l lt 2 title 'actual'\n";
+  return "set title '" + title +
+         "'\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset zlabel 'z [mm]' rotate\nset view 60, 35\n"
+         "set ticslevel 0\nsplot '" +
+         file + "' u 2:3:4 w l lt 1 dt 2 title 'desired', '' u 5:6:7 w l lt 2 title 'actual'\n";
 }
 
 }  // namespace psplab

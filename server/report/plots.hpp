@@ -25,7 +25,8 @@ void write_trace(const std::filesystem::path& file, const std::vector<TracePoint
 /// Writes `body` (plot commands) to DIR/figures/NAME.gp behind the SVG terminal settings, runs
 /// gnuplot on it in DIR and returns the SVG's path relative to DIR. Throws std::runtime_error
 /// when gnuplot fails or writes no figure.
-std::string plot(const std::filesystem::path& dir, const std::string& name, int width, int height, const std::string& body);
+std::string plot(const std::filesystem::path& dir, const std::string& name, int width, int height,
+                 const std::string& body);
 
 /// `gnuplot --version`, or "" when it cannot be run.
 std::string gnuplot_version();

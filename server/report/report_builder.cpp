@@ -44,7 +44,8 @@ std::string Report::data_file(const std::string& scenario, const std::string& ki
   return name;
 }
 
-void Report::figure(const std::string& name, const std::string& caption, int width, int height, const std::string& body) {
+void Report::figure(const std::string& name, const std::string& caption, int width, int height,
+                    const std::string& body) {
   try {
     const std::string svg = plot(o_.out, name, width, height, body);
     outcome_.figures.push_back(svg);
@@ -81,18 +82,20 @@ std::vector<json> Report::sweep(const std::string& name) {
         rows.push_back(row);
       },
       [](const SweepProgress&) {});
-  machine_ += "| " + name + " | " + std::to_string(p.done) + " | " + std::to_string(o_.jobs) + " | " + fixed(p.elapsed, 2) + " | " +
-              fixed(static_cast<double>(p.done) / p.elapsed, 1) + " | " + fixed(p.simulated / p.elapsed, 0) + " |\n";
+  machine_ += "| " + name + " | " + std::to_string(p.done) + " | " + std::to_string(o_.jobs) + " | " +
+              fixed(p.elapsed, 2) + " | " + fixed(static_cast<double>(p.done) / p.elapsed, 1) + " | " +
+              fixed(p.simulated / p.elapsed, 0) + " |\n";
   return sweeps_[name] = rows;
 }
 
 ReportOutcome Report::run() {
   fs::create_directories(o_.out);
-  machine_ = "# psplab results: machine-dependent numbers\n\nWall-clock measurements of `" + o_.command + "`" +
-             (o_.quick ? " (quick configuration)" : "") + " with " + gnuplot_version() +
-             ". They vary from run to run and from machine to machine (this machine may be shared with other jobs); the "
-               "deterministic results are in [report.md](report.md).\n\n## Sweep throughput\n\n"
-               "| sweep | runs | threads | wall [s] | runs/s | simulated s per wall s |\n|---|---|---|---|---|---|\n";
+  machine_ =
+      "# psplab results: machine-dependent numbers\n\nWall-clock measurements of `" + o_.command + "`" +
+      (o_.quick ? " (quick configuration)" : "") + " with " + gnuplot_version() +
+      ". They vary from run to run and from machine to machine (this machine may be shared with other jobs); the "
+      "deterministic results are in [report.md](report.md).\n\n## Sweep throughput\n\n"
+      "| sweep | runs | threads | wall [s] | runs/s | simulated s per wall s |\n|---|---|---|---|---|---|\n";
   paper_figures();
   comparison();
   start_map();
@@ -101,8 +104,9 @@ ReportOutcome Report::run() {
   computation();
   mujoco();
   claims_and_header();
-  body_ += "## Files\n\n`report.md` (this), `machine.md` (wall-clock numbers), `figures/` (SVG and the gnuplot scripts), "
-           "`data/` (the plotted traces; `data/sweeps/*.jsonl`, one row per sweep run as `psplab sweep` writes them).\n";
+  body_ +=
+      "## Files\n\n`report.md` (this), `machine.md` (wall-clock numbers), `figures/` (SVG and the gnuplot scripts), "
+      "`data/` (the plotted traces; `data/sweeps/*.jsonl`, one row per sweep run as `psplab sweep` writes them).\n";
   std::ofstream(o_.out / "report.md") << body_;
   std::ofstream(o_.out / "machine.md") << machine_;
   for (const std::string& f : outcome_.figures)

@@ -43,8 +43,8 @@ inline const std::vector<ScenarioCase> kScenarios = {{"circle-dgfnc", "circle", 
                                               {"push", "push 40 N × 50 ms at 3 s", "after"},
                                               {"paper-circle", "circle, the paper's jump start", "steady"}};
 
-inline const std::vector<std::string> kRobustnessSweeps = {"robustness-payload", "robustness-friction", "robustness-noise",
-                                                    "robustness-control-rate"};
+inline const std::vector<std::string> kRobustnessSweeps = {"robustness-payload", "robustness-friction",
+                                                           "robustness-noise", "robustness-control-rate"};
 
 /// Everything the report accumulates while it runs.
 class Report {
@@ -56,7 +56,9 @@ class Report {
   json scenario_json(const std::string& name) const;
   Scenario parse(const json& j) const { return parse_scenario(j, o_.assets / "scenarios"); }
   const RecordedRun& record(const std::string& scenario, const ControllerCase& c);
-  const RecordedRun& get(const std::string& scenario, const std::string& kind) const { return runs_.at(scenario + "/" + kind); }
+  const RecordedRun& get(const std::string& scenario, const std::string& kind) const {
+    return runs_.at(scenario + "/" + kind);
+  }
   std::string data_file(const std::string& scenario, const std::string& kind, bool zoom);
   void figure(const std::string& name, const std::string& caption, int width, int height, const std::string& body);
   void table(const std::string& title, const MarkdownTable& t);

@@ -10,19 +10,21 @@ namespace psplab::report_detail {
 
 void Report::interactions() {
   const std::vector<json> rows = sweep("interactions");
-  body_ += "### What a class does to it (`assets/sweeps/interactions.json`)\n\n"
-           "Seeded random sequences of 2–4 changes on the default circle — pushes of 5–30 N, one gain scaled ×0.5–×2, "
-           "payload 0–2 kg, trajectory switches, motor-torque steps of 2–8 mN·m, sensor noise — each run until 5 s after "
-           "its last change; a run *ends tracking* with no fault and a tool-error RMS ≤ 50 µm over its last 2 s. The same "
-           "sequences for DGFNC at its defaults, DGFNC with the `paper` preset (the controller before the change, "
-           "docs/dgfnc-interaction.md) and PID.\n\n";
+  body_ +=
+      "### What a class does to it (`assets/sweeps/interactions.json`)\n\n"
+      "Seeded random sequences of 2–4 changes on the default circle — pushes of 5–30 N, one gain scaled ×0.5–×2, "
+      "payload 0–2 kg, trajectory switches, motor-torque steps of 2–8 mN·m, sensor noise — each run until 5 s after "
+      "its last change; a run *ends tracking* with no fault and a tool-error RMS ≤ 50 µm over its last 2 s. The same "
+      "sequences for DGFNC at its defaults, DGFNC with the `paper` preset (the controller before the change, "
+      "docs/dgfnc-interaction.md) and PID.\n\n";
   struct Count { int runs = 0, tracking = 0; };
   std::map<std::string, Count> totals;
   std::map<std::string, std::map<std::string, Count>> by_kind;  // kind → controller → count
   std::vector<std::string> controllers;
   for (const json& r : rows) {
     const json& c = r["params"]["controller"];
-    const std::string label = c["kind"].get<std::string>() + (c.contains("preset") ? " (" + c["preset"].get<std::string>() + ")" : "");
+    const std::string label =
+        c["kind"].get<std::string>() + (c.contains("preset") ? " (" + c["preset"].get<std::string>() + ")" : "");
     if (std::find(controllers.begin(), controllers.end(), label) == controllers.end()) controllers.push_back(label);
     const bool tracking = r.contains("metrics") && r["metrics"]["pass"].get<bool>();
     totals[label].runs++, totals[label].tracking += tracking;
@@ -63,14 +65,16 @@ void Report::interactions() {
     xtics += (xtics.empty() ? "" : ", ") + ("'" + label + "' " + fixed(index++, 0));
   }
   for (std::size_t i = 0; i < controllers.size(); ++i) {
-    plots += std::string(i ? ", " : "") + "'data/interactions.dat' u ($1 + " + fixed(0.25 * (static_cast<double>(i) - 1), 2) +
-             "):" + std::to_string(i + 2) + " w boxes fs solid 0.7 title '" + controllers[i] + "'";
+    plots += std::string(i ? ", " : "") + "'data/interactions.dat' u ($1 + " +
+             fixed(0.25 * (static_cast<double>(i) - 1), 2) + "):" + std::to_string(i + 2) +
+             " w boxes fs solid 0.7 title '" + controllers[i] + "'";
   }
-  figure("interactions", "Share of the interaction sequences that lose the robot (no fault and ≤ 50 µm at the end counts as "
-                         "kept), by the kinds of change a sequence holds: the paper preset against the defaults and PID.",
+  figure("interactions",
+         "Share of the interaction sequences that lose the robot (no fault and ≤ 50 µm at the end counts as "
+         "kept), by the kinds of change a sequence holds: the paper preset against the defaults and PID.",
          1000, 420,
-         "set boxwidth 0.25\nset style fill solid\nset ylabel 'sequences lost [%]'\nset yrange [0:*]\nset xtics (" + xtics +
-             ")\nset key top left\nset grid ytics\nplot " + plots + "\n");
+         "set boxwidth 0.25\nset style fill solid\nset ylabel 'sequences lost [%]'\nset yrange [0:*]\nset xtics (" +
+             xtics + ")\nset key top left\nset grid ytics\nplot " + plots + "\n");
   table("interactions", t);
 }
 

@@ -15,7 +15,8 @@ using nlohmann::json;
 constexpr std::size_t kReplaySteps = 1000;
 
 TracePoint point_of(const Sample& s) {
-  return {s.time, s.tool_desired, s.tool_actual, s.tool_error, s.angle_desired, s.angle_actual, s.angle_error, s.torque, s.rules};
+  return {s.time,         s.tool_desired, s.tool_actual, s.tool_error, s.angle_desired,
+          s.angle_actual, s.angle_error,  s.torque,      s.rules};
 }
 
 /// The first, middle and last of a list.
@@ -54,8 +55,10 @@ json quicken_sweep(json sweep, const std::filesystem::path& dir, double cap) {
   sweep["base"] = shorten_scenario(sweep["base"], cap);
   for (json& p : sweep["parameters"]) {
     if (p.contains("values")) p["values"] = three_of(p["values"]);
-    if (p.contains("range") && p["range"].contains("steps")) p["range"]["steps"] = std::min(3, p["range"]["steps"].get<int>());
-    if (p.contains("generate") && p.contains("range")) p["range"]["to"] = p["range"]["from"].get<double>() + 2;  // whole seeds
+    if (p.contains("range") && p["range"].contains("steps"))
+      p["range"]["steps"] = std::min(3, p["range"]["steps"].get<int>());
+    if (p.contains("generate") && p.contains("range"))
+      p["range"]["to"] = p["range"]["from"].get<double>() + 2;  // whole seeds
   }
   if (sweep.contains("samples")) sweep["samples"] = std::min(8, sweep["samples"].get<int>());
   return sweep;

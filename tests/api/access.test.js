@@ -70,24 +70,25 @@ test("loopback with --token: writes need it (401 without, 403 wrong), reads stay
   }
 });
 
-test("non-loopback listener without --token: a token is generated, printed and required even from loopback", async () => {
-  const server = await startServer([], { host: "0.0.0.0" });
-  try {
-    assert.match(server.url, /^http:\/\/0\.0\.0\.0:\d+\/\?token=[0-9a-f]{32}$/);
-    assert.equal((await pause(server)).status, 401);
-    assert.equal((await pause(server, { token: "0".repeat(32) })).status, 403);
-    assert.equal((await pause(server, { token: server.token })).status, 200);
-    const c = await connect(server);
-    assert.equal((await c.request("POST", "/api/v1/sim/resume")).status, 401);
-    await c.close();
-    const t = await connect(server, `?token=${server.token}`);
-    assert.equal((await t.request("POST", "/api/v1/sim/resume")).status, 200);
-    await t.close();
-    assert.equal((await api(server, "GET", "/api/v1/state")).status, 200);
-  } finally {
-    assert.equal(await server.stop(), 0);
-  }
-});
+test(
+  "non-loopback listener without --token: a token is generated, printed and required even from loopback", async () => {
+    const server = await startServer([], { host: "0.0.0.0" });
+    try {
+      assert.match(server.url, /^http:\/\/0\.0\.0\.0:\d+\/\?token=[0-9a-f]{32}$/);
+      assert.equal((await pause(server)).status, 401);
+      assert.equal((await pause(server, { token: "0".repeat(32) })).status, 403);
+      assert.equal((await pause(server, { token: server.token })).status, 200);
+      const c = await connect(server);
+      assert.equal((await c.request("POST", "/api/v1/sim/resume")).status, 401);
+      await c.close();
+      const t = await connect(server, `?token=${server.token}`);
+      assert.equal((await t.request("POST", "/api/v1/sim/resume")).status, 200);
+      await t.close();
+      assert.equal((await api(server, "GET", "/api/v1/state")).status, 200);
+    } finally {
+      assert.equal(await server.stop(), 0);
+    }
+  });
 
 test("non-loopback listener with --open-writes: anyone writes, and the log warns", async () => {
   const server = await startServer(["--open-writes"], { host: "0.0.0.0" });

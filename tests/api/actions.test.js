@@ -13,7 +13,8 @@ after(async () => {
 });
 
 test("payload, noise and a fault in one request take effect at one step", async () => {
-  const r = await api(server, "POST", "/api/v1/actions", { payload: 1.5, noise: { angle_std: 1e-4 }, fault: [1, 0.5, 1] });
+  const r =
+    await api(server, "POST", "/api/v1/actions", { payload: 1.5, noise: { angle_std: 1e-4 }, fault: [1, 0.5, 1] });
   assert.equal(r.status, 200, r.text);
   assert.ok(Number.isInteger(r.json.step) && r.json.step >= 0);
   const events = (await api(server, "GET", "/api/v1/events?since=0")).json.events;
@@ -22,7 +23,8 @@ test("payload, noise and a fault in one request take effect at one step", async 
 });
 
 test("bad actions are refused naming the field and the limit; nothing is applied", async () => {
-  const changes = async () => (await api(server, "GET", "/api/v1/events?since=0")).json.events.filter((x) => x.kind === "change_applied").length;
+  const changes = async () =>
+    (await api(server, "GET", "/api/v1/events?since=0")).json.events.filter((x) => x.kind === "change_applied").length;
   const before = await changes();
   let e = errorOf(await api(server, "POST", "/api/v1/actions", { payload: 99 }));
   assert.equal(e.field, "payload");

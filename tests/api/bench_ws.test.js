@@ -69,7 +69,8 @@ test("bench-ws refuses bad options and an unreachable port with exit 2", async (
   const bad = await psplab(["bench-ws", "--clients", "0"]);
   assert.equal(bad.code, 2);
   assert.match(bad.stderr, /--clients/);
-  const unreachable = await psplab(["bench-ws", "--port", "18399", "--clients", "1", "--duration", "0.2", "--warmup", "0"]);
+  const unreachable =
+    await psplab(["bench-ws", "--port", "18399", "--clients", "1", "--duration", "0.2", "--warmup", "0"]);
   assert.equal(unreachable.code, 2);
   assert.match(unreachable.stderr, /no client could connect/);
 });

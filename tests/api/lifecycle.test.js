@@ -83,7 +83,8 @@ test("malformed HTTP gets 400 and the server stays healthy", async () => {
 for (const signal of ["SIGTERM", "SIGINT"]) {
   test(`${signal} under load: close frames to every socket, exit 0`, async () => {
     const server = await startServer(["--rate-limit", "0"]);
-    const clients = await Promise.all(Array.from({ length: 20 }, (_, i) => connect(server, `?rate=${30 + i}&format=${i % 2 ? "json" : "binary"}`)));
+    const clients = await Promise.all(
+      Array.from({ length: 20 }, (_, i) => connect(server, `?rate=${30 + i}&format=${i % 2 ? "json" : "binary"}`)));
     let stop = false;
     const load = (async () => {
       while (!stop) {

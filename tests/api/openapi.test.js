@@ -40,7 +40,9 @@ test("it describes the error object and every documented operation exists on the
 
 test("responses of read endpoints carry the documented required members", async () => {
   const required = (name) => doc.components.schemas[name].required;
-  for (const [path, schema] of [["/state", "State"], ["/sim", "Sim"], ["/healthz", "Health"], ["/events?since=0", "Events"], ["/history?limit=2", "History"]]) {
+  for (const [path, schema] of [
+         ["/state", "State"], ["/sim", "Sim"], ["/healthz", "Health"], ["/events?since=0", "Events"],
+         ["/history?limit=2", "History"]]) {
     const r = await api(server, "GET", `/api/v1${path}`);
     assert.equal(r.status, 200, path);
     for (const key of required(schema)) assert.ok(key in r.json, `${path} has ${key}`);

@@ -70,7 +70,9 @@ test("the exported session replays bit-identically with psplab run", async () =>
     await ok(server, "POST", "/api/v1/sim/step", { steps: 150 });
     await ok(server, "PATCH", "/api/v1/controller", { params: { k1: 12 } });
     await ok(server, "POST", "/api/v1/sim/step", { steps: 100 });
-    await ok(server, "POST", "/api/v1/disturbances", { channel: "tool_force", profile: "step", force: [0, 0.5, 0], duration: 0.05 });
+    await ok(
+      server, "POST", "/api/v1/disturbances",
+      { channel: "tool_force", profile: "step", force: [0, 0.5, 0], duration: 0.05 });
     await ok(server, "POST", "/api/v1/sim/step", { steps: 100 });
     await ok(server, "PATCH", "/api/v1/controller", { joint: 2, params: { D1: 0.02 } });
     await ok(server, "POST", "/api/v1/sim/step", { steps: STEPS - 350 });
@@ -88,28 +90,33 @@ test("the exported session replays bit-identically with psplab run", async () =>
   }
 });
 
-test("ghosts run in lockstep: same steps, trajectory and disturbances; the same controller gives the same samples", async () => {
-  const { file } = scenarioFile(baseScenario());
-  const server = await startServer(["--scenario", file, "--loop-timing", "modelled", "--paused"]);
-  try {
-    const twin = (await ok(server, "POST", "/api/v1/ghosts", { controller: { kind: "dgfnc" } })).robot;
-    const pid = (await ok(server, "POST", "/api/v1/ghosts", { controller: { kind: "pid" } })).robot;
-    await ok(server, "POST", "/api/v1/sim/step", { steps: 200 });
-    await ok(server, "POST", "/api/v1/disturbances", { channel: "tool_force", profile: "impulse", force: [0.5, 0, 0], duration: 0.01 });
-    await ok(server, "POST", "/api/v1/sim/step", { steps: 200 });
-    const main = await historyCsv(server, 0, 400);
-    const same = await historyCsv(server, twin, 400);
-    assert.deepEqual(without(same, [...WALL_CLOCK, "robot"]), without(main, [...WALL_CLOCK, "robot"]));
-    const other = (await historyCsv(server, pid, 400)).slice(1).map((l) => l.split(","));
-    const mainRows = main.slice(1).map((l) => l.split(","));
-    assert.equal(other.length, mainRows.length);
-    const disturbances = main[0].split(",").indexOf("disturbances");
-    for (let i = 0; i < other.length; i++) {
-      assert.deepEqual(other[i].slice(0, 5), mainRows[i].slice(0, 5), `step and desired tool point at row ${i}`);
-      assert.equal(other[i][disturbances], mainRows[i][disturbances], `disturbance flags at row ${i}`);
+test(
+  "ghosts run in lockstep: same steps, trajectory and disturbances; the same controller gives the same samples",
+  async () => {
+    const { file } = scenarioFile(baseScenario());
+    const server = await startServer(["--scenario", file, "--loop-timing", "modelled", "--paused"]);
+    try {
+      const twin = (await ok(server, "POST", "/api/v1/ghosts", { controller: { kind: "dgfnc" } })).robot;
+      const pid = (await ok(server, "POST", "/api/v1/ghosts", { controller: { kind: "pid" } })).robot;
+      await ok(server, "POST", "/api/v1/sim/step", { steps: 200 });
+      await ok(
+        server, "POST", "/api/v1/disturbances",
+        { channel: "tool_force", profile: "impulse", force: [0.5, 0, 0], duration: 0.01 });
+      await ok(server, "POST", "/api/v1/sim/step", { steps: 200 });
+      const main = await historyCsv(server, 0, 400);
+      const same = await historyCsv(server, twin, 400);
+      assert.deepEqual(without(same, [...WALL_CLOCK, "robot"]), without(main, [...WALL_CLOCK, "robot"]));
+      const other = (await historyCsv(server, pid, 400)).slice(1).map((l) => l.split(","));
+      const mainRows = main.slice(1).map((l) => l.split(","));
+      assert.equal(other.length, mainRows.length);
+      const disturbances = main[0].split(",").indexOf("disturbances");
+      for (let i = 0; i < other.length; i++) {
+        assert.deepEqual(other[i].slice(0, 5), mainRows[i].slice(0, 5), `step and desired tool point at row ${i}`);
+        assert.equal(other[i][disturbances], mainRows[i][disturbances], `disturbance flags at row ${i}`);
+      }
+      assert.notDeepEqual(
+        other.map((r) => r[5]), mainRows.map((r) => r[5]), "a different controller moves differently");
+    } finally {
+      assert.equal(await server.stop(), 0);
     }
-    assert.notDeepEqual(other.map((r) => r[5]), mainRows.map((r) => r[5]), "a different controller moves differently");
-  } finally {
-    assert.equal(await server.stop(), 0);
-  }
-});
+  });

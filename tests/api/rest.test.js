@@ -152,35 +152,39 @@ test("a body nested 10 000 levels deep is refused and the server stays up", asyn
   assert.equal((await api(server, "GET", "/api/v1/healthz")).json.status, "ok");
 });
 
-test("PATCH /controller with a preset: the paper's controller on one joint, then everywhere, then the defaults", async () => {
-  const schema = (await api(server, "GET", "/api/v1/schema")).json;
-  const paper = schema.presets.dgfnc.find((p) => p.name === "paper").params;
-  const defaults = schema.presets.dgfnc.find((p) => p.name === "default").params;
-  assert.equal(paper.D1, 0.01);
-  assert.ok(defaults.D1 > paper.D1, "the default supervisor gain is above the paper's");
-  const before = (await api(server, "GET", "/api/v1/controller")).json.params;
-  assertChange(await api(server, "PATCH", "/api/v1/controller", { joint: 2, preset: "paper" }));
-  let params = (await api(server, "GET", "/api/v1/controller")).json.params;
-  assert.deepEqual(params.slice(0, 2), before.slice(0, 2), "joints 1 and 2 unchanged");
-  assert.equal(params[2].D1, paper.D1);
-  assert.equal(params[2].xi_max, 0);
-  assertChange(await api(server, "PATCH", "/api/v1/controller", { preset: "paper", params: { k1: 50 } }));
-  params = (await api(server, "GET", "/api/v1/controller")).json.params;
-  for (const p of params) {
-    for (const [name, value] of Object.entries(paper)) if (name !== "k1") assert.equal(p[name], value, name);
-    assert.equal(p.k1, 50, "params after the preset override it");
-  }
-  const unknown = await api(server, "PATCH", "/api/v1/controller", { preset: "fast" });
-  assert.equal(unknown.status, 400);
-  assert.match(errorOf(unknown).field, /preset/);
-  assert.match(errorOf(unknown).message, /default, paper/);
-  const pid = await api(server, "PATCH", "/api/v1/controller", { kind: "pid", preset: "paper" });
-  assert.equal(pid.status, 400);
-  assert.match(errorOf(pid).field, /preset/);
-  assertChange(await api(server, "PATCH", "/api/v1/controller", { preset: "default" }));
-  params = (await api(server, "GET", "/api/v1/controller")).json.params;
-  for (const p of params) for (const [name, value] of Object.entries(defaults)) assert.equal(p[name], value, name);
-});
+test(
+  "PATCH /controller with a preset: the paper's controller on one joint, then everywhere, then the defaults",
+  async () => {
+    const schema = (await api(server, "GET", "/api/v1/schema")).json;
+    const paper = schema.presets.dgfnc.find((p) => p.name === "paper").params;
+    const defaults = schema.presets.dgfnc.find((p) => p.name === "default").params;
+    assert.equal(paper.D1, 0.01);
+    assert.ok(defaults.D1 > paper.D1, "the default supervisor gain is above the paper's");
+    const before = (await api(server, "GET", "/api/v1/controller")).json.params;
+    assertChange(await api(server, "PATCH", "/api/v1/controller", { joint: 2, preset: "paper" }));
+    let params = (await api(server, "GET", "/api/v1/controller")).json.params;
+    assert.deepEqual(params.slice(0, 2), before.slice(0, 2), "joints 1 and 2 unchanged");
+    assert.equal(params[2].D1, paper.D1);
+    assert.equal(params[2].xi_max, 0);
+    assertChange(await api(server, "PATCH", "/api/v1/controller", { preset: "paper", params: { k1: 50 } }));
+    params = (await api(server, "GET", "/api/v1/controller")).json.params;
+    for (const p of params) {
+      for (const [name, value] of Object.entries(paper))
+        if (name !== "k1") assert.equal(p[name], value, name);
+      assert.equal(p.k1, 50, "params after the preset override it");
+    }
+    const unknown = await api(server, "PATCH", "/api/v1/controller", { preset: "fast" });
+    assert.equal(unknown.status, 400);
+    assert.match(errorOf(unknown).field, /preset/);
+    assert.match(errorOf(unknown).message, /default, paper/);
+    const pid = await api(server, "PATCH", "/api/v1/controller", { kind: "pid", preset: "paper" });
+    assert.equal(pid.status, 400);
+    assert.match(errorOf(pid).field, /preset/);
+    assertChange(await api(server, "PATCH", "/api/v1/controller", { preset: "default" }));
+    params = (await api(server, "GET", "/api/v1/controller")).json.params;
+    for (const p of params)
+      for (const [name, value] of Object.entries(defaults)) assert.equal(p[name], value, name);
+  });
 
 test("GET /controller/rules, GET/PUT /controller/snapshot", async () => {
   const rules = await api(server, "GET", "/api/v1/controller/rules");
@@ -302,10 +306,13 @@ test("GET /metrics: Prometheus text", async () => {
 });
 
 test("bodies: 415 not JSON, 400 malformed JSON, 413 too large", async () => {
-  const text = await api(server, "PATCH", "/api/v1/sim", undefined, { raw: "speed=2", headers: { "content-type": "text/plain" } });
+  const text =
+    await api(server, "PATCH", "/api/v1/sim", undefined, { raw: "speed=2", headers: { "content-type": "text/plain" } });
   assert.equal(text.status, 415);
   assert.equal(errorOf(text).code, "unsupported_media_type");
-  const broken = await api(server, "PATCH", "/api/v1/sim", undefined, { raw: "{\"speed\": ", headers: { "content-type": "application/json" } });
+  const broken = await api(
+    server, "PATCH", "/api/v1/sim", undefined,
+    { raw: "{\"speed\": ", headers: { "content-type": "application/json" } });
   assert.equal(broken.status, 400);
   assert.equal(errorOf(broken).code, "invalid_json");
   const big = await api(server, "PUT", "/api/v1/trajectory", { kind: "waypoints", pad: "x".repeat(100000) });

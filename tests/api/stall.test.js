@@ -12,7 +12,8 @@ async function metrics(server) {
 test("a stalled client is dropped frames, not waited for", async () => {
   const server = await startServer(["--rate-limit", "0"]);
   try {
-    for (const kind of ["pid", "smc", "dgfnc"]) assert.equal((await api(server, "POST", "/api/v1/ghosts", { controller: { kind } })).status, 200);
+    for (const kind of ["pid", "smc", "dgfnc"])
+      assert.equal((await api(server, "POST", "/api/v1/ghosts", { controller: { kind } })).status, 200);
     const stalled = await connect(server, "?rate=250&format=json");
     const healthy = await connect(server, "?rate=30");
     await sleep(500);
@@ -39,12 +40,15 @@ test("a stalled client is dropped frames, not waited for", async () => {
     const frames = healthy.frames.length - frames0;
     const steps = state1.step - state0.step;
     const overruns = metric(m1, "psplab_loop_overruns_total") - metric(m0, "psplab_loop_overruns_total");
-    console.log(`stall: ${frames} frames to the healthy client in ${seconds.toFixed(1)} s at 30 Hz, ${steps} steps, ` +
-      `${overruns} overruns, dropped ${metric(m1, "psplab_ws_frames_dropped_total") - metric(m0, "psplab_ws_frames_dropped_total")} frames, ` +
+    console.log(
+      `stall: ${frames} frames to the healthy client in ${seconds.toFixed(1)} s at 30 Hz, ${steps} steps, ` +
+      `${overruns} overruns, dropped ${
+        metric(m1, "psplab_ws_frames_dropped_total") - metric(m0, "psplab_ws_frames_dropped_total")} frames, ` +
       `RSS ${(rss0 / 2 ** 20).toFixed(1)} → ${(rss1 / 2 ** 20).toFixed(1)} MiB`);
     assert.ok(frames >= 30 * seconds * 0.3, `the healthy client keeps receiving (${frames} frames)`);
     assert.ok(steps >= 1000 * seconds * 0.5, `the loop keeps real time (${steps} steps)`);
-    assert.ok(metric(m1, "psplab_ws_frames_dropped_total") > metric(m0, "psplab_ws_frames_dropped_total"), "drops continue");
+    assert.ok(
+      metric(m1, "psplab_ws_frames_dropped_total") > metric(m0, "psplab_ws_frames_dropped_total"), "drops continue");
     assert.ok(rss1 - rss0 < 64 * 2 ** 20, `memory stays bounded (${rss0} → ${rss1})`);
 
     // Events still reach the healthy client while the other one is stalled.

@@ -75,7 +75,9 @@ test("ETag, Last-Modified and Cache-Control; If-None-Match gives 304", async () 
 });
 
 test("no path traversal: ../, %2e%2e, encoded slashes, absolute paths and URLs", async () => {
-  for (const target of ["/../secret.txt", "/lib/../../secret.txt", "/%2e%2e/secret.txt", "/lib/%2E%2E/%2e%2e/secret.txt", "/%2f..%2fsecret.txt", "/..%5csecret.txt"]) {
+  for (const target of
+         ["/../secret.txt", "/lib/../../secret.txt", "/%2e%2e/secret.txt", "/lib/%2E%2E/%2e%2e/secret.txt",
+          "/%2f..%2fsecret.txt", "/..%5csecret.txt"]) {
     const r = await raw(server.port, target);
     assert.equal(r.status, 400, `${target}: ${r.text.slice(0, 200)}`);
     assert.ok(!r.text.includes("TOP SECRET"), target);

@@ -35,7 +35,7 @@ function assertContiguous(frames, decimation = 1) {
 test("hello: version, session, config, schema, robot, sample fields, subscription", async () => {
   const c = await connect(server);
   const h = c.hello;
-  assert.equal(h.version, 1);
+  assert.equal(h.version, 2);
   assert.match(h.session, /^[0-9a-f]+$/);
   assert.equal(h.config.trajectory.kind, "circle");
   assert.ok(h.schema.controllers.dgfnc.length > 5);
@@ -70,10 +70,12 @@ test("JSON state frames with decimation", async () => {
 });
 
 test("both encodings carry the same numbers", async () => {
-  const [b, j] = await Promise.all([connect(server, "?rate=30&format=binary"), connect(server, "?rate=30&format=json")]);
+  const [b, j] =
+    await Promise.all([connect(server, "?rate=30&format=binary"), connect(server, "?rate=30&format=json")]);
   await sleep(1000);
   const byStep = new Map();
-  for (const f of b.frames) for (const row of f.robots[0].rows) byStep.set(row[0], Array.from(row));
+  for (const f of b.frames)
+    for (const row of f.robots[0].rows) byStep.set(row[0], Array.from(row));
   let compared = 0;
   for (const f of j.frames)
     for (const row of f.robots[0].rows)

@@ -37,7 +37,8 @@ before(async () => {
   assert.equal(entry, "/opt/psplab/bin/psplab");
   const staged = args.map((a) => (a === "8080" ? "0" : a.replace("/opt/psplab", stage)));
   const binary = join(stage, "bin/psplab");
-  const command = asRoot ? ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", binary, ...staged] : [binary, ...staged];
+  const command = asRoot ? ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", binary, ...staged] :
+                           [binary, ...staged];
   proc = spawn(command[0], command.slice(1), { cwd: stage, stdio: ["ignore", "pipe", "pipe"] });
   let stderr = "";
   proc.stderr.on("data", (d) => (stderr += d));
@@ -52,7 +53,12 @@ before(async () => {
     exited.then((code) => reject(new Error(`the staged psplab exited with ${code}: ${stderr}`)));
   }), TIMEOUT, "no URL from the staged psplab");
   const parsed = new URL(url);
-  server = { url, port: Number(parsed.port), origin: `http://127.0.0.1:${parsed.port}`, token: parsed.searchParams.get("token") };
+  server = {
+    url,
+    port: Number(parsed.port),
+    origin: `http://127.0.0.1:${parsed.port}`,
+    token: parsed.searchParams.get("token")
+  };
 });
 
 after(async () => {
@@ -64,8 +70,11 @@ after(async () => {
 test("the stage holds exactly the binary, web/ with its npm files, and assets/", () => {
   assert.deepEqual(readdirSync(stage).sort(), ["assets", "bin", "web"]);
   assert.deepEqual(readdirSync(join(stage, "bin")), ["psplab"]);
-  assert.deepEqual(readdirSync(join(stage, "web")).sort(), ["index.html", "node_modules", "package-lock.json", "package.json", "src", "style.css"]);
-  assert.deepEqual(readdirSync(join(stage, "web/node_modules")).filter((n) => !n.startsWith(".")).sort(), ["three", "uplot"]);
+  assert.deepEqual(
+    readdirSync(join(stage, "web")).sort(),
+    ["index.html", "node_modules", "package-lock.json", "package.json", "src", "style.css"]);
+  assert.deepEqual(
+    readdirSync(join(stage, "web/node_modules")).filter((n) => !n.startsWith(".")).sort(), ["three", "uplot"]);
   assert.ok(readdirSync(join(stage, "assets/scenarios")).includes("circle-dgfnc.json"));
 });
 
@@ -76,8 +85,13 @@ const BASE_PACKAGES = ["libc6", "libstdc++6", "libgcc-s1"];
 function runtimePackages() {
   const text = readFileSync(join(repo, "scripts/install-runtime.sh"), "utf8");
   const listed = text.match(/^packages=\(([^)]*)\)/m)[1].trim().split(/\s+/);
-  const depends = execFileSync("apt-cache", ["depends", "--recurse", "--no-recommends", "--no-suggests", "--no-conflicts",
-    "--no-breaks", "--no-replaces", "--no-enhances", "--no-pre-depends", ...listed], { encoding: "utf8" });
+  const depends = execFileSync(
+    "apt-cache",
+    [
+      "depends", "--recurse", "--no-recommends", "--no-suggests", "--no-conflicts", "--no-breaks", "--no-replaces",
+      "--no-enhances", "--no-pre-depends", ...listed
+    ],
+    { encoding: "utf8" });
   return new Set([...listed, ...depends.split("\n").filter((l) => /^\w/.test(l)).map((l) => l.trim())]);
 }
 
@@ -98,7 +112,8 @@ function packageOwning(file) {
   const candidates = [file, real, real.replace(/^\/usr\/lib\//, "/lib/"), real.replace(/^\/lib\//, "/usr/lib/")];
   for (const path of candidates) {
     try {
-      return execFileSync("dpkg", ["-S", path], { encoding: "utf8", stdio: ["ignore", "pipe", "ignore"] }).split(":")[0];
+      return execFileSync("dpkg", ["-S", path], { encoding: "utf8", stdio: ["ignore", "pipe", "ignore"] })
+        .split(":")[0];
     } catch {
       // not under this name
     }
@@ -118,7 +133,8 @@ test("the page, its npm modules, /api/v1/healthz and a state frame", async () =>
   const page = await api(server, "GET", "/");
   assert.equal(page.status, 200);
   assert.match(page.text, /<script type="importmap">/);
-  for (const path of ["/node_modules/three/build/three.module.js", "/node_modules/uplot/dist/uPlot.esm.js", "/src/main.js"]) {
+  for (const path
+         of ["/node_modules/three/build/three.module.js", "/node_modules/uplot/dist/uPlot.esm.js", "/src/main.js"]) {
     const r = await api(server, "GET", path);
     assert.equal(r.status, 200, path);
     assert.match(r.headers.get("content-type"), /^text\/javascript/, path);

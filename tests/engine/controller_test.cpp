@@ -273,7 +273,8 @@ TEST_P(ControllerKind, DefaultPresetIsEveryDefaultAndEveryPresetIsInRange) {
     EXPECT_FALSE(preset.meaning.empty()) << preset.name;
     const auto probe = make_controller(GetParam());
     for (const auto& [name, value] : preset_values(GetParam(), preset.name)) probe->set_param(name, value);
-    for (const ParamSetting& s : preset.settings) EXPECT_EQ(probe->param(s.name), s.value) << preset.name << " " << s.name;
+    for (const ParamSetting& s : preset.settings)
+      EXPECT_EQ(probe->param(s.name), s.value) << preset.name << " " << s.name;
   }
 }
 
@@ -286,7 +287,8 @@ TEST(ControllerPresets, PaperPinsEveryDgfncParameterWithEveryModificationOff) {
   for (const ParamSpec& spec : specs) {
     if (spec.name == "torque_max") continue;
     const auto& settings = controller_presets("dgfnc")[1].settings;
-    EXPECT_TRUE(std::any_of(settings.begin(), settings.end(), [&](const ParamSetting& s) { return s.name == spec.name; }))
+    EXPECT_TRUE(
+        std::any_of(settings.begin(), settings.end(), [&](const ParamSetting& s) { return s.name == spec.name; }))
         << spec.name << " is not pinned by the paper preset";
   }
   EXPECT_EQ(values.at("k1"), 40);
@@ -295,7 +297,8 @@ TEST(ControllerPresets, PaperPinsEveryDgfncParameterWithEveryModificationOff) {
   EXPECT_EQ(values.at("eta_xi"), 0.5);
   EXPECT_EQ(values.at("sigma_c"), 2);
   EXPECT_EQ(values.at("r_max"), 25);
-  for (const char* name : {"xi_max", "centre_max", "e_leakage", "dead_zone", "anti_windup"}) EXPECT_EQ(values.at(name), 0) << name;
+  for (const char* name : {"xi_max", "centre_max", "e_leakage", "dead_zone", "anti_windup"})
+    EXPECT_EQ(values.at(name), 0) << name;
 }
 
 TEST(ControllerPresets, UnknownPresetNamesTheKnownOnes) {

@@ -44,7 +44,8 @@ DriftRun run_energy(const RobotModel& model, RobotState s, double duration, doub
     const StepReport rep = integrate(model, s, in, h);
     EXPECT_EQ(rep.fault, Fault::none);
     for (bool b : rep.at_stop) EXPECT_FALSE(b) << "the window must stay inside the stroke";
-    r.max_relative_drift = std::max(r.max_relative_drift, std::abs(total_energy(model, s, in.payload_mass) - e0) / std::abs(e0));
+    r.max_relative_drift =
+        std::max(r.max_relative_drift, std::abs(total_energy(model, s, in.payload_mass) - e0) / std::abs(e0));
     r.min_d = std::min(r.min_d, s.position.minCoeff());
     r.travel = std::max(r.travel, (s.position - start).norm());
   }
@@ -72,7 +73,8 @@ TEST(Integrator, SemiImplicitEulerKeepsEnergyBounded) {
   RobotState s = tilted_moving_start();
   const PlantInputs in = free_inputs(model);
   const double e0 = total_energy(model, s, in.payload_mass);
-  for (int k = 0; k < 2000; ++k) ASSERT_EQ(integrate(model, s, in, 0.25e-3, Integrator::semi_implicit_euler).fault, Fault::none);
+  for (int k = 0; k < 2000; ++k)
+    ASSERT_EQ(integrate(model, s, in, 0.25e-3, Integrator::semi_implicit_euler).fault, Fault::none);
   EXPECT_LT(std::abs(total_energy(model, s, in.payload_mass) - e0) / e0, 1e-3);
   EXPECT_NEAR(s.time, 0.5, 1e-12);
 }
@@ -80,7 +82,8 @@ TEST(Integrator, SemiImplicitEulerKeepsEnergyBounded) {
 TEST(Integrator, HoldTorqueHoldsTheHomePose) {
   const RobotModel model;
   PlantInputs in = nominal_inputs(model);
-  in.motor_torque = evaluate_dynamics(model, Vec3::Constant(0.25), Vec3::Zero(), 0.5).terms.gravity / model.screw_ratio();
+  in.motor_torque =
+      evaluate_dynamics(model, Vec3::Constant(0.25), Vec3::Zero(), 0.5).terms.gravity / model.screw_ratio();
   RobotState s = state_at_rest(Vec3::Constant(0.25));
   for (int k = 0; k < 4000; ++k) integrate(model, s, in, 0.25e-3);
   EXPECT_LE((s.position - Vec3::Constant(0.25)).norm(), 1e-12);

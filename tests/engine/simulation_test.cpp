@@ -104,7 +104,8 @@ ReferenceJumps reference_jumps(const std::vector<Vec3>& p, double dt) {
 /// the controller; PID follows even the stepped one without a fault (DGFNC is lost by a 20 mm step at
 /// any setting, docs/dgfnc-interaction.md).
 std::vector<Vec3> switched_reference(double transition) {
-  Simulation sim(default_model(), {}, std::make_shared<const RampIn>(std::make_unique<Circle>(), kDefaultRampIn), "pid");
+  Simulation sim(default_model(), {}, std::make_shared<const RampIn>(std::make_unique<Circle>(), kDefaultRampIn),
+                 "pid");
   FigureEightParams eight;
   eight.centre = Vec3(0.005, 0.01, 0.39);
   HelixParams helix;

@@ -30,13 +30,17 @@ function controls(page) {
 test("without a token the panel is disabled and says why", async () => {
   const page = await openPage(browser.context, server.origin + "/");
   pages.push(page);
-  await until(page, async () => (await snapshot(page)).connection === "live" && (await page.$('[data-param="k1"]')), "the panel");
+  await until(
+    page, async () => (await snapshot(page)).connection === "live" && (await page.$("[data-param=\"k1\"]")),
+    "the panel");
   await page.waitForTimeout(500);
   assert.equal((await snapshot(page)).writable, false);
   assert.equal(await page.isVisible("#panel-lock"), true);
   assert.match(await page.textContent("#panel-lock"), /disabled: this server needs a token .*\?token=/);
   const disabled = await controls(page);
-  assert.ok(disabled.length > 20 && disabled.every(Boolean), `${disabled.filter((d) => !d).length} of ${disabled.length} controls enabled`);
+  assert.ok(
+    disabled.length > 20 && disabled.every(Boolean),
+    `${disabled.filter((d) => !d).length} of ${disabled.length} controls enabled`);
   await screenshot(page, "panel-locked");
 });
 

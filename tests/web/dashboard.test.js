@@ -24,7 +24,8 @@ test("the page goes live and the canvas shows the robot where the platform is", 
   await until(page, async () => (await snapshot(page)).frames > 5, "rendered frames");
   const at = await page.evaluate(() => window.psplab.platformOnCanvas());
   const platform = await paintedPixels(page, at, 20);
-  assert.ok(platform.painted > 0.1 * platform.total, `platform area: ${platform.painted} of ${platform.total} pixels painted`);
+  assert.ok(
+    platform.painted > 0.1 * platform.total, `platform area: ${platform.painted} of ${platform.total} pixels painted`);
   const height = await page.evaluate(() => document.getElementById("scene").getBoundingClientRect().height);
   const corner = await paintedPixels(page, [12, height - 12], 10);  // bottom-left corner of the view: background
   assert.ok(corner.painted < 0.05 * corner.total, `corner: ${corner.painted} of ${corner.total} painted`);

@@ -18,7 +18,8 @@ after(async () => {
 });
 
 test("the page reconnects by itself after the server restarts", async () => {
-  await until(page, async () => (await snapshot(page)).connection === "live" && (await snapshot(page)).time > 0.5, "live");
+  await until(
+    page, async () => (await snapshot(page)).connection === "live" && (await snapshot(page)).time > 0.5, "live");
   const first = await snapshot(page);
   const port = server.port;
   assert.equal(await server.stop(), 0);

@@ -31,9 +31,10 @@
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
-#include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
 #include "server/net/frame_codec.hpp"
+#include "tools/bench_ws/bench_options.hpp"
+#include "tools/bench_ws/frame_stamps.hpp"
 #include "tools/bench_ws/stats.hpp"
 
 namespace psplab {
@@ -54,37 +55,6 @@ constexpr const char* kJitter = "psplab_loop_period_jitter_seconds";
 constexpr const char* kFramesSent = "psplab_ws_frames_sent_total";
 constexpr const char* kFramesDropped = "psplab_ws_frames_dropped_total";
 constexpr const char* kBytesSent = "psplab_ws_bytes_sent_total";
-
-/// What the command line asks for.
-struct BenchOptions {
-  std::string mode = "ws";       ///< "ws" or "state"
-  std::string host = "127.0.0.1";
-  std::string port = "8080";
-  int clients = 100;             ///< WebSocket clients or HTTP connections
-  double rate = 60;              ///< state frames per second asked by each client [Hz]
-  double duration = 10;          ///< measured window [s]
-  double warmup = 1;             ///< time between the last client's hello and the window [s]
-  std::string format = "binary"; ///< state frame encoding asked for
-  int server_pid = 0;            ///< 0: no CPU figure
-};
-
-BenchOptions parse_options(std::span<const std::string> args) {
-  const CliOptions o(args, {"mode", "host", "port", "clients", "rate", "duration", "warmup", "format", "server-pid"});
-  if (!o.positional().empty()) throw InputError(o.positional()[0], "unexpected argument");
-  BenchOptions b;
-  b.mode = o.get("mode").value_or(b.mode);
-  if (b.mode != "ws" && b.mode != "state") throw InputError("--mode", "must be ws or state, got '" + b.mode + "'");
-  b.host = o.get("host").value_or(b.host);
-  b.port = std::to_string(o.integer("port", 8080, 1, 65535));
-  b.clients = static_cast<int>(o.integer("clients", b.mode == "ws" ? 100 : 32, 1, 10000));
-  b.rate = o.number("rate", b.rate, 1, 250);
-  b.duration = o.number("duration", b.duration, 0.1, 3600);
-  b.warmup = o.number("warmup", b.warmup, 0, 60);
-  b.format = o.get("format").value_or(b.format);
-  if (b.format != "binary" && b.format != "json") throw InputError("--format", "must be binary or json, got '" + b.format + "'");
-  b.server_pid = static_cast<int>(o.integer("server-pid", 0, 0, 1 << 30));
-  return b;
-}
 
 /// One blocking GET on its own connection (for /api/v1/metrics around the window).
 std::optional<std::string> http_get(const std::string& host, const std::string& port, const std::string& target) {
@@ -107,49 +77,6 @@ std::optional<std::string> http_get(const std::string& host, const std::string& 
   } catch (const std::exception&) {
     return std::nullopt;
   }
-}
-
-// ---- state frames -------------------------------------------------------------------------
-
-/// What the tool reads of a state frame row, from the hello's list of row fields.
-struct RowLayout {
-  std::size_t row_size = 0;           ///< numbers per row (the hello's sample_fields)
-  std::optional<std::size_t> wall_ns; ///< column of the server's steady-clock publication time [ns]
-};
-
-RowLayout layout_from_hello(const json& hello) {
-  RowLayout layout;
-  if (!hello.is_object() || !hello.contains("sample_fields") || !hello["sample_fields"].is_array()) return layout;
-  const json& fields = hello["sample_fields"];
-  layout.row_size = fields.size();
-  for (std::size_t i = 0; i < fields.size(); ++i)
-    if (fields[i] == "wall_ns") layout.wall_ns = i;
-  return layout;
-}
-
-/// Whether a text message that is no valid state frame claims to be one (else: an event, a reply).
-bool is_state_message(std::string_view text) {
-  const json j = json::parse(text, nullptr, false);
-  return j.is_object() && j.contains("type") && j["type"] == "state";
-}
-
-/// The production times [ns] of the oldest and newest sample of the main robot in one frame.
-struct FrameStamps {
-  std::int64_t oldest = 0, newest = 0;
-};
-
-/// The stamps of the main robot's rows in a decoded frame; nullopt without a frame, without a
-/// wall_ns column in the hello or without rows of the main robot.
-std::optional<FrameStamps> main_robot_stamps(const std::optional<net::DecodedStateFrame>& frame,
-                                             const RowLayout& layout) {
-  if (!frame || !layout.wall_ns) return std::nullopt;
-  for (const net::DecodedRows& r : frame->robots) {
-    if (r.robot != 0) continue;
-    if (r.count() == 0) return std::nullopt;
-    const auto stamp = [&](std::size_t row) { return static_cast<std::int64_t>(r.at(row, *layout.wall_ns)); };
-    return FrameStamps{stamp(0), stamp(r.count() - 1)};
-  }
-  return std::nullopt;
 }
 
 // ---- the measured window -----------------------------------------------------------------
@@ -178,14 +105,16 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
 
   void start(const tcp::resolver::results_type& endpoints) {
     beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(10));
-    beast::get_lowest_layer(ws_).async_connect(endpoints, beast::bind_front_handler(&WsClient::on_connect, shared_from_this()));
+    beast::get_lowest_layer(ws_).async_connect(endpoints,
+                                               beast::bind_front_handler(&WsClient::on_connect, shared_from_this()));
   }
 
   void close() {
     closing_ = true;
     if (state_ != State::open) return;
     state_ = State::closing;
-    ws_.async_close(websocket::close_code::normal, [self = shared_from_this()](beast::error_code) { self->state_ = State::closed; });
+    ws_.async_close(websocket::close_code::normal,
+                    [self = shared_from_this()](beast::error_code) { self->state_ = State::closed; });
   }
 
   bool ready() const { return hello_ || state_ == State::closed; }
@@ -206,7 +135,8 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
     if (ec) return fail("connect", ec);
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-    const std::string target = "/ws?rate=" + std::to_string(static_cast<int>(options_.rate)) + "&format=" + options_.format;
+    const std::string target =
+        "/ws?rate=" + std::to_string(static_cast<int>(options_.rate)) + "&format=" + options_.format;
     ws_.async_handshake(options_.host + ":" + options_.port, target,
                         beast::bind_front_handler(&WsClient::on_handshake, shared_from_this()));
   }
@@ -353,7 +283,9 @@ class StateClient : public std::enable_shared_from_this<StateClient> {
 double own_cpu_seconds() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6; };
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
@@ -385,14 +317,16 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
     };
   };
   run_until(all(&Client::ready), Clock::now() + std::chrono::seconds(15));
-  run_until([] { return false; }, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.warmup)));
+  run_until([] { return false; },
+            Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.warmup)));
 
   const std::string metrics_url = "/api/v1/metrics";
   const MetricSamples before = parse_prometheus(http_get(options.host, options.port, metrics_url).value_or(""));
   const auto cpu_before = options.server_pid ? read_process_cpu(options.server_pid) : std::nullopt;
   const double own_before = own_cpu_seconds();
   window.start = Clock::now();
-  window.end = window.start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.duration));
+  window.end =
+      window.start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.duration));
   run_until([] { return false; }, window.end);
   const double measured = std::chrono::duration<double>(Clock::now() - window.start).count();
   const auto cpu_after = options.server_pid ? read_process_cpu(options.server_pid) : std::nullopt;
@@ -422,8 +356,13 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   if (connect_errors == clients.size())
     throw InputError("--port", "no client could connect to " + options.host + ":" + options.port);
 
-  json report = {{"mode", options.mode}, {"host", options.host}, {"port", options.port}, {"clients", options.clients},
-                 {"duration_s", measured}, {"clients_failed", connect_errors}, {"bytes_per_s", static_cast<double>(bytes) / measured}};
+  json report = {{"mode", options.mode},
+                 {"host", options.host},
+                 {"port", options.port},
+                 {"clients", options.clients},
+                 {"duration_s", measured},
+                 {"clients_failed", connect_errors},
+                 {"bytes_per_s", static_cast<double>(bytes) / measured}};
   const auto delta = [&](const char* series) -> json {
     const auto d = counter_delta(before, after, series);
     return d ? json(*d) : json(nullptr);
@@ -438,8 +377,11 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
                         {"without_stamp", failures}, {"other_messages", events}};
     report["latency_ms"] = to_json(summarize(latency));
     report["oldest_sample_age_ms"] = to_json(summarize(oldest));
-    report["server_ws"] = {{"frames_sent", delta(kFramesSent)}, {"frames_dropped", delta(kFramesDropped)},
-                           {"bytes_sent_per_s", after.count(kBytesSent) ? json(*counter_delta(before, after, kBytesSent) / measured) : json(nullptr)}};
+    report["server_ws"] = {
+        {"frames_sent", delta(kFramesSent)},
+        {"frames_dropped", delta(kFramesDropped)},
+        {"bytes_sent_per_s",
+         after.count(kBytesSent) ? json(*counter_delta(before, after, kBytesSent) / measured) : json(nullptr)}};
   } else {
     const Distribution d = summarize(latency);
     report["requests_per_s"] = static_cast<double>(d.count) / measured;
@@ -458,7 +400,7 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
 }  // namespace
 
 int cmd_bench_ws(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
-  const BenchOptions options = parse_options(args);
+  const BenchOptions options = parse_bench_options(args);
   json report;
   try {
     report = options.mode == "ws" ? run_clients<WsClient>(options, err) : run_clients<StateClient>(options, err);

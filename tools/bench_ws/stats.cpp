@@ -84,7 +84,8 @@ MetricSamples parse_prometheus(std::string_view text) {
   return out;
 }
 
-std::optional<double> counter_delta(const MetricSamples& before, const MetricSamples& after, const std::string& series) {
+std::optional<double> counter_delta(const MetricSamples& before, const MetricSamples& after,
+                                    const std::string& series) {
   const auto a = after.find(series);
   if (a == after.end()) return std::nullopt;
   const auto b = before.find(series);

@@ -268,13 +268,15 @@ function frame(now) {
 }
 
 // View and plot controls.
-for (const b of document.querySelectorAll("[data-camera]")) b.addEventListener("click", () => view.preset(b.dataset.camera));
+for (const b of document.querySelectorAll("[data-camera]"))
+  b.addEventListener("click", () => view.preset(b.dataset.camera));
 $("exaggeration").addEventListener("change", (e) => {
   const k = Number(e.target.value);
   view.setExaggeration(k);
   const label = $("exaggeration-label");
   label.hidden = k === 1;
-  label.textContent = `ERROR MAGNIFIED ×${k}: the trace and ◆ show desired + ${k}·(actual − desired); the robot is drawn true`;
+  label.textContent =
+    `ERROR MAGNIFIED ×${k}: the trace and ◆ show desired + ${k}·(actual − desired); the robot is drawn true`;
 });
 $("trace-seconds").addEventListener("change", (e) => view.setTraceSeconds(Number(e.target.value)));
 $("window").addEventListener("change", (e) => plots.setWindow(Number(e.target.value)));
@@ -285,7 +287,9 @@ $("plots-pause").addEventListener("click", (e) => {
   e.target.textContent = paused ? "resume plots" : "pause plots";
   plots.setPaused(paused);
 });
-$("export-csv").addEventListener("click", () => app.store && download("psplab-samples.csv", samplesCsv(app.store, playback.latestTime - plots.window), "text/csv"));
+const exportCsv = () =>
+  download("psplab-samples.csv", samplesCsv(app.store, playback.latestTime - plots.window), "text/csv");
+$("export-csv").addEventListener("click", () => app.store && exportCsv());
 $("export-png").addEventListener("click", () => plots.toCanvas().toBlob((blob) => download("psplab-plots.png", blob)));
 
 /** What the browser tests and the measurement script read. */

@@ -7,7 +7,8 @@ import { join } from "node:path";
 import WebSocket from "ws";
 
 /** The psplab binary: $PSPLAB_BINARY (ctest sets it) or the release build. */
-export const binary = process.env.PSPLAB_BINARY ?? new URL("../../../build/release/server/psplab", import.meta.url).pathname;
+export const binary =
+  process.env.PSPLAB_BINARY ?? new URL("../../../build/release/server/psplab", import.meta.url).pathname;
 /** The repository root (for assets/scenarios). */
 export const repo = process.env.PSPLAB_SOURCE_DIR ?? new URL("../../..", import.meta.url).pathname;
 
@@ -161,7 +162,8 @@ export async function connect(server, query = "", { headers } = {}) {
     /** Sends {"id", "method", "path", "body"} and waits for the reply with that id. */
     async request(method, path, body, extra = {}) {
       const id = `r${Math.random().toString(36).slice(2)}`;
-      const reply = this.next((m) => (m.type === "reply" || m.type === "error") && m.id === id, TIMEOUT, `reply to ${method} ${path}`);
+      const reply = this.next(
+        (m) => (m.type === "reply" || m.type === "error") && m.id === id, TIMEOUT, `reply to ${method} ${path}`);
       this.send({ id, method, path, ...(body !== undefined ? { body } : {}), ...extra });
       return reply;
     },

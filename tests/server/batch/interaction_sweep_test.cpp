@@ -44,7 +44,8 @@ TEST(InteractionSweep, DefaultsEndTrackingInNinetyNinePercent) {
   }, [](const SweepProgress&) {}, 60.0);
   for (const auto& [controller, t] : tallies) {
     std::cout << controller << ": " << t.tracking << " of " << t.runs << " end tracking;";
-    for (const auto& [kind, counts] : t.by_kind) std::cout << " " << kind << " " << counts.second << "/" << counts.first;
+    for (const auto& [kind, counts] : t.by_kind)
+      std::cout << " " << kind << " " << counts.second << "/" << counts.first;
     std::cout << "\n";
   }
   for (const std::string& row : lost_defaults) std::cout << "lost at the defaults: " << row << "\n";

@@ -34,7 +34,8 @@ TEST(Interaction, SameSeedSameSequenceForEveryController) {
 
 TEST(Interaction, TwoHundredSequencesAreValidAndCoverEveryKind) {
   std::set<std::string> seen;
-  for (const json& controller : {json{{"kind", "dgfnc"}}, json{{"kind", "dgfnc"}, {"preset", "paper"}}, json{{"kind", "pid"}}}) {
+  for (const json& controller :
+       {json{{"kind", "dgfnc"}}, json{{"kind", "dgfnc"}, {"preset", "paper"}}, json{{"kind", "pid"}}}) {
     for (std::uint64_t seed = 0; seed < 200; ++seed) {
       json scenario = base(controller);
       const auto kinds = write_interaction_sequence(scenario, seed);
@@ -93,11 +94,13 @@ TEST(Interaction, GainsFromScalesAnotherControllersValuesAndIntensityScalesTheLo
       if (a.contains("disturbance")) {
         const char* amplitude = a["disturbance"].contains("force") ? "force" : "torque";
         for (int k = 0; k < 3; ++k)
-          EXPECT_DOUBLE_EQ(b["disturbance"][amplitude][k].get<double>(), 2 * a["disturbance"][amplitude][k].get<double>());
+          EXPECT_DOUBLE_EQ(b["disturbance"][amplitude][k].get<double>(),
+                           2 * a["disturbance"][amplitude][k].get<double>());
       }
       if (a.contains("controller_param") && a["controller_param"]["name"] == "D1" && ++d1_changes == 1) {
         // the first D1 change of a sequence scales 0.03 (the default) and 0.01 (the paper's) by the same factor
-        EXPECT_NEAR(b["controller_param"]["value"].get<double>() / 0.01, a["controller_param"]["value"].get<double>() / 0.03, 1e-12);
+        EXPECT_NEAR(b["controller_param"]["value"].get<double>() / 0.01,
+                    a["controller_param"]["value"].get<double>() / 0.03, 1e-12);
         ++compared;
       }
     }

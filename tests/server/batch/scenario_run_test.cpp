@@ -133,7 +133,8 @@ TEST(ScenarioRun, WritesSamplesSummaryAndLoadableRules) {
 }
 
 TEST(ScenarioRun, TheObserverSeesEveryStep) {
-  const Scenario s = parse_scenario(json::parse(R"({"duration": 0.05, "trajectory": {"kind": "circle"}, "controller": {"kind": "pid"}})"), ".");
+  const Scenario s = parse_scenario(
+      json::parse(R"({"duration": 0.05, "trajectory": {"kind": "circle"}, "controller": {"kind": "pid"}})"), ".");
   long steps = 0;
   double last_time = -1;
   const json summary = run_scenario(s, std::nullopt, [&](const Simulation& sim) {

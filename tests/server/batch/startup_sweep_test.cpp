@@ -24,11 +24,12 @@ const json kPaper = {{"kind", "dgfnc"}, {"preset", "paper"}};
 
 /// Runs one case with `controller`; an empty string when it passes, else why not.
 std::string failure(const Case& c, const json& controller) {
-  const json scenario = {{"name", "sweep"},
-                         {"duration", c.duration},
-                         {"trajectory", c.trajectory},
-                         {"controller", controller},
-                         {"output", {{"windows", json::array({{{"name", "steady"}, {"from", 2}, {"to", c.duration}}})}}}};
+  const json scenario = {
+      {"name", "sweep"},
+      {"duration", c.duration},
+      {"trajectory", c.trajectory},
+      {"controller", controller},
+      {"output", {{"windows", json::array({{{"name", "steady"}, {"from", 2}, {"to", c.duration}}})}}}};
   const json summary = run_scenario(parse_scenario(scenario, "."), std::nullopt);
   const double rms = summary["windows"][0]["tool_error_rms_mm"];
   if (summary["completed"].get<bool>() && rms <= 0.010) return {};

@@ -17,7 +17,9 @@ json base_scenario() {
 json grid_sweep() {
   return {{"base", base_scenario()},
           {"parameters", json::array({{{"name", "radius"}, {"path", "/trajectory/radius"}, {"values", {0.02, 0.03}}},
-                                      {{"name", "k1"}, {"path", "/controller/params/k1"}, {"range", {{"from", 20}, {"to", 60}, {"steps", 3}}}}})}};
+                                      {{"name", "k1"},
+                                       {"path", "/controller/params/k1"},
+                                       {"range", {{"from", 20}, {"to", 60}, {"steps", 3}}}}})}};
 }
 
 std::string error_of(const json& j) {
@@ -43,7 +45,8 @@ TEST(SweepFile, GridRunsInOrderWithTheLastParameterFastest) {
 
 TEST(SweepFile, LogRangesAndScaledTargets) {
   json j = grid_sweep();
-  j["parameters"] = json::array({{{"name", "friction"}, {"range", {{"from", 0.5}, {"to", 2}, {"steps", 3}, {"log", true}}},
+  j["parameters"] = json::array({{{"name", "friction"},
+                                  {"range", {{"from", 0.5}, {"to", 2}, {"steps", 3}, {"log", true}}},
                                   {"set", json::array({{{"path", "/robot/viscous_friction"}, {"scale", 1e-4}},
                                                        {{"path", "/robot/coulomb_friction"}, {"scale", 0.005}}})}}});
   const Sweep s = parse_sweep(j, ".");
@@ -114,7 +117,8 @@ TEST(SweepFile, ErrorsNameTheFieldAndTheLimit) {
   EXPECT_EQ(error_of(j), "parameters: must be an array of 1 to 32 parameters");
   j = grid_sweep();
   for (const char* name : {"p0", "p1", "p2", "p3", "p4", "p5", "p6", "p7"})
-    j["parameters"].push_back({{"name", name}, {"path", "/trajectory/phase"}, {"range", {{"from", 0}, {"to", 1}, {"steps", 10}}}});
+    j["parameters"].push_back(
+        {{"name", name}, {"path", "/trajectory/phase"}, {"range", {{"from", 0}, {"to", 1}, {"steps", 10}}}});
   EXPECT_EQ(error_of(j), "parameters: the grid has 6e+08 runs, more than the limit of 10000000");
   j = grid_sweep();
   j["parameters"][0]["path"] = "/duration/x";

@@ -52,7 +52,8 @@ TEST(SweepRun, AnInvalidCombinationIsARowWithItsError) {
 TEST(SweepRun, RowsComeInRunOrderWhateverTheThreadCount) {
   const Sweep s = small_sweep();
   std::vector<std::string> one, three;
-  const SweepProgress p1 = run_sweep(s, {}, 1, [&](const json& row) { one.push_back(row.dump()); }, [](const SweepProgress&) {});
+  const SweepProgress p1 = run_sweep(
+      s, {}, 1, [&](const json& row) { one.push_back(row.dump()); }, [](const SweepProgress&) {});
   run_sweep(s, {}, 3, [&](const json& row) { three.push_back(row.dump()); }, [](const SweepProgress&) {});
   EXPECT_EQ(one, three);
   ASSERT_EQ(one.size(), 8u);
@@ -60,7 +61,9 @@ TEST(SweepRun, RowsComeInRunOrderWhateverTheThreadCount) {
   EXPECT_EQ(p1.done, 8);
   EXPECT_NEAR(p1.simulated, 6 * 0.3, 1e-9);  // the two unreachable runs simulate nothing
   std::vector<long> shard_runs;
-  run_sweep(s, {1, 4}, 2, [&](const json& row) { shard_runs.push_back(row["run"].get<long>()); }, [](const SweepProgress&) {});
+  run_sweep(
+      s, {1, 4}, 2, [&](const json& row) { shard_runs.push_back(row["run"].get<long>()); },
+      [](const SweepProgress&) {});
   EXPECT_EQ(shard_runs, (std::vector<long>{1, 5}));
 }
 

@@ -25,11 +25,14 @@ CliRun cli(std::initializer_list<std::string> args) {
 }
 
 TEST(Cli, EverySubcommandAnswersHelpWithItsOwnUsage) {
-  for (const std::string command : {"fk", "ik", "dynamics", "run", "sweep", "sweep-merge", "report", "params", "bench-ws", "serve"}) {
+  for (const std::string command :
+       {"fk", "ik", "dynamics", "run", "sweep", "sweep-merge", "report", "params", "bench-ws", "serve"}) {
     for (const std::string flag : {"--help", "-h"}) {
       const CliRun r = cli({command, flag});
       EXPECT_EQ(r.code, 0) << command << " " << flag << ": " << r.err;
-      EXPECT_EQ(r.out.rfind("usage: psplab\n  " + command + " ", 0) == 0 || r.out == "usage: psplab\n  " + command + "\n", true)
+      EXPECT_EQ(
+          r.out.rfind("usage: psplab\n  " + command + " ", 0) == 0 || r.out == "usage: psplab\n  " + command + "\n",
+          true)
           << command << ": " << r.out;
       EXPECT_EQ(r.out.find("\n  fk ") != std::string::npos, command == "fk") << command << " prints only its own entry";
     }
@@ -67,7 +70,8 @@ TEST(Cli, InverseKinematicsSolvesAndReportsUnreachable) {
 }
 
 TEST(Cli, DynamicsReportsMassMatrixAndHoldTorque) {
-  const CliRun r = cli({"dynamics", "--d", "0.25,0.25,0.25", "--dd", "0,0,0", "--tau", "0.0167,0.0167,0.0167", "--payload", "0.5"});
+  const CliRun r =
+      cli({"dynamics", "--d", "0.25,0.25,0.25", "--dd", "0,0,0", "--tau", "0.0167,0.0167,0.0167", "--payload", "0.5"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_NEAR(j["mass_matrix"][0][0].get<double>(), 12.8, 0.1);
@@ -96,10 +100,16 @@ TEST(Cli, ParamsDescribeEveryControllerAndTheRobot) {
 }
 
 TEST(Cli, BadInputGivesOneLineAndExitTwo) {
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"fk", "--d", "0.25,nan,0.2"}, {"fk"}, {"fk", "--d", "1,2"}, {"fk", "--q", "1,2,3"},
-           {"dynamics", "--d", "0.25,0.25,0.25", "--payload", "-1"}, {"warp"}, {"run", "/no/such.json"},
-           {"run", std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios/push.json", "--out", "/proc/psplab-cannot-write"}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"fk", "--d", "0.25,nan,0.2"},
+                                             {"fk"},
+                                             {"fk", "--d", "1,2"},
+                                             {"fk", "--q", "1,2,3"},
+                                             {"dynamics", "--d", "0.25,0.25,0.25", "--payload", "-1"},
+                                             {"warp"},
+                                             {"run", "/no/such.json"},
+                                             {"run", std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios/push.json",
+                                              "--out", "/proc/psplab-cannot-write"}}) {
     std::ostringstream out, err;
     EXPECT_EQ(run_cli(args, out, err), 2) << args[0];
     const std::string e = err.str();

@@ -14,7 +14,8 @@ TEST(CliReport, BadOptionsAndMissingAssetsAreInputErrors) {
            {{"report", "extra"}, "extra: report takes no positional arguments"},
            {{"report", "--jobs", "0"}, "--jobs: must be a whole number"},
            {{"report", "--bogus", "1"}, "--bogus: unknown option"},
-           {{"report", "--quick", "--assets", "/nonexistent", "--out", "/tmp/psplab-cli-report"}, "--assets: cannot open"},
+           {{"report", "--quick", "--assets", "/nonexistent", "--out", "/tmp/psplab-cli-report"},
+            "--assets: cannot open"},
        }) {
     std::ostringstream out, err;
     EXPECT_EQ(run_cli(args, out, err), 2) << err.str();

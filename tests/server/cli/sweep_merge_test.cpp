@@ -76,7 +76,8 @@ TEST_F(CliSweepMerge, RanksCompletedRunsByAMetric) {
   EXPECT_LE(rows[0]["metrics"]["steady.rms_mm"].get<double>(), rows[1]["metrics"]["steady.rms_mm"].get<double>());
   EXPECT_LE(rows[1]["metrics"]["steady.rms_mm"].get<double>(), rows[2]["metrics"]["steady.rms_mm"].get<double>());
   const CliResult down = cli({"sweep-merge", whole, "--rank", "steady.rms_mm", "--descending", "--top", "1"});
-  EXPECT_GE(json::parse(down.out)["metrics"]["steady.rms_mm"].get<double>(), rows[2]["metrics"]["steady.rms_mm"].get<double>());
+  EXPECT_GE(json::parse(down.out)["metrics"]["steady.rms_mm"].get<double>(),
+            rows[2]["metrics"]["steady.rms_mm"].get<double>());
   const CliResult typo = cli({"sweep-merge", whole, "--rank", "steady.rms"});
   EXPECT_EQ(typo.code, 2);
   EXPECT_NE(typo.err.find("--rank: no completed run has a number for \"steady.rms\""), std::string::npos) << typo.err;

@@ -85,7 +85,8 @@ TEST_F(CliSweep, ShardFromTheOptionOrFromTheJobIndex) {
   ::setenv("JOB_COMPLETION_INDEX", "3", 1);
   const CliResult bad = cli({"sweep", sweep_file(), "--out", dir_.string()});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("JOB_COMPLETION_INDEX: must be a whole number in [0, 2], got '3'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("JOB_COMPLETION_INDEX: must be a whole number in [0, 2], got '3'"), std::string::npos)
+      << bad.err;
 }
 
 TEST_F(CliSweep, BadInputIsNamed) {

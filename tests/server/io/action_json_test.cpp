@@ -29,9 +29,11 @@ std::string field_of(const char* key, const char* value, std::string kind = "dgf
 
 TEST(ActionJson, EveryActionParses) {
   EXPECT_EQ(std::get<SetPayload>(parse("payload", "2").changes[0]).mass, 2);
-  EXPECT_EQ(std::get<AddDisturbance>(parse("disturbance", R"({"channel": "tool_force", "profile": "impulse", "force": [1, 0, 0]})").changes[0])
-                .disturbance.start,
-            1.5);  // the context's start time
+  EXPECT_EQ(
+      std::get<AddDisturbance>(
+          parse("disturbance", R"({"channel": "tool_force", "profile": "impulse", "force": [1, 0, 0]})").changes[0])
+          .disturbance.start,
+      1.5);  // the context's start time
   EXPECT_EQ(std::get<RemoveDisturbance>(parse("remove_disturbance", "3").changes[0]).id, 3u);
   EXPECT_TRUE(std::holds_alternative<ClearDisturbances>(parse("clear_disturbances", "true").changes[0]));
   EXPECT_EQ(std::get<SetFriction>(parse("friction", R"({"viscous": 0.1, "coulomb": 0.2})").changes[0]).coulomb, 0.2);
@@ -43,7 +45,10 @@ TEST(ActionJson, EveryActionParses) {
   const Action c = parse("controller", R"({"kind": "smc", "params": {"D1": 0.02}})");
   ASSERT_EQ(c.changes.size(), 2u);
   EXPECT_EQ(std::get<SetControllerParam>(c.changes[1]).joint, -1);
-  EXPECT_EQ(std::get<SetControllerParam>(parse("controller_param", R"({"name": "k1", "value": 5, "joint": 0})").changes[0]).joint, 0);
+  EXPECT_EQ(
+      std::get<SetControllerParam>(parse("controller_param", R"({"name": "k1", "value": 5, "joint": 0})").changes[0])
+          .joint,
+      0);
   const Action rules = parse("rules", R"([{"rules": []}, {"rules": [], "integral": 0.1}, {"rules": []}])");
   EXPECT_EQ(std::get<LoadRules>(rules.changes[0]).rules[1].integral, 0.1);
   EXPECT_EQ(rules.value[1]["integral"], 0.1);  // the value as given
@@ -66,18 +71,21 @@ TEST(ActionJson, ErrorsNameTheField) {
   EXPECT_EQ(field_of("clear_disturbances", "false"), "clear_disturbances");
   EXPECT_EQ(field_of("controller", R"("lqr")"), "controller");
   EXPECT_EQ(field_of("controller", R"({"kind": "pid", "params": {"kp": 1e9}})"), "controller.params.kp");
-  EXPECT_EQ(field_of("controller", R"({"params": {"kp": 1}})", "dgfnc"), "controller.params.kp");  // checked against the kind in effect
-  EXPECT_EQ(field_of("controller", R"({"params": {"kp": 1}})", ""), "");                          // unknown kind: checked when applied
+  EXPECT_EQ(field_of("controller", R"({"params": {"kp": 1}})", "dgfnc"),
+            "controller.params.kp");                                      // checked against the kind in effect
+  EXPECT_EQ(field_of("controller", R"({"params": {"kp": 1}})", ""), "");  // unknown kind: checked when applied
   EXPECT_EQ(field_of("controller_param", R"({"name": "k1", "value": 1, "joint": 0.5})"), "controller_param.joint");
   EXPECT_EQ(field_of("rules", "[]"), "rules");
   EXPECT_EQ(field_of("trajectory", R"({"kind": "circle", "radius": 0.15})"), "trajectory");  // unreachable
 }
 
 TEST(ActionJson, ControllerChoiceChecksTheKindsParams) {
-  const ControllerChoice c = parse_controller_choice(json::parse(R"({"kind": "pid", "params": {"kp": 0.2}})"), "controller");
+  const ControllerChoice c =
+      parse_controller_choice(json::parse(R"({"kind": "pid", "params": {"kp": 0.2}})"), "controller");
   EXPECT_EQ(c.kind, "pid");
   EXPECT_EQ(c.params.size(), 1u);
-  EXPECT_THROW(parse_controller_choice(json::parse(R"({"kind": "pid", "params": {"k1": 1}})"), "controller"), InputError);
+  EXPECT_THROW(parse_controller_choice(json::parse(R"({"kind": "pid", "params": {"k1": 1}})"), "controller"),
+               InputError);
   EXPECT_THROW(parse_controller_choice(json::parse(R"({"params": {}})"), "controller"), InputError);
 }
 

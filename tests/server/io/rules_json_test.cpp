@@ -22,7 +22,8 @@ TEST(RulesJson, RuleSetsRoundTrip) {
 }
 
 TEST(RulesJson, BadRulesNameTheField) {
-  json sets = json::parse(R"([{"rules": []}, {"rules": [{"centre": [0, 1], "width": [2], "weight": 0}]}, {"rules": []}])");
+  json sets =
+      json::parse(R"([{"rules": []}, {"rules": [{"centre": [0, 1], "width": [2], "weight": 0}]}, {"rules": []}])");
   try {
     parse_rule_sets(sets, "rules");
     FAIL();
@@ -47,7 +48,8 @@ TEST(RulesJson, RefusesWhatNoControllerWouldLoad) {
   EXPECT_EQ(field_of(R"({"centre": [0, 0], "width": [1, 1], "weight": 0, "significance": 0})"),
             "rules[0].rules[0].significance");
   EXPECT_EQ(field_of(R"({"centre": [0, 0], "width": [1, 1], "weight": 0, "significance": 1})"), "");
-  json many = json::array({json{{"rules", json::array()}}, json{{"rules", json::array()}}, json{{"rules", json::array()}}});
+  json many =
+      json::array({json{{"rules", json::array()}}, json{{"rules", json::array()}}, json{{"rules", json::array()}}});
   for (int r = 0; r < 201; ++r) many[0]["rules"].push_back({{"centre", {0, 0}}, {"width", {1, 1}}, {"weight", 0}});
   EXPECT_THROW(parse_rule_sets(many, "rules"), InputError);
 }

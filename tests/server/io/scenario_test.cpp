@@ -64,17 +64,22 @@ TEST(Scenario, BadFieldsAreNamed) {
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 1, "payload": 50}]})")), "timeline[0].payload");
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 9, "payload": 1}]})")), "timeline[0].time");
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 1, "explode": 1}]})")), "timeline[0].explode");
-  EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 1, "disturbance": {"channel": "tool_force", "profile": "impulse", "force": [1e5, 0, 0]}}]})")),
-            "timeline[0].disturbance.force");
+  EXPECT_EQ(
+      error_field(with(
+          R"({"timeline": [{"time": 1, "disturbance": {"channel": "tool_force", "profile": "impulse",
+              "force": [1e5, 0, 0]}}]})")),
+      "timeline[0].disturbance.force");
   EXPECT_EQ(error_field(with(R"({"warm_start": {"learn_for": 1, "rules_file": "x.json"}})")), "warm_start");
-  EXPECT_EQ(error_field(with(R"({"output": {"windows": [{"name": "w", "from": 1, "to": 0.5}]}})")), "output.windows[0].to");
+  EXPECT_EQ(error_field(with(R"({"output": {"windows": [{"name": "w", "from": 1, "to": 0.5}]}})")),
+            "output.windows[0].to");
 }
 
 TEST(Scenario, WarmStartRulesBeyondTheControllersRMaxAreAnInputError) {
   // Found by the fuzz target: 3 rules with r_max = 2 parsed, then the run failed inside load_rules.
   const auto dir = std::filesystem::temp_directory_path() / "psplab_scenario_test_rmax";
   std::filesystem::create_directories(dir);
-  json sets = json::array({json{{"rules", json::array()}}, json{{"rules", json::array()}}, json{{"rules", json::array()}}});
+  json sets =
+      json::array({json{{"rules", json::array()}}, json{{"rules", json::array()}}, json{{"rules", json::array()}}});
   for (int r = 0; r < 3; ++r) sets[1]["rules"].push_back({{"centre", {0, 0}}, {"width", {1, 1}}, {"weight", 0}});
   std::ofstream(dir / "rules.json") << sets.dump();
   json j = minimal();
@@ -107,7 +112,8 @@ TEST(Scenario, TimelineAndTrajectoriesParse) {
   j["trajectory"] = json::parse(R"({"kind": "waypoints", "start": [0, 0, 0.4], "ramp_in": 0.5,
                                    "points": [{"position": [0.02, 0, 0.4], "duration": 1}]})");
   j["timeline"] = json::parse(R"([
-    {"time": 0.5, "disturbance": {"channel": "platform_wrench", "profile": "sine", "force": [1, 0, 0], "moment": [0, 0.1, 0], "frequency": 2}},
+    {"time": 0.5, "disturbance": {"channel": "platform_wrench", "profile": "sine", "force": [1, 0, 0],
+        "moment": [0, 0.1, 0], "frequency": 2}},
     {"time": 1.0, "fault": [1, 0.5, 1]},
     {"time": 1.0, "controller_param": {"name": "k1", "value": 30, "joint": 1}},
     {"time": 1.5, "trajectory": {"kind": "point", "position": [0, 0, 0.38]}}])");

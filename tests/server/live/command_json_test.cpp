@@ -35,7 +35,8 @@ TEST(CommandJson, EveryOpParses) {
   EXPECT_EQ(std::get<StepN>(parse(R"({"op": "step", "steps": 250})")).steps, 250);
   EXPECT_EQ(std::get<SetSpeed>(parse(R"({"op": "speed", "speed": 0.5})")).factor, 0.5);
   EXPECT_EQ(std::get<SetSpeed>(parse(R"({"op": "speed", "speed": "max"})")).factor, kUnlimitedSpeed);
-  const auto ghost = std::get<AddGhost>(parse(R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"kp": 0.3}}})"));
+  const auto ghost =
+      std::get<AddGhost>(parse(R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"kp": 0.3}}})"));
   EXPECT_EQ(ghost.kind, "pid");
   ASSERT_EQ(ghost.params.size(), 1u);
   EXPECT_EQ(ghost.params[0], (std::pair<std::string, double>{"kp", 0.3}));
@@ -55,7 +56,8 @@ TEST(CommandJson, ChangesBecomeTimelineActions) {
   EXPECT_FALSE(traj.actions[0].value.contains("op"));
   EXPECT_EQ(std::get<SetTrajectory>(traj.actions[0].changes[0]).transition, kDefaultRampIn);
 
-  const auto ctl = std::get<ApplyActions>(parse(R"({"op": "controller", "kind": "pid", "params": {"kp": 0.2, "kd": 0.004}, "robot": 3})"));
+  const auto ctl = std::get<ApplyActions>(
+      parse(R"({"op": "controller", "kind": "pid", "params": {"kp": 0.2, "kd": 0.004}, "robot": 3})"));
   EXPECT_EQ(ctl.robot, 3);
   ASSERT_EQ(ctl.actions[0].changes.size(), 3u);
   EXPECT_EQ(std::get<SetController>(ctl.actions[0].changes[0]).kind, "pid");
@@ -64,20 +66,27 @@ TEST(CommandJson, ChangesBecomeTimelineActions) {
   const auto joint = std::get<ApplyActions>(parse(R"({"op": "controller", "params": {"k1": 30}, "joint": 2})"));
   EXPECT_EQ(std::get<SetControllerParam>(joint.actions[0].changes[0]).joint, 2);
 
-  const auto d = std::get<ApplyActions>(parse(R"({"op": "disturbance", "channel": "tool_force", "profile": "step", "force": [1, 2, 3]})"));
+  const auto d = std::get<ApplyActions>(
+      parse(R"({"op": "disturbance", "channel": "tool_force", "profile": "step", "force": [1, 2, 3]})"));
   EXPECT_EQ(std::get<AddDisturbance>(d.actions[0].changes[0]).disturbance.start, 0.0);  // live: from now
   EXPECT_TRUE(d.actions[0].perturbs);
-  EXPECT_EQ(std::get<RemoveDisturbance>(std::get<ApplyActions>(parse(R"({"op": "remove_disturbance", "id": 7})")).actions[0].changes[0]).id, 7u);
+  EXPECT_EQ(std::get<RemoveDisturbance>(
+                std::get<ApplyActions>(parse(R"({"op": "remove_disturbance", "id": 7})")).actions[0].changes[0])
+                .id,
+            7u);
   EXPECT_TRUE(std::holds_alternative<ClearDisturbances>(
       std::get<ApplyActions>(parse(R"({"op": "clear_disturbances"})")).actions[0].changes[0]));
 
-  const auto many = std::get<ApplyActions>(parse(R"({"op": "apply", "payload": 2, "fault": [1, 0.5, 1], "noise": {"angle_std": 1e-4}})"));
+  const auto many = std::get<ApplyActions>(
+      parse(R"({"op": "apply", "payload": 2, "fault": [1, 0.5, 1], "noise": {"angle_std": 1e-4}})"));
   EXPECT_EQ(many.actions.size(), 3u);
 
-  const json rules = json::parse(R"([{"rules": [{"centre": [0, 0], "width": [0.1, 1], "weight": 0.01}]}, {"rules": []}, {"rules": []}])");
+  const json rules = json::parse(
+      R"([{"rules": [{"centre": [0, 0], "width": [0.1, 1], "weight": 0.01}]}, {"rules": []}, {"rules": []}])");
   const auto snap = std::get<ApplyActions>(parse_command("snapshot", rules, context()));
   EXPECT_EQ(std::get<LoadRules>(snap.actions[0].changes[0]).rules[0].rules.size(), 1u);
-  const auto snap_robot = std::get<ApplyActions>(parse_command("snapshot", {{"rules", rules}, {"robot", 1}}, context()));
+  const auto snap_robot =
+      std::get<ApplyActions>(parse_command("snapshot", {{"rules", rules}, {"robot", 1}}, context()));
   EXPECT_EQ(snap_robot.robot, 1);
 }
 
@@ -98,7 +107,8 @@ TEST(CommandJson, EveryErrorNamesTheFieldAndTheLimit) {
   EXPECT_EQ(refusal_of(R"({"op": "speed"})").first, "speed");
   EXPECT_EQ(refusal_of(R"({"op": "add_ghost"})").first, "controller");
   EXPECT_EQ(refusal_of(R"({"op": "add_ghost", "controller": {"kind": "lqr"}})").first, "controller.kind");
-  EXPECT_EQ(refusal_of(R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"kp": -1}}})").first, "controller.params.kp");
+  EXPECT_EQ(refusal_of(R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"kp": -1}}})").first,
+            "controller.params.kp");
   EXPECT_EQ(refusal_of(R"({"op": "remove_ghost", "robot": 0})").first, "robot");
   EXPECT_EQ(refusal_of(R"({"op": "get_rules", "robot": -1})").first, "robot");
   EXPECT_EQ(refusal_of(R"({"op": "apply"})").first, "");

@@ -38,7 +38,8 @@ TEST(LiveJson, StateConfigAndViewOfASession) {
   LiveSession s(testing::paused_config());
   s.start();
   testing::ok(s, StepN{3});
-  testing::ok(s, testing::command(s, R"({"op": "disturbance", "channel": "tool_force", "profile": "step", "force": [1, 0, 0]})"));
+  testing::ok(s, testing::command(
+                     s, R"({"op": "disturbance", "channel": "tool_force", "profile": "step", "force": [1, 0, 0]})"));
   const json state = state_json(s.state());
   EXPECT_EQ(state["step"], 3);
   EXPECT_EQ(state["paused"], true);

@@ -161,7 +161,11 @@ TEST(LiveSession, AGhostWithTheSameControllerIsBitIdentical) {
   const RobotId ghost = g.body["robot"];
   EXPECT_EQ(ghost, 1);
   ok(s, StepN{200});
-  ok(s, command(s, R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [5, 0, 0], "duration": 0.02})"));
+  ok(s,
+     command(
+         s,
+         R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [5, 0, 0],
+             "duration": 0.02})"));
   ok(s, StepN{300});
   const auto a = samples_of(s, kMainRobot), b = samples_of(s, ghost);
   ASSERT_EQ(a.size(), 500u);
@@ -176,7 +180,8 @@ TEST(LiveSession, APidGhostDiffersOnlyInController) {
   LiveSession s(testing::paused_config());
   s.start();
   ok(s, StepN{100});
-  const RobotId ghost = ok(s, command(s, R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"kp": 0.2}}})")).body["robot"];
+  const RobotId ghost =
+      ok(s, command(s, R"({"op": "add_ghost", "controller": {"kind": "pid", "params": {"kp": 0.2}}})")).body["robot"];
   ok(s, command(s, R"({"op": "apply", "payload": 1.0})"));
   ok(s, StepN{100});
   const auto a = samples_of(s, kMainRobot, 100), b = samples_of(s, ghost);
@@ -219,9 +224,15 @@ TEST(LiveSession, DisturbancesHaveIdsAndStartAndEndEvents) {
   LiveSession s(testing::paused_config());
   s.start();
   ok(s, StepN{5});
-  const Reply add = ok(s, command(s, R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [1, 0, 0], "duration": 0.003})"));
+  const Reply add = ok(
+      s,
+      command(
+          s,
+          R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [1, 0, 0],
+              "duration": 0.003})"));
   EXPECT_EQ(add.body["disturbance_ids"], json::array({1}));
-  const Reply second = ok(s, command(s, R"({"op": "disturbance", "channel": "motor_torque", "profile": "step", "torque": [0.01, 0, 0]})"));
+  const Reply second = ok(
+      s, command(s, R"({"op": "disturbance", "channel": "motor_torque", "profile": "step", "torque": [0.01, 0, 0]})"));
   EXPECT_EQ(second.body["disturbance_ids"], json::array({2}));
   ok(s, StepN{10});
   ok(s, command(s, R"({"op": "remove_disturbance", "id": 2})"));
@@ -232,7 +243,8 @@ TEST(LiveSession, DisturbancesHaveIdsAndStartAndEndEvents) {
   EXPECT_TRUE(view->disturbances[1].removed);
   std::vector<std::pair<EventKind, std::int64_t>> seen;
   for (const Event& e : s.events_since(1).events)
-    if (e.kind == EventKind::disturbance_started || e.kind == EventKind::disturbance_ended) seen.emplace_back(e.kind, e.step);
+    if (e.kind == EventKind::disturbance_started || e.kind == EventKind::disturbance_ended)
+      seen.emplace_back(e.kind, e.step);
   const std::vector<std::pair<EventKind, std::int64_t>> expected = {
       {EventKind::disturbance_started, 5}, {EventKind::disturbance_started, 5}, {EventKind::disturbance_ended, 8}};
   EXPECT_EQ(seen, expected);
@@ -282,7 +294,8 @@ TEST(LiveSession, ScenarioTimelineEntriesAreAppliedAsCommands) {
   EXPECT_FALSE(samples[10].sample.disturbances & kFlagPayload);
   EXPECT_TRUE(samples[11].sample.disturbances & kFlagPayload);
   bool logged = false;
-  for (const Event& e : s.events_since(1).events) logged = logged || (e.kind == EventKind::change_applied && e.step == 11);
+  for (const Event& e : s.events_since(1).events)
+    logged = logged || (e.kind == EventKind::change_applied && e.step == 11);
   EXPECT_TRUE(logged);
 }
 
@@ -313,7 +326,8 @@ TEST(LiveSession, RealTimeStepsAreTimedAgainstDeadlines) {
 }
 
 TEST(LiveSession, BadStartConfigurationIsAnInputError) {
-  LiveConfig c = testing::paused_config(json::parse(R"({"trajectory": {"kind": "circle", "radius": 5}, "controller": {"kind": "dgfnc"}})"));
+  LiveConfig c = testing::paused_config(
+      json::parse(R"({"trajectory": {"kind": "circle", "radius": 5}, "controller": {"kind": "dgfnc"}})"));
   EXPECT_THROW(LiveSession{c}, InputError);
   c = testing::paused_config();
   c.speed = 20;
@@ -344,7 +358,8 @@ TEST(LiveSession, TheExportedSessionReplaysBitIdentically) {
       R"({"op": "controller", "params": {"k1": 30}, "joint": 1})",
       R"({"op": "trajectory", "kind": "circle", "radius": 0.02, "period": 3})",
       R"({"op": "disturbance", "channel": "motor_torque", "profile": "step", "torque": [0.01, 0, -0.01]})",
-      R"({"op": "apply", "noise": {"angle_std": 1e-5, "rate_std": 1e-4}, "friction": {"viscous": 2e-4, "coulomb": 0.004}})",
+      R"({"op": "apply", "noise": {"angle_std": 1e-5, "rate_std": 1e-4}, "friction": {"viscous": 2e-4,
+          "coulomb": 0.004}})",
       R"({"op": "remove_disturbance", "id": 2})",
       R"({"op": "apply", "fault": [1, 0.95, 1]})",
       R"({"op": "controller", "kind": "pid", "params": {"kp": 0.25}})",
@@ -357,7 +372,8 @@ TEST(LiveSession, TheExportedSessionReplaysBitIdentically) {
     ok(s, StepN{gaps[k + 1]});
   }
   const json exported = ok(s, ExportScenario{}).body;
-  EXPECT_EQ(exported["timeline"].size(), 3u + std::size(changes) + 1);  // 3 joints' params + changes (noise+friction: 2 entries)
+  EXPECT_EQ(exported["timeline"].size(),
+            3u + std::size(changes) + 1);  // 3 joints' params + changes (noise+friction: 2 entries)
   expect_replay_matches(exported, samples_of(s, kMainRobot));
 }
 

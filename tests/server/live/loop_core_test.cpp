@@ -64,7 +64,9 @@ TEST(LoopCore, APushOntoTheStopsIsAnnounced) {
 
 TEST(LoopCore, AFaultStopsTheLoopUntilReset) {
   CoreRig rig;
-  rig.apply(R"({"op": "disturbance", "channel": "platform_wrench", "profile": "step", "force": [0, 0, -1000], "moment": [100, 0, 0]})");
+  rig.apply(
+      R"({"op": "disturbance", "channel": "platform_wrench", "profile": "step", "force": [0, 0, -1000],
+          "moment": [100, 0, 0]})");
   rig.drain();
   const auto seen = run(rig, 2000);
   EXPECT_TRUE(rig.core->faulted());

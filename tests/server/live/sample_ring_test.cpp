@@ -27,8 +27,9 @@ Sample sample_for(std::int64_t step) {
 bool consistent(const StampedSample& s) {
   const double x = static_cast<double>(s.sample.step);
   return s.wall_ns == s.sample.step && s.sample.time == x * 1e-3 && s.sample.tool_desired == Vec3::Constant(x) &&
-         s.sample.tool_actual == Vec3::Constant(-x) && s.sample.tool_error == 2 * x && s.sample.torque == Vec3(x, x + 1, x + 2) &&
-         s.sample.surface == Vec3::Constant(3 * x) && s.sample.rules[2] == static_cast<int>(s.sample.step) && s.sample.compute_time == x;
+         s.sample.tool_actual == Vec3::Constant(-x) && s.sample.tool_error == 2 * x &&
+         s.sample.torque == Vec3(x, x + 1, x + 2) && s.sample.surface == Vec3::Constant(3 * x) &&
+         s.sample.rules[2] == static_cast<int>(s.sample.step) && s.sample.compute_time == x;
 }
 
 TEST(SampleRing, CopiesTheRunSinceAStep) {

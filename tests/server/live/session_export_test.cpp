@@ -38,7 +38,8 @@ TEST(SessionExport, TheRecordKeepsWhatReachedTheMainRobotAtItsStep) {
   SessionRecord record;
   record.restart(export_baseline(circle_sim(), {{"kind", "circle"}}));
   record.add(1234, 1e-3, {action("payload", 1.0)}, kMainRobot);
-  record.add(1500, 1e-3, {action("controller", {{"params", {{"kp", 0.3}}}}), action("payload", 2.0)}, 2);  // a ghost's controller
+  record.add(1500, 1e-3, {action("controller", {{"params", {{"kp", 0.3}}}}), action("payload", 2.0)},
+             2);  // a ghost's controller
   const json s = record.scenario(2000, 1e-3, "live-x");
   EXPECT_EQ(s["name"], "live-x");
   EXPECT_EQ(s["duration"], 2000 * 1e-3);

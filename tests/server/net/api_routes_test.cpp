@@ -24,7 +24,8 @@ class ApiRoutesTest : public ::testing::Test {
   explicit ApiRoutesTest(bool start_paused) : session_{test_session_config(start_paused)} {}
 
   HttpResponse call(const std::string& method, const std::string& target, const std::string& body = {},
-                    const std::string& authorization = "Bearer secret-token", const std::string& type = "application/json") {
+                    const std::string& authorization = "Bearer secret-token",
+                    const std::string& type = "application/json") {
     HttpRequest r;
     r.method = method;
     EXPECT_TRUE(parse_target(target, r.path, r.query));
@@ -88,7 +89,8 @@ TEST_F(ApiRoutesTest, BodiesAreJson) {
   EXPECT_EQ(text.status, 415);
   EXPECT_EQ(error_of(text)["field"], "content-type");
   EXPECT_EQ(error_of(call("PATCH", "/api/v1/sim", "{\"speed\":")).at("code"), "invalid_json");
-  const HttpResponse range = call("PATCH", "/api/v1/sim", "{\"speed\": 100}", "Bearer secret-token", "application/json; charset=utf-8");
+  const HttpResponse range =
+      call("PATCH", "/api/v1/sim", "{\"speed\": 100}", "Bearer secret-token", "application/json; charset=utf-8");
   EXPECT_EQ(range.status, 400);
   EXPECT_EQ(error_of(range)["field"], "speed");
 }

@@ -111,10 +111,12 @@ TEST_F(StreamHubTest, OneBufferPerGroup) {
   tick_all();
   ASSERT_TRUE(session_.call(live::StepN{20}).ok);
   tick_all();
-  const auto fa = a->of(OutboundMessage::Kind::state), fb = b->of(OutboundMessage::Kind::state), fc = c->of(OutboundMessage::Kind::state);
+  const auto fa = a->of(OutboundMessage::Kind::state), fb = b->of(OutboundMessage::Kind::state),
+             fc = c->of(OutboundMessage::Kind::state);
   ASSERT_FALSE(fa.empty());
   ASSERT_EQ(fa.size(), fb.size());
-  for (std::size_t i = 0; i < fa.size(); ++i) EXPECT_EQ(fa[i].payload.get(), fb[i].payload.get()) << "the same immutable buffer";
+  for (std::size_t i = 0; i < fa.size(); ++i)
+    EXPECT_EQ(fa[i].payload.get(), fb[i].payload.get()) << "the same immutable buffer";
   ASSERT_FALSE(fc.empty());
   EXPECT_FALSE(fc[0].binary);
   for (const auto& m : fc)

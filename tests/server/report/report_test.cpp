@@ -53,8 +53,8 @@ TEST_F(QuickReport, HasEveryFigureAndTable) {
   EXPECT_EQ(outcome_->tables.size(), 10u);
   const std::string report = read(*dir_ / "report.md");
   for (const char* heading : {"## The paper's claims against psplab's runs", "## What differs from the paper",
-                              "## The paper's figures, regenerated", "## Controllers compared", "## Start-up and robustness",
-                              "## Computation", "## Cross-validation against MuJoCo"})
+                              "## The paper's figures, regenerated", "## Controllers compared",
+                              "## Start-up and robustness", "## Computation", "## Cross-validation against MuJoCo"})
     EXPECT_NE(report.find(heading), std::string::npos) << heading;
   EXPECT_NE(report.find("psplab report --quick"), std::string::npos) << "names its command";
   EXPECT_NE(read(*dir_ / "machine.md").find("machine-dependent"), std::string::npos);
@@ -67,8 +67,8 @@ TEST_F(QuickReport, EveryLinkResolves) {
   for (auto it = std::sregex_iterator(report.begin(), report.end(), image); it != std::sregex_iterator(); ++it, ++links)
     EXPECT_TRUE(fs::exists(*dir_ / (*it)[1].str())) << (*it)[1].str();
   EXPECT_EQ(links, 10);
-  for (const char* data : {"data/sweeps/start-map.jsonl", "data/start-map.dat", "data/mujoco.dat", "data/paper-circle-dgfnc.dat",
-                           "data/sweeps/interactions.jsonl", "data/interactions.dat"})
+  for (const char* data : {"data/sweeps/start-map.jsonl", "data/start-map.dat", "data/mujoco.dat",
+                           "data/paper-circle-dgfnc.dat", "data/sweeps/interactions.jsonl", "data/interactions.dat"})
     EXPECT_TRUE(fs::exists(*dir_ / data)) << data;
 }
 

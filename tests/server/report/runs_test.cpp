@@ -22,7 +22,8 @@ TEST(ReportRuns, ShortenedScenariosKeepWhatFitsAndStayValid) {
 }
 
 TEST(ReportRuns, QuickSweepsKeepTheEndsOfEachParameter) {
-  const json sweep = json::parse(R"({"base": {"duration": 8, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"}},
+  const json sweep =
+      json::parse(R"({"base": {"duration": 8, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"}},
     "parameters": [{"path": "/trajectory/radius", "values": [0.01, 0.02, 0.03, 0.04, 0.05]},
                    {"path": "/trajectory/period", "range": {"from": 2, "to": 8, "steps": 7}}]})");
   const json q = quicken_sweep(sweep, ".", 5);
@@ -47,7 +48,8 @@ TEST(ReportRuns, ARecordedRunHasItsTraceZoomRulesAndControllers) {
 }
 
 TEST(ReportRuns, AFaultedRunStillHasItsControllers) {
-  const Scenario s = parse_scenario(json::parse(R"({"duration": 5, "trajectory": {"kind": "helix"}, "controller": {"kind": "smc"}})"), ".");
+  const Scenario s = parse_scenario(
+      json::parse(R"({"duration": 5, "trajectory": {"kind": "helix"}, "controller": {"kind": "smc"}})"), ".");
   const RecordedRun r = record_run(s, 10, 0.0);
   EXPECT_FALSE(r.summary["completed"].get<bool>()) << "SMC alone sinks onto the stops and faults";
   EXPECT_TRUE(r.final_controllers[0]);

@@ -11,9 +11,18 @@ import { repo, startServer, TIMEOUT } from "../../api/lib/server.js";
 export const artifacts = process.env.PSPLAB_ARTIFACTS ?? join(repo, "build", "test-artifacts", "web");
 
 const ARGS = [
-  "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update", "--disable-sync",
-  "--no-first-run", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-  "--disable-renderer-backgrounding", "--disable-background-timer-throttling", "--disable-backgrounding-occluded-windows",
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+  "--no-first-run",
+  "--use-gl=angle",
+  "--use-angle=swiftshader",
+  "--enable-unsafe-swiftshader",
+  "--disable-renderer-backgrounding",
+  "--disable-background-timer-throttling",
+  "--disable-backgrounding-occluded-windows",
 ];
 
 /**
@@ -53,7 +62,8 @@ export async function openPage(context, url) {
   page.on("pageerror", (e) => page.problems.push(`page error: ${e.message}`));
   page.on("requestfailed", (r) => {
     // A WebSocket or fetch cut by a server restart is expected in the reconnect test; files are not.
-    if (r.resourceType() !== "websocket" && r.resourceType() !== "fetch") page.problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`);
+    if (r.resourceType() !== "websocket" && r.resourceType() !== "fetch")
+      page.problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`);
   });
   await page.goto(url, { waitUntil: "load" });
   return page;
@@ -89,9 +99,14 @@ export async function until(page, fn, what, ms = TIMEOUT) {
  * REST call (shown in the panel verbatim) and, while a server restarts, the failed reconnects.
  */
 export function unexpectedProblems(page, { restarting = false } = {}) {
+  const reconnects = new RegExp(
+    [
+      "WebSocket connection to .* failed", "ERR_CONNECTION_REFUSED", "Failed to fetch", "ERR_CONNECTION_RESET",
+      "ERR_EMPTY_RESPONSE",
+    ].join("|"));
   return page.problems.filter((p) => {
     if (/the server responded with a status of 4\d\d/.test(p)) return false;
-    if (restarting && /(WebSocket connection to .* failed|ERR_CONNECTION_REFUSED|Failed to fetch|ERR_CONNECTION_RESET|ERR_EMPTY_RESPONSE)/.test(p)) return false;
+    if (restarting && reconnects.test(p)) return false;
     return true;
   });
 }
@@ -110,10 +125,12 @@ export function paintedPixels(page, [x, y], half = 30) {
     const ctx = c.getContext("2d");
     ctx.drawImage(src, 0, 0);
     const x0 = Math.max(0, Math.round((x - half) * scale)), y0 = Math.max(0, Math.round((y - half) * scale));
-    const w = Math.min(c.width - x0, Math.round(2 * half * scale)), h = Math.min(c.height - y0, Math.round(2 * half * scale));
+    const w = Math.min(c.width - x0, Math.round(2 * half * scale)),
+          h = Math.min(c.height - y0, Math.round(2 * half * scale));
     const d = ctx.getImageData(x0, y0, w, h).data;
     let painted = 0;
-    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0xf3) + Math.abs(d[i + 1] - 0xf4) + Math.abs(d[i + 2] - 0xf6) > 24) painted++;
+    for (let i = 0; i < d.length; i += 4)
+      if (Math.abs(d[i] - 0xf3) + Math.abs(d[i + 1] - 0xf4) + Math.abs(d[i + 2] - 0xf6) > 24) painted++;
     return { painted, total: w * h };
   }, { x, y, half });
 }

@@ -23,7 +23,9 @@ export function toCommands(m) {
       return [{
         kind: "access",
         authorized: m.authorized === true,
-        reason: m.error ? `the server refused the page's token: ${m.error.message}` : m.authorized ? "" : "the token does not allow changes",
+        reason: m.error ? `the server refused the page's token: ${m.error.message}` :
+          m.authorized ? "" :
+                         "the token does not allow changes",
       }];
     default:
       return [];

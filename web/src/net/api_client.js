@@ -20,7 +20,11 @@ export class ApiClient {
     try {
       res = await fetch(this.base + path, init);
     } catch (e) {
-      return { ok: false, status: 0, body: { error: { code: "network", message: `no answer from the server (${e.message})`, field: "" } } };
+      return {
+        ok: false,
+        status: 0,
+        body: { error: { code: "network", message: `no answer from the server (${e.message})`, field: "" } }
+      };
     }
     const text = await res.text();
     let parsed = text;

@@ -38,7 +38,10 @@ export class Connection {
       format: this.subscription.format,
     });
     if (this.lastEventSeq > 0) q.set("since", String(this.lastEventSeq));
-    this.onStatus({ state: this.attempt ? "reconnecting" : "connecting", detail: this.attempt ? `attempt ${this.attempt + 1}` : "" });
+    this.onStatus({
+      state: this.attempt ? "reconnecting" : "connecting",
+      detail: this.attempt ? `attempt ${this.attempt + 1}` : ""
+    });
     const ws = new WebSocket(`${this.url}?${q}`);
     ws.binaryType = "arraybuffer";
     this.ws = ws;
@@ -63,10 +66,13 @@ export class Connection {
       if (m.restarted) this.lastEventSeq = m.last_event_seq;  // a new session: its old seqs mean nothing
       this.attempt = 0;
       this.onStatus({ state: "live", detail: "" });
-      if (this.token) this.request({ type: "auth", token: this.token }).then((r) => this.onMessage({ ...r, type: "auth" }));
+      if (this.token)
+        this.request({ type: "auth", token: this.token }).then((r) => this.onMessage({...r, type: "auth" }));
     }
     if (m.type === "event") this.lastEventSeq = Math.max(this.lastEventSeq, m.event.seq);
-    if ((m.type === "auth" || m.type === "subscribed" || m.type === "pong" || m.type === "error") && this.pending.has(m.id)) {
+    if (
+      (m.type === "auth" || m.type === "subscribed" || m.type === "pong" || m.type === "error") &&
+      this.pending.has(m.id)) {
       this.pending.get(m.id)(m);
       this.pending.delete(m.id);
       return;
@@ -88,7 +94,8 @@ export class Connection {
     this.pending.clear();
     const delay = Math.min(BACKOFF_MAX_MS, BACKOFF_FIRST_MS * 2 ** this.attempt) * (0.8 + 0.4 * Math.random());
     this.attempt += 1;
-    this.onStatus({ state: "reconnecting", detail: `retry in ${(delay / 1000).toFixed(1)} s (attempt ${this.attempt})` });
+    this.onStatus(
+      { state: "reconnecting", detail: `retry in ${(delay / 1000).toFixed(1)} s (attempt ${this.attempt})` });
     setTimeout(() => this.start(), delay);
   }
 }

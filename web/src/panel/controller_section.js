@@ -9,9 +9,12 @@ export const CONTROLLER_NAMES = { dgfnc: "DGFNC", pid: "PID", smc: "SMC", sofnn:
 export function controllerSection(ctx, schema) {
   const line = resultLine("controller");
   const kinds = Object.keys(schema.controllers);
-  const kind = h("select", { name: "controller_kind" }, kinds.map((k) => h("option", { value: k }, CONTROLLER_NAMES[k] ?? k)));
-  const joint = h("select", { name: "joint", title: "which joints a gain change applies to" },
-    h("option", { value: "all" }, "all joints"), [0, 1, 2].map((j) => h("option", { value: String(j) }, `joint ${j + 1}`)));
+  const kind =
+    h("select", { name: "controller_kind" }, kinds.map((k) => h("option", { value: k }, CONTROLLER_NAMES[k] ?? k)));
+  const joint =
+    h("select", { name: "joint", title: "which joints a gain change applies to" },
+      h("option", { value: "all" }, "all joints"),
+      [0, 1, 2].map((j) => h("option", { value: String(j) }, `joint ${j + 1}`)));
   const preset = h("select", { name: "controller_preset" });
   const presetLine = resultLine("controller_preset");
   const gains = h("div", { className: "gains" });
@@ -31,7 +34,10 @@ export function controllerSection(ctx, schema) {
       const f = paramField(spec, value, (v, fieldLine) => {
         const body = { params: { [spec.name]: v } };
         if (joint.value !== "all") body.joint = Number(joint.value);
-        ctx.act(fieldLine, ctx.api.patch("/controller", body), `${spec.name} = ${v}${joint.value === "all" ? "" : ` (joint ${Number(joint.value) + 1})`}`)
+        ctx
+          .act(
+            fieldLine, ctx.api.patch("/controller", body),
+            `${spec.name} = ${v}${joint.value === "all" ? "" : ` (joint ${Number(joint.value) + 1})`}`)
           .then((r) => r.ok && refresh());
       });
       gains.append(f.el);
@@ -68,16 +74,29 @@ export function controllerSection(ctx, schema) {
     if (joint.value !== "all") body.joint = Number(joint.value);
     ctx.act(presetLine, ctx.api.patch("/controller", body), `preset ${preset.value}`).then((r) => r.ok && refresh());
   };
-  const switchKind = () => ctx.act(line, ctx.api.patch("/controller", { kind: kind.value }), `controller ${kind.value}`).then((r) => r.ok && refresh());
-  const el = h("fieldset", {}, h("legend", {}, "Controller"),
-    h("div", { className: "row" }, h("label", {}, "kind ", kind),
-      h("button", { onclick: switchKind, dataset: { action: "controller" }, title: "switch every joint to this controller at its default gains" }, "switch")),
-    line,
-    h("div", { className: "row" }, h("label", { title: "a named set of every gain: hover an entry for what it is" }, "preset ", preset),
-      h("button", { onclick: applyPreset, dataset: { action: "controller_preset" },
-        title: "set every gain of the chosen joints to the preset's values" }, "apply")),
-    presetLine,
-    h("div", { className: "row" }, h("label", {}, "gains for ", joint), h("span", { className: "unit" }, "Enter applies; hover a name for its meaning")),
-    gains);
+  const switchKind = () => ctx.act(line, ctx.api.patch("/controller", { kind: kind.value }), `controller ${kind.value}`)
+                             .then((r) => r.ok && refresh());
+  const el =
+    h("fieldset", {}, h("legend", {}, "Controller"),
+      h("div", { className: "row" }, h("label", {}, "kind ", kind),
+        h("button", {
+          onclick: switchKind,
+          dataset: { action: "controller" },
+          title: "switch every joint to this controller at its default gains"
+        },
+          "switch")),
+      line,
+      h("div", { className: "row" },
+        h("label", { title: "a named set of every gain: hover an entry for what it is" }, "preset ", preset),
+        h("button", {
+          onclick: applyPreset,
+          dataset: { action: "controller_preset" },
+          title: "set every gain of the chosen joints to the preset's values"
+        },
+          "apply")),
+      presetLine,
+      h("div", { className: "row" }, h("label", {}, "gains for ", joint),
+        h("span", { className: "unit" }, "Enter applies; hover a name for its meaning")),
+      gains);
   return { el, refresh, kind: () => current?.kind };
 }

@@ -25,7 +25,8 @@ export function showResult(line, reply, errorText, ok) {
   line.classList.toggle("error", !reply.ok);
   if (!reply.ok) line.textContent = errorText(reply);
   else if (ok) line.textContent = ok(reply.body);
-  else if (reply.body && reply.body.step !== undefined) line.textContent = `applied at step ${reply.body.step} (t = ${Number(reply.body.time).toFixed(3)} s)`;
+  else if (reply.body && reply.body.step !== undefined)
+    line.textContent = `applied at step ${reply.body.step} (t = ${Number(reply.body.time).toFixed(3)} s)`;
   else line.textContent = "done";
   return reply;
 }

@@ -12,7 +12,8 @@ function rangeText(spec) {
 
 /** The tooltip of a spec. */
 export function specTooltip(spec) {
-  return `${spec.name}: ${spec.meaning}\nunit: ${spec.unit || "–"}   range: ${rangeText(spec)}${spec.integer ? " (whole numbers)" : ""}   default: ${spec.default}`;
+  return `${spec.name}: ${spec.meaning}\nunit: ${spec.unit || "–"}   range: ${rangeText(spec)}${
+    spec.integer ? " (whole numbers)" : ""}   default: ${spec.default}`;
 }
 
 /**

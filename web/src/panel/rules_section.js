@@ -6,17 +6,24 @@ import { h, resultLine, download } from "./dom.js";
 export function rulesSection(ctx) {
   const line = resultLine("rules");
   let saved = null;  // the last snapshot body
-  const file = h("input", { type: "file", accept: ".json,application/json", title: "a rules.json of psplab run or of a saved snapshot" });
-  const warm = h("button", { disabled: true, dataset: { action: "warm-start" }, title: "load the saved rules into the running controller" }, "warm-start from saved");
+  const file =
+    h("input",
+      { type: "file", accept: ".json,application/json", title: "a rules.json of psplab run or of a saved snapshot" });
+  const warm =
+    h("button",
+      { disabled: true, dataset: { action: "warm-start" }, title: "load the saved rules into the running controller" },
+      "warm-start from saved");
 
   const save = async () => {
-    const r = await ctx.act(line, ctx.api.get("/controller/snapshot"), "save rules", (b) => `saved ${ruleCount(b)} rules`);
+    const r =
+      await ctx.act(line, ctx.api.get("/controller/snapshot"), "save rules", (b) => `saved ${ruleCount(b)} rules`);
     if (!r.ok) return;
     saved = r.body;
     warm.disabled = !ctx.writable();
     download("psplab-rules.json", JSON.stringify(saved, null, 2));
   };
-  warm.addEventListener("click", () => saved && ctx.act(line, ctx.api.put("/controller/snapshot", { rules: saved }), "warm start"));
+  warm.addEventListener(
+    "click", () => saved && ctx.act(line, ctx.api.put("/controller/snapshot", { rules: saved }), "warm start"));
   file.addEventListener("change", async () => {
     const f = file.files[0];
     if (!f) return;
@@ -35,10 +42,14 @@ export function rulesSection(ctx) {
     const r = await ctx.act(line, ctx.api.get("/session/scenario"), "session scenario", () => "scenario downloaded");
     if (r.ok) download("psplab-session.json", JSON.stringify(r.body, null, 2));
   };
-  const el = h("fieldset", {}, h("legend", {}, "Rules and session"),
-    h("div", { className: "row" }, h("button", { onclick: save, dataset: { action: "save-rules" }, "data-read": "1" }, "save learned rules"), warm),
+  const el = h(
+    "fieldset", {}, h("legend", {}, "Rules and session"),
+    h("div", { className: "row" },
+      h("button", { onclick: save, dataset: { action: "save-rules" }, "data-read": "1" }, "save learned rules"), warm),
     h("div", { className: "row" }, h("label", {}, "warm-start from file ", file)),
-    h("div", { className: "row" }, h("button", { onclick: scenario, dataset: { action: "scenario" }, "data-read": "1" }, "download session as scenario")),
+    h("div", { className: "row" },
+      h("button", { onclick: scenario, dataset: { action: "scenario" }, "data-read": "1" },
+        "download session as scenario")),
     line);
   return { el, hasSaved: () => saved !== null, warm };
 }

@@ -35,9 +35,12 @@ export function trajectorySection(ctx, kinds) {
     const specs = TRAJECTORY_FIELDS[kind.value] ?? [];
     fields.replaceChildren();
     inputs = specs.map((f) => {
-      const value = current && current.kind === kind.value && current[f.name] !== undefined ? current[f.name] : f.default;
+      const value =
+        current && current.kind === kind.value && current[f.name] !== undefined ? current[f.name] : f.default;
       const input = inputFor(f, value);
-      fields.append(h("div", { className: "field" }, h("label", { title: input.title }, f.name), input, h("span", { className: "unit" }, f.unit ?? "")));
+      fields.append(
+        h("div", { className: "field" }, h("label", { title: input.title }, f.name), input,
+          h("span", { className: "unit" }, f.unit ?? "")));
       return { f, input };
     });
   };
@@ -47,9 +50,11 @@ export function trajectorySection(ctx, kinds) {
     for (const { f, input } of inputs) body[f.name] = readInput(f, input);
     ctx.act(line, ctx.api.put("/trajectory", body), `trajectory ${kind.value}`);
   };
-  const el = h("fieldset", {}, h("legend", {}, "Trajectory"),
-    h("div", { className: "row" }, h("label", {}, "kind ", kind), h("button", { onclick: apply, dataset: { action: "trajectory" } }, "apply")),
-    fields, line);
+  const el =
+    h("fieldset", {}, h("legend", {}, "Trajectory"),
+      h("div", { className: "row" }, h("label", {}, "kind ", kind),
+        h("button", { onclick: apply, dataset: { action: "trajectory" } }, "apply")),
+      fields, line);
   return {
     el,
     /** Shows the trajectory the server runs (hello config, change events). */

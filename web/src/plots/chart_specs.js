@@ -18,7 +18,8 @@ export function chartSpecs(L, j, robots, labelOf) {
       unit: "µm",
       series: [
         { label: `${labelOf(0)} error`, robot: 0, column: L.error, scale: 1e6, stroke: robotCss(0) },
-        ...ghosts.map((g) => ({ label: `${labelOf(g)} error`, robot: g, column: L.error, scale: 1e6, stroke: robotCss(g) })),
+        ...ghosts.map(
+          (g) => ({ label: `${labelOf(g)} error`, robot: g, column: L.error, scale: 1e6, stroke: robotCss(g) })),
       ],
     },
     {
@@ -50,7 +51,14 @@ export function chartSpecs(L, j, robots, labelOf) {
         { label: "R1", robot: 0, column: L.rules[0], scale: 1, stroke: "#b35900" },
         { label: "R2", robot: 0, column: L.rules[1], scale: 1, stroke: "#e07a1f" },
         { label: "R3", robot: 0, column: L.rules[2], scale: 1, stroke: "#f2b880" },
-        ...ghosts.flatMap((g) => [0, 1, 2].map((k) => ({ label: `${labelOf(g)} R${k + 1}`, robot: g, column: L.rules[k], scale: 1, stroke: robotCss(g), dash: k ? [2 + 2 * k, 3] : undefined }))),
+        ...ghosts.flatMap((g) => [0, 1, 2].map((k) => ({
+                                                 label: `${labelOf(g)} R${k + 1}`,
+                                                 robot: g,
+                                                 column: L.rules[k],
+                                                 scale: 1,
+                                                 stroke: robotCss(g),
+                                                 dash: k ? [2 + 2 * k, 3] : undefined
+                                               }))),
       ],
     },
     {

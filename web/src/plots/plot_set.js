@@ -87,7 +87,16 @@ export class PlotSet {
         legend: { live: false },
         scales: { x: { time: false, range: () => this.xRange } },
         axes: [{ label: "t [s]", size: 34, labelSize: 14 }, { size: 56 }],
-        series: [{ label: "t" }, ...spec.series.map((s) => ({ label: s.label, stroke: s.stroke, width: 1.25, dash: s.dash, points: { show: false }, spanGaps: false }))],
+        series: [
+          { label: "t" }, ...spec.series.map((s) => ({
+                                               label: s.label,
+                                               stroke: s.stroke,
+                                               width: 1.25,
+                                               dash: s.dash,
+                                               points: { show: false },
+                                               spanGaps: false
+                                             }))
+        ],
         plugins: [eventMarkersPlugin(() => this.events)],
       };
       const plot = new uPlot(opts, [[], ...spec.series.map(() => [])], box);
@@ -156,7 +165,8 @@ export class PlotSet {
   /** All charts stacked on one canvas with their titles (for the PNG export). */
   toCanvas() {
     const scale = devicePixelRatio || 1;
-    const canvases = this.charts.map((c) => ({ title: c.box.querySelector("h3").textContent, canvas: c.plot.ctx.canvas, legend: c.spec.series }));
+    const canvases = this.charts.map(
+      (c) => ({ title: c.box.querySelector("h3").textContent, canvas: c.plot.ctx.canvas, legend: c.spec.series }));
     const titleH = 18 * scale, legendH = 16 * scale;
     const w = Math.max(...canvases.map((c) => c.canvas.width));
     const h = canvases.reduce((sum, c) => sum + titleH + c.canvas.height + legendH, 0);

@@ -24,7 +24,8 @@ function placeBetween(mesh, a, b) {
 
 export class RobotFigure {
   /**
-   * @param {object} robot      hello.robot (base_points, stroke, arm_length, arm_directions, tool_offset, base_radius …)
+   * @param {object} robot      hello.robot (base_points, stroke, arm_length, arm_directions, tool_offset, base_radius
+   *   …)
    * @param {object} style      { color: 0xRRGGBB, opacity: 1 for the main robot, < 1 for a ghost, base: draw the base }
    */
   constructor(robot, { color, opacity = 1, base = true }) {
@@ -32,7 +33,8 @@ export class RobotFigure {
     const translucent = opacity < 1;
     this.materials = [];
     const mat = (c) => {
-      const m = new THREE.MeshLambertMaterial({ color: c, transparent: translucent, opacity, depthWrite: !translucent });
+      const m =
+        new THREE.MeshLambertMaterial({ color: c, transparent: translucent, opacity, depthWrite: !translucent });
       this.materials.push(m);
       return m;
     };

@@ -17,7 +17,8 @@ export class SceneView {
   /** @param {HTMLCanvasElement} canvas */
   constructor(canvas) {
     this.canvas = canvas;
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false, powerPreference: "low-power", preserveDrawingBuffer: true });
+    this.renderer =
+      new THREE.WebGLRenderer({ canvas, antialias: false, powerPreference: "low-power", preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 1.5));
     this.renderer.setClearColor(0xf3f4f6);
     this.scene = new THREE.Scene();
@@ -52,12 +53,14 @@ export class SceneView {
     this.scene.add(this.desired.line);
     this.markers = new DisturbanceMarkers(robot.base_radius);
     this.scene.add(this.markers.group);
-    this.magnified = new THREE.Mesh(new THREE.OctahedronGeometry(0.025 * robot.base_radius), new THREE.MeshBasicMaterial({ color: 0xc62828 }));
+    this.magnified = new THREE.Mesh(
+      new THREE.OctahedronGeometry(0.025 * robot.base_radius), new THREE.MeshBasicMaterial({ color: 0xc62828 }));
     this.magnified.visible = false;
     this.scene.add(this.magnified);
     this.target = new THREE.Vector3(0, 0, 0.5 * (robot.home + robot.stroke[0]) + 0.25 * robot.tool_offset);
     // Radius of a sphere around the robot: arms reach arm_length from P, rails rise to the stroke top.
-    this.radius = 0.42 * Math.hypot(2 * Math.max(robot.base_radius, robot.arm_length), robot.stroke[1] + robot.tool_offset);
+    this.radius =
+      0.42 * Math.hypot(2 * Math.max(robot.base_radius, robot.arm_length), robot.stroke[1] + robot.tool_offset);
     this.ensureRobot(0);
     this.resize();
     this.preset("iso");

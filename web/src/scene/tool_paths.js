@@ -9,7 +9,8 @@ export class ToolPath {
     this.capacity = capacity;
     this.positions = new Float32Array(capacity * 3);
     this.geometry = new THREE.BufferGeometry();
-    this.geometry.setAttribute("position", new THREE.BufferAttribute(this.positions, 3).setUsage(THREE.DynamicDrawUsage));
+    this.geometry.setAttribute(
+      "position", new THREE.BufferAttribute(this.positions, 3).setUsage(THREE.DynamicDrawUsage));
     this.geometry.setDrawRange(0, 0);
     const material = dashed
       ? new THREE.LineDashedMaterial({ color, dashSize: 0.004, gapSize: 0.003, transparent: opacity < 1, opacity })

@@ -3,7 +3,8 @@
 /** The value of the first sample line `name value` or `name{…} value`, or undefined. */
 export function metricValue(text, name) {
   for (const line of text.split("\n")) {
-    if (line.startsWith(`${name} `) || line.startsWith(`${name}{`)) return Number(line.slice(line.lastIndexOf(" ") + 1));
+    if (line.startsWith(`${name} `) || line.startsWith(`${name}{`))
+      return Number(line.slice(line.lastIndexOf(" ") + 1));
   }
   return undefined;
 }

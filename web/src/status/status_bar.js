@@ -73,7 +73,8 @@ export class StatusBar {
         if (clients !== undefined) this.el.clients.textContent = String(clients);
         const buckets = histogramBuckets(r.body, JITTER);
         const p99 = quantileBetween(this.previousJitter, buckets, 0.99);
-        if (p99 !== undefined) this.el.jitter.textContent = Number.isFinite(p99) ? `≤ ${(p99 * 1e6).toFixed(0)} µs` : "> max bucket";
+        if (p99 !== undefined)
+          this.el.jitter.textContent = Number.isFinite(p99) ? `≤ ${(p99 * 1e6).toFixed(0)} µs` : "> max bucket";
         this.previousJitter = buckets;
       }
       setTimeout(poll, POLL_MS);

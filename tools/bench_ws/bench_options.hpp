@@ -1,0 +1,24 @@
+#pragma once
+// The command line of `psplab bench-ws` (docs/load.md).
+#include <span>
+#include <string>
+
+namespace psplab {
+
+/// What the command line asks for.
+struct BenchOptions {
+  std::string mode = "ws";       ///< "ws" or "state"
+  std::string host = "127.0.0.1";
+  std::string port = "8080";
+  int clients = 100;             ///< WebSocket clients or HTTP connections
+  double rate = 60;              ///< state frames per second asked by each client [Hz]
+  double duration = 10;          ///< measured window [s]
+  double warmup = 1;             ///< time between the last client's hello and the window [s]
+  std::string format = "binary"; ///< state frame encoding asked for
+  int server_pid = 0;            ///< 0: no CPU figure
+};
+
+/// Reads the options after "bench-ws"; throws InputError naming a bad one.
+BenchOptions parse_bench_options(std::span<const std::string> args);
+
+}  // namespace psplab
