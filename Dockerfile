@@ -21,4 +21,6 @@ WORKDIR /opt/psplab
 EXPOSE 8080
 HEALTHCHECK --interval=30s --timeout=5s --start-period=10s CMD curl -fsS http://127.0.0.1:8080/api/v1/healthz || exit 1
 ENTRYPOINT ["/opt/psplab/bin/psplab"]
-CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--web", "/opt/psplab/web", "--demos", "/opt/psplab/assets/scenarios"]
+# Inside a container the server cannot know the names it is reached by (the host's name, its LAN
+# address, a port mapping), so it answers to any Host; writes still need the printed token.
+CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--web", "/opt/psplab/web", "--demos", "/opt/psplab/assets/scenarios", "--allow-host", "*"]

@@ -37,6 +37,18 @@ json default_scenario() {
 }
 
 /// Flags take no value; CliOptions handles the `--name value` rest.
+/// The comma-separated values of `--name`, none when absent.
+std::vector<std::string> list_option(const CliOptions& opts, const std::string& name) {
+  std::vector<std::string> values;
+  std::string text = opts.get(name).value_or("");
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    if (end > start) values.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return values;
+}
+
 bool take_flag(std::vector<std::string>& args, const std::string& flag) {
   const auto it = std::find(args.begin(), args.end(), flag);
   if (it == args.end()) return false;
@@ -76,17 +88,21 @@ const char* const kServeUsage =
     "  serve [--host 127.0.0.1] [--port 8080] [--token T | --open-writes] [--scenario FILE] [--web DIR]\n"
     "        [--demos DIR] [--loop-timing measured|modelled] [--paused] [--speed F] [--auto-reset S]\n"
     "        [--rate-limit N] [--max-clients N] [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
+    "        [--allow-host NAME,…|*] [--allow-origin ORIGIN,…|*]\n"
     "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
     "                                           --port 0 picks a free port; prints the URL on stdout;\n"
     "                                           --demos: scenario files with a title (default assets/scenarios);\n"
-    "                                           --auto-reset S in [0.1, 3600]: reset S s after the robot faults\n";
+    "                                           --auto-reset S in [0.1, 3600]: reset S s after the robot faults;\n"
+    "                                           --allow-host: more names the server answers to (Host header);\n"
+    "                                           --allow-origin: other pages that may write (e.g. http://lab:8000)\n";
 
 int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> args(argv.begin(), argv.end());
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
   const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
-                               "auto-reset", "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout"});
+                               "auto-reset", "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout",
+                               "allow-host", "allow-origin"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
@@ -122,6 +138,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const int threads = static_cast<int>(opts.integer("threads", 1, 1, 16));
 
   const net::AccessPolicy access(token, open_writes, net::is_loopback_host(host));
+  const net::OriginPolicy origins({host, list_option(opts, "allow-host"), list_option(opts, "allow-origin")});
   live::LiveSession session(config);
   net::NetMetrics metrics;
   net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
@@ -138,8 +155,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   net::ApiRoutes api({session, access, limiter, metrics, std::chrono::steady_clock::now(), &demos});
   const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
                                                     : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
-  net::Site site(api, net::StaticFiles(web), log_line);
-  net::StreamHub hub(session, access, site, metrics, log_line);
+  net::Site site(api, net::StaticFiles(web), origins, log_line);
+  net::StreamHub hub(session, access, origins, site, metrics, log_line);
   session.set_event_handler([&hub, &log](const live::Event& e) {
     hub.publish(e);
     if (logged(e.kind))
@@ -162,6 +179,10 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
       ", web " + web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() +
       ", loop timing " + opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : "") +
       (config.auto_reset > 0 ? ", auto reset " + json(config.auto_reset).dump() + " s after a fault" : ""));
+  std::string names;
+  for (const std::string& n : origins.host_names()) names += (names.empty() ? "" : ", ") + n;
+  log("answers to the host names " + names +
+      (opts.get("allow-host") ? " (and --allow-host " + *opts.get("allow-host") + ")" : ""));
   if (open_writes && !net::is_loopback_host(host))
     log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
 

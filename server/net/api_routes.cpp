@@ -47,14 +47,6 @@ bool match(std::string_view pattern, std::string_view path, std::string& param) 
   }
 }
 
-bool is_json_type(std::string_view content_type) {
-  std::string lower;
-  for (char c : content_type.substr(0, content_type.find(';')))
-    lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  while (!lower.empty() && lower.back() == ' ') lower.pop_back();
-  return lower == "application/json" || (lower.starts_with("application/") && lower.ends_with("+json"));
-}
-
 /// An integer query parameter in [lo, hi], or `fallback` when absent.
 std::int64_t query_integer(const HttpRequest& r, const std::string& name, std::int64_t lo, std::int64_t hi,
                            std::int64_t fallback) {
@@ -189,18 +181,27 @@ ApiRoutes::ApiRoutes(ApiContext context) : context_(context) {
 
 ApiRoutes::~ApiRoutes() = default;
 
+std::string ApiRoutes::allowed_methods(std::string_view path) const {
+  std::string allow, param;
+  for (const Route& r : routes_)
+    if (match(r.pattern, path, param))
+      allow += (allow.empty() ? "" : ", ") + std::string(r.method) + (r.method == "GET" ? ", HEAD" : "");
+  return allow;
+}
+
 void ApiRoutes::handle(const HttpRequest& request, Done done) {
   const std::string_view path = std::string_view(request.path).substr(kApiPrefix.size());
   const bool head = request.method == "HEAD";
   const std::string_view method = head ? std::string_view("GET") : std::string_view(request.method);
-  std::string allow, param;
+  std::string param;
   const Route* found = nullptr;
-  for (const Route& r : routes_) {
-    if (!match(r.pattern, path, param)) continue;
-    allow += (allow.empty() ? "" : ", ") + std::string(r.method) + (r.method == "GET" ? ", HEAD" : "");
-    if (r.method == method) found = &r;
-  }
+  for (const Route& r : routes_)
+    if (std::string p; r.method == method && match(r.pattern, path, p)) {
+      found = &r;
+      param = std::move(p);
+    }
   if (!found) {
+    const std::string allow = allowed_methods(path);
     if (allow.empty()) return done(error_response(404, "not_found", "no such endpoint: " + request.path, "path"));
     HttpResponse r = error_response(405, "method_not_allowed",
                                     request.method + " is not allowed here (allowed: " + allow + ")", "method");
@@ -243,11 +244,7 @@ void ApiRoutes::dispatch(const Route& route, Call call) {
     r.headers.emplace_back("Retry-After", "1");
     return call.done(std::move(r));
   }
-  if (!request.body.empty()) {
-    if (!is_json_type(request.content_type))
-      throw ApiError(415, "unsupported_media_type",
-                     "request bodies must be JSON (Content-Type: application/json), got '" + request.content_type + "'",
-                     "content-type");
+  if (!request.body.empty()) {  // Site's OriginPolicy made sure it says application/json
     if (nests_deeper_than(request.body, kMaxJsonDepth))
       throw ApiError(400, "invalid_json",
                      "the request body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels", "body");

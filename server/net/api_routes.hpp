@@ -42,6 +42,9 @@ class ApiRoutes {
   /// Answers `request` (path below kApiPrefix); `done` runs once, maybe later on another thread.
   void handle(const HttpRequest& request, Done done);
 
+  /// The methods `path` (below kApiPrefix) answers, "GET, HEAD, POST"; "" when there is no such endpoint.
+  std::string allowed_methods(std::string_view path) const;
+
   /// One route, for the table and for tests.
   struct Route;
 

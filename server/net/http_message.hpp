@@ -16,6 +16,9 @@ struct HttpRequest {
   std::map<std::string, std::string> query;   ///< decoded query parameters (the last one wins)
   std::string authorization;                  ///< the Authorization header, "" if absent
   std::string content_type;                   ///< the Content-Type header, "" if absent
+  std::string host;                           ///< the Host header ("name:port"), "" if absent
+  std::string origin;                         ///< the Origin header (a browser page's origin), "" if absent
+  std::string access_control_request_method;  ///< a CORS preflight's Access-Control-Request-Method, "" if absent
   std::string if_none_match;                  ///< the If-None-Match header, "" if absent
   std::string body;                           ///< the raw body (already within the size limit)
   std::string client;                         ///< who sent it, for rate limits and logs: "127.0.0.1:5123"

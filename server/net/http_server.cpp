@@ -87,6 +87,9 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
     request.method = std::string(req.method_string());
     request.authorization = header(req, http::field::authorization);
     request.content_type = header(req, http::field::content_type);
+    request.host = header(req, http::field::host);
+    request.origin = header(req, http::field::origin);
+    request.access_control_request_method = header(req, http::field::access_control_request_method);
     request.if_none_match = header(req, http::field::if_none_match);
     request.client = client_;
     request.client_key = client_.substr(0, client_.rfind(':'));

@@ -7,17 +7,24 @@
 namespace psplab::net {
 
 void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
-  auto logged = [this, done = std::move(done), what = request.method + " " + request.path,
-                 client = request.client](HttpResponse r) {
+  auto logged = [this, done = std::move(done), what = request.method + " " + request.path, client = request.client,
+                 cors = origins_.cors_headers(request)](HttpResponse r) {
     if (r.status >= 400)
       log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + r.error_message);
+    r.headers.insert(r.headers.end(), cors.begin(), cors.end());
     done(std::move(r));
   };
+  if (auto refusal = origins_.check(request)) return logged(std::move(*refusal));
   // The probes' and Prometheus' default paths answer at the root too, as their /api/v1 twins.
   if (request.path == "/healthz" || request.path == "/metrics") request.path = std::string(kApiPrefix) + request.path;
   const std::string_view path = request.path;
-  if (path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/"))
-    return api_.handle(request, std::move(logged));
+  const bool api = path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/");
+  if (request.method == "OPTIONS") {
+    const std::string allow = api ? api_.allowed_methods(path.substr(kApiPrefix.size())) : "GET, HEAD";
+    if (allow.empty()) return logged(error_response(404, "not_found", "no such endpoint: " + request.path, "path"));
+    return logged(origins_.options(request, allow));
+  }
+  if (api) return api_.handle(request, std::move(logged));
   if (path == "/ws") return logged(error_response(426, "upgrade_required", "/ws is a WebSocket endpoint", "path"));
   logged(serve_file(request));
 }

@@ -6,20 +6,23 @@
 #include <string>
 
 #include "server/net/api_routes.hpp"
+#include "server/net/origin_policy.hpp"
 #include "server/net/static_files.hpp"
 
 namespace psplab::net {
 
 class Site final : public HttpHandler {
  public:
-  Site(ApiRoutes& api, StaticFiles files, std::function<void(const std::string&)> log)
-      : api_(api), files_(std::move(files)), log_(std::move(log)) {}
+  /// `origins` decides which names and pages may reach the server (checked first, for every request).
+  Site(ApiRoutes& api, StaticFiles files, const OriginPolicy& origins, std::function<void(const std::string&)> log)
+      : api_(api), files_(std::move(files)), origins_(origins), log_(std::move(log)) {}
   void handle(HttpRequest request, std::function<void(HttpResponse)> done) override;
 
  private:
   HttpResponse serve_file(const HttpRequest& request) const;
   ApiRoutes& api_;
   StaticFiles files_;
+  const OriginPolicy& origins_;
   std::function<void(const std::string&)> log_;
 };
 

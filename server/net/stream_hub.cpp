@@ -59,9 +59,14 @@ json to_json(const Subscription& s) {
       {"rate", s.rate}, {"decimation", s.decimation}, {"format", s.format == FrameFormat::binary ? "binary" : "json"}};
 }
 
-StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, HttpHandler& commands, NetMetrics& metrics,
-                     std::function<void(const std::string&)> log)
-    : session_(session), access_(access), commands_(commands), metrics_(metrics), log_(std::move(log)) {
+StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, const OriginPolicy& origins,
+                     HttpHandler& commands, NetMetrics& metrics, std::function<void(const std::string&)> log)
+    : session_(session),
+      access_(access),
+      origins_(origins),
+      commands_(commands),
+      metrics_(metrics),
+      log_(std::move(log)) {
   json fields = json::array();
   for (std::string_view f : kSampleFieldNames) fields.push_back(f);
   static_hello_ =
@@ -73,6 +78,7 @@ StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, Htt
 }
 
 std::optional<HttpResponse> StreamHub::check_upgrade(const HttpRequest& request) {
+  if (auto refusal = origins_.check(request, true)) return refusal;
   try {
     parse_subscription(request.query);
     if (const auto since = request.query.find("since"); since != request.query.end())
@@ -310,10 +316,8 @@ void StreamHub::command(std::uint64_t id, const json& message) {
     throw ApiError(400, "invalid_field", "must be a path '/api/v1/…' with valid %-escapes", "path");
   if (!request.path.starts_with("/api/"))
     throw ApiError(404, "not_found", "socket commands reach /api/v1/… only", "path");
-  if (const auto body = message.find("body"); body != message.end() && !body->is_null()) {
-    request.body = body->dump();
-    request.content_type = "application/json";
-  }
+  request.content_type = "application/json";  // a socket command is JSON by construction
+  if (const auto body = message.find("body"); body != message.end() && !body->is_null()) request.body = body->dump();
   std::string token = message.value("token", "");
   {
     const std::lock_guard lock(mutex_);

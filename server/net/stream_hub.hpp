@@ -16,6 +16,7 @@
 
 #include "server/live/live_session.hpp"
 #include "server/net/access.hpp"
+#include "server/net/origin_policy.hpp"
 #include "server/net/frame_codec.hpp"
 #include "server/net/services.hpp"
 
@@ -44,9 +45,10 @@ nlohmann::json to_json(const Subscription& s);
 
 class StreamHub final : public StreamService {
  public:
-  /// `commands` answers socket commands as HTTP requests (the site handler).
-  StreamHub(live::LiveSession& session, const AccessPolicy& access, HttpHandler& commands, NetMetrics& metrics,
-            std::function<void(const std::string&)> log);
+  /// `commands` answers socket commands as HTTP requests (the site handler); `origins` decides
+  /// which pages may open the socket.
+  StreamHub(live::LiveSession& session, const AccessPolicy& access, const OriginPolicy& origins,
+            HttpHandler& commands, NetMetrics& metrics, std::function<void(const std::string&)> log);
 
   std::optional<HttpResponse> check_upgrade(const HttpRequest& request) override;
   std::uint64_t join(std::shared_ptr<StreamSink> sink, const HttpRequest& upgrade) override;
@@ -84,6 +86,7 @@ class StreamHub final : public StreamService {
 
   live::LiveSession& session_;
   const AccessPolicy& access_;
+  const OriginPolicy& origins_;
   HttpHandler& commands_;
   NetMetrics& metrics_;
   std::function<void(const std::string&)> log_;

@@ -18,7 +18,8 @@ BenchOptions parse_bench_options(std::span<const std::string> args) {
   b.duration = o.number("duration", b.duration, 0.1, 3600);
   b.warmup = o.number("warmup", b.warmup, 0, 60);
   b.format = o.get("format").value_or(b.format);
-  if (b.format != "binary" && b.format != "json") throw InputError("--format", "must be binary or json, got '" + b.format + "'");
+  if (b.format != "binary" && b.format != "json")
+    throw InputError("--format", "must be binary or json, got '" + b.format + "'");
   b.server_pid = static_cast<int>(o.integer("server-pid", 0, 0, 1 << 30));
   return b;
 }

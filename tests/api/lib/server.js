@@ -74,12 +74,10 @@ export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 export async function api(server, method, path, body, { token, headers = {}, raw } = {}) {
   const h = { ...headers };
   if (token) h.authorization = `Bearer ${token}`;
+  if (method !== "GET" && method !== "HEAD") h["content-type"] ??= "application/json";  // writes must say JSON
   let payload;
   if (raw !== undefined) payload = raw;
-  else if (body !== undefined) {
-    payload = JSON.stringify(body);
-    h["content-type"] ??= "application/json";
-  }
+  else if (body !== undefined) payload = JSON.stringify(body);
   const res = await fetch(server.origin + path, { method, headers: h, body: payload });
   const text = await res.text();
   let json;

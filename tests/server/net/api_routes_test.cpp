@@ -85,9 +85,6 @@ TEST_F(ApiRoutesTest, WritesNeedTheToken) {
 }
 
 TEST_F(ApiRoutesTest, BodiesAreJson) {
-  const HttpResponse text = call("PATCH", "/api/v1/sim", "speed=2", "Bearer secret-token", "text/plain");
-  EXPECT_EQ(text.status, 415);
-  EXPECT_EQ(error_of(text)["field"], "content-type");
   EXPECT_EQ(error_of(call("PATCH", "/api/v1/sim", "{\"speed\":")).at("code"), "invalid_json");
   const HttpResponse range =
       call("PATCH", "/api/v1/sim", "{\"speed\": 100}", "Bearer secret-token", "application/json; charset=utf-8");

@@ -65,7 +65,8 @@ class StreamHubTest : public ::testing::Test {
   AccessPolicy access_{std::string("secret-token"), false, true};
   EchoHandler echo_;
   NetMetrics metrics_;
-  StreamHub hub_{session_, access_, echo_, metrics_, [](const std::string&) {}};
+  OriginPolicy origins_{{"127.0.0.1", "localhost"}, {}};
+  StreamHub hub_{session_, access_, origins_, echo_, metrics_, [](const std::string&) {}};
 };
 
 TEST(Subscription, ParsesAndRefuses) {

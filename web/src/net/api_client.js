@@ -9,13 +9,11 @@ export class ApiClient {
   }
 
   async call(method, path, body) {
-    const headers = {};
+    // Every write says application/json, with or without a body: the server refuses writes without it.
+    const headers = method === "GET" ? {} : { "content-type": "application/json" };
     if (this.token) headers.authorization = `Bearer ${this.token}`;
     const init = { method, headers };
-    if (body !== undefined) {
-      headers["content-type"] = "application/json";
-      init.body = JSON.stringify(body);
-    }
+    if (body !== undefined) init.body = JSON.stringify(body);
     let res;
     try {
       res = await fetch(this.base + path, init);
