@@ -56,6 +56,9 @@ struct EventBatch {
   /// The reader asked for events older than the log keeps: it missed this many (0 = none).
   std::uint64_t missed = 0;
   std::uint64_t next_seq = 1; ///< pass it to the next events_since() call
+  /// The reader asked for events beyond the newest one + 1 (a seq of another session, or of this
+  /// server before a restart): nothing is replayed and next_seq is the next live event's.
+  bool reset = false;
 };
 
 }  // namespace psplab::live

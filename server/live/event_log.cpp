@@ -18,6 +18,11 @@ EventBatch EventLog::since(std::uint64_t seq, std::size_t max) const {
   const std::uint64_t capacity = ring_.size();
   const std::uint64_t oldest = last_seq_ >= capacity ? last_seq_ - capacity + 1 : 1;
   seq = std::max<std::uint64_t>(seq, 1);
+  if (seq > last_seq_ + 1) {
+    b.reset = true;
+    b.next_seq = last_seq_ + 1;
+    return b;
+  }
   if (seq < oldest) {
     b.missed = oldest - seq;
     seq = oldest;

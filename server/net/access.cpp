@@ -15,15 +15,20 @@ AccessPolicy::AccessPolicy(std::optional<std::string> token, bool open_writes, b
   }
 }
 
-std::string_view AccessPolicy::check_header(std::string_view authorization) const {
-  if (!token_) return {};
+std::optional<std::string_view> bearer_token(std::string_view authorization) {
   constexpr std::string_view kBearer = "Bearer ";
-  if (authorization.size() < kBearer.size()) return "missing";
+  if (authorization.size() < kBearer.size()) return std::nullopt;
   for (std::size_t i = 0; i < kBearer.size(); ++i)  // the scheme is case-insensitive (RFC 7235)
     if (std::tolower(static_cast<unsigned char>(authorization[i])) !=
         std::tolower(static_cast<unsigned char>(kBearer[i])))
-      return "missing";
-  return check_token(authorization.substr(kBearer.size()));
+      return std::nullopt;
+  return authorization.substr(kBearer.size());
+}
+
+std::string_view AccessPolicy::check_header(std::string_view authorization) const {
+  if (!token_) return {};
+  const auto token = bearer_token(authorization);
+  return token ? check_token(*token) : std::string_view{"missing"};
 }
 
 std::string_view AccessPolicy::check_token(std::string_view token) const {

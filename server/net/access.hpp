@@ -35,6 +35,10 @@ class AccessPolicy {
   bool generated_ = false;
 };
 
+/// The token of an `Authorization: Bearer T` header value (the scheme in any case), or nothing
+/// for another scheme or no credentials.
+std::optional<std::string_view> bearer_token(std::string_view authorization);
+
 /// True for 127.0.0.0/8, ::1, ::ffff:127.x.y.z and "localhost".
 bool is_loopback_host(std::string_view host);
 

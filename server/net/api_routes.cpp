@@ -387,7 +387,8 @@ void ApiRoutes::get_events(Call& call) {
   const live::EventBatch batch = context_.session.events_since(since + 1, limit);
   json events = json::array();
   for (const live::Event& e : batch.events) events.push_back(live::to_json(e));
-  call.done(json_response(200, {{"events", events}, {"missed", batch.missed}, {"next_seq", batch.next_seq}}));
+  call.done(json_response(
+      200, {{"events", events}, {"missed", batch.missed}, {"next_seq", batch.next_seq}, {"reset", batch.reset}}));
 }
 
 void ApiRoutes::post_scenario(Call& call) {

@@ -100,7 +100,7 @@ std::uint64_t StreamHub::join(std::shared_ptr<StreamSink> sink, const HttpReques
   c.subscription = parse_subscription(upgrade.query);
   c.address = upgrade.client;
   if (const auto token = upgrade.query.find("token"); token != upgrade.query.end()) c.token = token->second;
-  else if (upgrade.authorization.size() > 7) c.token = upgrade.authorization.substr(7);  // "Bearer …"
+  else if (const auto bearer = bearer_token(upgrade.authorization)) c.token = std::string(*bearer);
   std::uint64_t since = 0;
   bool resume = false;
   if (const auto s = upgrade.query.find("since"); s != upgrade.query.end()) {
@@ -139,7 +139,8 @@ std::string StreamHub::hello(const Client& c, std::uint64_t id, std::uint64_t si
   h["subscription"] = to_json(c.subscription);
   h["last_event_seq"] = session_.last_event_seq();
   h["writes"] = {{"token_required", access_.token().has_value()}, {"authorized", access_.check_token(c.token).empty()}};
-  h["resume"] = {{"since", since}, {"replayed", replay.events.size()}, {"missed", replay.missed}};
+  h["resume"] = {
+      {"since", since}, {"replayed", replay.events.size()}, {"missed", replay.missed}, {"reset", replay.reset}};
   return h.dump();
 }
 

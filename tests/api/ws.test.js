@@ -187,6 +187,20 @@ test("resume: ?since=SEQ replays the events missed while away, in order", async 
   await again.close();
 });
 
+test("resume past the last event (another session's seq): reset, then live events; GET /events says so too", async () => {
+  const c = await connect(server, "?since=2147483647");
+  assert.equal(c.hello.resume.reset, true);
+  assert.equal(c.hello.resume.replayed, 0);
+  const change = await api(server, "PATCH", "/api/v1/controller", { params: { k2: 55 } });
+  assert.equal(change.status, 200);
+  await c.waitFor((m) => m.type === "event" && m.event.seq === change.json.event_seq, TIMEOUT, "the live event");
+  await c.close();
+  const polled = await api(server, "GET", "/api/v1/events?since=2147483647");
+  assert.equal(polled.json.reset, true);
+  assert.equal(polled.json.next_seq, change.json.event_seq + 1);
+  assert.equal((await api(server, "GET", `/api/v1/events?since=${change.json.event_seq}`)).json.reset, false);
+});
+
 test("ghost samples travel in the same frames, tagged by robot", async () => {
   const added = await api(server, "POST", "/api/v1/ghosts", { controller: { kind: "pid" } });
   assert.equal(added.status, 200);

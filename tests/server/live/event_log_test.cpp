@@ -55,12 +55,23 @@ TEST(EventLog, EventsThatLeftTheRingAreCountedAsMissed) {
   EXPECT_EQ(b.events[3].seq, 10u);
 }
 
-TEST(EventLog, ASeqBeyondTheLastGivesNothingYet) {
+TEST(EventLog, TheSeqAfterTheLastGivesNothingYet) {
   EventLog log(4);
   append_events(log, 3);
-  const EventBatch b = log.since(9, 100);
+  const EventBatch b = log.since(4, 100);
   EXPECT_TRUE(b.events.empty());
   EXPECT_EQ(b.missed, 0u);
+  EXPECT_FALSE(b.reset);
+  EXPECT_EQ(b.next_seq, 4u);
+}
+
+TEST(EventLog, ASeqBeyondThatResetsTheReaderToTheNextLiveEvent) {
+  EventLog log(4);
+  append_events(log, 3);
+  const EventBatch b = log.since(2147483647, 100);
+  EXPECT_TRUE(b.events.empty());
+  EXPECT_TRUE(b.reset);
+  EXPECT_EQ(b.next_seq, 4u);
 }
 
 }  // namespace

@@ -37,6 +37,14 @@ TEST(Access, OpenWritesOpensNonLoopback) {
   EXPECT_THROW(AccessPolicy(std::string("t"), true, true), std::invalid_argument);
 }
 
+TEST(Access, BearerTokenTakesOnlyTheBearerScheme) {
+  EXPECT_EQ(bearer_token("Bearer abc"), "abc");
+  EXPECT_EQ(bearer_token("bEARER abc"), "abc");
+  EXPECT_FALSE(bearer_token("Basic abc"));
+  EXPECT_FALSE(bearer_token("abcdefghijk"));
+  EXPECT_FALSE(bearer_token(""));
+}
+
 TEST(Access, LoopbackHosts) {
   EXPECT_TRUE(is_loopback_host("127.0.0.1"));
   EXPECT_TRUE(is_loopback_host("127.0.0.2"));

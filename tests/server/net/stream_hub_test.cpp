@@ -152,6 +152,36 @@ TEST_F(StreamHubTest, EventsInOrderAndResumeWithoutRepeats) {
   EXPECT_EQ(json::parse(*replayed[2].payload)["event"]["seq"], last.event_seq);
 }
 
+TEST_F(StreamHubTest, AResumePastTheLastEventResetsToLiveEvents) {
+  ASSERT_TRUE(session_.call(live::SetSpeed{2}).ok);
+  auto sink = std::make_shared<FakeSink>();
+  hub_.join(sink, upgrade("/ws?since=2147483647"));  // a seq of another session, or of before a restart
+  const json hello = json::parse(*sink->of(OutboundMessage::Kind::event).at(0).payload);
+  EXPECT_EQ(hello["resume"]["reset"], true);
+  EXPECT_EQ(hello["resume"]["replayed"], 0);
+  const live::Reply next = session_.call(live::SetSpeed{1});
+  ASSERT_TRUE(next.ok);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (sink->of(OutboundMessage::Kind::event).size() < 2 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto events = sink->of(OutboundMessage::Kind::event);
+  ASSERT_EQ(events.size(), 2u) << "the next live event arrives";
+  EXPECT_EQ(json::parse(*events[1].payload)["event"]["seq"], next.event_seq);
+}
+
+TEST_F(StreamHubTest, OnlyABearerAuthorizationOnTheUpgradeCarriesAToken) {
+  auto basic = std::make_shared<FakeSink>();
+  HttpRequest with_basic = upgrade("/ws");
+  with_basic.authorization = "Basic secret-token";
+  hub_.join(basic, with_basic);
+  EXPECT_EQ(json::parse(*basic->sent.at(0).payload)["writes"]["authorized"], false);
+  auto bearer = std::make_shared<FakeSink>();
+  HttpRequest with_bearer = upgrade("/ws");
+  with_bearer.authorization = "bearer secret-token";
+  hub_.join(bearer, with_bearer);
+  EXPECT_EQ(json::parse(*bearer->sent.at(0).payload)["writes"]["authorized"], true);
+}
+
 TEST_F(StreamHubTest, SocketCommandsCarryTheSocketsToken) {
   auto sink = std::make_shared<FakeSink>();
   const auto id = hub_.join(sink, upgrade("/ws?token=secret-token"));
