@@ -141,6 +141,7 @@ Action parse_action(std::string_view key, const json& v, const std::string& f, c
   Action a;
   a.key = std::string(key);
   a.value = v;
+  a.path = f;
   if (key == "trajectory") {
     if (context.robot == nullptr) throw InputError(f, "no robot to check the trajectory against");
     // the trajectory's own ramp_in is also the blend time from the current reference (SetTrajectory::transition)

@@ -31,6 +31,7 @@ namespace psplab {
 struct Action {
   std::string key;             ///< the action's name ("payload", "disturbance", …)
   nlohmann::json value;        ///< its value as given (what a timeline entry or an export writes back)
+  std::string path;            ///< where `value` was in its input ("" when it is the whole REST body)
   std::vector<Change> changes; ///< applied in order at one step (a controller kind + its params: several)
   bool perturbs = false;  ///< counts as a disturbance for recovery reporting (disturbance, payload, friction, fault)
 };

@@ -160,7 +160,7 @@ int http_status(ErrorCode code) {
 
 std::string_view to_string(ErrorCode code) {
   switch (code) {
-    case ErrorCode::invalid: return "invalid";
+    case ErrorCode::invalid: return "invalid_field";
     case ErrorCode::not_found: return "not_found";
     case ErrorCode::conflict: return "conflict";
     case ErrorCode::busy: return "busy";

@@ -43,7 +43,7 @@ Command parse_command(const nlohmann::json& message, const ActionContext& contex
 
 /// The HTTP status an error code stands for: 400, 404, 409, 429 (busy), 503 (stopped).
 int http_status(ErrorCode code);
-/// "invalid", "not_found", "conflict", "busy", "stopped".
+/// "invalid_field", "not_found", "conflict", "busy", "stopped".
 std::string_view to_string(ErrorCode code);
 /// {"code", "message", "field"} (the API wraps it as {"error": …}).
 nlohmann::json to_json(const CommandError& error);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/overloaded.hpp"
+#include "server/io/json_input.hpp"
 #include "server/io/rules_json.hpp"
 #include "server/live/live_json.hpp"
 #include "server/live/loop_core.hpp"
@@ -22,16 +23,19 @@ bool is_controller_change(const Change& c) {
          std::holds_alternative<LoadRules>(c);
 }
 
-/// "<action>.<field>", or the engine's field alone when it already starts with the action's name.
-std::string action_field(const std::string& key, const std::string& field) {
-  if (field.empty()) return key;
-  return field.rfind(key, 0) == 0 ? field : key + "." + field;
+/// Where in the request a field the engine refused was: a controller parameter at "params.NAME" (or
+/// "value") of its action's value, another field "<action>.<field>" as the engine names it.
+std::string action_field(const Action& action, const FieldError& e) {
+  if (dynamic_cast<const ParamError*>(&e) && (action.key == "controller" || action.key == "controller_param"))
+    return join_path(action.path, action.key == "controller" ? "params." + e.field() : "value");
+  if (e.field().empty()) return action.key;
+  return e.field().rfind(action.key, 0) == 0 ? e.field() : action.key + "." + e.field();
 }
 
-/// Refusal of a change the engine or a controller turned down, naming "<action>.<field>".
+/// Refusal of a change the engine or a controller turned down, naming the field of the request.
 Reply refused_change(const Action& action, const std::invalid_argument& e) {
   if (const auto* f = dynamic_cast<const FieldError*>(&e))
-    return refusal(ErrorCode::invalid, action_field(action.key, f->field()), f->reason());
+    return refusal(ErrorCode::invalid, action_field(action, *f), f->reason());
   return refusal(ErrorCode::invalid, action.key, e.what());
 }
 

@@ -133,7 +133,10 @@ test("GET/PATCH /controller: all joints, one joint, refusals", async () => {
   assert.deepEqual(now.json.params.map((p) => p.k1), [5, 6, 5]);
   const bad = await api(server, "PATCH", "/api/v1/controller", { params: { k1: -1 } });
   assert.equal(bad.status, 400);
-  assert.match(errorOf(bad).field, /k1/);
+  assert.equal(errorOf(bad).code, "invalid_field", "the code docs/protocol.md names");
+  assert.equal(errorOf(bad).field, "params.k1", "the path in the body");
+  const applied = await api(server, "POST", "/api/v1/actions", { controller: { params: { k1: -1 } } });
+  assert.equal(errorOf(applied).field, "controller.params.k1");
   const unknown = await api(server, "PATCH", "/api/v1/controller", { gains: {} });
   assert.equal(unknown.status, 400);
   assert.match(errorOf(unknown).field, /gains/);

@@ -187,7 +187,7 @@ test("resume: ?since=SEQ replays the events missed while away, in order", async 
   await again.close();
 });
 
-test("resume past the last event (another session's seq): reset, then live events; GET /events says so too", async () => {
+test("resume past the last event (another session's seq): reset, then live events, as GET /events says", async () => {
   const c = await connect(server, "?since=2147483647");
   assert.equal(c.hello.resume.reset, true);
   assert.equal(c.hello.resume.replayed, 0);

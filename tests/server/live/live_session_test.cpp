@@ -89,7 +89,7 @@ TEST(LiveSession, ARefusedChangeLeavesEveryRobotAsItWas) {
   const Reply r = s.call(command(s, R"({"op": "controller", "params": {"k1": 20, "r_max": 0}})"));
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.error.code, ErrorCode::invalid);
-  EXPECT_EQ(r.error.field, "controller.r_max");
+  EXPECT_EQ(r.error.field, "params.r_max") << "the path in the command's body";
   const auto& params = s.view()->robots[0].controller.params[0];
   for (const auto& [name, value] : params)
     if (name == "k1") {
