@@ -27,6 +27,14 @@ std::shared_ptr<const std::string> shared_text(std::string text) {
   return std::make_shared<const std::string>(std::move(text));
 }
 
+/// A message's "token" member ("" when absent); InputError naming it when it is no string.
+std::string token_of(const json& message) {
+  const auto it = message.find("token");
+  if (it == message.end()) return "";
+  if (!it->is_string()) throw InputError("token", "must be a string (the server's token), got " + it->dump());
+  return it->get<std::string>();
+}
+
 OutboundMessage text_message(std::string text, OutboundMessage::Kind kind) {
   return {shared_text(std::move(text)), kind, false};
 }
@@ -282,7 +290,7 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
       return reply(id, {{"type", "subscribed"}, {"id", request_id}, {"subscription", to_json(s)}});
     }
     if (type == "auth") {
-      const std::string token = message.value("token", "");
+      const std::string token = token_of(message);
       if (access_.check_token(token) == "invalid")
         throw ApiError(403, "forbidden", "the token is not valid for this server", "token");
       {
@@ -319,7 +327,7 @@ void StreamHub::command(std::uint64_t id, const json& message) {
     throw ApiError(404, "not_found", "socket commands reach /api/v1/… only", "path");
   request.content_type = "application/json";  // a socket command is JSON by construction
   if (const auto body = message.find("body"); body != message.end() && !body->is_null()) request.body = body->dump();
-  std::string token = message.value("token", "");
+  std::string token = token_of(message);
   {
     const std::lock_guard lock(mutex_);
     const auto it = clients_.find(id);

@@ -169,6 +169,21 @@ TEST_F(StreamHubTest, AResumePastTheLastEventResetsToLiveEvents) {
   EXPECT_EQ(json::parse(*events[1].payload)["event"]["seq"], next.event_seq);
 }
 
+TEST_F(StreamHubTest, ATokenThatIsNoStringIsRefusedNamingIt) {
+  auto sink = std::make_shared<FakeSink>();
+  const auto id = hub_.join(sink, upgrade("/ws"));
+  hub_.receive(id, R"({"type": "auth", "id": 1, "token": 5})");
+  hub_.receive(id, R"({"id": 2, "method": "POST", "path": "/api/v1/sim/pause", "token": [1]})");
+  const auto replies = sink->of(OutboundMessage::Kind::reply);
+  ASSERT_EQ(replies.size(), 2u);
+  for (const auto& r : replies) {
+    const json error = json::parse(*r.payload);
+    EXPECT_EQ(error["type"], "error");
+    EXPECT_EQ(error["error"]["field"], "token") << error;
+    EXPECT_EQ(error["error"]["message"].get<std::string>().find("json.exception"), std::string::npos) << error;
+  }
+}
+
 TEST_F(StreamHubTest, OnlyABearerAuthorizationOnTheUpgradeCarriesAToken) {
   auto basic = std::make_shared<FakeSink>();
   HttpRequest with_basic = upgrade("/ws");
