@@ -32,7 +32,7 @@ set(FUZZ_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz.json_boundary
   COMMAND ${CMAKE_COMMAND} -E env UBSAN_OPTIONS=print_stacktrace=1
           sh -c "rm -rf '${FUZZ_SCRATCH}' && mkdir -p '${FUZZ_SCRATCH}' '${CMAKE_CURRENT_BINARY_DIR}/artifacts' && \
-exec '$<TARGET_FILE:psplab_fuzz>' -seed=1 -runs=${PSPLAB_FUZZ_RUNS} -max_len=4096 -timeout=60 -rss_limit_mb=2048 \
+exec '$<TARGET_FILE:psplab_fuzz>' -seed=1 -runs=${PSPLAB_FUZZ_RUNS} -max_len=262144 -timeout=60 -rss_limit_mb=2048 \
 -dict='${CMAKE_CURRENT_SOURCE_DIR}/json.dict' -artifact_prefix='${CMAKE_CURRENT_BINARY_DIR}/artifacts/' -print_final_stats=1 \
 '${FUZZ_SCRATCH}' '${CMAKE_CURRENT_SOURCE_DIR}/seeds' '${PROJECT_SOURCE_DIR}/assets/scenarios'")
 set_tests_properties(fuzz.json_boundary PROPERTIES TIMEOUT 900)

@@ -314,6 +314,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   psplab::attempt([&] { psplab::require_finite(psplab::parse_vec3_argument(std::string(text), "--d", 1.0), "--d"); });
 
   if (size < 512) psplab::fuzz_target(std::string(text));
+  // Every entry point (REST bodies, socket messages, files) refuses deeper inputs before parsing.
+  if (psplab::nests_deeper_than(text, psplab::kMaxJsonDepth)) return 0;
   const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) return 0;
   const bool files_ok = psplab::rules_files_are_local(root);

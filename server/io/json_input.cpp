@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace psplab {
@@ -39,8 +40,12 @@ bool nests_deeper_than(std::string_view text, std::size_t limit) {
 nlohmann::json read_json_file(const std::filesystem::path& file, const std::string& field) {
   std::ifstream in(file);
   if (!in) throw InputError(field, "cannot open '" + file.string() + "'");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (nests_deeper_than(text, kMaxJsonDepth))
+    throw InputError(field, "'" + file.string() + "' nests arrays and objects deeper than " +
+                                std::to_string(kMaxJsonDepth) + " levels");
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(field, "'" + file.string() + "' is not valid JSON: " + e.what());
   }

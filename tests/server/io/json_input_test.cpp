@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 namespace psplab {
 namespace {
 
@@ -69,6 +72,35 @@ TEST(JsonInput, NestingDepthIsCountedOutsideStringsOnly) {
   EXPECT_FALSE(nests_deeper_than(R"({"a": "[[[[[[\"[[["})", 1)) << "brackets inside strings, escaped quotes";
   EXPECT_FALSE(nests_deeper_than(std::string(64, '[') + std::string(64, ']'), kMaxJsonDepth));
   EXPECT_TRUE(nests_deeper_than(std::string(100000, '[') + std::string(100000, ']'), kMaxJsonDepth));
+}
+
+/// `text` written to a file of its own under the test's temporary folder.
+std::filesystem::path file_with(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::path(::testing::TempDir()) / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(JsonInput, AFileNestedTooDeeplyIsRefusedBeforeParsingNamingTheLimit) {
+  const auto deep = file_with("deep.json", std::string(70000, '[') + std::string(70000, ']'));
+  try {
+    read_json_file(deep, "--scenario");
+    FAIL() << "a 70 000-level file was parsed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--scenario");
+    EXPECT_NE(e.reason().find("deeper than 64 levels"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_json_file(file_with("flat.json", R"({"a": [1, 2]})"), "--scenario")["a"][1], 2);
+}
+
+TEST(JsonInput, AMissingOrBrokenFileNamesTheFileAndTheOption) {
+  try {
+    read_json_file("/nonexistent/x.json", "--robot");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--robot: cannot open '/nonexistent/x.json'");
+  }
+  EXPECT_THROW(read_json_file(file_with("broken.json", "{\"a\": "), "--robot"), InputError);
 }
 
 }  // namespace
