@@ -16,6 +16,9 @@ class FieldError : public std::invalid_argument {
   const std::string& field() const { return field_; }
   /// what() without the "field: " prefix: the limit and the value.
   const std::string& reason() const { return reason_; }
+  /// what() as a std::string: whole even when the field or the reason holds a NUL (a key sent as
+  /// "a\u0000b"), which the C string of what() would cut.
+  std::string message() const { return field_.empty() ? reason_ : field_ + ": " + reason_; }
 
  private:
   std::string field_;

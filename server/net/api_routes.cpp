@@ -220,7 +220,7 @@ void ApiRoutes::handle(const HttpRequest& request, Done done) {
   } catch (const ApiError& e) {
     done(error_response(e));
   } catch (const InputError& e) {
-    done(error_response(400, "invalid_field", e.what(), e.field()));
+    done(error_response(400, "invalid_field", e.message(), e.field()));
   }
 }
 

@@ -97,7 +97,7 @@ std::optional<HttpResponse> StreamHub::check_upgrade(const HttpRequest& request)
   } catch (const ApiError& e) {
     return error_response(e);
   } catch (const InputError& e) {
-    return error_response(400, "invalid_field", e.what(), e.field());
+    return error_response(400, "invalid_field", e.message(), e.field());
   }
   return std::nullopt;
 }
@@ -307,7 +307,7 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
   } catch (const ApiError& e) {
     refuse(id, request_id, e.status(), e.code(), e.what(), e.field());
   } catch (const InputError& e) {
-    refuse(id, request_id, 400, "invalid_field", e.what(), e.field());
+    refuse(id, request_id, 400, "invalid_field", e.message(), e.field());
   } catch (const json::exception& e) {
     refuse(id, request_id, 400, "invalid_message", e.what(), "");
   }

@@ -184,6 +184,18 @@ TEST_F(StreamHubTest, ATokenThatIsNoStringIsRefusedNamingIt) {
   }
 }
 
+TEST_F(StreamHubTest, ANulInAKeyIsNamedWholeInTheRefusal) {
+  auto sink = std::make_shared<FakeSink>();
+  const auto id = hub_.join(sink, upgrade("/ws"));
+  hub_.receive(id, R"({"type": "subscribe", "id": 3, "ra\u0000te": 5})");
+  const auto replies = sink->of(OutboundMessage::Kind::reply);
+  ASSERT_EQ(replies.size(), 1u);
+  const json error = json::parse(*replies[0].payload)["error"];
+  EXPECT_EQ(error["field"], std::string("ra\0te", 5));
+  EXPECT_NE(error["message"].get<std::string>().find("unknown member"), std::string::npos)
+      << "the message goes on past the NUL: " << error;
+}
+
 TEST_F(StreamHubTest, OnlyABearerAuthorizationOnTheUpgradeCarriesAToken) {
   auto basic = std::make_shared<FakeSink>();
   HttpRequest with_basic = upgrade("/ws");
