@@ -39,6 +39,8 @@ struct Disturbance {
   /// Given by the Simulation when it is added: 1, 2, … in order of addition since the start or
   /// the last reset (so a replay of the same changes gives the same ids). 0 = not added yet.
   std::uint64_t id = 0;
+  /// Set by the Simulation at the first step the disturbance is active (for its start/end events).
+  bool started = false;
 
   /// Profile factor at time t: 0 outside [start, start + duration).
   double factor(double t) const;

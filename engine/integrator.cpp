@@ -45,6 +45,7 @@ const char* to_string(Fault f) {
     case Fault::none: return "none";
     case Fault::non_finite: return "non-finite state or input";
     case Fault::out_of_workspace: return "state left the workspace";
+    case Fault::internal_error: return "internal error (the server log has the details)";
   }
   return "unknown";
 }

@@ -28,6 +28,7 @@ enum class Fault {
   none,
   non_finite,        ///< a NaN/inf appeared in the state or the inputs
   out_of_workspace,  ///< tilt or slide limit exceeded, or a stroke stop penetrated too deep
+  internal_error,    ///< the software around the step failed (Simulation::stop_on_internal_error)
 };
 const char* to_string(Fault f);
 /// "state left the workspace: platform tilt limit exceeded", or the fault alone when `limit` is ok.

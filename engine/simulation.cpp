@@ -53,6 +53,7 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Simulation
     c = make_controller(controller_kind);
     c->set_param("torque_max", model_->params().torque_max);
   }
+  disturbances_.reserve(kMaxHeldDisturbances);
   place_at_trajectory_start();
 }
 
@@ -80,7 +81,8 @@ void Simulation::reset() {
   last_compute_time_ = 0;
   sample_ = {};
   events_.clear();
-  change_log_.push_back({0, 0.0, "reset"});
+  changes_.clear();
+  disturbance_events_.clear();
 }
 
 std::shared_ptr<const Trajectory> Simulation::joined(const SetTrajectory& c) const {
@@ -103,7 +105,7 @@ std::shared_ptr<const Trajectory> Simulation::joined(const SetTrajectory& c) con
   }
 }
 
-void Simulation::validate(const Change& change) const {
+void Simulation::check(const Change& change) const {
   std::visit(Overloaded{
                  [&](const SetTrajectory& c) { require_reachable(*model_, joined(c).get()); },
                  [&](const SetController& c) { make_controller(c.kind); },
@@ -130,11 +132,15 @@ void Simulation::validate(const Change& change) const {
                    require(d.force.allFinite() && d.moment.allFinite(), "disturbance.force", "must be finite");
                    require(d.profile != DisturbanceProfile::sine || in_range(d.frequency, 1e-3, 500.0),
                            "disturbance.frequency", "must be in [0.001, 500] Hz");
+                   if (disturbances_.size() >= kMaxHeldDisturbances)
+                     throw SimulationLimitError("disturbance", "at most " + std::to_string(kMaxHeldDisturbances) +
+                                                                   " disturbances at once (pending or active); "
+                                                                   "remove one or wait for one to end");
                  },
                  [&](const RemoveDisturbance& c) {
                    const bool known = std::any_of(disturbances_.begin(), disturbances_.end(),
                                                   [&](const Disturbance& d) { return d.id == c.id; });
-                   require(known, "id", "no disturbance with id " + std::to_string(c.id));
+                   require(known, "id", "no pending or active disturbance with id " + std::to_string(c.id));
                  },
                  [&](const ClearDisturbances&) {},
                  [&](const SetPayload& c) { require(in_range(c.mass, 0.0, 20.0), "payload", "must be in [0, 20] kg"); },
@@ -154,29 +160,22 @@ void Simulation::validate(const Change& change) const {
              change);
 }
 
-std::string Simulation::describe_and_apply(const Change& change) {
-  std::ostringstream os;
+void Simulation::apply_validated(const Change& change) {
   std::visit(Overloaded{
                  [&](const SetTrajectory& c) {
                    trajectory_ = joined(c);
                    requested_ = c.trajectory;
                    trajectory_origin_ = state_.time;
-                   os << "trajectory " << trajectory_->kind();
-                   if (const auto* t = dynamic_cast<const Transition*>(trajectory_.get()))
-                     os << ", joined over " << t->duration() << " s";
                  },
                  [&](const SetController& c) {
                    for (auto& ctl : controllers_) {
                      ctl = make_controller(c.kind);
                      ctl->set_param("torque_max", model_->params().torque_max);
                    }
-                   os << "controller " << c.kind;
                  },
                  [&](const SetControllerParam& c) {
                    for (int j = 0; j < 3; ++j)
                      if (c.joint < 0 || c.joint == j) controllers_[j]->set_param(c.name, c.value);
-                   os << "param " << c.name << " = " << c.value
-                      << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
                  },
                  [&](const SetControllerPreset& c) {
                    for (int j = 0; j < 3; ++j) {
@@ -184,44 +183,65 @@ std::string Simulation::describe_and_apply(const Change& change) {
                      for (const auto& [name, value] : preset_values(controllers_[j]->kind(), c.name))
                        controllers_[j]->set_param(name, value);
                    }
-                   os << "preset " << c.name << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
                  },
                  [&](const LoadRules& c) {
                    for (int j = 0; j < 3; ++j) controllers_[j]->load_rules(c.rules[j]);
-                   os << "warm start with " << c.rules[0].rules.size() << "/" << c.rules[1].rules.size() << "/"
-                      << c.rules[2].rules.size() << " rules";
                  },
                  [&](const AddDisturbance& c) {
                    Disturbance d = c.disturbance;
                    d.start = std::max(d.start, state_.time);
                    d.id = next_disturbance_id_++;
+                   d.started = false;
                    disturbances_.push_back(d);
-                   os << "disturbance " << to_string(d.channel) << " " << to_string(d.profile) << " "
-                      << vec_text(d.force) << " for " << d.duration << " s";
                  },
                  [&](const RemoveDisturbance& c) {
                    std::erase_if(disturbances_, [&](const Disturbance& d) { return d.id == c.id; });
-                   os << "disturbance " << c.id << " removed";
                  },
-                 [&](const ClearDisturbances&) {
-                   disturbances_.clear();
-                   os << "disturbances cleared";
-                 },
-                 [&](const SetPayload& c) {
-                   conditions_.payload_mass = c.mass;
-                   os << "payload " << c.mass << " kg";
-                 },
+                 [&](const ClearDisturbances&) { disturbances_.clear(); },
+                 [&](const SetPayload& c) { conditions_.payload_mass = c.mass; },
                  [&](const SetFriction& c) {
                    conditions_.friction.viscous = c.viscous;
                    conditions_.friction.coulomb = c.coulomb;
+                 },
+                 [&](const SetFault& c) { conditions_.fault_factor = c.factor; },
+                 [&](const SetSensorNoise& c) { conditions_.noise = c.noise; },
+             },
+             change);
+}
+
+std::string Simulation::describe(const Change& change) const {
+  std::ostringstream os;
+  std::visit(Overloaded{
+                 [&](const SetTrajectory& c) {
+                   os << "trajectory " << c.trajectory->kind();
+                   if (const auto* t = dynamic_cast<const Transition*>(trajectory_.get()))
+                     os << ", joined over " << t->duration() << " s";
+                 },
+                 [&](const SetController& c) { os << "controller " << c.kind; },
+                 [&](const SetControllerParam& c) {
+                   os << "param " << c.name << " = " << c.value
+                      << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
+                 },
+                 [&](const SetControllerPreset& c) {
+                   os << "preset " << c.name << (c.joint < 0 ? "" : " on joint " + std::to_string(c.joint));
+                 },
+                 [&](const LoadRules& c) {
+                   os << "warm start with " << c.rules[0].rules.size() << "/" << c.rules[1].rules.size() << "/"
+                      << c.rules[2].rules.size() << " rules";
+                 },
+                 [&](const AddDisturbance& c) {
+                   const Disturbance& d = c.disturbance;
+                   os << "disturbance " << to_string(d.channel) << " " << to_string(d.profile) << " "
+                      << vec_text(d.force) << " for " << d.duration << " s";
+                 },
+                 [&](const RemoveDisturbance& c) { os << "disturbance " << c.id << " removed"; },
+                 [&](const ClearDisturbances&) { os << "disturbances cleared"; },
+                 [&](const SetPayload& c) { os << "payload " << c.mass << " kg"; },
+                 [&](const SetFriction& c) {
                    os << "friction viscous " << c.viscous << ", coulomb " << c.coulomb;
                  },
-                 [&](const SetFault& c) {
-                   conditions_.fault_factor = c.factor;
-                   os << "fault factor " << vec_text(c.factor);
-                 },
+                 [&](const SetFault& c) { os << "fault factor " << vec_text(c.factor); },
                  [&](const SetSensorNoise& c) {
-                   conditions_.noise = c.noise;
                    os << "sensor noise angle " << c.noise.angle_std << " rad, rate " << c.noise.rate_std << " rad/s";
                  },
              },
@@ -230,8 +250,8 @@ std::string Simulation::describe_and_apply(const Change& change) {
 }
 
 void Simulation::apply(const Change& change) {
-  validate(change);
-  change_log_.push_back({steps_, state_.time, describe_and_apply(change)});
+  check(change);
+  apply_validated(change);
 }
 
 void Simulation::schedule(double time, Change change) {
@@ -246,8 +266,9 @@ void Simulation::apply_due_changes() {
   for (std::size_t i = 0; i < due; ++i) {
     try {
       apply(timeline_[i].second);
+      changes_.push_back({steps_, state_.time, describe(timeline_[i].second)});
     } catch (const std::invalid_argument& e) {  // a scheduled change is validated only now
-      change_log_.push_back({steps_, state_.time, std::string("refused: ") + e.what()});
+      changes_.push_back({steps_, state_.time, std::string("refused: ") + e.what()});
     }
   }
   timeline_.erase(timeline_.begin(), timeline_.begin() + static_cast<std::ptrdiff_t>(due));
@@ -332,6 +353,19 @@ std::uint32_t Simulation::disturbance_flags(double t) const {
   return flags;
 }
 
+void Simulation::follow_disturbances(double t) {
+  for (Disturbance& d : disturbances_)
+    if (!d.started && d.active(t)) {
+      d.started = true;
+      disturbance_events_.push_back({d.id, true});
+    }
+  std::erase_if(disturbances_, [&](const Disturbance& d) {
+    const bool finished = !(t < d.start + d.duration);
+    if (finished && d.started) disturbance_events_.push_back({d.id, false});
+    return finished;
+  });
+}
+
 StepReport Simulation::integrate_period() {
   const RobotState start = state_;
   const double h = config_.control_period / config_.substeps;
@@ -365,6 +399,8 @@ void Simulation::record(const JointReference& ref) {
 
 bool Simulation::step() {
   if (fault_) return false;
+  changes_.clear();
+  disturbance_events_.clear();
   apply_due_changes();
   events_.clear();
   const auto begin = std::chrono::steady_clock::now();
@@ -378,6 +414,7 @@ bool Simulation::step() {
   last_compute_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   sample_.compute_time = last_compute_time_;
   record(ref);
+  follow_disturbances(state_.time);
   const StepReport report = integrate_period();
   sample_.at_stop = report.at_stop;
   if (report.fault != Fault::none) {

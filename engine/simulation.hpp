@@ -56,6 +56,17 @@ class SimulationError : public FieldError {
   using FieldError::FieldError;
 };
 
+/// A change refused because the simulation holds as much of something as it may (e.g.
+/// kMaxHeldDisturbances); the input itself is fine and would be accepted later.
+class SimulationLimitError : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
+};
+
+/// Most disturbances a Simulation holds at once (pending or active; finished ones are dropped at
+/// the step they end, removed ones at once). Keeps the step's cost bounded.
+inline constexpr std::size_t kMaxHeldDisturbances = 256;
+
 // --- changes between steps -----------------------------------------------------------------
 /// Follow a new trajectory from now on (its t = 0 is now). With transition > 0 the reference is
 /// blended from the current one onto it (Transition) over max(transition, 1.875·distance/kMaxJoinSpeed)
@@ -80,7 +91,7 @@ using Change =
     std::variant<SetTrajectory, SetController, SetControllerParam, SetControllerPreset, LoadRules, AddDisturbance,
                  RemoveDisturbance, ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
 
-/// One line of the change log: what was applied, at which step.
+/// A change and when it took effect (a recorder beside the step keeps these; the step keeps none).
 struct ChangeRecord {
   std::int64_t step;  ///< index of the first step that ran with the change
   double time;        ///< simulated time of that step [s]
@@ -121,6 +132,13 @@ struct Sample {
   double compute_time = 0;              ///< wall-clock of reference + control this step [s]
 };
 
+/// A disturbance of the simulation starting (first step it is active) or ending (first step after
+/// its last active one; a removal is no event).
+struct DisturbanceEvent {
+  std::uint64_t id = 0;
+  bool started = false;  ///< true: started; false: ended
+};
+
 /// A controller event with the joint and time it happened.
 struct SimulationEvent {
   double time;
@@ -142,9 +160,15 @@ class Simulation {
   Simulation(Simulation&&) = default;
   Simulation& operator=(Simulation&&) = default;
 
-  /// Applies a change now: it takes effect at the next step and is logged with it. Validates
-  /// first and throws SimulationError (or the controller's ParamError) leaving everything as it was.
+  /// Applies a change now: it takes effect at the next step. Validates first and throws
+  /// SimulationError (SimulationLimitError at a capacity, or the controller's ParamError) leaving
+  /// everything as it was. Keeps no record: describe() gives its text.
   void apply(const Change& change);
+  /// Throws what apply() would throw for `change` now, changing nothing.
+  void check(const Change& change) const;
+  /// A human-readable line for `change` as applied now (call it right after apply(): a trajectory
+  /// change names the blend the simulation chose).
+  std::string describe(const Change& change) const;
   /// Queues a change for the first step whose time is ≥ `time` (validated when it is applied;
   /// use apply() for immediate validation).
   void schedule(double time, Change change);
@@ -152,13 +176,23 @@ class Simulation {
   /// Advances one control period. Returns false (and does nothing) once a fault has stopped it.
   bool step();
 
+  /// Stops the run as a fault would (Fault::internal_error), keeping the last good state: for the
+  /// code around the step when something it did not foresee went wrong. reset() clears it.
+  void stop_on_internal_error() {
+    if (!fault_) fault_ = Fault::internal_error;
+    fault_limit_ = Reach::ok;
+  }
+
   /// Back to the start: robot at rest at the trajectory's start, t = 0, controllers reset to their
   /// initial (or warm-start) state, disturbances cleared, conditions nominal. Parameters are kept.
   void reset();
 
   const Sample& last_sample() const { return sample_; }
   const std::vector<SimulationEvent>& last_events() const { return events_; }
-  const std::vector<ChangeRecord>& change_log() const { return change_log_; }
+  /// The scheduled changes the last step() applied (or refused, "refused: …"), with their text.
+  const std::vector<ChangeRecord>& last_changes() const { return changes_; }
+  /// The disturbances that started or ended at the last step().
+  const std::vector<DisturbanceEvent>& last_disturbance_events() const { return disturbance_events_; }
   std::optional<Fault> fault() const { return fault_; }
   /// Which workspace limit stopped the run (Reach::ok unless fault() is out_of_workspace).
   Reach fault_limit() const { return fault_limit_; }
@@ -178,13 +212,16 @@ class Simulation {
   const std::vector<Disturbance>& disturbances() const { return disturbances_; }
   double time() const { return state_.time; }
   std::int64_t steps() const { return steps_; }
+  /// The id the next AddDisturbance gets (ids count up from 1 since the start or reset).
+  std::uint64_t next_disturbance_id() const { return next_disturbance_id_; }
 
  private:
   struct Measurement { Vec3 angle, rate; };
 
-  void validate(const Change& change) const;
-  std::string describe_and_apply(const Change& change);
+  void apply_validated(const Change& change);
   void apply_due_changes();
+  /// Marks disturbances that start at sample time `t`, drops the ones finished by `t`, and reports both.
+  void follow_disturbances(double t);
   Measurement sense();
   const JointReference& reference();
   /// The controllers' stage: writes command_ and the sample's control fields. False, writing
@@ -209,11 +246,12 @@ class Simulation {
   PlatformPose pose_;
   PlantConditions nominal_;      ///< the model's nominal conditions (flags compare against them)
   PlantConditions conditions_;
-  std::vector<Disturbance> disturbances_;   ///< added since the start or reset (ended ones stay)
+  std::vector<Disturbance> disturbances_;   ///< held: pending or active, at most kMaxHeldDisturbances
   std::uint64_t next_disturbance_id_ = 1;   ///< id of the next AddDisturbance
   GaussianNoise noise_;
   std::vector<std::pair<double, Change>> timeline_;  ///< pending, sorted by time (stable)
-  std::vector<ChangeRecord> change_log_;
+  std::vector<ChangeRecord> changes_;                 ///< scheduled changes of the last step
+  std::vector<DisturbanceEvent> disturbance_events_;  ///< of the last step
   std::vector<SimulationEvent> events_;
   Vec3 command_ = Vec3::Zero();  ///< the motor torques held during the period (ZOH)
   Sample sample_;

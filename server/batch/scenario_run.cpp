@@ -44,7 +44,7 @@ Simulation cold_start_learning(const Scenario& s) {
 
 }  // namespace
 
-Simulation make_simulation(const Scenario& s) {
+Simulation make_simulation(const Scenario& s, std::vector<ChangeRecord>* changes) {
   std::optional<std::array<RuleSet, 3>> rules = s.warm_start.rules;
   if (s.warm_start.learn_for > 0) {
     const Simulation learner = cold_start_learning(s);
@@ -52,11 +52,15 @@ Simulation make_simulation(const Scenario& s) {
     for (int j = 0; j < 3; ++j) (*rules)[j] = learner.controller(j).export_rules();
   }
   Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
-  for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
+  const auto apply = [&](const Change& c) {
+    sim.apply(c);
+    if (changes) changes->push_back({0, 0.0, sim.describe(c)});
+  };
+  for (const auto& [name, value] : s.controller_params) apply(SetControllerParam{name, value, -1});
   if (rules) {
     if (s.warm_start.reset_integral)
       for (RuleSet& r : *rules) r.integral = 0.0;
-    sim.apply(LoadRules{*rules});
+    apply(LoadRules{*rules});
   }
   for (const TimedChange& tc : s.timeline)
     for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
@@ -65,7 +69,8 @@ Simulation make_simulation(const Scenario& s) {
 
 json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>& out_dir, const StepObserver& observe,
                   int robot) {
-  Simulation sim = make_simulation(s);
+  std::vector<ChangeRecord> change_log;  // the run's recorder of changes, beside the step
+  Simulation sim = make_simulation(s, &change_log);
   std::ofstream csv;
   if (out_dir) {
     std::error_code error;
@@ -94,7 +99,9 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   std::array<int, 3> previous_rules{-1, -1, -1};
   long done = 0;
   for (; done < total_steps; ++done) {
-    if (!sim.step()) break;
+    const bool stepped = sim.step();
+    change_log.insert(change_log.end(), sim.last_changes().begin(), sim.last_changes().end());
+    if (!stepped) break;
     const Sample& x = sim.last_sample();
     if (observe) observe(sim);
     if (csv.is_open() && done % s.decimation == 0) {
@@ -158,7 +165,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     final_count[j] = static_cast<int>(final_rules[j].rules.size());
   }
   json changes = json::array();
-  for (const ChangeRecord& c : sim.change_log())
+  for (const ChangeRecord& c : change_log)
     changes.push_back({{"step", c.step}, {"time", c.time}, {"what", c.what}});
   const double steps_run = static_cast<double>(std::max(1L, done));
   json summary = {

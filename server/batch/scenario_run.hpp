@@ -20,6 +20,6 @@ nlohmann::json run_scenario(const Scenario& scenario, const std::optional<std::f
                             const StepObserver& observe = {}, int robot = 0);
 
 /// Builds the simulation of a scenario at t = 0: config, controller and params, warm start, timeline.
-Simulation make_simulation(const Scenario& scenario);
+Simulation make_simulation(const Scenario& scenario, std::vector<ChangeRecord>* changes = nullptr);
 
 }  // namespace psplab

@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -78,6 +79,7 @@ enum class ErrorCode {
   conflict,   ///< not allowed in the current state, e.g. StepN while running, a fourth ghost (409)
   busy,       ///< the command queue is full; try again (429 / 503)
   stopped,    ///< the session is not running (503)
+  internal,   ///< the server failed unforeseen (500); the session is faulted, the log says why
 };
 
 /// A refusal: code, offending field ("" if none) and a message naming the limit.
@@ -102,6 +104,9 @@ struct Reply {
   /// commands their document. Empty object otherwise.
   nlohmann::json body = nlohmann::json::object();
 };
+
+/// The command's name in logs ("apply", "pause", "step", …, "load_scenario"), by alternative.
+std::string_view command_name(const Command& command);
 
 /// A refused Reply.
 Reply refusal(ErrorCode code, std::string field, std::string message);

@@ -154,6 +154,7 @@ int http_status(ErrorCode code) {
     case ErrorCode::conflict: return 409;
     case ErrorCode::busy: return 429;
     case ErrorCode::stopped: return 503;
+    case ErrorCode::internal: return 500;
   }
   return 500;
 }
@@ -165,6 +166,7 @@ std::string_view to_string(ErrorCode code) {
     case ErrorCode::conflict: return "conflict";
     case ErrorCode::busy: return "busy";
     case ErrorCode::stopped: return "stopped";
+    case ErrorCode::internal: return "internal_error";
   }
   return "unknown";
 }

@@ -19,8 +19,7 @@ using nlohmann::json;
 
 bool is_controller_change(const Change& c) {
   return std::holds_alternative<SetController>(c) || std::holds_alternative<SetControllerParam>(c) ||
-         std::holds_alternative<SetControllerPreset>(c) ||
-         std::holds_alternative<LoadRules>(c);
+         std::holds_alternative<SetControllerPreset>(c) || std::holds_alternative<LoadRules>(c);
 }
 
 /// Where in the request a field the engine refused was: a controller parameter at "params.NAME" (or
@@ -35,87 +34,111 @@ std::string action_field(const Action& action, const FieldError& e) {
 /// Refusal of a change the engine or a controller turned down, naming the field of the request.
 Reply refused_change(const Action& action, const std::invalid_argument& e) {
   if (const auto* f = dynamic_cast<const FieldError*>(&e))
-    return refusal(ErrorCode::invalid, action_field(action, *f), f->reason());
+    return refusal(dynamic_cast<const SimulationLimitError*>(&e) ? ErrorCode::conflict : ErrorCode::invalid,
+                   action_field(action, *f), f->reason());
   return refusal(ErrorCode::invalid, action.key, e.what());
 }
 
 }  // namespace
 
-void LoopCore::sync_disturbances(const std::vector<std::uint64_t>& ids_before, const std::vector<Action>& actions) {
+void LoopCore::sync_disturbances(std::uint64_t first_new_id, const std::vector<Action>& actions) {
   const Simulation& m = main();
+  const auto held = [&](std::uint64_t id) {
+    return std::any_of(m.disturbances().begin(), m.disturbances().end(),
+                       [&](const Disturbance& d) { return d.id == id; });
+  };
+  for (DisturbanceView& v : disturbances_)
+    if (!v.removed && v.end > m.time() && !held(v.id)) {
+      v.removed = true;
+      v.end = m.time();
+    }
   std::size_t next_action = 0;
   for (const Disturbance& d : m.disturbances()) {
-    if (std::find(ids_before.begin(), ids_before.end(), d.id) != ids_before.end()) continue;
+    if (d.id < first_new_id) continue;
     while (next_action < actions.size() && actions[next_action].key != "disturbance") ++next_action;
     const json value = next_action < actions.size() ? actions[next_action++].value : json();
     disturbances_.push_back({d.id, value, d.start, d.start + d.duration, false});
   }
-  for (DisturbanceView& v : disturbances_) {
-    const bool held = std::any_of(m.disturbances().begin(), m.disturbances().end(),
-                                  [&](const Disturbance& d) { return d.id == v.id; });
-    if (!v.removed && !held) {
-      v.removed = true;
-      v.end = std::min(v.end, m.time());
-    }
-  }
-  // the per-step start/end tracking, parallel to main().disturbances()
-  std::vector<DisturbanceTrack> next;
-  next.reserve(std::max<std::size_t>(64, m.disturbances().size()));
-  for (const Disturbance& d : m.disturbances()) {
-    DisturbanceTrack t{d.id, 0};
-    for (const DisturbanceTrack& old : tracks_)
-      if (old.id == d.id) t = old;
-    next.push_back(t);
-  }
-  tracks_ = std::move(next);
+  // keep the held ones and the newest kEndedDisturbancesKept of the others
+  std::size_t gone = 0;
+  for (const DisturbanceView& v : disturbances_) gone += held(v.id) ? 0 : 1;
+  if (gone <= kEndedDisturbancesKept) return;
+  std::size_t drop = gone - kEndedDisturbancesKept;
+  std::erase_if(disturbances_, [&](const DisturbanceView& v) { return drop > 0 && !held(v.id) && drop-- > 0; });
 }
 
 Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
   Robot* target = find(a.robot);
   if (!target) return refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(a.robot));
-  std::vector<std::uint64_t> ids_before;
-  for (const Disturbance& d : main().disturbances()) ids_before.push_back(d.id);
+  const auto& held = main().disturbances();
+  std::size_t added = 0, changes = 0;
   for (const Action& action : a.actions)
-    for (const Change& c : action.changes)
+    for (const Change& c : action.changes) {
+      ++changes;
+      if (std::holds_alternative<AddDisturbance>(c)) ++added;
+      if (std::holds_alternative<ClearDisturbances>(c)) added = 0;  // clearing makes room
       if (const auto* rm = std::get_if<RemoveDisturbance>(&c);
-          rm && std::find(ids_before.begin(), ids_before.end(), rm->id) == ids_before.end())
+          rm && std::none_of(held.begin(), held.end(), [&](const Disturbance& d) { return d.id == rm->id; }))
         return refusal(ErrorCode::not_found, action.key,
-                       "no disturbance with id " + std::to_string(rm->id) + " since the start or the last reset");
-  // Apply to copies first, so that a refusal on any robot leaves every robot as it was.
-  std::vector<std::pair<Robot*, Simulation>> copies;
-  copies.reserve(robots_.size());
-  for (auto& r : robots_)
-    if (r->sim) copies.emplace_back(r.get(), *r->sim);
-  Simulation* target_copy = nullptr;
-  for (auto& [r, sim] : copies)
-    if (r == target) target_copy = &sim;
-  const std::size_t log_before = target_copy->change_log().size();
-  for (const Action& action : a.actions) {
+                       "no pending or active disturbance with id " + std::to_string(rm->id));
+    }
+  if (added > 0 && held.size() + added > kMaxHeldDisturbances)
+    return refusal(ErrorCode::conflict, "disturbance",
+                   "at most " + std::to_string(kMaxHeldDisturbances) + " disturbances at once (pending or active), " +
+                       std::to_string(held.size()) + " held now; remove one or wait for one to end");
+  const std::uint64_t first_new_id = main().next_disturbance_id();
+  const auto for_each_robot = [&](const Change& c, auto&& f) {
+    if (is_controller_change(c)) return f(*target->sim);
+    for (auto& r : robots_)  // a faulted ghost steps no more: it takes no further changes
+      if (r->sim && (r.get() == target || !r->sim->fault())) f(*r->sim);
+  };
+  if (changes == 1) {
+    // One change (a slider, a push): check it on every robot it reaches, then apply in place.
+    const Action& action =
+        *std::find_if(a.actions.begin(), a.actions.end(), [](const Action& x) { return !x.changes.empty(); });
+    const Change& c = action.changes.front();
     try {
-      for (const Change& c : action.changes) {
-        if (is_controller_change(c)) {
-          target_copy->apply(c);
-          continue;
-        }
-        for (auto& [r, sim] : copies) sim.apply(c);
-      }
+      for_each_robot(c, [&](const Simulation& sim) { sim.check(c); });
     } catch (const std::invalid_argument& e) {
       return refused_change(action, e);
     }
+    for_each_robot(c, [&](Simulation& sim) { sim.apply(c); });
+    p.what.push_back(target->sim->describe(c));
+  } else if (changes > 1) {
+    // Several changes may depend on each other (a kind, then its gains): apply them to copies
+    // first, so that a refusal on any robot leaves every robot as it was. A copy holds no history,
+    // so its cost is bounded whatever the session's length.
+    std::vector<std::pair<Robot*, Simulation>> copies;
+    copies.reserve(robots_.size());
+    for (auto& r : robots_)
+      if (r->sim && (r.get() == target || !r->sim->fault())) copies.emplace_back(r.get(), *r->sim);
+    Simulation* target_copy = nullptr;
+    for (auto& [r, sim] : copies)
+      if (r == target) target_copy = &sim;
+    for (const Action& action : a.actions) {
+      try {
+        for (const Change& c : action.changes) {
+          if (is_controller_change(c)) {
+            target_copy->apply(c);
+          } else {
+            for (auto& [r, sim] : copies) sim.apply(c);
+          }
+          p.what.push_back(target_copy->describe(c));
+        }
+      } catch (const std::invalid_argument& e) {
+        p.what.clear();
+        return refused_change(action, e);
+      }
+    }
+    for (auto& [r, sim] : copies) r->sim = std::move(sim);
   }
-  const auto& log = target_copy->change_log();
-  for (std::size_t i = log_before; i < log.size(); ++i) p.what.push_back(log[i].what);
-  for (auto& [r, sim] : copies) r->sim = std::move(sim);
   for (const Action& action : a.actions)
     if (action.key == "trajectory") trajectory_json_ = action.value;
-  sync_disturbances(ids_before, a.actions);
-  Reply r;
-  json ids = json::array();
-  for (const Disturbance& d : main().disturbances())
-    if (std::find(ids_before.begin(), ids_before.end(), d.id) == ids_before.end()) ids.push_back(d.id);
-  r.body = {{"disturbance_ids", ids}};
+  sync_disturbances(first_new_id, a.actions);
+  p.first_disturbance_id = first_new_id;
+  p.disturbances_added = static_cast<std::size_t>(main().next_disturbance_id() - first_new_id);
   p.view = make_view();
-  return r;
+  return Reply{};
 }
 
 SessionState LoopCore::state_now() const {
@@ -143,107 +166,128 @@ void LoopCore::reset_all() {
     r->fault_sent = false;
   }
   disturbances_.clear();
-  tracks_.clear();
   status_.step.store(0, std::memory_order_release);
 }
 
 void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
   PendingCommand& p = *command;
+  // what changes the stepping ends a running StepN first (its reply: the state as it stands)
+  if (std::holds_alternative<Resume>(p.command) || std::holds_alternative<Reset>(p.command) ||
+      std::holds_alternative<LoadScenario>(p.command))
+    finish_step_request();
   std::optional<EventKind> event;
   Reply r;
-  std::visit(Overloaded{
-                 [&](const ApplyActions& a) {
-                   r = apply_actions(a, p);
-                   event = EventKind::change_applied;
-                 },
-                 [&](const Pause&) {
-                   paused_ = true;
-                   status_.paused.store(true, std::memory_order_release);
-                   event = EventKind::paused;
-                 },
-                 [&](const Resume&) {
-                   paused_ = false;
-                   timing_changed_ = true;
-                   status_.paused.store(false, std::memory_order_release);
-                   event = EventKind::resumed;
-                 },
-                 [&](const StepN& n) {
-                   if (!paused_) {
-                     r = refusal(ErrorCode::conflict, "steps", "single steps only while paused (pause first)");
-                   } else if (faulted()) {
-                     r = refusal(ErrorCode::conflict, "steps", "the main robot stopped on a fault: reset first");
-                   } else {
-                     do_steps(n.steps, std::chrono::steady_clock::now().time_since_epoch().count());
-                     r.body = state_json(state_now());
-                   }
-                 },
-                 [&](const Reset& reset) {
-                   r = this->reset(reset, p);
-                   event = EventKind::reset;
-                 },
-                 [&](const SetSpeed& s) {
-                   if (!(s.factor == kUnlimitedSpeed || (s.factor >= kMinSpeed && s.factor <= kMaxSpeed))) {
-                     r = refusal(ErrorCode::invalid, "speed", "must be in [0.1, 10] or unlimited");
-                     return;
-                   }
-                   speed_ = s.factor;
-                   timing_changed_ = true;
-                   status_.speed.store(s.factor, std::memory_order_release);
-                   event = EventKind::speed_changed;
-                 },
-                 [&](const AddGhost& g) {
-                   r = add_ghost(g);
-                   if (r.ok) {
+  try {
+    std::visit(Overloaded{
+                   [&](const ApplyActions& a) {
+                     r = apply_actions(a, p);
+                     event = EventKind::change_applied;
+                   },
+                   [&](const Pause&) {
+                     paused_ = true;
+                     status_.paused.store(true, std::memory_order_release);
+                     event = EventKind::paused;
+                   },
+                   [&](const Resume&) {
+                     paused_ = false;
+                     timing_changed_ = true;
+                     status_.paused.store(false, std::memory_order_release);
+                     event = EventKind::resumed;
+                   },
+                   [&](const StepN& n) {
+                     if (!paused_) {
+                       r = refusal(ErrorCode::conflict, "steps", "single steps only while paused (pause first)");
+                     } else if (faulted()) {
+                       r = refusal(ErrorCode::conflict, "steps", "the main robot stopped on a fault: reset first");
+                     } else if (step_request_) {
+                       r = refusal(ErrorCode::conflict, "steps",
+                                   "another step request is running (" + std::to_string(steps_left_) + " steps left)");
+                     } else {
+                       steps_left_ = n.steps;  // run_step_slice() replies once they are done
+                       step_request_ = std::move(command);
+                     }
+                   },
+                   [&](const Reset& reset) {
+                     r = this->reset(reset, p);
+                     event = EventKind::reset;
+                   },
+                   [&](const SetSpeed& s) {
+                     if (!(s.factor == kUnlimitedSpeed || (s.factor >= kMinSpeed && s.factor <= kMaxSpeed))) {
+                       r = refusal(ErrorCode::invalid, "speed", "must be in [0.1, 10] or unlimited");
+                       return;
+                     }
+                     speed_ = s.factor;
+                     timing_changed_ = true;
+                     status_.speed.store(s.factor, std::memory_order_release);
+                     event = EventKind::speed_changed;
+                   },
+                   [&](const AddGhost& g) {
+                     r = add_ghost(g);
+                     if (r.ok) {
+                       p.view = make_view();
+                       event = EventKind::ghost_added;
+                     }
+                   },
+                   [&](const RemoveGhost& g) {
+                     Robot* ghost = g.robot == kMainRobot ? nullptr : find(g.robot);
+                     if (!ghost) {
+                       r = refusal(ErrorCode::not_found, "robot", "no ghost with id " + std::to_string(g.robot));
+                       return;
+                     }
+                     ghost->sim.reset();
+                     ghost->ring->begin_run(-1, 0);
+                     r.body = {{"robot", g.robot}};
                      p.view = make_view();
-                     event = EventKind::ghost_added;
-                   }
-                 },
-                 [&](const RemoveGhost& g) {
-                   Robot* ghost = g.robot == kMainRobot ? nullptr : find(g.robot);
-                   if (!ghost) {
-                     r = refusal(ErrorCode::not_found, "robot", "no ghost with id " + std::to_string(g.robot));
-                     return;
-                   }
-                   ghost->sim.reset();
-                   ghost->ring->begin_run(-1, 0);
-                   r.body = {{"robot", g.robot}};
-                   p.view = make_view();
-                   event = EventKind::ghost_removed;
-                 },
-                 [&](const GetController& g) {
-                   if (const Simulation* sim = robot(g.robot)) r.body = controller_json(controller_view(*sim));
-                   else r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
-                 },
-                 [&](const GetRules& g) {
-                   if (const Simulation* sim = robot(g.robot)) r.body = rules_with_firing_json(*sim);
-                   else r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
-                 },
-                 [&](const ExportSnapshot& g) {
-                   const Simulation* sim = robot(g.robot);
-                   if (!sim) {
-                     r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
-                     return;
-                   }
-                   std::array<RuleSet, 3> sets;
-                   for (int j = 0; j < 3; ++j) sets[static_cast<std::size_t>(j)] = sim->controller(j).export_rules();
-                   r.body = rule_sets_to_json(sets);
-                 },
-                 [&](const ExportScenario&) {},  // the worker writes the body from its record
-                 [&](const LoadScenario& load) {
-                   install(*load.start);  // what it replaces goes back to the worker with the command
-                   p.baseline = baseline();
-                   p.view = make_view();
-                   json robots = json::array();
-                   for (const RobotView& rv : p.view->robots)
-                     robots.push_back({{"robot", rv.robot}, {"controller", controller_json(rv.controller)}});
-                   r.body = {
-                       {"scenario", {{"name", info_.name}, {"title", info_.title}, {"description", info_.description}}},
-                       {"robots", robots},
-                       {"trajectory", trajectory_json_}};
-                   event = EventKind::scenario_loaded;
-                 },
-             },
-             p.command);
+                     event = EventKind::ghost_removed;
+                   },
+                   [&](const GetController& g) {
+                     if (const Simulation* sim = robot(g.robot))
+                       r.body = controller_json(controller_view(*sim));
+                     else
+                       r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
+                   },
+                   [&](const GetRules& g) {
+                     if (const Simulation* sim = robot(g.robot))
+                       r.body = rules_with_firing_json(*sim);
+                     else
+                       r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
+                   },
+                   [&](const ExportSnapshot& g) {
+                     const Simulation* sim = robot(g.robot);
+                     if (!sim) {
+                       r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
+                       return;
+                     }
+                     std::array<RuleSet, 3> sets;
+                     for (int j = 0; j < 3; ++j) sets[static_cast<std::size_t>(j)] = sim->controller(j).export_rules();
+                     r.body = rule_sets_to_json(sets);
+                   },
+                   [&](const ExportScenario&) {},  // the worker writes the body from its record
+                   [&](const LoadScenario& load) {
+                     install(*load.start);  // what it replaces goes back to the worker with the command
+                     p.baseline = baseline();
+                     p.view = make_view();
+                     json robots = json::array();
+                     for (const RobotView& rv : p.view->robots)
+                       robots.push_back({{"robot", rv.robot}, {"controller", controller_json(rv.controller)}});
+                     r.body = {{"scenario",
+                                {{"name", info_.name}, {"title", info_.title}, {"description", info_.description}}},
+                               {"robots", robots},
+                               {"trajectory", trajectory_json_}};
+                     event = EventKind::scenario_loaded;
+                   },
+               },
+               p.command);
+  } catch (const std::exception& e) {
+    fail(std::string(command_name(p.command)), &e);
+    r = refusal(ErrorCode::internal, "", std::string("internal error: ") + e.what() + "; the session stopped");
+    event.reset();
+  } catch (...) {
+    fail(std::string(command_name(p.command)), nullptr);
+    r = refusal(ErrorCode::internal, "", "internal error; the session stopped");
+    event.reset();
+  }
+  if (!command) return;  // a StepN now running in slices
   p.reply = std::move(r);
   reply(std::move(command), event);
 }

@@ -26,7 +26,6 @@ LoopCore::LoopCore(ScenarioStart& start, const std::array<SampleRing*, 1 + kMaxG
     robots_[k] = std::make_unique<Robot>();
     robots_[k]->ring = rings[k];
   }
-  tracks_.reserve(64);
   install(start);
 }
 
@@ -47,7 +46,6 @@ void LoopCore::install(ScenarioStart& start) {
   std::swap(timeline_times_, start.timeline_times);
   timeline_next_ = 0;
   disturbances_.clear();
-  tracks_.clear();
   status_.step.store(0, std::memory_order_release);
 }
 
@@ -137,6 +135,40 @@ void LoopCore::publish(Robot& r, std::int64_t wall_ns) {
 }
 
 bool LoopCore::step(std::int64_t wall_ns) {
+  try {
+    return step_robots(wall_ns);
+  } catch (const std::exception& e) {
+    fail("step", &e);
+  } catch (...) {
+    fail("step", nullptr);
+  }
+  return false;
+}
+
+void LoopCore::fault_event(Robot& r, std::string message) {
+  r.fault_sent = true;
+  OutItem item;
+  item.kind = EventKind::fault;
+  item.step = r.sim->steps();
+  item.time = r.sim->time();
+  item.robot = r.id;
+  item.fault = *r.sim->fault();
+  item.limit = r.sim->fault_limit();
+  item.message = std::move(message);
+  item.view = make_view();  // GET /ghosts, /state and a late client's hello name the fault (a rare allocation)
+  emit(std::move(item));
+}
+
+void LoopCore::fail(const std::string& where, const std::exception* e) {
+  const std::string message = "internal error in " + where + ": " + (e ? e->what() : "unknown exception");
+  for (auto& r : robots_) {
+    if (!r->sim || r->fault_sent) continue;
+    r->sim->stop_on_internal_error();
+    fault_event(*r, message);
+  }
+}
+
+bool LoopCore::step_robots(std::int64_t wall_ns) {
   apply_due_timeline();
   if (faulted()) return false;
   step_wall_ns_ = wall_ns;
@@ -146,43 +178,46 @@ bool LoopCore::step(std::int64_t wall_ns) {
       publish(*r, wall_ns);
       continue;
     }
-    r->fault_sent = true;
-    OutItem item;
-    item.kind = EventKind::fault;
-    item.step = r->sim->steps();
-    item.time = r->sim->time();
-    item.robot = r->id;
-    item.fault = *r->sim->fault();
-    item.limit = r->sim->fault_limit();
-    item.view = make_view();  // GET /ghosts, /state and a late client's hello name the fault (a rare allocation)
-    emit(std::move(item));
+    fault_event(*r, {});
   }
-  // disturbances of the main robot starting or ending at this step's time
+  // disturbances of the main robot starting or ending at this step
   const Simulation& m = main();
-  const double t = m.last_sample().time;
-  const auto& ds = m.disturbances();
-  for (std::size_t i = 0; i < ds.size() && i < tracks_.size(); ++i) {
-    DisturbanceTrack& track = tracks_[i];
-    const char now = ds[i].active(t) ? 1 : (track.state != 0 ? 2 : 0);
-    if (now == track.state || track.state == 2) continue;
+  for (const DisturbanceEvent& d : m.last_disturbance_events()) {
     OutItem item;
-    item.kind = now == 1 ? EventKind::disturbance_started : EventKind::disturbance_ended;
+    item.kind = d.started ? EventKind::disturbance_started : EventKind::disturbance_ended;
     item.step = m.last_sample().step;
-    item.time = t;
-    item.id = track.id;
+    item.time = m.last_sample().time;
+    item.id = d.id;
     emit(std::move(item));
-    track.state = now;
   }
   status_.step.store(m.steps(), std::memory_order_release);
   counters_.count_step();
   return !faulted();
 }
 
-void LoopCore::do_steps(std::int64_t n, std::int64_t wall_ns) {
-  for (std::int64_t k = 0; k < n; ++k) {
-    if (!step(wall_ns)) return;
-    wall_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+bool LoopCore::run_step_slice() {
+  if (!step_request_) return false;
+  const auto now = [] { return std::chrono::steady_clock::now().time_since_epoch().count(); };
+  const std::int64_t begin = now();
+  std::int64_t wall_ns = begin;
+  for (std::int64_t k = 0; k < kStepSliceSteps && steps_left_ > 0; ++k) {
+    if (!step(wall_ns)) {
+      steps_left_ = 0;
+      break;
+    }
+    --steps_left_;
+    wall_ns = now();
+    if (wall_ns - begin >= kStepSliceBudgetNs) break;
   }
+  if (steps_left_ == 0) finish_step_request();
+  return true;
+}
+
+void LoopCore::finish_step_request() {
+  if (!step_request_) return;
+  steps_left_ = 0;
+  step_request_->state = state_now();
+  reply(std::move(step_request_), std::nullopt);
 }
 
 }  // namespace psplab::live

@@ -35,6 +35,13 @@ struct SharedStatus {
   std::atomic<std::uint32_t> wake{0};  ///< bumped by submit(): wakes a paused simulation thread
 };
 
+/// Most steps of one StepN slice, and its wall-time budget: between slices the loop applies other
+/// commands, so that a long StepN holds no one up for more than about a millisecond.
+inline constexpr std::int64_t kStepSliceSteps = 2000;
+inline constexpr std::int64_t kStepSliceBudgetNs = 1'000'000;
+/// Ended or removed disturbances GET /disturbances still lists (the newest ones).
+inline constexpr std::size_t kEndedDisturbancesKept = 64;
+
 class LoopCore {
  public:
   /// Takes the robots, trajectory and timeline of `start` (scenario_start.hpp; its timeline is
@@ -49,6 +56,16 @@ class LoopCore {
   /// Applies the scenario timeline entries that are due, then steps every running robot once and publishes; `wall_ns`
   /// stamps the samples. Returns false (doing nothing) while the main robot is faulted. No allocation in steady state.
   bool step(std::int64_t wall_ns);
+  /// While paused, a StepN runs in slices between commands: runs the next slice (at most
+  /// kStepSliceSteps steps or kStepSliceBudget of wall time, whichever is first) and replies once
+  /// the steps are done. False when no StepN is running.
+  bool run_step_slice();
+  bool stepping() const { return step_request_ != nullptr; }
+  /// An exception nothing foresaw, at `where`: faults every robot (the last good states kept; the
+  /// fault event carries the message to the log) so that the session stops until reset.
+  void fail(const std::string& where, const std::exception* e);
+  /// Replies to the running StepN, if any, with the state now (its steps done, or cut short).
+  void finish_step_request();
 
   /// Initial speed and pause state (before the thread starts).
   void set_timing(double speed, bool paused) {
@@ -83,10 +100,11 @@ class LoopCore {
   void publish(Robot& r, std::int64_t wall_ns);
   void apply_due_timeline();
   void emit(OutItem item);
+  bool step_robots(std::int64_t wall_ns);
+  void fault_event(Robot& r, std::string message);
   void reply(std::unique_ptr<PendingCommand> command, std::optional<EventKind> event);
   Reply apply_actions(const ApplyActions& a, PendingCommand& p);
-  void do_steps(std::int64_t n, std::int64_t wall_ns);
-  void sync_disturbances(const std::vector<std::uint64_t>& ids_before, const std::vector<Action>& actions);
+  void sync_disturbances(std::uint64_t first_new_id, const std::vector<Action>& actions);
   Reply add_ghost(const AddGhost& g);
   Reply reset(const Reset& reset, PendingCommand& p);
   /// Swaps the robots, trajectory, scenario info and timeline of `start` in (what they replace stays
@@ -95,20 +113,16 @@ class LoopCore {
   void reset_all();
   SessionState state_now() const;
 
-  /// Whether a disturbance of the main robot was seen active: 0 not yet, 1 active, 2 ended.
-  struct DisturbanceTrack {
-    std::uint64_t id;
-    char state;
-  };
-
   std::array<std::unique_ptr<Robot>, 1 + kMaxGhosts> robots_;  ///< slot 0 main; empty slots have no sim
   Outbox& outbox_;
   SharedStatus& status_;
   LoopCounters& counters_;
   nlohmann::json trajectory_json_;              ///< the current trajectory object
   ScenarioInfo info_;                           ///< the scenario started with or loaded last
-  std::vector<DisturbanceView> disturbances_;   ///< since the start or reset
-  std::vector<DisturbanceTrack> tracks_;        ///< parallel to main().disturbances()
+  /// The held disturbances and the last kEndedDisturbancesKept ended or removed ones, by id.
+  std::vector<DisturbanceView> disturbances_;
+  std::unique_ptr<PendingCommand> step_request_;  ///< the StepN running in slices, if any
+  std::int64_t steps_left_ = 0;                   ///< its steps still to run
   std::vector<std::unique_ptr<PendingCommand>> timeline_;  ///< scenario entries not yet due, by time
   std::vector<double> timeline_times_;          ///< their times [s]
   std::size_t timeline_next_ = 0;

@@ -23,6 +23,9 @@ struct PendingCommand {
   std::vector<std::string> what;                ///< engine descriptions of the applied changes
   std::shared_ptr<const SessionView> view;      ///< the view after the command, null if unchanged
   std::optional<nlohmann::json> baseline;       ///< after a reset: the new export baseline
+  std::optional<SessionState> state;            ///< StepN: the state after its steps (the worker writes the body)
+  std::uint64_t first_disturbance_id = 0;       ///< ApplyActions: id of the first disturbance it added
+  std::size_t disturbances_added = 0;           ///< ApplyActions: how many (consecutive ids)
   bool from_timeline = false;                   ///< a scenario timeline entry (its event says so)
 };
 
@@ -41,6 +44,7 @@ struct OutItem {
   Reach limit = Reach::ok;                 ///< fault
   std::unique_ptr<PendingCommand> command; ///< the reply, if this is one
   std::shared_ptr<const SessionView> view; ///< fault: the view with the robot's fault in it
+  std::string message;                     ///< fault from an internal error: what went wrong (for the log)
 };
 
 /// Queues OutItems for the worker without ever blocking or allocating: if the queue is full, items

@@ -54,35 +54,51 @@ void LiveSession::Impl::run_loop() {
   realtime_ready.store(true, std::memory_order_release);
   std::int64_t deadline = now_ns();
   while (!stopping.load(std::memory_order_acquire)) {
-    const std::int64_t woke = now_ns();
-    outbox().flush();
-    drain_commands();
-    if (core->take_timing_change()) {
-      deadline = woke;
-      follow_speed(core->speed());
+    try {
+      if (!loop_once(deadline)) break;
+    } catch (const std::exception& e) {  // nothing here should throw; if it does, the session faults
+      core->fail("the simulation loop", &e);
+    } catch (...) {
+      core->fail("the simulation loop", nullptr);
     }
-    if (core->paused() || core->faulted()) {
-      const std::uint32_t seen = status().wake.load();  // submit() and stop() bump it after their change
-      if (stopping.load()) break;
-      if (inbox_empty_hint()) status().wake.wait(seen);
-      deadline = now_ns();
-      continue;
-    }
-    const double speed = core->speed();
-    const bool realtime = !std::isinf(speed);
-    if (realtime) counters().record_jitter(woke - deadline);
-    core->step(woke);
-    const std::int64_t done = now_ns();
-    counters().record_compute(done - woke);
-    if (!realtime) continue;
-    const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * scenario.simulation.control_period / speed));
-    deadline += period_ns;
-    if (done > deadline) {
-      counters().count_overrun();
-      if (done > deadline + period_ns) deadline = done;  // far behind: restart the clock, no burst of catch-up steps
-    }
-    sleep_until(deadline);
   }
+  core->finish_step_request();
+}
+
+bool LiveSession::Impl::loop_once(std::int64_t& deadline) {
+  const std::int64_t woke = now_ns();
+  outbox().flush();
+  drain_commands();
+  if (core->take_timing_change()) {
+    deadline = woke;
+    follow_speed(core->speed());
+  }
+  if (core->paused() || core->faulted()) {
+    if (core->run_step_slice()) {  // a long StepN, one slice between commands
+      deadline = now_ns();
+      return true;
+    }
+    const std::uint32_t seen = status().wake.load();  // submit() and stop() bump it after their change
+    if (stopping.load()) return false;
+    if (inbox_empty_hint()) status().wake.wait(seen);
+    deadline = now_ns();
+    return true;
+  }
+  const double speed = core->speed();
+  const bool realtime = !std::isinf(speed);
+  if (realtime) counters().record_jitter(woke - deadline);
+  core->step(woke);
+  const std::int64_t done = now_ns();
+  counters().record_compute(done - woke);
+  if (!realtime) return true;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * scenario.simulation.control_period / speed));
+  deadline += period_ns;
+  if (done > deadline) {
+    counters().count_overrun();
+    if (done > deadline + period_ns) deadline = done;  // far behind: restart the clock, no burst of catch-up steps
+  }
+  sleep_until(deadline);
+  return true;
 }
 
 }  // namespace psplab::live

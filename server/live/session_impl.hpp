@@ -39,13 +39,17 @@ struct LiveSession::Impl {
   void follow_speed(double speed);
   /// Applies queued commands while the outbox has room for their replies and events.
   void drain_commands();
-  /// Steps on deadlines (or as fast as possible) until stop().
+  /// Steps on deadlines (or as fast as possible) until stop(); an exception faults the session.
   void run_loop();
+  /// One pass: commands, then a step (or a StepN slice, or a wait while paused); false on stop.
+  bool loop_once(std::int64_t& deadline);
   bool inbox_empty_hint() const { return inbox.free_cells() == inbox.capacity(); }
 
   // --- worker thread (session_worker.cpp) ---
   /// Handles one item: view, export record, event log, handlers, the auto reset's deadline.
   void handle(OutItem& item);
+  /// handle() that logs what it throws and goes on (the item is dropped; its reply may be lost).
+  void handle_guarded(OutItem& item);
   /// With auto_reset on: a fault of the main robot sets the deadline of the session's own reset; a
   /// reset or a loaded scenario (by anyone) clears it.
   void follow_faults(const Event& e);

@@ -1,12 +1,18 @@
 // LiveSession's worker thread (session_impl.hpp): takes what the simulation thread sends (replies,
 // events, views), keeps the event log and the export record, and runs the handlers.
 #include "server/live/event_text.hpp"
+#include "server/live/live_json.hpp"
 #include "server/live/session_impl.hpp"
 
 namespace psplab::live {
 namespace {
 
 constexpr auto kWorkerIdle = std::chrono::milliseconds(1);  // sleep when the outbox is empty
+
+std::string item_text(const OutItem& item) {
+  if (item.command) return "the reply to " + std::string(command_name(item.command->command));
+  return "event " + std::string(to_string(item.kind));
+}
 
 }  // namespace
 
@@ -22,8 +28,13 @@ void LiveSession::Impl::handle(OutItem& item) {
       view = p->view;
     }
     if (p->baseline) record.restart(std::move(*p->baseline));
-    if (const auto* a = std::get_if<ApplyActions>(&p->command); a && p->reply.ok)
+    if (const auto* a = std::get_if<ApplyActions>(&p->command); a && p->reply.ok) {
       record.add(p->reply.step, scenario.simulation.control_period, a->actions, a->robot);
+      nlohmann::json ids = nlohmann::json::array();
+      for (std::size_t k = 0; k < p->disturbances_added; ++k) ids.push_back(p->first_disturbance_id + k);
+      p->reply.body = {{"disturbance_ids", std::move(ids)}};
+    }
+    if (p->state && p->reply.ok) p->reply.body = state_json(*p->state);
     if (std::holds_alternative<ExportScenario>(p->command))
       p->reply.body = record.scenario(p->reply.step, scenario.simulation.control_period, "live-" + id);
   }
@@ -31,10 +42,27 @@ void LiveSession::Impl::handle(OutItem& item) {
     Event e = describe_event(item);
     if (p) p->reply.event_seq = e.seq;
     events.append(e);
-    if (event_handler) event_handler(e);
+    if (event_handler) {
+      try {  // a failing subscriber loses its event; the reply below still goes out
+        event_handler(e);
+      } catch (const std::exception& x) {
+        log("session " + id + ": the event handler failed on " + std::string(to_string(e.kind)) + ": " + x.what());
+      }
+    }
     follow_faults(e);
   }
   if (p && p->handler) p->handler(p->reply);
+}
+
+void LiveSession::Impl::handle_guarded(OutItem& item) {
+  if (!item.message.empty()) log("session " + id + ": " + item.message);
+  try {
+    handle(item);
+  } catch (const std::exception& e) {  // a handler's or the record's failure ends neither the worker nor the session
+    log("session " + id + ": internal error handling " + item_text(item) + ": " + e.what());
+  } catch (...) {
+    log("session " + id + ": internal error handling " + item_text(item) + ": unknown exception");
+  }
 }
 
 void LiveSession::Impl::follow_faults(const Event& e) {
@@ -76,14 +104,14 @@ void LiveSession::Impl::run_worker() {
     bool any = false;
     while (outbox().queue().try_pop(item)) {
       any = true;
-      handle(item);
+      handle_guarded(item);
       item = OutItem{};
     }
     auto_reset_if_due();
     if (!any) {
       if (loop_done.load(std::memory_order_acquire)) {
         if (outbox().queue().try_pop(item)) {  // the last items after the loop ended
-          handle(item);
+          handle_guarded(item);
           item = OutItem{};
           continue;
         }

@@ -221,6 +221,8 @@ void ApiRoutes::handle(const HttpRequest& request, Done done) {
     done(error_response(e));
   } catch (const InputError& e) {
     done(error_response(400, "invalid_field", e.message(), e.field()));
+  } catch (const std::exception& e) {  // a defect: answered (and logged by the site), the server goes on
+    done(error_response(500, "internal_error", std::string("internal error: ") + e.what()));
   }
 }
 

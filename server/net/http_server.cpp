@@ -232,6 +232,21 @@ struct HttpServer::Impl {
     });
   }
 
+  /// ioc.run() until it returns normally: a handler's exception is logged and the thread goes back to
+  /// serving (Asio leaves the io_context usable after a handler throws; only that connection is lost).
+  void run_guarded() {
+    for (;;) {
+      try {
+        ioc.run();
+        return;
+      } catch (const std::exception& e) {
+        context.services.log("internal error in a connection handler (the server goes on): " + std::string(e.what()));
+      } catch (...) {
+        context.services.log("internal error in a connection handler (the server goes on): unknown exception");
+      }
+    }
+  }
+
   /// Stops the loop as soon as every connection is gone (before the grace period ends).
   void watch_drain() {
     if (context.registry.size() == 0) return ioc.stop();
@@ -278,8 +293,8 @@ void HttpServer::run(int threads, const std::function<void(int)>& on_signal) {
   impl_->accept();
   impl_->tick();
   std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back([this] { impl_->ioc.run(); });
-  impl_->ioc.run();
+  for (int i = 1; i < threads; ++i) pool.emplace_back([this] { impl_->run_guarded(); });
+  impl_->run_guarded();
   for (std::thread& t : pool) t.join();
 }
 

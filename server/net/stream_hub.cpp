@@ -310,6 +310,9 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
     refuse(id, request_id, 400, "invalid_field", e.message(), e.field());
   } catch (const json::exception& e) {
     refuse(id, request_id, 400, "invalid_message", e.what(), "");
+  } catch (const std::exception& e) {  // a defect: answered and logged, the socket and the server go on
+    log_("internal error on a socket message: " + std::string(e.what()));
+    refuse(id, request_id, 500, "internal_error", std::string("internal error: ") + e.what(), "");
   }
 }
 

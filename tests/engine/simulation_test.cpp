@@ -61,9 +61,14 @@ TEST(Simulation, TwoRunsAreBitIdentical) {
 TEST(Simulation, ScheduledChangesTakeEffectAtTheirStepAndAreLogged) {
   Simulation sim(default_model(), {}, circle());
   sim.schedule(0.0105, SetPayload{1.2});
-  for (int k = 0; k < 20; ++k) sim.step();
-  ASSERT_EQ(sim.change_log().size(), 1u);
-  EXPECT_EQ(sim.change_log()[0].step, 11);  // first step with t ≥ 10.5 ms is t = 11 ms
+  std::vector<ChangeRecord> log;
+  for (int k = 0; k < 20; ++k) {
+    sim.step();
+    log.insert(log.end(), sim.last_changes().begin(), sim.last_changes().end());
+  }
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].step, 11);  // first step with t ≥ 10.5 ms is t = 11 ms
+  EXPECT_EQ(log[0].what, "payload 1.2 kg");
   EXPECT_DOUBLE_EQ(sim.conditions().payload_mass, 1.2);
   EXPECT_TRUE(sim.last_sample().disturbances & kFlagPayload);
 }
@@ -77,7 +82,7 @@ TEST(Simulation, InvalidChangesAreRefusedAndNothingChanges) {
   PointParams far;
   far.position = Vec3(0, 0, 0.9);
   EXPECT_THROW(sim.apply(SetTrajectory{std::make_shared<const Point>(far)}), SimulationError);
-  EXPECT_TRUE(sim.change_log().empty());
+  EXPECT_THROW(sim.check(SetPayload{-1.0}), SimulationError);
   EXPECT_DOUBLE_EQ(sim.conditions().payload_mass, 0.5);
 }
 
@@ -113,11 +118,13 @@ std::vector<Vec3> switched_reference(double transition) {
   sim.schedule(1.3, SetTrajectory{std::make_shared<const FigureEight>(eight), transition});
   sim.schedule(1.5, SetTrajectory{std::make_shared<const Helix>(helix), transition});
   std::vector<Vec3> p;
+  std::size_t changes = 0;
   for (int k = 0; k < 3000; ++k) {
     EXPECT_TRUE(sim.step());
     p.push_back(sim.last_sample().tool_desired);
+    changes += sim.last_changes().size();
   }
-  EXPECT_EQ(sim.change_log().size(), 2u);
+  EXPECT_EQ(changes, 2u);
   return p;
 }
 
@@ -167,6 +174,50 @@ TEST(Simulation, ControllerParamChangeAppliesToOneJoint) {
   sim.apply(SetControllerParam{"k1", 30.0, 1});
   EXPECT_EQ(sim.controller(0).param("k1"), 40.0);
   EXPECT_EQ(sim.controller(1).param("k1"), 30.0);
+}
+
+TEST(Simulation, ADisturbanceStartsAndEndsOnceAndIsDroppedWhenFinished) {
+  Simulation sim(default_model(), {}, circle(), "pid");
+  Disturbance push;
+  push.force = Vec3(5, 0, 0);
+  push.start = 0.010;
+  push.duration = 0.005;
+  sim.apply(AddDisturbance{push});
+  ASSERT_EQ(sim.disturbances().size(), 1u);
+  std::vector<std::pair<std::int64_t, DisturbanceEvent>> events;
+  for (int k = 0; k < 30; ++k) {
+    ASSERT_TRUE(sim.step());
+    for (const DisturbanceEvent& e : sim.last_disturbance_events()) events.emplace_back(sim.last_sample().step, e);
+  }
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].first, 10);  // first step with t ≥ 10 ms
+  EXPECT_TRUE(events[0].second.started);
+  EXPECT_EQ(events[1].first, 15);  // t = 15 ms is the first step after [10, 15) ms
+  EXPECT_FALSE(events[1].second.started);
+  EXPECT_EQ(events[1].second.id, 1u);
+  EXPECT_TRUE(sim.disturbances().empty());  // the step no longer carries it
+}
+
+TEST(Simulation, HoldsAtMostTheDocumentedNumberOfDisturbances) {
+  Simulation sim(default_model(), {}, circle(), "pid");
+  Disturbance later;
+  later.start = 100.0;
+  for (std::size_t k = 0; k < kMaxHeldDisturbances; ++k) sim.apply(AddDisturbance{later});
+  EXPECT_THROW(sim.apply(AddDisturbance{later}), SimulationLimitError);
+  EXPECT_EQ(sim.disturbances().size(), kMaxHeldDisturbances);
+  sim.apply(RemoveDisturbance{3});
+  EXPECT_NO_THROW(sim.apply(AddDisturbance{later}));  // room again
+  EXPECT_EQ(sim.next_disturbance_id(), kMaxHeldDisturbances + 2);
+}
+
+TEST(Simulation, DescribeNamesTheChangeAsApplied) {
+  Simulation sim(default_model(), {}, circle(), "pid");
+  const SetControllerParam kp{"kp", 30.0, 1};
+  sim.apply(kp);
+  EXPECT_EQ(sim.describe(kp), "param kp = 30 on joint 1");
+  const SetTrajectory helix{std::make_shared<const Helix>(HelixParams{}), 0.5};
+  sim.apply(helix);
+  EXPECT_NE(sim.describe(helix).find("trajectory helix, joined over"), std::string::npos);
 }
 
 TEST(Simulation, AFaultStopsTheLoopCleanly) {

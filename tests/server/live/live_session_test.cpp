@@ -106,20 +106,43 @@ TEST(LiveSession, AFullQueueRefusesAtOnce) {
   LiveSession s(c);
   EXPECT_EQ(s.submit(Pause{}, {}), SubmitStatus::stopped);  // not started
   s.start();
-  // Keep the simulation thread busy with a long single-step command, then fill the queue.
-  std::atomic<bool> long_done{false};
-  ASSERT_EQ(s.submit(StepN{10000}, [&](const Reply&) { long_done = true; }), SubmitStatus::accepted);
-  while (s.state().step == 0) std::this_thread::yield();
+  // Hold the worker in the first reply's handler: the outbox fills, the simulation thread stops
+  // taking commands (it never blocks on the worker), and then the queue fills.
+  std::atomic<bool> release{false};
+  ASSERT_EQ(s.submit(Pause{}, [&](const Reply&) { release.wait(false); }), SubmitStatus::accepted);
   int accepted = 0;
   SubmitStatus st = SubmitStatus::accepted;
-  while (accepted < 100 && (st = s.submit(Pause{}, {})) == SubmitStatus::accepted) ++accepted;
-  const bool busy_while_running = !long_done.load();
+  while (accepted < 100000 && (st = s.submit(Pause{}, {})) == SubmitStatus::accepted) ++accepted;
   EXPECT_EQ(st, SubmitStatus::busy);
-  ASSERT_TRUE(busy_while_running) << "the long command finished too soon for this test";
-  EXPECT_EQ(accepted, 4);  // the queue's capacity
+  EXPECT_GE(accepted, 3);  // at least the queue's capacity, less the first if still queued
   EXPECT_EQ(s.metrics().refused_busy, 1u);
+  release = true;
+  release.notify_one();
   s.stop();
   EXPECT_EQ(s.submit(Pause{}, {}), SubmitStatus::stopped);
+}
+
+TEST(LiveSession, AHandlerThatThrowsIsLoggedAndTheSessionGoesOn) {
+  LiveConfig c = testing::paused_config();
+  std::mutex log_mutex;
+  std::vector<std::string> lines;
+  c.log = [&](const std::string& line) {
+    const std::lock_guard lock(log_mutex);
+    lines.push_back(line);
+  };
+  LiveSession s(c);
+  s.set_event_handler([](const Event&) { throw std::runtime_error("subscriber bug"); });
+  s.start();
+  ok(s, Pause{});  // its event's handler throws; the reply still arrives
+  s.submit(Pause{}, [](const Reply&) { throw std::runtime_error("reply handler bug"); });
+  EXPECT_EQ(ok(s, StepN{3}).step, 3) << "the worker is still running";
+  s.stop();
+  const std::lock_guard lock(log_mutex);
+  const auto logged = [&](const char* text) {
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(text) != l.npos; });
+  };
+  EXPECT_TRUE(logged("the event handler failed on paused: subscriber bug"));
+  EXPECT_TRUE(logged("internal error handling the reply to pause: reply handler bug"));
 }
 
 TEST(LiveSession, ResetStartsOverAndMatchesAFreshSession) {

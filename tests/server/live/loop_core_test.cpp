@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "server/live/command_json.hpp"
 #include "server/live/scenario_start.hpp"
 #include "tests/server/live/live_testing.hpp"
@@ -182,6 +184,137 @@ TEST(LoopCore, ALoadedScenarioReplacesTheRobotsAndPlaysItsTimelineFromZero) {
           << "robot " << id << " step " << k;
   }
   EXPECT_TRUE(payload_event) << "the timeline entry applied as a change";
+}
+
+TEST(LoopCore, ALongStepRequestRunsInSlicesWithOtherCommandsBetween) {
+  CoreRig rig;
+  rig.apply(R"({"op": "pause"})");
+  rig.apply(R"({"op": "step", "steps": 100000})");
+  rig.apply(R"({"op": "step", "steps": 5})");  // a second one while the first runs: refused
+  auto items = rig.drain();
+  ASSERT_EQ(items.size(), 2u) << "pause and the refusal; the long request has no reply yet";
+  EXPECT_EQ(items[1].command->reply.error.code, ErrorCode::conflict);
+  EXPECT_TRUE(rig.core->stepping());
+  int slices = 0;
+  bool read_between = false;
+  while (rig.core->run_step_slice()) {
+    ++slices;
+    EXPECT_LE(rig.core->steps(), static_cast<std::int64_t>(slices) * kStepSliceSteps);
+    if (slices == 3) {
+      rig.drain();  // the rules learnt so far
+      rig.apply(R"({"op": "get_controller"})");  // answered between slices, at once
+      items = rig.drain();
+      ASSERT_EQ(items.size(), 1u);
+      EXPECT_TRUE(items[0].command->reply.ok);
+      EXPECT_LT(items[0].command->reply.step, 100000);
+      read_between = true;
+    }
+  }
+  std::erase_if(items = rig.drain(), [](const OutItem& item) { return !item.command; });
+  EXPECT_TRUE(read_between);
+  EXPECT_GE(slices, 100000 / kStepSliceSteps);
+  ASSERT_EQ(items.size(), 1u);
+  ASSERT_TRUE(items[0].command->state);
+  EXPECT_EQ(items[0].command->state->step, 100000);
+  EXPECT_EQ(items[0].command->reply.step, 100000);
+}
+
+TEST(LoopCore, ResumeCutsARunningStepRequestShort) {
+  CoreRig rig;
+  rig.apply(R"({"op": "pause"})");
+  rig.apply(R"({"op": "step", "steps": 100000})");
+  ASSERT_TRUE(rig.core->run_step_slice());
+  rig.drain();
+  rig.apply(R"({"op": "resume"})");
+  auto items = rig.drain();
+  std::erase_if(items, [](const OutItem& item) { return !item.command; });
+  ASSERT_EQ(items.size(), 2u);
+  ASSERT_TRUE(items[0].command->state) << "the step request answers first, with the steps it ran";
+  EXPECT_LT(items[0].command->state->step, 100000);
+  EXPECT_EQ(items[1].kind, EventKind::resumed);
+  EXPECT_FALSE(rig.core->run_step_slice());
+}
+
+TEST(LoopCore, HoldsAtMostTheDocumentedNumberOfDisturbancesAndDropsFinishedOnes) {
+  CoreRig rig;
+  for (std::size_t k = 0; k < kMaxHeldDisturbances; ++k)
+    rig.apply(R"({"op": "apply", "disturbance": {"channel": "tool_force", "profile": "step", "force": [0.01, 0, 0],
+                  "duration": 0.005}})");
+  rig.apply(R"({"op": "apply", "disturbance": {"channel": "tool_force", "profile": "impulse", "force": [1, 0, 0]}})");
+  auto items = rig.drain();
+  ASSERT_EQ(items.size(), kMaxHeldDisturbances + 1);
+  const CommandError& refused = items.back().command->reply.error;
+  EXPECT_EQ(refused.code, ErrorCode::conflict);
+  EXPECT_EQ(refused.field, "disturbance");
+  EXPECT_NE(refused.message.find("at most 256"), std::string::npos) << refused.message;
+  std::size_t started = 0, ended = 0;
+  for (int k = 0; k < 10; ++k) {
+    rig.core->step(k);
+    for (const OutItem& item : rig.drain()) {
+      started += item.kind == EventKind::disturbance_started;
+      ended += item.kind == EventKind::disturbance_ended;
+    }
+  }
+  EXPECT_EQ(started, kMaxHeldDisturbances);
+  EXPECT_EQ(ended, kMaxHeldDisturbances);
+  EXPECT_TRUE(rig.core->main().disturbances().empty()) << "the step carries no finished disturbance";
+  rig.apply(R"({"op": "apply", "disturbance": {"channel": "tool_force", "profile": "impulse", "force": [1, 0, 0]}})");
+  items = rig.drain();
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_TRUE(items[0].command->reply.ok);
+  EXPECT_EQ(items[0].command->first_disturbance_id, kMaxHeldDisturbances + 1);
+  ASSERT_TRUE(items[0].command->view);
+  EXPECT_EQ(items[0].command->view->disturbances.size(), kEndedDisturbancesKept + 1)
+      << "the view lists the held one and the newest ended ones";
+  EXPECT_EQ(items[0].command->view->disturbances.back().id, kMaxHeldDisturbances + 1);
+}
+
+/// A circle whose sample() throws once armed: a defect in code the step calls.
+struct BrokenCircle : Trajectory {
+  Circle circle;
+  std::shared_ptr<std::atomic<bool>> armed = std::make_shared<std::atomic<bool>>(false);
+  std::string_view kind() const override { return circle.kind(); }
+  ToolSample sample(double t) const override {
+    if (*armed) throw std::logic_error("broken circle at t = " + std::to_string(t));
+    return circle.sample(t);
+  }
+  double coverage_time() const override { return circle.coverage_time(); }
+  std::unique_ptr<Trajectory> clone() const override { return std::make_unique<BrokenCircle>(*this); }
+};
+
+TEST(LoopCore, AnUnforeseenExceptionFaultsTheSessionWithItsMessageUntilReset) {
+  CoreRig rig;
+  auto broken = std::make_shared<BrokenCircle>();
+  ApplyActions change;
+  change.actions.push_back({});
+  change.actions[0].key = "trajectory";
+  change.actions[0].changes.push_back(SetTrajectory{broken, 0.0});
+  rig.LoopParts::apply(change);
+  rig.drain();
+  ASSERT_TRUE(rig.core->step(0));
+  *broken->armed = true;
+  EXPECT_FALSE(rig.core->step(1)) << "the exception stops the step instead of leaving the thread";
+  EXPECT_TRUE(rig.core->faulted());
+  EXPECT_EQ(rig.core->main().fault(), Fault::internal_error);
+  auto items = rig.drain();
+  ASSERT_EQ(items.size(), 1u);
+  EXPECT_EQ(items[0].kind, EventKind::fault);
+  EXPECT_NE(items[0].message.find("broken circle"), std::string::npos) << items[0].message;
+  ASSERT_TRUE(items[0].view);
+  EXPECT_NE(items[0].view->robots[0].fault.find("internal error"), std::string::npos);
+  // a command that throws faults too, and is answered with a 500-class refusal
+  *broken->armed = false;
+  rig.apply(R"({"op": "reset"})");
+  EXPECT_FALSE(rig.core->faulted());
+  *broken->armed = true;
+  rig.LoopParts::apply(change);  // its reachability check samples the broken trajectory
+  items = rig.drain();
+  ASSERT_FALSE(items.empty());
+  const OutItem& reply = items.back();
+  ASSERT_TRUE(reply.command);
+  EXPECT_EQ(reply.command->reply.error.code, ErrorCode::internal);
+  EXPECT_NE(reply.command->reply.error.message.find("broken circle"), std::string::npos);
+  EXPECT_TRUE(rig.core->faulted());
 }
 
 TEST(LoopCore, AFullOutboxKeepsEventsInOrderThenCountsTheLostOnes) {
