@@ -101,8 +101,8 @@ struct Reply {
   std::uint64_t event_seq = 0;
   /// Command-specific result: ApplyActions {"disturbance_ids": [...]} (ids given to added
   /// disturbances); StepN the state (live_json state_json); AddGhost {"robot": id}; the Get*/Export*
-  /// commands their document. Empty object otherwise.
-  nlohmann::json body = nlohmann::json::object();
+  /// commands their document. Null otherwise (a null json allocates nothing).
+  nlohmann::json body;
 };
 
 /// The command's name in logs ("apply", "pause", "step", …, "load_scenario"), by alternative.

@@ -97,10 +97,10 @@ json view_json(const SessionView& view, double now) {
                       {"controller", controller_json(r.controller)},
                       {"fault", r.fault.empty() ? json(nullptr) : json(r.fault)}});
   json disturbances = json::array();
-  for (const DisturbanceView& d : view.disturbances) disturbances.push_back(disturbance_json(d, now));
+  for (const DisturbanceView& d : *view.disturbances) disturbances.push_back(disturbance_json(d, now));
   const PlantConditions& c = view.conditions;
   return {{"version", view.version},
-          {"trajectory", view.trajectory},
+          {"trajectory", *view.trajectory},
           {"robots", robots},
           {"disturbances", disturbances},
           {"conditions",
@@ -136,7 +136,7 @@ json config_json(const LiveSession& session) {
           {"robot", robot_to_json(session.robot().params())},
           {"simulation", simulation_config_json(view->simulation)},
           {"scenario", {{"name", info.name}, {"title", info.title}, {"description", info.description}}},
-          {"trajectory", view->trajectory},
+          {"trajectory", *view->trajectory},
           {"robots", robots},
           {"speed", speed_json(state.speed)},
           {"paused", state.paused},

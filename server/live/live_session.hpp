@@ -119,9 +119,11 @@ struct DisturbanceView {
 /// The session's configuration as of the last command (immutable snapshot, published by the worker).
 struct SessionView {
   std::uint64_t version = 0;           ///< increases with every published view
-  nlohmann::json trajectory;           ///< the current trajectory object (as given)
+  /// The current trajectory object (as given); shared with the views before it while unchanged.
+  std::shared_ptr<const nlohmann::json> trajectory;
   std::vector<RobotView> robots;       ///< main first, then the ghosts by id
-  std::vector<DisturbanceView> disturbances;
+  /// Shared with the views before it while unchanged.
+  std::shared_ptr<const std::vector<DisturbanceView>> disturbances;
   PlantConditions conditions;          ///< payload, friction, fault factors, noise now
   ScenarioInfo scenario;               ///< the scenario started with or loaded last
   SimulationConfig simulation;         ///< its simulation settings (the control period never changes)

@@ -47,10 +47,12 @@ void LoopCore::sync_disturbances(std::uint64_t first_new_id, const std::vector<A
     return std::any_of(m.disturbances().begin(), m.disturbances().end(),
                        [&](const Disturbance& d) { return d.id == id; });
   };
+  bool changed = false;
   for (DisturbanceView& v : disturbances_)
     if (!v.removed && v.end > m.time() && !held(v.id)) {
       v.removed = true;
       v.end = m.time();
+      changed = true;
     }
   std::size_t next_action = 0;
   for (const Disturbance& d : m.disturbances()) {
@@ -58,7 +60,10 @@ void LoopCore::sync_disturbances(std::uint64_t first_new_id, const std::vector<A
     while (next_action < actions.size() && actions[next_action].key != "disturbance") ++next_action;
     const json value = next_action < actions.size() ? actions[next_action++].value : json();
     disturbances_.push_back({d.id, value, d.start, d.start + d.duration, false});
+    changed = true;
   }
+  if (!changed) return;
+  shared_disturbances_ = nullptr;
   // keep the held ones and the newest kEndedDisturbancesKept of the others
   std::size_t gone = 0;
   for (const DisturbanceView& v : disturbances_) gone += held(v.id) ? 0 : 1;
@@ -92,10 +97,16 @@ Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
     for (auto& r : robots_)  // a faulted ghost steps no more: it takes no further changes
       if (r->sim && (r.get() == target || !r->sim->fault())) f(*r->sim);
   };
-  if (changes == 1) {
-    // One change (a slider, a push): check it on every robot it reaches, then apply in place.
-    const Action& action =
-        *std::find_if(a.actions.begin(), a.actions.end(), [](const Action& x) { return !x.changes.empty(); });
+  const auto in_place = [](const Change& c) {  // a trajectory or a warm start goes the copies' way
+    return !std::holds_alternative<SetTrajectory>(c) && !std::holds_alternative<LoadRules>(c);
+  };
+  const Action* single = nullptr;
+  for (const Action& action : a.actions)
+    if (!action.changes.empty()) single = &action;
+  if (changes == 1 && in_place(single->changes.front())) {
+    // One change (a slider, a push): check it on every robot it reaches, then apply in place (a
+    // trajectory's check scans its reach: done once, on the copies, below).
+    const Action& action = *single;
     const Change& c = action.changes.front();
     try {
       for_each_robot(c, [&](const Simulation& sim) { sim.check(c); });
@@ -104,7 +115,7 @@ Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
     }
     for_each_robot(c, [&](Simulation& sim) { sim.apply(c); });
     p.what.push_back(target->sim->describe(c));
-  } else if (changes > 1) {
+  } else if (changes > 0) {
     // Several changes may depend on each other (a kind, then its gains): apply them to copies
     // first, so that a refusal on any robot leaves every robot as it was. A copy holds no history,
     // so its cost is bounded whatever the session's length.
@@ -133,7 +144,10 @@ Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
     for (auto& [r, sim] : copies) r->sim = std::move(sim);
   }
   for (const Action& action : a.actions)
-    if (action.key == "trajectory") trajectory_json_ = action.value;
+    if (action.key == "trajectory") {
+      trajectory_json_ = action.value;
+      shared_trajectory_ = nullptr;
+    }
   sync_disturbances(first_new_id, a.actions);
   p.first_disturbance_id = first_new_id;
   p.disturbances_added = static_cast<std::size_t>(main().next_disturbance_id() - first_new_id);
@@ -166,6 +180,7 @@ void LoopCore::reset_all() {
     r->fault_sent = false;
   }
   disturbances_.clear();
+  shared_disturbances_ = nullptr;
   status_.step.store(0, std::memory_order_release);
 }
 

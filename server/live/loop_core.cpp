@@ -41,6 +41,8 @@ void LoopCore::install(ScenarioStart& start) {
     r->fault_sent = false;
   }
   std::swap(trajectory_json_, start.trajectory);
+  shared_trajectory_ = nullptr;
+  shared_disturbances_ = nullptr;
   std::swap(info_, start.info);
   std::swap(timeline_, start.timeline);
   std::swap(timeline_times_, start.timeline_times);
@@ -74,11 +76,13 @@ json LoopCore::baseline() const { return export_baseline(main(), trajectory_json
 std::shared_ptr<const SessionView> LoopCore::make_view() {
   auto v = std::make_shared<SessionView>();
   v->version = ++view_version_;
-  v->trajectory = trajectory_json_;
+  if (!shared_trajectory_) shared_trajectory_ = std::make_shared<const json>(trajectory_json_);
+  if (!shared_disturbances_) shared_disturbances_ = std::make_shared<const std::vector<DisturbanceView>>(disturbances_);
+  v->trajectory = shared_trajectory_;
   for (const auto& r : robots_)
     if (r->sim)
       v->robots.push_back({r->id, controller_view(*r->sim), r->sim->fault_text(), r->sim->steps(), r->sim->time()});
-  v->disturbances = disturbances_;
+  v->disturbances = shared_disturbances_;
   v->conditions = main().conditions();
   v->scenario = info_;
   v->simulation = main().config();

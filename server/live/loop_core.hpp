@@ -118,6 +118,10 @@ class LoopCore {
   SharedStatus& status_;
   LoopCounters& counters_;
   nlohmann::json trajectory_json_;              ///< the current trajectory object
+  /// What the views share while the trajectory and the disturbance list stay as they are (null:
+  /// changed, the next view copies afresh). A view per change then copies no JSON and no list.
+  std::shared_ptr<const nlohmann::json> shared_trajectory_;
+  std::shared_ptr<const std::vector<DisturbanceView>> shared_disturbances_;
   ScenarioInfo info_;                           ///< the scenario started with or loaded last
   /// The held disturbances and the last kEndedDisturbancesKept ended or removed ones, by id.
   std::vector<DisturbanceView> disturbances_;

@@ -66,7 +66,7 @@ json robot_query_body(const HttpRequest& r) {
 
 /// {"step", "time", "event_seq"} of a change, with the reply's own fields.
 json change_body(const live::Reply& r) {
-  json body = r.body.is_object() ? r.body : json{{"result", r.body}};
+  json body = r.body.is_null() ? json::object() : r.body.is_object() ? r.body : json{{"result", r.body}};
   body["step"] = r.step;
   body["time"] = r.time;
   body["event_seq"] = r.event_seq;
@@ -334,7 +334,7 @@ void ApiRoutes::get_history(Call& call) {
 
 void ApiRoutes::get_config(Call& call) { call.done(json_response(200, live::config_json(context_.session))); }
 
-void ApiRoutes::get_trajectory(Call& call) { call.done(json_response(200, context_.session.view()->trajectory)); }
+void ApiRoutes::get_trajectory(Call& call) { call.done(json_response(200, *context_.session.view()->trajectory)); }
 
 void ApiRoutes::get_controller(Call& call) {
   const auto robot =
@@ -350,7 +350,7 @@ void ApiRoutes::get_controller(Call& call) {
 void ApiRoutes::get_disturbances(Call& call) {
   const double now = context_.session.state().time;
   json list = json::array();
-  for (const live::DisturbanceView& d : context_.session.view()->disturbances)
+  for (const live::DisturbanceView& d : *context_.session.view()->disturbances)
     list.push_back(live::disturbance_json(d, now));
   call.done(json_response(200, {{"disturbances", list}}));
 }

@@ -260,10 +260,10 @@ TEST(LiveSession, DisturbancesHaveIdsAndStartAndEndEvents) {
   ok(s, StepN{10});
   ok(s, command(s, R"({"op": "remove_disturbance", "id": 2})"));
   const auto view = s.view();
-  ASSERT_EQ(view->disturbances.size(), 2u);
-  EXPECT_FALSE(view->disturbances[0].removed);
-  EXPECT_DOUBLE_EQ(view->disturbances[0].end, 0.008);
-  EXPECT_TRUE(view->disturbances[1].removed);
+  ASSERT_EQ(view->disturbances->size(), 2u);
+  EXPECT_FALSE((*view->disturbances)[0].removed);
+  EXPECT_DOUBLE_EQ((*view->disturbances)[0].end, 0.008);
+  EXPECT_TRUE((*view->disturbances)[1].removed);
   std::vector<std::pair<EventKind, std::int64_t>> seen;
   for (const Event& e : s.events_since(1).events)
     if (e.kind == EventKind::disturbance_started || e.kind == EventKind::disturbance_ended)

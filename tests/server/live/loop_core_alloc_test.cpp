@@ -1,6 +1,7 @@
-// The simulation thread's steady state allocates nothing: a counting global operator new (this
-// test has its own binary, live_alloc_tests, so the replacement affects nothing else) around
-// LoopCore::step() for every robot kind, with samples published and the outbox drained.
+// The simulation thread's steady state allocates nothing, and a command's allocations do not grow
+// with the session: a counting global operator new (this test has its own binary,
+// live_alloc_tests, so the replacement affects nothing else) around LoopCore::step() for every
+// robot kind, with samples published and the outbox drained, and around commands.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,8 +9,9 @@
 #include <new>
 #include <vector>
 
-#include "server/live/loop_parts.hpp"
 #include "server/io/scenario.hpp"
+#include "server/live/command_json.hpp"
+#include "server/live/loop_parts.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -71,6 +73,53 @@ TEST_P(LoopCoreAllocation, SteadyStateStepsAllocateNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(MainKinds, LoopCoreAllocation, ::testing::Values("dgfnc", "pid", "sofnn"));
+
+TEST(LoopCoreAllocation, ACommandAllocatesNoMoreAfterTenThousandChangesThanAfterAThousand) {
+  const json j = json::parse(R"({"duration": 10, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},
+                                 "simulation": {"loop_timing": "modelled"}})");
+  LoopParts loop(parse_scenario(j, "."), j["trajectory"], 1u << 10, 1u << 12);
+  LoopCore& core = *loop.core;
+  for (const char* ghost : {"pid", "smc", "sofnn"}) loop.apply(AddGhost{ghost, {}});
+  const RobotModel model;
+  const auto parse = [&](const char* text) { return parse_command(json::parse(text), {&model, "", 0}); };
+  const Command commands[] = {
+      parse(R"({"op": "controller", "params": {"k1": 40}})"),                // a slider
+      parse(R"({"op": "controller", "params": {"k1": 40, "k2": 3}})"),       // two gains (copies)
+      parse(R"({"op": "apply", "payload": 0.5, "friction": {"viscous": 0, "coulomb": 0}})"),
+      parse(R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [0.1, 0, 0],
+                "duration": 0.001})"),
+      parse(R"({"op": "pause"})"), parse(R"({"op": "resume"})"), parse(R"({"op": "speed", "speed": 1})")};
+  std::int64_t k = 0;
+  const auto cost = [&] {  // allocations of each command, applied at once then stepped past
+    std::vector<long> per_command;
+    for (const Command& c : commands) {
+      auto pending = std::make_unique<PendingCommand>();  // made by submit(), off the loop's thread
+      pending->command = c;
+      per_command.push_back(allocations_during([&] { core.apply(std::move(pending)); }));
+      core.step(k++);
+      core.step(k++);
+      loop.drain();
+    }
+    return per_command;
+  };
+  const auto changes = [&](int n) {
+    for (int c = 0; c < n; ++c) {
+      loop.apply(commands[c % 4]);
+      if (c % 2 == 0) core.step(k++);
+      if (c % 256 == 0) loop.drain();
+    }
+    loop.drain();
+  };
+  changes(1000);  // past the bound of the ended disturbances a view lists
+  const std::vector<long> early = cost();
+  changes(9000);
+  const std::vector<long> late = cost();
+  for (std::size_t i = 0; i < early.size(); ++i)  // the same, up to the learnt rules a copy carries
+    EXPECT_LE(late[i], early[i] + early[i] / 10 + 8) << "command " << i << " (slider, two gains, conditions, push)";
+  EXPECT_EQ(late[0], early[0]) << "a slider allocates exactly as much";
+  for (std::size_t i = 4; i < early.size(); ++i) EXPECT_EQ(late[i], 0) << "pause, resume and speed allocate nothing";
+  EXPECT_FALSE(core.faulted());
+}
 
 TEST(LoopCoreAllocation, TheCounterSeesAllocations) {
   volatile std::size_t n = 100;

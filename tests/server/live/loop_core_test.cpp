@@ -264,9 +264,9 @@ TEST(LoopCore, HoldsAtMostTheDocumentedNumberOfDisturbancesAndDropsFinishedOnes)
   EXPECT_TRUE(items[0].command->reply.ok);
   EXPECT_EQ(items[0].command->first_disturbance_id, kMaxHeldDisturbances + 1);
   ASSERT_TRUE(items[0].command->view);
-  EXPECT_EQ(items[0].command->view->disturbances.size(), kEndedDisturbancesKept + 1)
+  EXPECT_EQ(items[0].command->view->disturbances->size(), kEndedDisturbancesKept + 1)
       << "the view lists the held one and the newest ended ones";
-  EXPECT_EQ(items[0].command->view->disturbances.back().id, kMaxHeldDisturbances + 1);
+  EXPECT_EQ(items[0].command->view->disturbances->back().id, kMaxHeldDisturbances + 1);
 }
 
 /// A circle whose sample() throws once armed: a defect in code the step calls.
