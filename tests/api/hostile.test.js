@@ -3,10 +3,9 @@
 // origins"). Every request here is sent raw, so Host and Origin are exactly what a browser would send.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import http from "node:http";
 import { hostname } from "node:os";
 import WebSocket from "ws";
-import { startServer, api, errorOf, TIMEOUT, withTimeout } from "./lib/server.js";
+import { startServer, api, errorOf, rawRequest, TIMEOUT, withTimeout } from "./lib/server.js";
 
 let server;
 before(async () => (server = await startServer(["--paused"])));
@@ -14,24 +13,7 @@ after(async () => assert.equal(await server.stop(), 0));
 
 /** One raw request to `server` with exactly these headers; resolves { status, headers, json }. */
 function raw(target, method, path, headers, body) {
-  return withTimeout(new Promise((resolve, reject) => {
-    const req = http.request({ host: "127.0.0.1", port: target.port, method, path, headers, setHost: false }, (res) => {
-      let text = "";
-      res.on("data", (d) => (text += d));
-      res.on("end", () => {
-        let json;
-        try {
-          json = JSON.parse(text);
-        } catch {
-          json = undefined;
-        }
-        resolve({ status: res.statusCode, headers: res.headers, json });
-      });
-    });
-    req.on("error", reject);
-    if (body !== undefined) req.write(body);
-    req.end();
-  }), TIMEOUT, `${method} ${path}`);
+  return rawRequest(target, { method, path, headers, setHost: false }, body);
 }
 
 const own = () => `127.0.0.1:${server.port}`;

@@ -1,6 +1,7 @@
 // Helpers of the API tests: start a real `psplab serve` process on a free port, talk to it with
 // Node's fetch and the `ws` client, decode binary state frames (docs/protocol.md).
 import { spawn, spawnSync } from "node:child_process";
+import http from "node:http";
 import { readFileSync, mkdtempSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
@@ -87,6 +88,32 @@ export async function api(server, method, path, body, { token, headers = {}, raw
     json = undefined;
   }
   return { status: res.status, headers: res.headers, text, json };
+}
+
+/**
+ * One request sent with node:http exactly as `options` say (method, path, headers, agent,
+ * localAddress…; host and port are the server's); resolves { status, headers, text, json }.
+ */
+export function rawRequest(server, options, body) {
+  const what = `${options.method ?? "GET"} ${options.path}`;
+  return withTimeout(new Promise((resolve, reject) => {
+    const req = http.request({ host: "127.0.0.1", port: server.port, ...options }, (res) => {
+      let text = "";
+      res.on("data", (d) => (text += d));
+      res.on("end", () => {
+        let json;
+        try {
+          json = JSON.parse(text);
+        } catch {
+          json = undefined;
+        }
+        resolve({ status: res.statusCode, headers: res.headers, text, json });
+      });
+    });
+    req.on("error", reject);
+    if (body !== undefined) req.write(body);
+    req.end();
+  }), TIMEOUT, what);
 }
 
 /** Expects the error shape {"error": {"code", "message", "field"}}. */
