@@ -87,22 +87,27 @@ bool logged(live::EventKind kind) {
 const char* const kServeUsage =
     "  serve [--host 127.0.0.1] [--port 8080] [--token T | --open-writes] [--scenario FILE] [--web DIR]\n"
     "        [--demos DIR] [--loop-timing measured|modelled] [--paused] [--speed F] [--auto-reset S]\n"
-    "        [--rate-limit N] [--max-clients N] [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
+    "        [--rate-limit N] [--max-clients N] [--max-clients-per-address N] [--header-timeout S]\n"
+    "        [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
     "        [--allow-host NAME,…|*] [--allow-origin ORIGIN,…|*]\n"
     "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
     "                                           --port 0 picks a free port; prints the URL on stdout;\n"
     "                                           --demos: scenario files with a title (default assets/scenarios);\n"
     "                                           --auto-reset S in [0.1, 3600]: reset S s after the robot faults;\n"
     "                                           --allow-host: more names the server answers to (Host header);\n"
-    "                                           --allow-origin: other pages that may write (e.g. http://lab:8000)\n";
+    "                                           --allow-origin: other pages that may write (e.g. http://lab:8000);\n"
+    "                                           --max-clients N (default 256), --max-clients-per-address N (128):\n"
+    "                                           open connections; at a limit the oldest idle one is closed for a\n"
+    "                                           new one, 503 when none is idle; --header-timeout S in [1, 3600]\n"
+    "                                           (default 10): a request header must arrive within S s\n";
 
 int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> args(argv.begin(), argv.end());
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
   const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
-                               "auto-reset", "rate-limit", "max-clients", "max-body", "threads", "ws-idle-timeout",
-                               "allow-host", "allow-origin"});
+                               "auto-reset", "rate-limit", "max-clients", "max-clients-per-address", "header-timeout",
+                               "max-body", "threads", "ws-idle-timeout", "allow-host", "allow-origin"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
@@ -131,6 +136,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   net::ServerLimits limits;
   limits.max_clients =
       static_cast<std::size_t>(opts.integer("max-clients", static_cast<std::int64_t>(limits.max_clients), 1, 10000));
+  limits.max_clients_per_address = static_cast<std::size_t>(
+      opts.integer("max-clients-per-address", static_cast<std::int64_t>(limits.max_clients_per_address), 1, 10000));
+  limits.header_timeout = std::chrono::seconds(opts.integer("header-timeout", limits.header_timeout.count(), 1, 3600));
   limits.max_body =
       static_cast<std::size_t>(opts.integer("max-body", static_cast<std::int64_t>(limits.max_body), 64, 64 << 20));
   limits.idle_timeout = std::chrono::seconds(opts.integer("ws-idle-timeout", 30, 2, 3600));

@@ -19,6 +19,7 @@ namespace psplab::net {
 namespace {
 
 constexpr std::size_t kHeaderLimit = 16u << 10;  // [bytes] request line + headers
+constexpr std::size_t kFirstRead = 4u << 10;     // [bytes] the first read of a kept-alive connection's next request
 constexpr std::chrono::seconds kStopGrace{3};
 
 std::string endpoint_text(const tcp::socket& socket) {
@@ -33,20 +34,40 @@ std::string header(const http::request<http::string_body>& req, http::field f) {
   return it == req.end() ? std::string{} : std::string(it->value());
 }
 
+std::string seconds_text(std::chrono::steady_clock::duration d) {
+  return std::to_string(std::chrono::duration_cast<std::chrono::seconds>(d).count()) + " s";
+}
+
+/// One HTTP connection. Idle in the registry (evictable at a client limit) while it waits for a
+/// request header: from accept, and between kept-alive requests; busy from a complete header to
+/// the end of the response. The header has header_timeout to arrive; a kept-alive connection
+/// waits http_timeout for the first byte of the next request.
 class HttpSession final : public Connection, public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(tcp::socket socket, TransportContext& context)
-      : stream_(std::move(socket)), context_(context), client_(endpoint_text(stream_.socket())) {}
+      : stream_(std::move(socket)), context_(context), client_(endpoint_text(stream_.socket())) {
+    context_.services.metrics.http_connections.fetch_add(1);
+  }
 
   ~HttpSession() override {
     context_.registry.remove(this);
     context_.services.metrics.http_connections.fetch_sub(1);
   }
 
+  /// The remote address without the port (the per-address limit and rate limiting count by it).
+  std::string address() const { return client_.substr(0, client_.rfind(':')); }
+
+  /// Starts reading the first request (the session was admitted to the registry).
   void start() {
-    context_.services.metrics.http_connections.fetch_add(1);
-    if (!context_.registry.add(shared_from_this())) return;
     asio::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+  }
+
+  /// Answers 503 too_many_clients naming the limit (`field`) and closes (the session was not admitted).
+  void refuse(std::string field, std::string message) {
+    context_.services.log("refused " + client_ + ": " + message);
+    asio::dispatch(stream_.get_executor(), [self = shared_from_this(), f = std::move(field), m = std::move(message)] {
+      self->reply(error_response(503, "too_many_clients", m, f), 11, false);
+    });
   }
 
   void shutdown() override {
@@ -58,15 +79,45 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
   }
 
  private:
+  /// A kept-alive connection between requests: waits up to http_timeout for the next one to start.
+  void await_request() {
+    context_.registry.set_idle(this, true, std::chrono::steady_clock::now());
+    if (buffer_.size() > 0) return do_read();  // pipelined: the next request has begun
+    stream_.expires_after(context_.services.limits.http_timeout);
+    auto on_first_bytes = [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+      if (ec) return self->close();
+      self->buffer_.commit(n);
+      self->do_read();
+    };
+    stream_.async_read_some(buffer_.prepare(kFirstRead), std::move(on_first_bytes));
+  }
+
   void do_read() {
     parser_.emplace();
     parser_->body_limit(context_.services.limits.max_body);
     parser_->header_limit(kHeaderLimit);
+    stream_.expires_after(context_.services.limits.header_timeout);
+    http::async_read_header(stream_, buffer_, *parser_,
+                            beast::bind_front_handler(&HttpSession::on_read_header, shared_from_this()));
+  }
+
+  void on_read_header(beast::error_code ec, std::size_t) {
+    if (ec == beast::error::timeout) {
+      context_.services.metrics.header_timeouts.fetch_add(1);
+      context_.services.log("closed " + client_ + ": request header not complete within " +
+                            seconds_text(context_.services.limits.header_timeout));
+      return;  // the stream closed the socket; no response
+    }
+    if (ec) return on_read_error(ec);
+    context_.registry.set_idle(this, false, std::chrono::steady_clock::now());
+    if (parser_->is_done()) return on_read({}, 0);
     stream_.expires_after(context_.services.limits.http_timeout);
     http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
   }
 
-  void on_read(beast::error_code ec, std::size_t) {
+  /// A request that cannot be read: an error response where one helps, else the connection closes.
+  void on_read_error(beast::error_code ec) {
+    context_.registry.set_idle(this, false, std::chrono::steady_clock::now());  // answering or closing
     if (ec == http::error::body_limit)
       return reply(
           error_response(
@@ -77,10 +128,14 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
       return reply(
           error_response(431, "headers_too_large", "request headers over " + std::to_string(kHeaderLimit) + " bytes"),
           11, false);
-    if (ec && ec.category() == http::make_error_code(http::error::bad_method).category() &&
+    if (ec.category() == http::make_error_code(http::error::bad_method).category() &&
         ec != http::error::end_of_stream && ec != http::error::partial_message)
       return reply(error_response(400, "bad_request", "malformed HTTP request: " + ec.message()), 11, false);
-    if (ec) return close();
+    close();
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec) return on_read_error(ec);
 
     http::request<http::string_body> req = parser_->release();
     HttpRequest request;
@@ -92,7 +147,7 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
     request.access_control_request_method = header(req, http::field::access_control_request_method);
     request.if_none_match = header(req, http::field::if_none_match);
     request.client = client_;
-    request.client_key = client_.substr(0, client_.rfind(':'));
+    request.client_key = address();
     const unsigned version = req.version();
     const bool keep_alive = req.keep_alive();
     if (!parse_target(req.target(), request.path, request.query))
@@ -105,7 +160,7 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
         return reply(error_response(404, "not_found", "WebSocket endpoint is /ws", "path"), version, false);
       if (auto refusal = context_.services.stream.check_upgrade(request))
         return reply(std::move(*refusal), version, false);
-      context_.registry.remove(this);
+      context_.registry.remove(this);  // the WebSocket session registers itself, never idle
       return start_ws_session(std::move(stream_), std::move(req), std::move(request), context_);
     }
     request.body = std::move(req.body());
@@ -133,7 +188,7 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
     stream_.expires_after(context_.services.limits.http_timeout);
     http::async_write(stream_, *res, [self = shared_from_this(), res, keep_alive](beast::error_code ec, std::size_t) {
       if (ec || !keep_alive) return self->close();
-      self->do_read();
+      self->await_request();
     });
   }
 
@@ -149,64 +204,48 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
   std::string client_;
 };
 
-/// Answers a connection over the client limit with 503 and closes it.
-void refuse_connection(tcp::socket socket, TransportContext& context) {
-  context.services.metrics.clients_refused.fetch_add(1);
-  context.services.metrics.count_response(503);
-  context.services.log("refused " + endpoint_text(socket) + ": client limit " +
-                       std::to_string(context.services.limits.max_clients) + " reached");
-  const std::string body = error_body("too_many_clients", "the server is at its client limit", "");
-  auto text = std::make_shared<std::string>(
-      "HTTP/1.1 503 Service Unavailable\r\nServer: psplab\r\nContent-Type: application/json\r\n"
-      "Connection: close\r\nContent-Length: " +
-      std::to_string(body.size()) + "\r\n\r\n" + body);
-  auto s = std::make_shared<tcp::socket>(std::move(socket));
-  asio::async_write(*s, asio::buffer(*text), [s, text](beast::error_code, std::size_t) {
-    beast::error_code ec;
-    s->shutdown(tcp::socket::shutdown_both, ec);
-  });
-}
-
 }  // namespace
 
-bool ConnectionRegistry::add(const std::shared_ptr<Connection>& c) {
-  const std::lock_guard lock(mutex_);
-  if (stopping_) return false;
-  open_[c.get()] = c;
-  return true;
-}
-
-void ConnectionRegistry::remove(const Connection* c) {
-  const std::lock_guard lock(mutex_);
-  open_.erase(c);
-}
-
-std::size_t ConnectionRegistry::size() const {
-  const std::lock_guard lock(mutex_);
-  return open_.size();
-}
-
-void ConnectionRegistry::shutdown_all() {
-  std::vector<std::shared_ptr<Connection>> open;
-  {
-    const std::lock_guard lock(mutex_);
-    stopping_ = true;
-    for (const auto& [key, weak] : open_)
-      if (auto c = weak.lock()) open.push_back(std::move(c));
-  }
-  for (const auto& c : open) c->shutdown();
-}
-
 struct HttpServer::Impl {
-  Impl(ServerServices services) : context{std::move(services), {}} {}
+  Impl(ServerServices services) : context(std::move(services)) {}
 
   void accept() {
     acceptor.async_accept(asio::make_strand(ioc), [this](beast::error_code ec, tcp::socket socket) {
       if (ec) return;  // closed by stop()
-      if (context.registry.size() >= context.services.limits.max_clients) refuse_connection(std::move(socket), context);
-      else std::make_shared<HttpSession>(std::move(socket), context)->start();
+      admit(std::make_shared<HttpSession>(std::move(socket), context));
       accept();
     });
+  }
+
+  /// Registers a new connection, closing the oldest idle one at a client limit; with none idle
+  /// the new one is answered 503 (docs/protocol.md, "Limits").
+  void admit(const std::shared_ptr<HttpSession>& session) {
+    using Outcome = ConnectionRegistry::Admission::Outcome;
+    const std::string address = session->address();
+    ConnectionRegistry::Admission a = context.registry.admit(session, address, std::chrono::steady_clock::now());
+    const ServerLimits& limits = context.services.limits;
+    NetMetrics& metrics = context.services.metrics;
+    switch (a.outcome) {
+      case Outcome::admitted:
+        if (a.evicted) {
+          metrics.connections_evicted.fetch_add(1);
+          context.services.log("closed an idle connection of " + a.evicted_address + " (idle " +
+                               seconds_text(a.evicted_idle) + ") to admit " + address);
+          a.evicted->shutdown();
+        }
+        return session->start();
+      case Outcome::over_global:
+        metrics.clients_refused.fetch_add(1);
+        return session->refuse("connections", "client limit " + std::to_string(limits.max_clients) +
+                                                  " reached and no connection is idle");
+      case Outcome::over_address:
+        metrics.clients_refused_per_address.fetch_add(1);
+        return session->refuse("connections_per_address",
+                               "per-address client limit " + std::to_string(limits.max_clients_per_address) +
+                                   " reached and no connection of " + address + " is idle");
+      case Outcome::stopping:
+        return;  // the session ends with its last reference
+    }
   }
 
   void tick() {

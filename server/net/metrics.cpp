@@ -77,6 +77,12 @@ void write_net_metrics(const NetMetrics& m, PrometheusText& out) {
   out.scalar("psplab_ws_bytes_sent_total", "counter", "WebSocket payload bytes written.", get(m.bytes_sent));
   out.scalar("psplab_clients_refused_total", "counter", "Connections refused at the client limit.",
              get(m.clients_refused));
+  out.scalar("psplab_clients_refused_per_address_total", "counter",
+             "Connections refused at the per-address client limit.", get(m.clients_refused_per_address));
+  out.scalar("psplab_connections_evicted_total", "counter",
+             "Idle connections closed to admit a new one at a client limit.", get(m.connections_evicted));
+  out.scalar("psplab_http_header_timeouts_total", "counter",
+             "HTTP connections closed because a request header did not arrive in time.", get(m.header_timeouts));
   out.scalar("psplab_ws_slow_clients_closed_total", "counter", "Sockets closed because their event backlog overflowed.",
              get(m.slow_clients_closed));
   std::vector<std::pair<std::string, double>> by_status;

@@ -21,6 +21,9 @@ struct NetMetrics {
   std::atomic<std::uint64_t> bytes_sent{0};        ///< WebSocket payload bytes written
   std::atomic<std::uint64_t> frames_serialised{0}; ///< state frames built (once per group, not per client)
   std::atomic<std::uint64_t> clients_refused{0};   ///< connections refused at the client limit
+  std::atomic<std::uint64_t> clients_refused_per_address{0};  ///< refused at the per-address client limit
+  std::atomic<std::uint64_t> connections_evicted{0};  ///< idle connections closed to admit a new one at a limit
+  std::atomic<std::uint64_t> header_timeouts{0};      ///< HTTP connections closed: request header too slow
   std::atomic<std::uint64_t> slow_clients_closed{0};///< sockets closed because their event backlog overflowed
   std::array<std::atomic<std::uint64_t>, 600> requests_by_status{};  ///< HTTP responses by status code
 

@@ -18,7 +18,7 @@ class WsSession final : public StreamSink, public Connection, public std::enable
   ~WsSession() override { context_.registry.remove(this); }
 
   void start(http::request<http::string_body> request) {
-    if (!context_.registry.add(shared_from_this())) return;
+    if (!context_.registry.add(shared_from_this(), upgrade_.client_key)) return;
     beast::get_lowest_layer(ws_).expires_never();  // the websocket stream has its own timeouts
     websocket::stream_base::timeout timeouts{};
     timeouts.handshake_timeout = std::chrono::seconds(10);
