@@ -11,6 +11,13 @@ seconds=${2:-30}
 out=${3:-build/load}
 psplab=build/release/server/psplab
 mkdir -p "$out"
+# The load tool runs off the CPU the server pins its simulation thread to (the last one; psplab
+# serve --loop-cpu auto), as real clients would be on other machines.
+pin_bench=""
+cpus=$(nproc)
+if [ "$cpus" -ge 2 ] && command -v taskset >/dev/null; then pin_bench="taskset -c 0-$((cpus - 2))"; fi
+# mlockall needs an unlimited memlock limit (raising it needs root or CAP_SYS_RESOURCE)
+ulimit -l unlimited 2>/dev/null || echo "load: memlock limit stays $(ulimit -l) KiB: memory will not be locked" >&2
 
 "$psplab" serve --host 127.0.0.1 --port "$port" >"$out/serve.out" 2>"$out/serve.log" &
 server=$!
@@ -26,9 +33,9 @@ if ! kill -0 "$server" 2>/dev/null || ! grep -q http "$out/serve.out"; then
 fi
 echo "load: server pid $server on port $port; load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 
-"$psplab" bench-ws --mode ws --port "$port" --clients 100 --rate 60 --duration "$seconds" \
+$pin_bench "$psplab" bench-ws --mode ws --port "$port" --clients 100 --rate 60 --duration "$seconds" \
   --server-pid "$server" | tee "$out/ws.json"
-"$psplab" bench-ws --mode state --port "$port" --clients 32 --duration "$((seconds < 10 ? seconds : 10))" \
+$pin_bench "$psplab" bench-ws --mode state --port "$port" --clients 32 --duration "$((seconds < 10 ? seconds : 10))" \
   --server-pid "$server" | tee "$out/state.json"
 
 kill -TERM "$server"

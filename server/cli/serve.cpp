@@ -1,5 +1,6 @@
 #include "server/cli/serve.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -11,6 +12,7 @@
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
 #include "server/live/live_session.hpp"
+#include "server/live/loop_clock.hpp"
 #include "server/net/api_routes.hpp"
 #include "server/net/demo_library.hpp"
 #include "server/net/http_server.hpp"
@@ -77,6 +79,21 @@ class ServerLog {
 };
 
 /// Events worth a log line (the frequent controller events are left to the stream).
+/// The simulation thread's sleep-then-spin window [µs]: measured in docs/load.md ("On time").
+constexpr std::int64_t kDefaultSpinUs = 100;
+
+/// --loop-cpu: "auto" (the last allowed CPU when there are two or more, else none), "none", or a CPU.
+int loop_cpu(const std::string& text) {
+  const std::vector<int> cpus = live::allowed_cpus();
+  if (text == "none") return -1;
+  if (text == "auto") return cpus.size() >= 2 ? cpus.back() : -1;
+  const auto cpu = static_cast<int>(parse_integer_argument(text, "--loop-cpu", 0, 1023));
+  if (std::find(cpus.begin(), cpus.end(), cpu) == cpus.end())
+    throw InputError("--loop-cpu", "CPU " + text + " is not one this process may run on (auto, none or one of " +
+                                       std::to_string(cpus.front()) + "…" + std::to_string(cpus.back()) + ")");
+  return cpu;
+}
+
 bool logged(live::EventKind kind) {
   return kind != live::EventKind::rule_added && kind != live::EventKind::rule_pruned &&
          kind != live::EventKind::hard_stop;
@@ -88,7 +105,8 @@ const char* const kServeUsage =
     "  serve [--host 127.0.0.1] [--port 8080] [--token T | --open-writes] [--scenario FILE] [--web DIR]\n"
     "        [--demos DIR] [--loop-timing measured|modelled] [--paused] [--speed F] [--auto-reset S]\n"
     "        [--rate-limit N] [--max-clients N] [--max-clients-per-address N] [--header-timeout S]\n"
-    "        [--max-body BYTES] [--threads N] [--ws-idle-timeout S]\n"
+    "        [--max-body BYTES] [--threads N] [--ws-idle-timeout S] [--spin-us N] [--loop-cpu auto|none|K]\n"
+    "        [--no-mlock]\n"
     "        [--allow-host NAME,…|*] [--allow-origin ORIGIN,…|*]\n"
     "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
     "                                           --port 0 picks a free port; prints the URL on stdout;\n"
@@ -99,15 +117,22 @@ const char* const kServeUsage =
     "                                           --max-clients N (default 256), --max-clients-per-address N (128):\n"
     "                                           open connections; at a limit the oldest idle one is closed for a\n"
     "                                           new one, 503 when none is idle; --header-timeout S in [1, 3600]\n"
-    "                                           (default 10): a request header must arrive within S s\n";
+    "                                           (default 10): a request header must arrive within S s;\n"
+    "                                           --spin-us N in [0, 900] (default 100): the simulation thread\n"
+    "                                           polls the clock the last N µs before a deadline (CPU: N/1000\n"
+    "                                           of a core at 1 kHz); --loop-cpu (default auto: the last CPU\n"
+    "                                           when there are two or more) pins it there and the other\n"
+    "                                           threads off it; --no-mlock: do not lock memory (mlockall)\n";
 
 int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> args(argv.begin(), argv.end());
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
+  const bool no_mlock = take_flag(args, "--no-mlock");
   const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
                                "auto-reset", "rate-limit", "max-clients", "max-clients-per-address", "header-timeout",
-                               "max-body", "threads", "ws-idle-timeout", "allow-host", "allow-origin"});
+                               "max-body", "threads", "ws-idle-timeout", "allow-host", "allow-origin",
+                               "spin-us", "loop-cpu"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
@@ -132,6 +157,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   config.start_paused = paused;
   config.log = log_line;
   config.auto_reset = opts.number("auto-reset", 0, kMinAutoReset, kMaxAutoReset);
+  config.spin_ns = 1000 * opts.integer("spin-us", kDefaultSpinUs, 0, 900);
+  config.loop_cpu = loop_cpu(opts.get("loop-cpu").value_or("auto"));
 
   net::ServerLimits limits;
   limits.max_clients =
@@ -177,7 +204,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   } catch (const std::runtime_error& e) {
     throw InputError("--host/--port", e.what());
   }
+  if (!no_mlock) log(live::lock_memory());
   session.start();
+  if (config.loop_cpu >= 0) live::pin_thread(live::cpus_except(config.loop_cpu));  // the io threads inherit it
   std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" +
                     std::to_string(server->port()) + "/";
   if (access.token() && access.generated()) url += "?token=" + *access.token();

@@ -8,6 +8,7 @@
 #include "server/io/json_input.hpp"
 #include "server/io/scenario.hpp"
 #include "server/live/scenario_start.hpp"
+#include "server/live/loop_clock.hpp"
 #include "server/live/session_impl.hpp"
 
 namespace psplab::live {
@@ -70,7 +71,10 @@ void LiveSession::start() {
     m.run_loop();
     m.loop_done.store(true, std::memory_order_release);
   });
-  m.worker_thread = std::thread([&m] { m.run_worker(); });
+  m.worker_thread = std::thread([&m] {
+    if (m.config.loop_cpu >= 0) pin_thread(cpus_except(m.config.loop_cpu));  // off the loop's core
+    m.run_worker();
+  });
   while (!m.realtime_ready.load(std::memory_order_acquire)) std::this_thread::yield();
   if (!m.realtime_message.empty()) m.log(m.realtime_message);
   m.log("live session " + m.id + " started");

@@ -49,6 +49,11 @@ struct LiveConfig {
   std::size_t command_capacity = 256;          ///< queued commands before submit() answers busy
   std::size_t event_log_capacity = 1u << 14;   ///< events kept for events_since()
   bool realtime_priority = true;               ///< try SCHED_FIFO for the simulation thread
+  /// Sleep-then-spin: the simulation thread sleeps until this long before a deadline, then polls
+  /// the clock [ns] (0: sleeps to the deadline). Costs up to spin_ns per period of CPU.
+  std::int64_t spin_ns = 0;
+  /// Pins the simulation thread to this CPU and the worker to the others (-1: no pinning).
+  int loop_cpu = -1;
   /// One log line (start, stop, refused SCHED_FIFO, …); called from non-real-time threads. May be empty.
   std::function<void(const std::string&)> log;
   /// [s] of wall-clock time after a fault of the main robot until the session resets itself (a

@@ -1,6 +1,7 @@
 #include "server/live/loop_metrics.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace psplab::live {
 
@@ -34,6 +35,21 @@ LoopMetrics LoopCounters::snapshot() const {
   m.refused_busy = refused_busy_.load(std::memory_order_relaxed);
   m.events_lost = events_lost_.load(std::memory_order_relaxed);
   m.realtime_priority = realtime_.load(std::memory_order_relaxed);
+  m.spin_s = 1e-9 * static_cast<double>(spin_ns_.load(std::memory_order_relaxed));
+  m.cpu_s = 1e-9 * static_cast<double>(cpu_ns_.load(std::memory_order_relaxed));
+  std::array<std::uint64_t, kFineBuckets> counts;
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < kFineBuckets; ++i) total += counts[i] = fine_jitter_[i].load(std::memory_order_relaxed);
+  const auto quantile = [&](double q) {  // upper bound of the bucket holding the q-quantile
+    if (total == 0) return 0.0;
+    const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total)));
+    std::uint64_t seen = 0;
+    for (std::size_t i = 0; i < kFineBuckets; ++i)
+      if ((seen += counts[i]) >= rank)
+        return i + 1 == kFineBuckets ? m.jitter.max_s : 1e-9 * static_cast<double>((i + 1) * kFineBucketNs);
+    return m.jitter.max_s;
+  };
+  m.jitter_quantiles = {quantile(0.5), quantile(0.99), quantile(0.999)};
   return m;
 }
 

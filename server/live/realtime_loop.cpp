@@ -6,34 +6,36 @@
 #include <cmath>
 #include <cstring>
 
+#include "server/live/loop_clock.hpp"
 #include "server/live/session_impl.hpp"
 
 namespace psplab::live {
-namespace {
-
-std::int64_t now_ns() { return Clock::now().time_since_epoch().count(); }
-
-/// Sleeps until `deadline_ns` on CLOCK_MONOTONIC (the clock of steady_clock), absolute.
-void sleep_until(std::int64_t deadline_ns) {
-  timespec ts{static_cast<time_t>(deadline_ns / 1'000'000'000), static_cast<long>(deadline_ns % 1'000'000'000)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
-}  // namespace
 
 void LiveSession::Impl::realtime_setup() {
-  if (!config.realtime_priority) return;
+  std::string pinned;
+  if (config.loop_cpu >= 0) {
+    const std::string refused = pin_thread({config.loop_cpu});
+    pinned = refused.empty() ? "; pinned to CPU " + std::to_string(config.loop_cpu)
+                             : "; not pinned to CPU " + std::to_string(config.loop_cpu) + " (" + refused + ")";
+  }
+  const std::string slack = tighten_timer_slack() ? "; timer slack 1 ns" : "; timer slack unchanged";
+  const std::string spin =
+      config.spin_ns > 0 ? "; spins the last " + std::to_string(config.spin_ns / 1000) + " µs before a deadline" : "";
+  if (!config.realtime_priority) {
+    realtime_message = "simulation thread runs with normal priority" + pinned + slack + spin;
+    return;
+  }
   sched_param param{};
   param.sched_priority = std::max(1, sched_get_priority_max(SCHED_FIFO) / 2);
   const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
   counters().set_realtime(err == 0);
   realtime_granted = err == 0;
   realtime_param = param;
-  realtime_message = err == 0
-                         ? "simulation thread runs with SCHED_FIFO priority " + std::to_string(param.sched_priority)
-                         : std::string("SCHED_FIFO not allowed (") + std::strerror(err) +
-                               "): simulation thread runs with normal priority";
+  realtime_message = (err == 0 ? "simulation thread runs with SCHED_FIFO priority " +
+                                      std::to_string(param.sched_priority)
+                                : std::string("SCHED_FIFO not allowed (") + std::strerror(err) +
+                                      "): simulation thread runs with normal priority") +
+                     pinned + slack + spin;
 }
 
 void LiveSession::Impl::follow_speed(double speed) {
@@ -90,6 +92,7 @@ bool LiveSession::Impl::loop_once(std::int64_t& deadline) {
   core->step(woke);
   const std::int64_t done = now_ns();
   counters().record_compute(done - woke);
+  if ((++iterations & 1023) == 0) counters().set_cpu(thread_cpu_ns());
   if (!realtime) return true;
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * scenario.simulation.control_period / speed));
   deadline += period_ns;
@@ -97,7 +100,7 @@ bool LiveSession::Impl::loop_once(std::int64_t& deadline) {
     counters().count_overrun();
     if (done > deadline + period_ns) deadline = done;  // far behind: restart the clock, no burst of catch-up steps
   }
-  sleep_until(deadline);
+  counters().add_spin(wake_at(deadline, config.spin_ns));
   return true;
 }
 

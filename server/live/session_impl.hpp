@@ -88,6 +88,7 @@ struct LiveSession::Impl {
   std::atomic<bool> realtime_ready{false};
   std::string realtime_message;
   bool realtime_granted = false;  ///< simulation thread only
+  std::uint64_t iterations = 0;   ///< simulation thread only: loop passes that stepped in real time
   sched_param realtime_param{};
   std::thread loop_thread, worker_thread;
   bool started = false, stopped = false;

@@ -424,6 +424,17 @@ void ApiRoutes::get_metrics(Call& call) {
   write_histogram(out, "psplab_loop_period_jitter_seconds", "Wake-up minus deadline of real-time steps.", m.jitter);
   write_histogram(out, "psplab_loop_step_compute_seconds",
                   "Wall time of one loop iteration (commands, every robot's step).", m.compute);
+  out.scalar("psplab_loop_period_jitter_p50_seconds", "gauge",
+             "Median period jitter since the start (1 us resolution).", m.jitter_quantiles.p50_s);
+  out.scalar("psplab_loop_period_jitter_p99_seconds", "gauge",
+             "99th percentile of the period jitter since the start (1 us resolution).", m.jitter_quantiles.p99_s);
+  out.scalar("psplab_loop_period_jitter_p999_seconds", "gauge",
+             "99.9th percentile of the period jitter since the start (1 us resolution).", m.jitter_quantiles.p999_s);
+  out.scalar("psplab_loop_period_jitter_max_seconds", "gauge", "Largest period jitter since the start.",
+             m.jitter.max_s);
+  out.scalar("psplab_loop_spin_seconds_total", "counter",
+             "Time the simulation thread polled the clock before deadlines (the spin window's CPU cost).", m.spin_s);
+  out.scalar("psplab_loop_cpu_seconds_total", "counter", "CPU time of the simulation thread.", m.cpu_s);
   out.scalar("psplab_loop_steps_total", "counter", "Loop iterations that stepped the robots.",
              static_cast<double>(m.steps));
   out.scalar("psplab_loop_overruns_total", "counter", "Real-time steps that finished after the next deadline.",

@@ -391,6 +391,21 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   const auto jitter = histogram_quantile_delta(before, after, kJitter, 0.99);
   report["loop"] = {{"steps", delta(kSteps)}, {"overruns", delta(kOverruns)},
                     {"jitter_p99_us", jitter ? json(*jitter * 1e6) : json(nullptr)}, {"metrics_read", !after.empty()}};
+  // since the server started, at 1 µs resolution (the server's fine histogram)
+  const auto gauge_us = [&](const char* name) {
+    const auto it = after.find(name);
+    return it == after.end() ? json(nullptr) : json(it->second * 1e6);
+  };
+  report["loop"]["jitter_since_start_us"] = {{"p50", gauge_us("psplab_loop_period_jitter_p50_seconds")},
+                                             {"p99", gauge_us("psplab_loop_period_jitter_p99_seconds")},
+                                             {"p999", gauge_us("psplab_loop_period_jitter_p999_seconds")},
+                                             {"max", gauge_us("psplab_loop_period_jitter_max_seconds")}};
+  const auto percent_of_window = [&](const char* name) {
+    const auto d = counter_delta(before, after, name);
+    return d ? json(100.0 * *d / measured) : json(nullptr);
+  };
+  report["loop"]["thread_cpu_percent"] = percent_of_window("psplab_loop_cpu_seconds_total");
+  report["loop"]["spin_cpu_percent"] = percent_of_window("psplab_loop_spin_seconds_total");
   if (cpu_before && cpu_after)
     report["server_cpu_percent"] = 100.0 * (cpu_after->total() - cpu_before->total()) / measured;
   report["bench_cpu_percent"] = 100.0 * own_used / measured;
