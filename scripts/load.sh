@@ -11,8 +11,9 @@ seconds=${2:-30}
 out=${3:-build/load}
 psplab=build/release/server/psplab
 mkdir -p "$out"
-# The load tool runs off the CPU the server pins its simulation thread to (the last one; psplab
-# serve --loop-cpu auto), as real clients would be on other machines.
+# The WebSocket load runs off the CPU the server pins its simulation thread to (the last one;
+# psplab serve --loop-cpu auto), as real clients would be on other machines; the GET /state load,
+# which measures the I/O thread's throughput, may use every CPU.
 pin_bench=""
 cpus=$(nproc)
 if [ "$cpus" -ge 2 ] && command -v taskset >/dev/null; then pin_bench="taskset -c 0-$((cpus - 2))"; fi
@@ -35,7 +36,7 @@ echo "load: server pid $server on port $port; load average $(cut -d' ' -f1-3 /pr
 
 $pin_bench "$psplab" bench-ws --mode ws --port "$port" --clients 100 --rate 60 --duration "$seconds" \
   --server-pid "$server" | tee "$out/ws.json"
-$pin_bench "$psplab" bench-ws --mode state --port "$port" --clients 32 --duration "$((seconds < 10 ? seconds : 10))" \
+"$psplab" bench-ws --mode state --port "$port" --clients 32 --duration "$((seconds < 10 ? seconds : 10))" \
   --server-pid "$server" | tee "$out/state.json"
 
 kill -TERM "$server"

@@ -80,7 +80,10 @@ std::string pin_thread(const std::vector<int>& cpus) {
   if (cpus.empty()) return "";
   cpu_set_t set;
   CPU_ZERO(&set);
-  for (int c : cpus) CPU_SET(c, &set);
+  for (int c : cpus) {
+    if (c < 0 || c >= CPU_SETSIZE) return "no CPU " + std::to_string(c);
+    CPU_SET(c, &set);
+  }
   const int err = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
   return err == 0 ? "" : std::strerror(err);
 }

@@ -298,6 +298,11 @@ test("GET /metrics: Prometheus text", async () => {
   for (const name of [
     "psplab_loop_period_jitter_seconds_bucket{le=\"+Inf\"}",
     "psplab_loop_overruns_total",
+    "psplab_loop_period_jitter_p99_seconds",
+    "psplab_loop_period_jitter_p999_seconds",
+    "psplab_loop_period_jitter_max_seconds",
+    "psplab_loop_spin_seconds_total",
+    "psplab_loop_cpu_seconds_total",
     "psplab_loop_step_compute_seconds_count",
     "psplab_ws_clients",
     "psplab_ws_frames_sent_total",
