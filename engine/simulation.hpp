@@ -209,6 +209,7 @@ class Simulation {
   const Trajectory& requested_trajectory() const { return *requested_; }
   const JointController& controller(int joint) const { return *controllers_[joint]; }
   const PlantConditions& conditions() const { return conditions_; }
+  /// The held disturbances (pending or active), in order of their ids.
   const std::vector<Disturbance>& disturbances() const { return disturbances_; }
   double time() const { return state_.time; }
   std::int64_t steps() const { return steps_; }
@@ -246,7 +247,7 @@ class Simulation {
   PlatformPose pose_;
   PlantConditions nominal_;      ///< the model's nominal conditions (flags compare against them)
   PlantConditions conditions_;
-  std::vector<Disturbance> disturbances_;   ///< held: pending or active, at most kMaxHeldDisturbances
+  std::vector<Disturbance> disturbances_;   ///< held: pending or active, in order of id, at most kMaxHeldDisturbances
   std::uint64_t next_disturbance_id_ = 1;   ///< id of the next AddDisturbance
   GaussianNoise noise_;
   std::vector<std::pair<double, Change>> timeline_;  ///< pending, sorted by time (stable)

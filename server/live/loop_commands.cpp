@@ -43,9 +43,12 @@ Reply refused_change(const Action& action, const std::invalid_argument& e) {
 
 void LoopCore::sync_disturbances(std::uint64_t first_new_id, const std::vector<Action>& actions) {
   const Simulation& m = main();
-  const auto held = [&](std::uint64_t id) {
-    return std::any_of(m.disturbances().begin(), m.disturbances().end(),
-                       [&](const Disturbance& d) { return d.id == id; });
+  const auto held = [&](std::uint64_t id) {  // the engine holds them in order of their ids
+    const auto& ds = m.disturbances();
+    const auto it = std::lower_bound(ds.begin(), ds.end(), id, [](const Disturbance& d, std::uint64_t x) {
+      return d.id < x;
+    });
+    return it != ds.end() && it->id == id;
   };
   bool changed = false;
   for (DisturbanceView& v : disturbances_)
@@ -68,8 +71,12 @@ void LoopCore::sync_disturbances(std::uint64_t first_new_id, const std::vector<A
   std::size_t gone = 0;
   for (const DisturbanceView& v : disturbances_) gone += held(v.id) ? 0 : 1;
   if (gone <= kEndedDisturbancesKept) return;
-  std::size_t drop = gone - kEndedDisturbancesKept;
-  std::erase_if(disturbances_, [&](const DisturbanceView& v) { return drop > 0 && !held(v.id) && drop-- > 0; });
+  std::size_t drop = gone - kEndedDisturbancesKept;  // the oldest: views are in order of their ids
+  std::erase_if(disturbances_, [&](const DisturbanceView& v) {
+    if (drop == 0 || held(v.id)) return false;
+    --drop;
+    return true;
+  });
 }
 
 Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
