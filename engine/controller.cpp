@@ -78,16 +78,18 @@ double JointController::param(std::string_view name) const {
   return params_.*members_[index_of(name)];
 }
 
-void JointController::set_param(std::string_view name, double value) {
-  const std::size_t index = index_of(name);
-  const ParamSpec& spec = specs_[index];
-  const std::string what = spec.integer ? "an integer" : "a number";
+void JointController::validate_param(std::string_view name, double value) const {
+  const ParamSpec& spec = specs_[index_of(name)];
   if (!std::isfinite(value) || !in_range(spec, value) || (spec.integer && std::trunc(value) != value)) {
-    throw ParamError(std::string(name), "must be " + what + " in " +
-                                            range_text(spec) + ", got " + number_text(value));
+    throw ParamError(std::string(name), std::string("must be ") + (spec.integer ? "an integer" : "a number") +
+                                            " in " + range_text(spec) + ", got " + number_text(value));
   }
   check_param(spec, value);
-  params_.*members_[index] = value;
+}
+
+void JointController::set_param(std::string_view name, double value) {
+  validate_param(name, value);
+  params_.*members_[index_of(name)] = value;
 }
 
 void JointController::load_rules(const RuleSet& set) {

@@ -195,6 +195,8 @@ class JointController {
   /// Validates (known, finite, in range, integer where integer; r_max not below the rule count)
   /// and stores; throws ParamError naming the field and the limit. Takes effect at the next update.
   void set_param(std::string_view name, double value);
+  /// Throws what set_param() would throw, changing nothing (allocates nothing for a good value).
+  void validate_param(std::string_view name, double value) const;
 
   /// The rule base with Γ_k of the last update (empty for PID and SMC).
   virtual std::span<const FuzzyRule> rules() const { return {}; }

@@ -12,8 +12,9 @@ namespace psplab {
 namespace {
 
 
-void require(bool ok, const std::string& field, const std::string& message) {
-  if (!ok) throw SimulationError(field, message);
+/// Throws SimulationError(field, message) unless `ok` (builds no string when ok: checks run on the loop).
+void require(bool ok, std::string_view field, std::string_view message) {
+  if (!ok) throw SimulationError(std::string(field), std::string(message));
 }
 
 bool in_range(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
@@ -111,7 +112,8 @@ void Simulation::check(const Change& change) const {
                  [&](const SetController& c) { make_controller(c.kind); },
                  [&](const SetControllerParam& c) {
                    require(c.joint >= -1 && c.joint <= 2, "joint", "must be -1 (all) or 0..2");
-                   controllers_[std::max(0, c.joint)]->clone()->set_param(c.name, c.value);
+                   for (int j = 0; j < 3; ++j)
+                     if (c.joint < 0 || c.joint == j) controllers_[j]->validate_param(c.name, c.value);
                  },
                  [&](const SetControllerPreset& c) {
                    require(c.joint >= -1 && c.joint <= 2, "joint", "must be -1 (all) or 0..2");
@@ -140,7 +142,8 @@ void Simulation::check(const Change& change) const {
                  [&](const RemoveDisturbance& c) {
                    const bool known = std::any_of(disturbances_.begin(), disturbances_.end(),
                                                   [&](const Disturbance& d) { return d.id == c.id; });
-                   require(known, "id", "no pending or active disturbance with id " + std::to_string(c.id));
+                   if (!known)
+                     throw SimulationError("id", "no pending or active disturbance with id " + std::to_string(c.id));
                  },
                  [&](const ClearDisturbances&) {},
                  [&](const SetPayload& c) { require(in_range(c.mass, 0.0, 20.0), "payload", "must be in [0, 20] kg"); },
@@ -189,6 +192,7 @@ void Simulation::apply_validated(const Change& change) {
                  },
                  [&](const AddDisturbance& c) {
                    Disturbance d = c.disturbance;
+                   disturbances_.reserve(kMaxHeldDisturbances);  // a no-op unless this is a copy's first
                    d.start = std::max(d.start, state_.time);
                    d.id = next_disturbance_id_++;
                    d.started = false;
@@ -209,13 +213,12 @@ void Simulation::apply_validated(const Change& change) {
              change);
 }
 
-std::string Simulation::describe(const Change& change) const {
+std::string describe_change(const Change& change, double joined_over) {
   std::ostringstream os;
   std::visit(Overloaded{
                  [&](const SetTrajectory& c) {
                    os << "trajectory " << c.trajectory->kind();
-                   if (const auto* t = dynamic_cast<const Transition*>(trajectory_.get()))
-                     os << ", joined over " << t->duration() << " s";
+                   if (joined_over > 0) os << ", joined over " << joined_over << " s";
                  },
                  [&](const SetController& c) { os << "controller " << c.kind; },
                  [&](const SetControllerParam& c) {
@@ -247,6 +250,15 @@ std::string Simulation::describe(const Change& change) const {
              },
              change);
   return os.str();
+}
+
+std::string Simulation::describe(const Change& change) const {
+  return describe_change(change, std::holds_alternative<SetTrajectory>(change) ? blend_duration() : 0.0);
+}
+
+double Simulation::blend_duration() const {
+  const auto* t = dynamic_cast<const Transition*>(trajectory_.get());
+  return t ? t->duration() : 0.0;
 }
 
 void Simulation::apply(const Change& change) {

@@ -91,6 +91,10 @@ using Change =
     std::variant<SetTrajectory, SetController, SetControllerParam, SetControllerPreset, LoadRules, AddDisturbance,
                  RemoveDisturbance, ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
 
+/// A human-readable line for `change` ("param k1 = 40 on joint 0", "disturbance tool_force impulse
+/// …"); a trajectory change names the blend it was joined over when `joined_over` > 0 [s].
+std::string describe_change(const Change& change, double joined_over = 0);
+
 /// A change and when it took effect (a recorder beside the step keeps these; the step keeps none).
 struct ChangeRecord {
   std::int64_t step;  ///< index of the first step that ran with the change
@@ -169,6 +173,8 @@ class Simulation {
   /// A human-readable line for `change` as applied now (call it right after apply(): a trajectory
   /// change names the blend the simulation chose).
   std::string describe(const Change& change) const;
+  /// The duration [s] of the blend onto the current trajectory (0 when it was not blended in).
+  double blend_duration() const;
   /// Queues a change for the first step whose time is ≥ `time` (validated when it is applied;
   /// use apply() for immediate validation).
   void schedule(double time, Change change);

@@ -65,18 +65,17 @@ json controller_json(const ControllerView& controller) {
   return {{"kind", controller.kind}, {"params", params}};
 }
 
-json rules_with_firing_json(const Simulation& sim) {
+json rules_with_firing_json(const std::array<RuleSet, 3>& sets) {
   json out = json::array();
-  for (int j = 0; j < 3; ++j) {
-    const JointController& c = sim.controller(j);
+  for (const RuleSet& set : sets) {
     json rules = json::array();
-    for (const FuzzyRule& r : c.rules())
+    for (const FuzzyRule& r : set.rules)
       rules.push_back({{"centre", r.centre},
                        {"width", r.width},
                        {"weight", r.weight},
                        {"firing", r.firing},
                        {"significance", r.significance}});
-    out.push_back({{"integral", c.export_rules().integral}, {"rules", rules}});
+    out.push_back({{"integral", set.integral}, {"rules", rules}});
   }
   return out;
 }

@@ -3,6 +3,7 @@
 // geometry for drawing, metrics (the parameter schema is params_schema_json(), server/io/params_json.hpp). Used by the
 // REST routes and the WebSocket hello/state frames. Units are SI throughout; vectors are [x, y, z] in the base frame
 // {B}.
+#include <array>
 #include <nlohmann/json.hpp>
 #include <span>
 
@@ -24,9 +25,10 @@ nlohmann::json state_json(const SessionState& state);
 
 /// {"kind", "params": [{name: value} ×3 joints]}.
 nlohmann::json controller_json(const ControllerView& controller);
-/// The rules of each joint as they are now: [{"integral", "rules": [{"centre", "width", "weight",
-/// "firing", "significance"}]} ×3] (rules_json's format plus firing Γ of the last update).
-nlohmann::json rules_with_firing_json(const Simulation& sim);
+/// The rules of each joint as `sets` holds them (export_rules() of each): [{"integral", "rules":
+/// [{"centre", "width", "weight", "firing", "significance"}]} ×3] (rules_json's format plus firing Γ
+/// of the last update).
+nlohmann::json rules_with_firing_json(const std::array<RuleSet, 3>& sets);
 /// {"version", "trajectory", "robots": [{"robot", "controller", "fault"}], "disturbances": [...],
 ///  "conditions": {"payload", "friction": {"viscous", "coulomb"}, "fault", "noise": {"angle_std", "rate_std"}}}.
 nlohmann::json view_json(const SessionView& view, double now);

@@ -49,13 +49,12 @@ LiveSession::Impl::Impl(LiveConfig c)
   if (!(config.auto_reset >= 0 && std::isfinite(config.auto_reset)))
     throw InputError("auto_reset", "must be ≥ 0 s (0 = off)");
   parts = std::make_unique<LoopParts>(prepare_start(scenario, config.scenario["trajectory"]),
-                                      round_up_pow2(config.sample_capacity), kOutboxCapacity);
+                                      round_up_pow2(config.sample_capacity), kOutboxCapacity, "live-" + id);
   core = parts->core.get();
   core->set_timing(config.speed, config.start_paused);
   status().speed.store(config.speed);
   status().paused.store(config.start_paused);
-  view = core->make_view();
-  record.restart(core->baseline());
+  view = parts->book->view();
 }
 
 LiveSession::LiveSession(LiveConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}

@@ -6,16 +6,11 @@
 
 #include "engine/overloaded.hpp"
 #include "server/io/json_input.hpp"
-#include "server/io/rules_json.hpp"
-#include "server/live/live_json.hpp"
 #include "server/live/loop_core.hpp"
 #include "server/live/scenario_start.hpp"
-#include "server/live/session_export.hpp"
 
 namespace psplab::live {
 namespace {
-
-using nlohmann::json;
 
 bool is_controller_change(const Change& c) {
   return std::holds_alternative<SetController>(c) || std::holds_alternative<SetControllerParam>(c) ||
@@ -40,44 +35,6 @@ Reply refused_change(const Action& action, const std::invalid_argument& e) {
 }
 
 }  // namespace
-
-void LoopCore::sync_disturbances(std::uint64_t first_new_id, const std::vector<Action>& actions) {
-  const Simulation& m = main();
-  const auto held = [&](std::uint64_t id) {  // the engine holds them in order of their ids
-    const auto& ds = m.disturbances();
-    const auto it = std::lower_bound(ds.begin(), ds.end(), id, [](const Disturbance& d, std::uint64_t x) {
-      return d.id < x;
-    });
-    return it != ds.end() && it->id == id;
-  };
-  bool changed = false;
-  for (DisturbanceView& v : disturbances_)
-    if (!v.removed && v.end > m.time() && !held(v.id)) {
-      v.removed = true;
-      v.end = m.time();
-      changed = true;
-    }
-  std::size_t next_action = 0;
-  for (const Disturbance& d : m.disturbances()) {
-    if (d.id < first_new_id) continue;
-    while (next_action < actions.size() && actions[next_action].key != "disturbance") ++next_action;
-    const json value = next_action < actions.size() ? actions[next_action++].value : json();
-    disturbances_.push_back({d.id, value, d.start, d.start + d.duration, false});
-    changed = true;
-  }
-  if (!changed) return;
-  shared_disturbances_ = nullptr;
-  // keep the held ones and the newest kEndedDisturbancesKept of the others
-  std::size_t gone = 0;
-  for (const DisturbanceView& v : disturbances_) gone += held(v.id) ? 0 : 1;
-  if (gone <= kEndedDisturbancesKept) return;
-  std::size_t drop = gone - kEndedDisturbancesKept;  // the oldest: views are in order of their ids
-  std::erase_if(disturbances_, [&](const DisturbanceView& v) {
-    if (drop == 0 || held(v.id)) return false;
-    --drop;
-    return true;
-  });
-}
 
 Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
   Robot* target = find(a.robot);
@@ -104,24 +61,28 @@ Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
     for (auto& r : robots_)  // a faulted ghost steps no more: it takes no further changes
       if (r->sim && (r.get() == target || !r->sim->fault())) f(*r->sim);
   };
-  const auto in_place = [](const Change& c) {  // a trajectory or a warm start goes the copies' way
-    return !std::holds_alternative<SetTrajectory>(c) && !std::holds_alternative<LoadRules>(c);
+  // Changes that depend on nothing else of the command (a gain, a condition, a new disturbance)
+  // are checked on every robot they reach and then applied in place, with no copy; a trajectory's
+  // reach check and blend, a kind or preset and the gains after it, a warm start or a removal go the
+  // copies' way below.
+  const auto independent = [](const Change& c) {
+    return std::holds_alternative<SetControllerParam>(c) || std::holds_alternative<AddDisturbance>(c) ||
+           std::holds_alternative<SetPayload>(c) || std::holds_alternative<SetFriction>(c) ||
+           std::holds_alternative<SetFault>(c) || std::holds_alternative<SetSensorNoise>(c);
   };
-  const Action* single = nullptr;
-  for (const Action& action : a.actions)
-    if (!action.changes.empty()) single = &action;
-  if (changes == 1 && in_place(single->changes.front())) {
-    // One change (a slider, a push): check it on every robot it reaches, then apply in place (a
-    // trajectory's check scans its reach: done once, on the copies, below).
-    const Action& action = *single;
-    const Change& c = action.changes.front();
-    try {
-      for_each_robot(c, [&](const Simulation& sim) { sim.check(c); });
-    } catch (const std::invalid_argument& e) {
-      return refused_change(action, e);
+  const bool in_place = std::all_of(a.actions.begin(), a.actions.end(), [&](const Action& action) {
+    return std::all_of(action.changes.begin(), action.changes.end(), independent);
+  });
+  if (in_place && changes > 0) {
+    for (const Action& action : a.actions) {
+      try {
+        for (const Change& c : action.changes) for_each_robot(c, [&](const Simulation& sim) { sim.check(c); });
+      } catch (const std::invalid_argument& e) {
+        return refused_change(action, e);
+      }
     }
-    for_each_robot(c, [&](Simulation& sim) { sim.apply(c); });
-    p.what.push_back(target->sim->describe(c));
+    for (const Action& action : a.actions)
+      for (const Change& c : action.changes) for_each_robot(c, [&](Simulation& sim) { sim.apply(c); });
   } else if (changes > 0) {
     // Several changes may depend on each other (a kind, then its gains): apply them to copies
     // first, so that a refusal on any robot leaves every robot as it was. A copy holds no history,
@@ -141,24 +102,17 @@ Reply LoopCore::apply_actions(const ApplyActions& a, PendingCommand& p) {
           } else {
             for (auto& [r, sim] : copies) sim.apply(c);
           }
-          p.what.push_back(target_copy->describe(c));
+          if (std::holds_alternative<SetTrajectory>(c)) p.joined_over = target_copy->blend_duration();
         }
       } catch (const std::invalid_argument& e) {
-        p.what.clear();
         return refused_change(action, e);
       }
     }
     for (auto& [r, sim] : copies) r->sim = std::move(sim);
   }
-  for (const Action& action : a.actions)
-    if (action.key == "trajectory") {
-      trajectory_json_ = action.value;
-      shared_trajectory_ = nullptr;
-    }
-  sync_disturbances(first_new_id, a.actions);
   p.first_disturbance_id = first_new_id;
   p.disturbances_added = static_cast<std::size_t>(main().next_disturbance_id() - first_new_id);
-  p.view = make_view();
+  report_view(p);
   return Reply{};
 }
 
@@ -186,8 +140,6 @@ void LoopCore::reset_all() {
     r->at_stop = {};
     r->fault_sent = false;
   }
-  disturbances_.clear();
-  shared_disturbances_ = nullptr;
   status_.step.store(0, std::memory_order_release);
 }
 
@@ -244,11 +196,8 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                      event = EventKind::speed_changed;
                    },
                    [&](const AddGhost& g) {
-                     r = add_ghost(g);
-                     if (r.ok) {
-                       p.view = make_view();
-                       event = EventKind::ghost_added;
-                     }
+                     r = add_ghost(g, p);
+                     if (r.ok) event = EventKind::ghost_added;
                    },
                    [&](const RemoveGhost& g) {
                      Robot* ghost = g.robot == kMainRobot ? nullptr : find(g.robot);
@@ -258,44 +207,32 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                      }
                      ghost->sim.reset();
                      ghost->ring->begin_run(-1, 0);
-                     r.body = {{"robot", g.robot}};
-                     p.view = make_view();
+                     report_view(p);
                      event = EventKind::ghost_removed;
                    },
                    [&](const GetController& g) {
-                     if (const Simulation* sim = robot(g.robot))
-                       r.body = controller_json(controller_view(*sim));
+                     if (robot(g.robot))
+                       snapshot(p.snapshot);  // the worker writes the reply from it
                      else
                        r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
                    },
                    [&](const GetRules& g) {
                      if (const Simulation* sim = robot(g.robot))
-                       r.body = rules_with_firing_json(*sim);
+                       p.rules = rule_sets(*sim);
                      else
                        r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
                    },
                    [&](const ExportSnapshot& g) {
-                     const Simulation* sim = robot(g.robot);
-                     if (!sim) {
+                     if (const Simulation* sim = robot(g.robot))
+                       p.rules = rule_sets(*sim);
+                     else
                        r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
-                       return;
-                     }
-                     std::array<RuleSet, 3> sets;
-                     for (int j = 0; j < 3; ++j) sets[static_cast<std::size_t>(j)] = sim->controller(j).export_rules();
-                     r.body = rule_sets_to_json(sets);
                    },
                    [&](const ExportScenario&) {},  // the worker writes the body from its record
                    [&](const LoadScenario& load) {
                      install(*load.start);  // what it replaces goes back to the worker with the command
-                     p.baseline = baseline();
-                     p.view = make_view();
-                     json robots = json::array();
-                     for (const RobotView& rv : p.view->robots)
-                       robots.push_back({{"robot", rv.robot}, {"controller", controller_json(rv.controller)}});
-                     r.body = {{"scenario",
-                                {{"name", info_.name}, {"title", info_.title}, {"description", info_.description}}},
-                               {"robots", robots},
-                               {"trajectory", trajectory_json_}};
+                     p.rules = rule_sets(main());
+                     report_view(p);
                      event = EventKind::scenario_loaded;
                    },
                },
@@ -316,16 +253,15 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
 
 Reply LoopCore::reset(const Reset& reset, PendingCommand& p) {
   if (reset.automatic && !faulted()) return refusal(ErrorCode::conflict, "", "no fault to reset: the main robot runs");
-  Reply r;
-  r.body = {{"auto", reset.automatic}};
-  if (reset.automatic) r.body["fault"] = main().fault_text();
+  p.fault = main().fault().value_or(Fault::none);
+  p.limit = main().fault_limit();
   reset_all();
-  p.baseline = baseline();
-  p.view = make_view();
-  return r;
+  p.rules = rule_sets(main());  // the warm-start sets the reset returned to
+  report_view(p);
+  return Reply{};
 }
 
-Reply LoopCore::add_ghost(const AddGhost& g) {
+Reply LoopCore::add_ghost(const AddGhost& g, PendingCommand& p) {
   Robot* slot = nullptr;
   for (std::size_t k = 1; k < robots_.size() && !slot; ++k)
     if (!robots_[k]->sim) slot = robots_[k].get();
@@ -345,9 +281,9 @@ Reply LoopCore::add_ghost(const AddGhost& g) {
   slot->ring->begin_run(slot->id, slot->sim->steps());
   slot->at_stop = {};
   slot->fault_sent = false;
-  Reply r;
-  r.body = {{"robot", slot->id}, {"controller", controller_json(controller_view(*slot->sim))}};
-  return r;
+  p.robot = slot->id;
+  report_view(p);
+  return Reply{};
 }
 
 void LoopCore::apply_due_timeline() {

@@ -8,16 +8,6 @@
 
 namespace psplab::live {
 
-using nlohmann::json;
-
-ControllerView controller_view(const Simulation& sim) {
-  ControllerView v;
-  v.kind = std::string(sim.controller(0).kind());
-  for (int j = 0; j < 3; ++j)
-    for (const ParamSpec& spec : sim.controller(j).param_specs())
-      v.params[j].emplace_back(std::string(spec.name), sim.controller(j).param(spec.name));
-  return v;
-}
 
 LoopCore::LoopCore(ScenarioStart& start, const std::array<SampleRing*, 1 + kMaxGhosts>& rings, Outbox& outbox,
                    SharedStatus& status, LoopCounters& counters)
@@ -40,14 +30,9 @@ void LoopCore::install(ScenarioStart& start) {
     r->at_stop = {};
     r->fault_sent = false;
   }
-  std::swap(trajectory_json_, start.trajectory);
-  shared_trajectory_ = nullptr;
-  shared_disturbances_ = nullptr;
-  std::swap(info_, start.info);
   std::swap(timeline_, start.timeline);
   std::swap(timeline_times_, start.timeline_times);
   timeline_next_ = 0;
-  disturbances_.clear();
   status_.step.store(0, std::memory_order_release);
 }
 
@@ -71,22 +56,20 @@ const Simulation* LoopCore::robot(RobotId id) const {
 
 bool LoopCore::take_timing_change() { return std::exchange(timing_changed_, false); }
 
-json LoopCore::baseline() const { return export_baseline(main(), trajectory_json_); }
+void LoopCore::snapshot(LoopSnapshot& out) const {
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    const Robot& r = *robots_[k];
+    out.robots[k].present = false;
+    if (r.sim) take_snapshot(*r.sim, r.id, out.robots[k]);
+  }
+  out.conditions = main().conditions();
+  out.simulation = main().config();
+  out.robot = main().model().params();
+}
 
-std::shared_ptr<const SessionView> LoopCore::make_view() {
-  auto v = std::make_shared<SessionView>();
-  v->version = ++view_version_;
-  if (!shared_trajectory_) shared_trajectory_ = std::make_shared<const json>(trajectory_json_);
-  if (!shared_disturbances_) shared_disturbances_ = std::make_shared<const std::vector<DisturbanceView>>(disturbances_);
-  v->trajectory = shared_trajectory_;
-  for (const auto& r : robots_)
-    if (r->sim)
-      v->robots.push_back({r->id, controller_view(*r->sim), r->sim->fault_text(), r->sim->steps(), r->sim->time()});
-  v->disturbances = shared_disturbances_;
-  v->conditions = main().conditions();
-  v->scenario = info_;
-  v->simulation = main().config();
-  return v;
+void LoopCore::report_view(PendingCommand& p) const {
+  snapshot(p.snapshot);
+  p.view_changed = true;
 }
 
 void LoopCore::emit(OutItem item) { outbox_.send(std::move(item), true); }
@@ -159,7 +142,6 @@ void LoopCore::fault_event(Robot& r, std::string message) {
   item.fault = *r.sim->fault();
   item.limit = r.sim->fault_limit();
   item.message = std::move(message);
-  item.view = make_view();  // GET /ghosts, /state and a late client's hello name the fault (a rare allocation)
   emit(std::move(item));
 }
 

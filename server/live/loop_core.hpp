@@ -24,9 +24,6 @@ namespace psplab::live {
 
 struct ScenarioStart;
 
-/// The controller kind and every joint's parameters of `sim`, as views and replies show them.
-ControllerView controller_view(const Simulation& sim);
-
 /// The session state the simulation thread publishes for lock-free reads.
 struct SharedStatus {
   std::atomic<std::int64_t> step{0};
@@ -39,8 +36,6 @@ struct SharedStatus {
 /// commands, so that a long StepN holds no one up for more than about a millisecond.
 inline constexpr std::int64_t kStepSliceSteps = 2000;
 inline constexpr std::int64_t kStepSliceBudgetNs = 1'000'000;
-/// Ended or removed disturbances GET /disturbances still lists (the newest ones).
-inline constexpr std::size_t kEndedDisturbancesKept = 64;
 
 class LoopCore {
  public:
@@ -79,9 +74,8 @@ class LoopCore {
   /// Set when a command changed the timing (resume, speed): the thread restarts its deadlines.
   bool take_timing_change();
 
-  /// The first view and export baseline (for the worker, at construction).
-  std::shared_ptr<const SessionView> make_view();
-  nlohmann::json baseline() const;
+  /// Every robot slot as it is now (allocates nothing).
+  void snapshot(LoopSnapshot& out) const;
   const Simulation& main() const;
   /// The robot with this id, or null.
   const Simulation* robot(RobotId id) const;
@@ -104,11 +98,11 @@ class LoopCore {
   void fault_event(Robot& r, std::string message);
   void reply(std::unique_ptr<PendingCommand> command, std::optional<EventKind> event);
   Reply apply_actions(const ApplyActions& a, PendingCommand& p);
-  void sync_disturbances(std::uint64_t first_new_id, const std::vector<Action>& actions);
-  Reply add_ghost(const AddGhost& g);
+  /// Fills the command's snapshot for the view the worker publishes after it.
+  void report_view(PendingCommand& p) const;
+  Reply add_ghost(const AddGhost& g, PendingCommand& p);
   Reply reset(const Reset& reset, PendingCommand& p);
-  /// Swaps the robots, trajectory, scenario info and timeline of `start` in (what they replace stays
-  /// in `start`), as at step 0.
+  /// Swaps the robots and timeline of `start` in (what they replace stays in `start`), as at step 0.
   void install(ScenarioStart& start);
   void reset_all();
   SessionState state_now() const;
@@ -117,21 +111,12 @@ class LoopCore {
   Outbox& outbox_;
   SharedStatus& status_;
   LoopCounters& counters_;
-  nlohmann::json trajectory_json_;              ///< the current trajectory object
-  /// What the views share while the trajectory and the disturbance list stay as they are (null:
-  /// changed, the next view copies afresh). A view per change then copies no JSON and no list.
-  std::shared_ptr<const nlohmann::json> shared_trajectory_;
-  std::shared_ptr<const std::vector<DisturbanceView>> shared_disturbances_;
-  ScenarioInfo info_;                           ///< the scenario started with or loaded last
-  /// The held disturbances and the last kEndedDisturbancesKept ended or removed ones, by id.
-  std::vector<DisturbanceView> disturbances_;
   std::unique_ptr<PendingCommand> step_request_;  ///< the StepN running in slices, if any
   std::int64_t steps_left_ = 0;                   ///< its steps still to run
   std::vector<std::unique_ptr<PendingCommand>> timeline_;  ///< scenario entries not yet due, by time
   std::vector<double> timeline_times_;          ///< their times [s]
   std::size_t timeline_next_ = 0;
   RobotId next_ghost_ = 1;
-  std::uint64_t view_version_ = 0;
   bool paused_ = false;
   double speed_ = 1.0;
   bool timing_changed_ = false;

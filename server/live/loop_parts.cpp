@@ -8,7 +8,8 @@ LoopParts::LoopParts(const Scenario& scenario, const json& trajectory, std::size
                      std::size_t outbox_capacity)
     : LoopParts(prepare_start(scenario, trajectory), sample_capacity, outbox_capacity) {}
 
-LoopParts::LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity)
+LoopParts::LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity,
+                     std::string export_name)
     : outbox(outbox_capacity, counters) {
   std::array<SampleRing*, 1 + kMaxGhosts> ptrs{};
   for (std::size_t k = 0; k < rings.size(); ++k) {
@@ -16,6 +17,9 @@ LoopParts::LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size
     ptrs[k] = rings[k].get();
   }
   core = std::make_unique<LoopCore>(start, ptrs, outbox, status, counters);
+  LoopSnapshot first;
+  core->snapshot(first);
+  book = std::make_unique<SessionBook>(start, first, rule_sets(core->main()), std::move(export_name));
 }
 
 void LoopParts::apply(Command command) {
@@ -28,7 +32,10 @@ std::vector<OutItem> LoopParts::drain() {
   std::vector<OutItem> items;
   OutItem item;
   outbox.flush();
-  while (outbox.queue().try_pop(item)) items.push_back(std::move(item));
+  while (outbox.queue().try_pop(item)) {
+    book->take(item);
+    items.push_back(std::move(item));
+  }
   return items;
 }
 

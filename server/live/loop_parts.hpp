@@ -4,25 +4,30 @@
 #include <array>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "server/live/loop_core.hpp"
 #include "server/live/scenario_start.hpp"
+#include "server/live/session_book.hpp"
 
 namespace psplab::live {
 
 /// Everything the simulation thread works on, built together for a scenario: counters, outbox,
-/// shared status, one ring per robot slot and the core. LiveSession owns one; tests and benchmarks
-/// drive one directly on their own thread.
+/// shared status, one ring per robot slot and the core; and the worker's book of what it sends.
+/// LiveSession owns one; tests and benchmarks drive one directly on their own thread.
 struct LoopParts {
-  /// The parts for `start` (prepare_start()); capacities are powers of two.
-  LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity);
+  /// The parts for `start` (prepare_start()); capacities are powers of two; exports are named
+  /// `export_name`.
+  LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity,
+            std::string export_name = "live");
   /// The parts for `scenario` (prepare_start() here); `trajectory` is its trajectory object.
   LoopParts(const Scenario& scenario, const nlohmann::json& trajectory, std::size_t sample_capacity,
             std::size_t outbox_capacity);
   /// Applies a command at once (no handler; the reply goes to the outbox).
   void apply(Command command);
-  /// Takes everything out of the outbox (what the worker would receive), in order.
+  /// Takes everything out of the outbox, in order, each item through the book as the worker
+  /// takes it.
   std::vector<OutItem> drain();
 
   LoopCounters counters;
@@ -30,6 +35,7 @@ struct LoopParts {
   SharedStatus status;
   std::array<std::unique_ptr<SampleRing>, 1 + kMaxGhosts> rings;
   std::unique_ptr<LoopCore> core;
+  std::unique_ptr<SessionBook> book;  ///< the worker's side
 };
 
 }  // namespace psplab::live

@@ -3,6 +3,7 @@
 // ever blocking or allocating on the simulation thread (LoopCore sends, LiveSession's worker drains).
 #include <cstdint>
 #include <memory>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,21 +12,34 @@
 #include "server/live/command.hpp"
 #include "server/live/event.hpp"
 #include "server/live/live_session.hpp"
+#include "server/live/loop_snapshot.hpp"
 #include "server/live/loop_metrics.hpp"
 
 namespace psplab::live {
 
-/// A command on its way through the simulation thread and back to the worker.
+/// A command on its way through the simulation thread and back to the worker. The simulation
+/// thread fills only fixed storage (the snapshot, ids, numbers) and moves what it replaces in; the
+/// worker writes the view, the descriptions and the reply body from them (session_book.hpp).
 struct PendingCommand {
   Command command;
   ReplyHandler handler;                         ///< may be empty (scenario timeline entries)
-  Reply reply;                                  ///< filled by the simulation thread
-  std::vector<std::string> what;                ///< engine descriptions of the applied changes
-  std::shared_ptr<const SessionView> view;      ///< the view after the command, null if unchanged
-  std::optional<nlohmann::json> baseline;       ///< after a reset: the new export baseline
+  Reply reply;                                  ///< filled by the simulation thread, its body by the worker
+  std::vector<std::string> what;                ///< worker: descriptions of the applied changes
+  std::shared_ptr<const SessionView> view;      ///< worker: the view after the command, null if unchanged
+  /// The robots after the command: for a view when `view_changed`, for GetController's reply.
+  LoopSnapshot snapshot;
+  bool view_changed = false;
+  /// GetRules, ExportSnapshot: the robot's rule bases (with firing); Reset, LoadScenario: the main
+  /// robot's warm-start sets, for the export baseline. Copied on the simulation thread (reads and
+  /// resets only: no change copies a rule).
+  std::optional<std::array<RuleSet, 3>> rules;
   std::optional<SessionState> state;            ///< StepN: the state after its steps (the worker writes the body)
   std::uint64_t first_disturbance_id = 0;       ///< ApplyActions: id of the first disturbance it added
   std::size_t disturbances_added = 0;           ///< ApplyActions: how many (consecutive ids)
+  double joined_over = 0;                       ///< ApplyActions with a trajectory: the blend's duration [s]
+  RobotId robot = kMainRobot;                   ///< AddGhost: the new ghost's id
+  Fault fault = Fault::none;                    ///< Reset: the main robot's fault before it (none if it ran)
+  Reach limit = Reach::ok;                      ///< … and its workspace limit
   bool from_timeline = false;                   ///< a scenario timeline entry (its event says so)
 };
 
@@ -43,7 +57,7 @@ struct OutItem {
   Fault fault = Fault::none;               ///< fault
   Reach limit = Reach::ok;                 ///< fault
   std::unique_ptr<PendingCommand> command; ///< the reply, if this is one
-  std::shared_ptr<const SessionView> view; ///< fault: the view with the robot's fault in it
+  std::shared_ptr<const SessionView> view; ///< worker, fault: the view with the robot's fault in it
   std::string message;                     ///< fault from an internal error: what went wrong (for the log)
 };
 

@@ -10,23 +10,21 @@ namespace psplab::live {
 
 using nlohmann::json;
 
-json export_baseline(const Simulation& main, const json& trajectory) {
+json export_baseline(const RobotParams& robot, const SimulationConfig& simulation, const json& trajectory,
+                     const ControllerView& controller, const std::array<RuleSet, 3>& warm_start) {
   json timeline = json::array();
-  std::array<RuleSet, 3> rules;
   bool warm = false;
-  for (int j = 0; j < 3; ++j) {
-    const JointController& c = main.controller(j);
+  for (std::size_t j = 0; j < 3; ++j) {
     json params = json::object();
-    for (const ParamSpec& spec : c.param_specs()) params[std::string(spec.name)] = c.param(spec.name);
+    for (const auto& [name, value] : controller.params[j]) params[name] = value;
     timeline.push_back({{"time", 0.0}, {"controller", {{"params", params}, {"joint", j}}}});
-    rules[j] = c.export_rules();
-    warm = warm || !rules[j].rules.empty() || rules[j].integral != 0.0;
+    warm = warm || !warm_start[j].rules.empty() || warm_start[j].integral != 0.0;
   }
-  if (warm) timeline.push_back({{"time", 0.0}, {"rules", rule_sets_to_json(rules)}});
-  return {{"robot", robot_to_json(main.model().params())},
-          {"simulation", simulation_config_json(main.config())},
+  if (warm) timeline.push_back({{"time", 0.0}, {"rules", rule_sets_to_json(warm_start)}});
+  return {{"robot", robot_to_json(robot)},
+          {"simulation", simulation_config_json(simulation)},
           {"trajectory", trajectory},
-          {"controller", {{"kind", main.controller(0).kind()}}},
+          {"controller", {{"kind", controller.kind}}},
           {"timeline", timeline}};
 }
 

@@ -6,6 +6,7 @@
 // the main robot as an entry at the step it was applied (time = step · control_period, written
 // with full double precision). With modelled loop timing, `psplab run` on it reproduces the main
 // robot's samples bit for bit (all fields but compute_time).
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,12 +14,16 @@
 
 #include "engine/simulation.hpp"
 #include "server/live/command.hpp"
+#include "server/live/live_session.hpp"
 
 namespace psplab::live {
 
-/// The start of the export as the main robot is now (call right after construction or reset):
+/// The start of the export of a main robot with model `robot`, settings `simulation`, `controller`
+/// and warm-start sets `warm_start` on `trajectory` (as right after construction or reset):
 /// {"robot", "simulation", "trajectory", "controller": {"kind"}, "timeline": [t = 0 entries]}.
-nlohmann::json export_baseline(const Simulation& main, const nlohmann::json& trajectory);
+nlohmann::json export_baseline(const RobotParams& robot, const SimulationConfig& simulation,
+                               const nlohmann::json& trajectory, const ControllerView& controller,
+                               const std::array<RuleSet, 3>& warm_start);
 
 /// The worker's record of a session for export.
 class SessionRecord {

@@ -17,7 +17,6 @@
 #include "server/live/event_log.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/loop_parts.hpp"
-#include "server/live/session_export.hpp"
 
 namespace psplab::live {
 
@@ -46,7 +45,8 @@ struct LiveSession::Impl {
   bool inbox_empty_hint() const { return inbox.free_cells() == inbox.capacity(); }
 
   // --- worker thread (session_worker.cpp) ---
-  /// Handles one item: view, export record, event log, handlers, the auto reset's deadline.
+  /// Handles one item: the book (view, reply body, export record), event log, handlers, the auto
+  /// reset's deadline.
   void handle(OutItem& item);
   /// handle() that logs what it throws and goes on (the item is dropped; its reply may be lost).
   void handle_guarded(OutItem& item);
@@ -76,7 +76,6 @@ struct LiveSession::Impl {
 
   mutable std::mutex view_mutex;
   std::shared_ptr<const SessionView> view;
-  SessionRecord record;  ///< worker only
   EventLog events;
   EventHandler event_handler;
   std::optional<Clock::time_point> auto_reset_due;  ///< worker only: when to reset after a main-robot fault

@@ -1,5 +1,6 @@
 // LiveSession's worker thread (session_impl.hpp): takes what the simulation thread sends (replies,
-// events, views), keeps the event log and the export record, and runs the handlers.
+// events) through the session's book (views, reply bodies, the export record), keeps the event log
+// and runs the handlers.
 #include "server/live/event_text.hpp"
 #include "server/live/live_json.hpp"
 #include "server/live/session_impl.hpp"
@@ -18,25 +19,10 @@ std::string item_text(const OutItem& item) {
 
 void LiveSession::Impl::handle(OutItem& item) {
   PendingCommand* p = item.command.get();
-  if (item.view) {
+  parts->book->take(item);
+  if (item.view || (p && p->view)) {
     std::lock_guard lock(view_mutex);
-    view = item.view;
-  }
-  if (p) {
-    if (p->view) {
-      std::lock_guard lock(view_mutex);
-      view = p->view;
-    }
-    if (p->baseline) record.restart(std::move(*p->baseline));
-    if (const auto* a = std::get_if<ApplyActions>(&p->command); a && p->reply.ok) {
-      record.add(p->reply.step, scenario.simulation.control_period, a->actions, a->robot);
-      nlohmann::json ids = nlohmann::json::array();
-      for (std::size_t k = 0; k < p->disturbances_added; ++k) ids.push_back(p->first_disturbance_id + k);
-      p->reply.body = {{"disturbance_ids", std::move(ids)}};
-    }
-    if (p->state && p->reply.ok) p->reply.body = state_json(*p->state);
-    if (std::holds_alternative<ExportScenario>(p->command))
-      p->reply.body = record.scenario(p->reply.step, scenario.simulation.control_period, "live-" + id);
+    view = parts->book->view();
   }
   if (item.seq != 0) {
     Event e = describe_event(item);

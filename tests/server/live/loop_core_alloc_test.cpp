@@ -1,7 +1,8 @@
 // The simulation thread's steady state allocates nothing, and a command's allocations do not grow
 // with the session: a counting global operator new (this test has its own binary,
 // live_alloc_tests, so the replacement affects nothing else) around LoopCore::step() for every
-// robot kind, with samples published and the outbox drained, and around commands.
+// robot kind, with samples published and the outbox drained, and around commands: one change (a
+// slider, the conditions, a push) and pause, resume, speed allocate nothing on that thread.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -74,7 +75,7 @@ TEST_P(LoopCoreAllocation, SteadyStateStepsAllocateNothing) {
 
 INSTANTIATE_TEST_SUITE_P(MainKinds, LoopCoreAllocation, ::testing::Values("dgfnc", "pid", "sofnn"));
 
-TEST(LoopCoreAllocation, ACommandAllocatesNoMoreAfterTenThousandChangesThanAfterAThousand) {
+TEST(LoopCoreAllocation, GainsConditionsPushesAndTimingAllocateNothingEvenAfterTenThousandChanges) {
   const json j = json::parse(R"({"duration": 10, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},
                                  "simulation": {"loop_timing": "modelled"}})");
   LoopParts loop(parse_scenario(j, "."), j["trajectory"], 1u << 10, 1u << 12);
@@ -84,11 +85,12 @@ TEST(LoopCoreAllocation, ACommandAllocatesNoMoreAfterTenThousandChangesThanAfter
   const auto parse = [&](const char* text) { return parse_command(json::parse(text), {&model, "", 0}); };
   const Command commands[] = {
       parse(R"({"op": "controller", "params": {"k1": 40}})"),                // a slider
-      parse(R"({"op": "controller", "params": {"k1": 40, "k2": 3}})"),       // two gains (copies)
+      parse(R"({"op": "controller", "params": {"k1": 40, "k2": 3}})"),       // two gains
       parse(R"({"op": "apply", "payload": 0.5, "friction": {"viscous": 0, "coulomb": 0}})"),
       parse(R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [0.1, 0, 0],
                 "duration": 0.001})"),
-      parse(R"({"op": "pause"})"), parse(R"({"op": "resume"})"), parse(R"({"op": "speed", "speed": 1})")};
+      parse(R"({"op": "pause"})"), parse(R"({"op": "resume"})"), parse(R"({"op": "speed", "speed": 1})"),
+      parse(R"({"op": "controller", "kind": "dgfnc", "params": {"k1": 40}})")};  // a kind, then a gain: copies
   std::int64_t k = 0;
   const auto cost = [&] {  // allocations of each command, applied at once then stepped past
     std::vector<long> per_command;
@@ -114,10 +116,13 @@ TEST(LoopCoreAllocation, ACommandAllocatesNoMoreAfterTenThousandChangesThanAfter
   const std::vector<long> early = cost();
   changes(9000);
   const std::vector<long> late = cost();
-  for (std::size_t i = 0; i < early.size(); ++i)  // the same, up to the learnt rules a copy carries
-    EXPECT_LE(late[i], early[i] + early[i] / 10 + 8) << "command " << i << " (slider, two gains, conditions, push)";
-  EXPECT_EQ(late[0], early[0]) << "a slider allocates exactly as much";
-  for (std::size_t i = 4; i < early.size(); ++i) EXPECT_EQ(late[i], 0) << "pause, resume and speed allocate nothing";
+  const std::size_t copies = early.size() - 1;
+  for (std::size_t i = 0; i < copies; ++i) {
+    EXPECT_EQ(early[i], 0) << "command " << i << " (slider, two gains, conditions, push, pause, resume, speed)";
+    EXPECT_EQ(late[i], 0) << "command " << i << " after 10 000 changes";
+  }
+  EXPECT_GT(early[copies], 0) << "a kind change works on copies";
+  EXPECT_LE(late[copies], early[copies] + early[copies] / 10 + 8) << "whose cost does not grow with the session";
   EXPECT_FALSE(core.faulted());
 }
 

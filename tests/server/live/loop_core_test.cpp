@@ -161,8 +161,8 @@ TEST(LoopCore, ALoadedScenarioReplacesTheRobotsAndPlaysItsTimelineFromZero) {
   EXPECT_EQ(reply.body["robots"][2]["controller"]["kind"], "sofnn");
   ASSERT_TRUE(items[0].command->view);
   EXPECT_EQ(items[0].command->view->scenario.name, "next");
-  ASSERT_TRUE(items[0].command->baseline);
-  EXPECT_EQ((*items[0].command->baseline)["trajectory"]["radius"], 0.02);
+  rig.LoopParts::apply(ExportScenario{});
+  EXPECT_EQ(rig.drain().at(0).command->reply.body["trajectory"]["radius"], 0.02) << "exports start from it";
   // what it replaced goes back with the command, to be freed off the simulation thread
   ASSERT_TRUE(start->main && start->ghosts[0]);
   EXPECT_EQ(start->main->steps(), 50);
