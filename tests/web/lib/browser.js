@@ -27,15 +27,17 @@ const ARGS = [
 
 /**
  * Launches chromium with a fresh user-data-dir. Returns { context, close() }.
- * @param {object} [o] { width, height }
+ * @param {object} [o] { width, height, isMobile, hasTouch } (a phone: isMobile and hasTouch)
  */
-export async function launch({ width = 1400, height = 900 } = {}) {
+export async function launch({ width = 1400, height = 900, isMobile = false, hasTouch = false } = {}) {
   const profile = mkdtempSync(join(tmpdir(), "psplab-chromium-"));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: process.env.PSPLAB_CHROMIUM ?? "/usr/bin/chromium",
     headless: true,
     args: ARGS,
     viewport: { width, height },
+    isMobile,
+    hasTouch,
     acceptDownloads: true,
     timeout: TIMEOUT * 2,
   });
@@ -136,12 +138,13 @@ export function paintedPixels(page, [x, y], half = 30) {
 }
 
 /**
- * A real `psplab serve …serverArgs`, a fresh chromium and the dashboard open in it.
+ * A real `psplab serve …serverArgs`, a fresh chromium (`device`: launch()'s options) and the
+ * dashboard open in it.
  * `stop()` closes both and returns the problems the page logged (see unexpectedProblems) and the
  * server's exit code; a test may replace `server` (restart) before.
  */
-export async function startDashboard(serverArgs = []) {
-  const session = { server: await startServer(serverArgs), browser: await launch() };
+export async function startDashboard(serverArgs = [], device = {}) {
+  const session = { server: await startServer(serverArgs), browser: await launch(device) };
   session.page = await openPage(session.browser.context, session.server.url);
   session.stop = async (options) => {
     const problems = unexpectedProblems(session.page, options);
