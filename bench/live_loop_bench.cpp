@@ -68,13 +68,24 @@ void BM_LiveCommandAfterChanges(benchmark::State& state) {
   loop.drain();
   std::vector<Command> commands;  // parsed beforehand: the boundary's work is not the loop's
   for (int c = 0; c < 4096; ++c) commands.push_back(command(static_cast<int>(state.range(1)), c));
+  // made by submit() on a client's thread: not the loop's work
+  std::vector<std::unique_ptr<PendingCommand>> batch;
   std::size_t next = 0;
+  const auto refill = [&] {
+    loop.drain();
+    batch.clear();
+    for (int b = 0; b < 256; ++b) {
+      batch.push_back(std::make_unique<PendingCommand>());
+      batch.back()->command = commands[(next + static_cast<std::size_t>(b)) % commands.size()];
+    }
+  };
+  refill();
   for (auto _ : state) {
-    loop.apply(commands[next++ % commands.size()]);
+    core.apply(std::move(batch[next++ & 255]));
     core.step(k++);
     if ((next & 255) == 0) {
       state.PauseTiming();
-      loop.drain();
+      refill();
       state.ResumeTiming();
     }
     if (core.faulted()) state.SkipWithError("faulted");

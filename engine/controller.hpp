@@ -192,6 +192,8 @@ class JointController {
   std::span<const ParamSpec> param_specs() const { return specs_; }
   /// Current value of a parameter; throws ParamError if `name` is not one of param_specs().
   double param(std::string_view name) const;
+  /// Current value of param_specs()[index] (no lookup by name).
+  double param_at(std::size_t index) const { return params_.*members_[index]; }
   /// Validates (known, finite, in range, integer where integer; r_max not below the rule count)
   /// and stores; throws ParamError naming the field and the limit. Takes effect at the next update.
   void set_param(std::string_view name, double value);

@@ -7,7 +7,9 @@
 //   * the simulation thread (real time): steps every robot once per control period against
 //     absolute deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC; deadline spacing
 //     control_period / speed), asks for SCHED_FIFO and logs when it is refused. It never waits on a
-//     lock, does no I/O and allocates nothing in steady state. Commands reach it through a bounded
+//     lock, does no I/O and allocates nothing in steady state, nor for a gain, a condition, a push
+//     or a pause: a command leaves a fixed-size snapshot of the robots, and the worker writes the
+//     view, the descriptions and the reply from it (session_book.hpp). Commands reach it through a bounded
 //     lock-free queue and are applied at a step boundary; samples leave through per-robot
 //     SampleRings, replies and events through bounded lock-free queues.
 //   * the worker thread (not real time): turns the simulation thread's output into Replies and

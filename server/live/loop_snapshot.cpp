@@ -14,7 +14,7 @@ void take_snapshot(const Simulation& sim, RobotId id, RobotSnapshot& out) {
     if (out.specs[j].size() > kMaxControllerParams)
       throw std::length_error("controller '" + std::string(out.kind) + "' has more than " +
                               std::to_string(kMaxControllerParams) + " parameters");
-    for (std::size_t k = 0; k < out.specs[j].size(); ++k) out.values[j][k] = c.param(out.specs[j][k].name);
+    for (std::size_t k = 0; k < out.specs[j].size(); ++k) out.values[j][k] = c.param_at(k);
   }
   out.fault = sim.fault().value_or(Fault::none);
   out.limit = sim.fault_limit();
