@@ -16,7 +16,9 @@
 #include "server/net/api_routes.hpp"
 #include "server/net/demo_library.hpp"
 #include "server/net/http_server.hpp"
+#include "server/net/session_directory.hpp"
 #include "server/net/site.hpp"
+#include "server/net/stream_router.hpp"
 #include "server/net/stream_hub.hpp"
 
 namespace psplab {
@@ -132,7 +134,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
                                "auto-reset", "rate-limit", "max-clients", "max-clients-per-address", "header-timeout",
                                "max-body", "threads", "ws-idle-timeout", "allow-host", "allow-origin",
-                               "spin-us", "loop-cpu"});
+                               "spin-us", "loop-cpu", "max-sessions"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
@@ -192,6 +194,17 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                                                     : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
   net::Site site(api, net::StaticFiles(web), origins, log_line);
   net::StreamHub hub(session, access, origins, site, metrics, log_line);
+  live::LiveConfig student = config;  // a student session: no spinning (many loops share the CPU), 16 s of samples
+  student.spin_ns = 0;
+  student.sample_capacity = 1u << 14;
+  student.auto_reset = 0;
+  net::SessionDirectory sessions({session, api, hub, student, access, origins, limiter, metrics,
+                                  std::chrono::steady_clock::now(), log_line,
+                                  static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200)),
+                                  net::generate_token().substr(0, 6)});
+  site.attach(sessions);
+  sessions.set_site(site);
+  net::StreamRouter streams(sessions);
   session.set_event_handler([&hub, &log](const live::Event& e) {
     hub.publish(e);
     if (logged(e.kind))
@@ -200,7 +213,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   std::unique_ptr<net::HttpServer> server;
   try {
-    server = std::make_unique<net::HttpServer>(host, port, net::ServerServices{site, hub, metrics, limits, log_line});
+    server =
+        std::make_unique<net::HttpServer>(host, port, net::ServerServices{site, streams, metrics, limits, log_line});
   } catch (const std::runtime_error& e) {
     throw InputError("--host/--port", e.what());
   }
@@ -211,6 +225,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                     std::to_string(server->port()) + "/";
   if (access.token() && access.generated()) url += "?token=" + *access.token();
   out << url << std::endl;
+  out << "class link: " << url.substr(0, url.find('/', 7)) << "/join?class=" << sessions.class_code() << std::endl;
   std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
   log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes +
       ", web " + web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() +

@@ -68,9 +68,14 @@ struct ScenarioStart;  // scenario_start.hpp
 /// plays from t = 0. Pause and speed are kept. Reply: {"scenario": {"name", "title", "description"},
 /// "robots": [{"robot", "controller"}], "trajectory"}.
 struct LoadScenario { std::shared_ptr<ScenarioStart> start; };
+/// Copies every robot as it is now (state, controllers with their rules, trajectory, disturbances,
+/// conditions) into `into`, which the caller made beforehand; the worker adds the trajectory object
+/// and the scenario info. The start of a new session forked from this one (LiveSession's second
+/// constructor). Reply body: null.
+struct Fork { std::shared_ptr<ScenarioStart> into; };
 
 using Command = std::variant<ApplyActions, Pause, Resume, StepN, Reset, SetSpeed, AddGhost, RemoveGhost,
-                             GetController, GetRules, ExportSnapshot, ExportScenario, LoadScenario>;
+                             GetController, GetRules, ExportSnapshot, ExportScenario, LoadScenario, Fork>;
 
 /// Why a command was refused; the API maps these to HTTP statuses.
 enum class ErrorCode {

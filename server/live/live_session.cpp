@@ -37,7 +37,7 @@ Scenario parse_start(const LiveConfig& config) {
 
 }  // namespace
 
-LiveSession::Impl::Impl(LiveConfig c)
+LiveSession::Impl::Impl(LiveConfig c, std::optional<ScenarioStart> start)
     : config(std::move(c)),
       scenario(parse_start(config)),
       inbox(round_up_pow2(config.command_capacity)),
@@ -48,8 +48,9 @@ LiveSession::Impl::Impl(LiveConfig c)
   if (config.event_log_capacity < 1) throw InputError("event_log_capacity", "must be ≥ 1");
   if (!(config.auto_reset >= 0 && std::isfinite(config.auto_reset)))
     throw InputError("auto_reset", "must be ≥ 0 s (0 = off)");
-  parts = std::make_unique<LoopParts>(prepare_start(scenario, config.scenario["trajectory"]),
-                                      round_up_pow2(config.sample_capacity), kOutboxCapacity, "live-" + id);
+  parts = std::make_unique<LoopParts>(
+      start ? std::move(*start) : prepare_start(scenario, config.scenario["trajectory"]),
+      round_up_pow2(config.sample_capacity), kOutboxCapacity, "live-" + id);
   core = parts->core.get();
   core->set_timing(config.speed, config.start_paused);
   status().speed.store(config.speed);
@@ -57,7 +58,10 @@ LiveSession::Impl::Impl(LiveConfig c)
   view = parts->book->view();
 }
 
-LiveSession::LiveSession(LiveConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+LiveSession::LiveSession(LiveConfig config) : impl_(std::make_unique<Impl>(std::move(config), std::nullopt)) {}
+
+LiveSession::LiveSession(LiveConfig config, ScenarioStart start)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(start))) {}
 
 LiveSession::~LiveSession() { stop(); }
 

@@ -141,6 +141,10 @@ class LiveSession {
   /// Parses and builds everything (robots, rings, queues; allocation happens here); does not start
   /// the threads. Throws InputError for a bad scenario or setting, naming the field.
   explicit LiveSession(LiveConfig config);
+  /// A session that starts from `start` (the robots of another session, copied by a Fork command,
+  /// at their step) instead of config.scenario's start; config.scenario still gives the robot, the
+  /// settings and what a posted scenario is held to. Its export starts at that step.
+  LiveSession(LiveConfig config, ScenarioStart start);
   /// stop(), then frees everything.
   ~LiveSession();
   LiveSession(const LiveSession&) = delete;

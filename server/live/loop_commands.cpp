@@ -229,6 +229,12 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                        r = refusal(ErrorCode::not_found, "robot", "no robot with id " + std::to_string(g.robot));
                    },
                    [&](const ExportScenario&) {},  // the worker writes the body from its record
+                   [&](const Fork& f) {
+                     for (std::size_t k = 0; k < robots_.size(); ++k) {  // copies: a rare allocation
+                       std::optional<Simulation>& slot = k == 0 ? f.into->main : f.into->ghosts[k - 1];
+                       if (robots_[k]->sim && (k == 0 || !robots_[k]->sim->fault())) slot.emplace(*robots_[k]->sim);
+                     }
+                   },
                    [&](const LoadScenario& load) {
                      install(*load.start);  // what it replaces goes back to the worker with the command
                      p.rules = rule_sets(main());

@@ -25,15 +25,15 @@ void LoopCore::install(ScenarioStart& start) {
     std::swap(robots_[k]->sim, start.ghosts[k - 1]);
     if (robots_[k]->sim) robots_[k]->id = next_ghost_++;
   }
-  for (auto& r : robots_) {
-    r->ring->begin_run(r->sim ? r->id : -1, 0);
+  for (auto& r : robots_) {  // a forked start runs on from its robots' step
+    r->ring->begin_run(r->sim ? r->id : -1, r->sim ? r->sim->steps() : 0);
     r->at_stop = {};
     r->fault_sent = false;
   }
   std::swap(timeline_, start.timeline);
   std::swap(timeline_times_, start.timeline_times);
   timeline_next_ = 0;
-  status_.step.store(0, std::memory_order_release);
+  status_.step.store(main().steps(), std::memory_order_release);
 }
 
 LoopCore::~LoopCore() = default;

@@ -77,6 +77,10 @@ void SessionBook::take_command(PendingCommand& p) {
                    clear_disturbances();
                    record_.restart(baseline(p.snapshot, *p.rules));
                  },
+                 [&](const Fork& f) {
+                   f.into->info = info_;
+                   f.into->trajectory = *trajectory_;
+                 },
                  [](const auto&) {},
              },
              p.command);

@@ -24,7 +24,8 @@ using Clock = std::chrono::steady_clock;
 
 struct LiveSession::Impl {
   /// Parses the start scenario and builds the loop's parts; throws InputError naming a bad setting.
-  explicit Impl(LiveConfig c);
+  /// With `start`, the robots, trajectory and info come from it (a fork), not from c.scenario.
+  Impl(LiveConfig c, std::optional<ScenarioStart> start);
 
   void log(const std::string& line) const {
     if (config.log) config.log(line);

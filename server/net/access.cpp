@@ -15,6 +15,9 @@ AccessPolicy::AccessPolicy(std::optional<std::string> token, bool open_writes, b
   }
 }
 
+AccessPolicy::AccessPolicy(const AccessPolicy& server, std::string student_token)
+    : token_(server.token_), student_token_(std::move(student_token)) {}
+
 std::optional<std::string_view> bearer_token(std::string_view authorization) {
   constexpr std::string_view kBearer = "Bearer ";
   if (authorization.size() < kBearer.size()) return std::nullopt;
@@ -34,7 +37,8 @@ std::string_view AccessPolicy::check_header(std::string_view authorization) cons
 std::string_view AccessPolicy::check_token(std::string_view token) const {
   if (!token_) return {};
   if (token.empty()) return "missing";
-  return constant_time_equal(token, *token_) ? std::string_view{} : std::string_view{"invalid"};
+  const bool student = student_token_ && constant_time_equal(token, *student_token_);
+  return constant_time_equal(token, *token_) || student ? std::string_view{} : std::string_view{"invalid"};
 }
 
 bool is_loopback_host(std::string_view host) {

@@ -16,6 +16,9 @@ class AccessPolicy {
   /// `token`: the --token value or nothing; `open_writes`: --open-writes; `loopback_listener`:
   /// whether the listening address is a loopback one. Generates a token when the rule needs one.
   AccessPolicy(std::optional<std::string> token, bool open_writes, bool loopback_listener);
+  /// A student session's rule: the server's (teacher's) token, or `student_token`, writes it; open
+  /// when the server's rule is open.
+  AccessPolicy(const AccessPolicy& server, std::string student_token);
 
   /// The token writes need, if any.
   const std::optional<std::string>& token() const { return token_; }
@@ -32,6 +35,7 @@ class AccessPolicy {
 
  private:
   std::optional<std::string> token_;
+  std::optional<std::string> student_token_;  ///< a student session's own token
   bool generated_ = false;
 };
 

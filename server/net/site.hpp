@@ -7,6 +7,7 @@
 
 #include "server/net/api_routes.hpp"
 #include "server/net/origin_policy.hpp"
+#include "server/net/session_directory.hpp"
 #include "server/net/static_files.hpp"
 
 namespace psplab::net {
@@ -16,6 +17,8 @@ class Site final : public HttpHandler {
   /// `origins` decides which names and pages may reach the server (checked first, for every request).
   Site(ApiRoutes& api, StaticFiles files, const OriginPolicy& origins, std::function<void(const std::string&)> log)
       : api_(api), files_(std::move(files)), origins_(origins), log_(std::move(log)) {}
+  /// From now on /api/v1/sessions… goes to `sessions` (the class's sessions); call before serving.
+  void attach(SessionDirectory& sessions) { sessions_ = &sessions; }
   void handle(HttpRequest request, std::function<void(HttpResponse)> done) override;
 
  private:
@@ -24,6 +27,7 @@ class Site final : public HttpHandler {
   StaticFiles files_;
   const OriginPolicy& origins_;
   std::function<void(const std::string&)> log_;
+  SessionDirectory* sessions_ = nullptr;
 };
 
 /// The page / shows while the web folder has no index.html: links and the live state.

@@ -349,4 +349,19 @@ void StreamHub::command(std::uint64_t id, const json& message) {
   });
 }
 
+std::size_t StreamHub::client_count() {
+  const std::lock_guard lock(mutex_);
+  return clients_.size();
+}
+
+void StreamHub::close_all(std::uint16_t code, const std::string& reason) {
+  std::vector<std::shared_ptr<StreamSink>> sinks;
+  {
+    const std::lock_guard lock(mutex_);
+    for (auto& [id, c] : clients_)
+      if (auto sink = c.sink.lock()) sinks.push_back(std::move(sink));
+  }
+  for (const auto& sink : sinks) sink->close(code, reason);  // leave() follows from the transport
+}
+
 }  // namespace psplab::net

@@ -58,6 +58,10 @@ class StreamHub final : public StreamService {
 
   /// An event of the session (its worker thread): serialised once, sent to every client in order.
   void publish(const live::Event& event);
+  /// Clients connected now.
+  std::size_t client_count();
+  /// Closes every client's socket with `code` and `reason` (the session is going away).
+  void close_all(std::uint16_t code, const std::string& reason);
 
  private:
   struct Client {

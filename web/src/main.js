@@ -4,6 +4,7 @@
 // (frame) that interpolates, redraws the plots at a few Hz and renders the 3D view when dirty.
 import { Connection } from "./net/connection.js";
 import { ApiClient } from "./net/api_client.js";
+import { pageSession, showOwner } from "./net/page_session.js";
 import { toCommands, MARKED_EVENTS } from "./model/commands.js";
 import { SampleStore } from "./model/sample_store.js";
 import { SceneView } from "./scene/scene_view.js";
@@ -23,8 +24,9 @@ const KEPT_SECONDS = 65;    // rows kept per robot: the widest plot window and a
 const PLOT_PERIOD_MS = 100; // plots redraw at 10 Hz
 const $ = (id) => document.getElementById(id);
 
-const token = new URLSearchParams(location.search).get("token") || undefined;
-const api = new ApiClient(location.origin, token);
+const { session, token } = pageSession(new URLSearchParams(location.search), window.localStorage);
+const api = new ApiClient(location.origin, token, session);
+showOwner(api, session, $("st-session"));
 const view = new SceneView($("scene"));
 const plots = new PlotSet($("plot-area"));
 const panel = new ControlPanel({ body: $("panel-body"), lock: $("panel-lock"), log: $("panel-log") }, api);
@@ -234,6 +236,7 @@ const connection = new Connection({
   url: `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`,
   subscription: SUBSCRIPTION,
   token,
+  session,
   onMessage: (m) => toCommands(m).forEach(apply),
   onStatus: (s) => status.connection(s),
 });
@@ -294,7 +297,7 @@ $("export-png").addEventListener("click", () => plots.toCanvas().toBlob((blob) =
 
 /** What the browser tests and the measurement script read. */
 window.psplab = {
-  app, view, plots, playback, connection,
+  app, view, plots, playback, connection, api,
   snapshot() {
     const row = app.store?.latest(0);
     return {

@@ -25,8 +25,8 @@ export async function startServer(args = [], { host = "127.0.0.1" } = {}) {
   let stderr = "";
   proc.stderr.on("data", (d) => (stderr += d));
   const exited = new Promise((resolve) => proc.on("exit", (code, signal) => resolve({ code, signal })));
+  let out = "";
   const url = await new Promise((resolve, reject) => {
-    let out = "";
     const timer = setTimeout(() => reject(new Error(`no URL within ${TIMEOUT} ms; stderr:\n${stderr}`)), TIMEOUT);
     proc.stdout.on("data", (d) => {
       out += d;
@@ -52,6 +52,11 @@ export async function startServer(args = [], { host = "127.0.0.1" } = {}) {
     proc,
     exited,
     log: () => stderr,
+    /** The class link the start lines print (waits for it). */
+    async classLink() {
+      for (let k = 0; k < 100 && !/class link: (\S+)\n/.test(out); ++k) await sleep(50);
+      return out.match(/class link: (\S+)\n/)[1];
+    },
     async stop(signal = "SIGTERM") {
       if (proc.exitCode === null && proc.signalCode === null) proc.kill(signal);
       const r = await withTimeout(exited, TIMEOUT, "server did not exit");

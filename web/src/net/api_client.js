@@ -1,10 +1,14 @@
-// REST calls to /api/v1 with the bearer token when the page has one (?token=…). Every answer is
-// { ok, status, body } where a refusal's body is the server's {"error": {code, message, field}}.
+// REST calls to /api/v1 (a student session's: /api/v1/sessions/{id}) with the bearer token when the
+// page has one (?token=…). Every answer is { ok, status, body } where a refusal's body is the
+// server's {"error": {code, message, field}}.
 
 export class ApiClient {
-  /** @param {string} origin e.g. http://127.0.0.1:8080  @param {string} [token] */
-  constructor(origin, token) {
-    this.base = `${origin}/api/v1`;
+  /**
+   * @param {string} origin e.g. http://127.0.0.1:8080  @param {string} [token]
+   * @param {string} [session] a student session's id: its routes instead of the main session's
+   */
+  constructor(origin, token, session) {
+    this.base = session ? `${origin}/api/v1/sessions/${encodeURIComponent(session)}` : `${origin}/api/v1`;
     this.token = token;
   }
 

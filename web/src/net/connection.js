@@ -11,13 +11,15 @@ export class Connection {
    * @param {object} o
    * @param {string} o.url          ws://host:port/ws
    * @param {object} o.subscription { rate [Hz], decimation, format }
+   * @param {string} [o.session]    a student session's id: the socket is ?session=… (none: the main one)
    * @param {string} [o.token]      sent in an auth message after the hello (never in the URL, so a
    *                                bad token cannot keep the stream from opening)
    * @param {(m: object) => void} o.onMessage  every decoded message
    * @param {(s: {state: string, detail: string}) => void} o.onStatus  connecting/live/reconnecting
    */
-  constructor({ url, subscription, token, onMessage, onStatus }) {
+  constructor({ url, subscription, token, session, onMessage, onStatus }) {
     this.url = url;
+    this.sessionId = session;  // a student session's id (?session=), or none for the main one
     this.subscription = subscription;
     this.token = token;
     this.onMessage = onMessage;
@@ -38,6 +40,7 @@ export class Connection {
       format: this.subscription.format,
     });
     if (this.lastEventSeq > 0) q.set("since", String(this.lastEventSeq));
+    if (this.sessionId) q.set("session", this.sessionId);
     this.onStatus({
       state: this.attempt ? "reconnecting" : "connecting",
       detail: this.attempt ? `attempt ${this.attempt + 1}` : ""

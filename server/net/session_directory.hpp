@@ -1,0 +1,120 @@
+#pragma once
+// The class's sessions beside the main one (docs/protocol.md, "Sessions"): each student session is a
+// live::LiveSession of its own (its own simulation thread, robots, ghosts, events) with its own REST
+// routes and socket hub, and its own token. The directory answers /api/v1/sessions (create, list,
+// delete; the teacher's rights), routes /api/v1/sessions/{id}/… to that session's routes after the
+// rights check, and finds the hub of /ws?session={id}. The main session keeps its plain /api/v1/…
+// and /ws; its id here is "main". Beast-free.
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/live/live_session.hpp"
+#include "server/live/scenario_start.hpp"
+#include "server/net/access.hpp"
+#include "server/net/api_routes.hpp"
+#include "server/net/origin_policy.hpp"
+#include "server/net/stream_hub.hpp"
+
+namespace psplab::net {
+
+/// The main session's id in /api/v1/sessions and ?session=.
+inline constexpr std::string_view kMainSessionId = "main";
+/// Most characters of a session's name.
+inline constexpr std::size_t kMaxSessionName = 60;
+
+/// What the directory needs; everything outlives it.
+struct DirectoryContext {
+  live::LiveSession& main;        ///< the teacher's session
+  ApiRoutes& main_api;
+  StreamHub& main_hub;
+  live::LiveConfig config;        ///< how a student session runs (scenario: the main one's start)
+  const AccessPolicy& access;     ///< the server's rule: its token is the teacher's
+  const OriginPolicy& origins;
+  RateLimiter& limiter;
+  NetMetrics& metrics;
+  std::chrono::steady_clock::time_point started;
+  std::function<void(const std::string&)> log;
+  std::size_t max_sessions = 40;  ///< student sessions at most (--max-sessions)
+  /// The class link's code (/join?class=CODE): a body {"name", "class": CODE} creates a session
+  /// forked from the main one without the teacher's token (a student joining).
+  std::string class_code;
+};
+
+class SessionDirectory {
+ public:
+  using Done = std::function<void(HttpResponse)>;
+  explicit SessionDirectory(DirectoryContext context);
+  ~SessionDirectory();  ///< stops every student session
+  SessionDirectory(const SessionDirectory&) = delete;
+  SessionDirectory& operator=(const SessionDirectory&) = delete;
+
+  /// Socket commands of a student's socket come back through `site` (set once, before serving).
+  void set_site(HttpHandler& site) { site_ = &site; }
+
+  /// True when `path` is /api/v1/sessions or below: handle() answers it.
+  static bool owns(std::string_view path);
+  /// The methods a path below /api/v1/sessions answers (a session's route: as `api` answers it).
+  static std::string allowed_methods(std::string_view path, const ApiRoutes& api);
+  /// Answers /api/v1/sessions… (create, list, one session, delete, or a route of one session).
+  void handle(const HttpRequest& request, Done done);
+  /// 403 when a write to the main session's routes carries a student's token (it writes its own
+  /// session only); nothing otherwise.
+  std::optional<HttpResponse> check_main_write(const HttpRequest& request) const;
+  /// The hub of session `id` ("main" or a student session) and what keeps it alive while a socket
+  /// uses it; a null hub if there is no such session.
+  struct StreamTarget {
+    StreamHub* hub = nullptr;
+    std::shared_ptr<const void> keep;
+  };
+  StreamTarget stream(const std::string& id);
+  /// Every hub (main first), for the transport's timer.
+  std::vector<StreamTarget> hubs();
+  /// Student sessions now.
+  std::size_t size() const;
+  /// The teacher's view of the class, one text message for every class socket:
+  /// {"type": "class", "gains_locked", "sessions": [list() entries + "path": [[x, y] tool positions
+  /// [m] of the main robot over the last 4 s, 40 of them]]}.
+  std::string class_message() const;
+  const std::string& class_code() const { return context_.class_code; }
+  /// PATCH /sessions {"gains_locked"}: students' writes to their controller are refused.
+  bool locked() const;
+
+  struct Entry;
+
+ private:
+  /// Answers through `done` or throws ApiError before it used it.
+  void create(const nlohmann::json& body, Done& done);
+  /// Builds, starts and registers a session of `config` (from `start` when given: a fork), then
+  /// answers 201 {"id", "name", "token", "url"}.
+  void start_entry(std::string name, live::LiveConfig config, std::shared_ptr<live::ScenarioStart> start, Done done);
+  nlohmann::json list(bool with_paths = false) const;
+  nlohmann::json describe(const std::string& id, live::LiveSession& session, StreamHub& hub,
+                          const std::string& name, bool with_path = false) const;
+  void remove(const std::string& id, Done done);
+  /// Refuses a write of another session's student, or a teacher's action by a student.
+  /// `inner` is the route below the session ("/controller"): a locked class refuses a student's
+  /// writes to its gains.
+  std::optional<HttpResponse> check_rights(const HttpRequest& request, const std::string& target,
+                                           bool teacher_only, std::string_view inner = {}) const;
+  /// Frees removed sessions nobody uses any more (never on a session's own threads).
+  void collect();
+
+  DirectoryContext context_;
+  HttpHandler* site_ = nullptr;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<Entry>> entries_;  ///< by id
+  std::map<std::string, std::string> student_tokens_;      ///< token → session id
+  std::vector<std::shared_ptr<Entry>> retired_;            ///< removed, freed by collect()
+  std::size_t creating_ = 0;                               ///< forks under way (count toward the limit)
+  bool gains_locked_ = false;                              ///< PATCH /sessions {"gains_locked"}: students' gains fixed
+};
+
+}  // namespace psplab::net

@@ -1,0 +1,99 @@
+#include "server/net/stream_router.hpp"
+
+#include <algorithm>
+
+#include "server/net/api_error.hpp"
+
+namespace psplab::net {
+namespace {
+
+bool wants_class(const HttpRequest& request) { return request.query.contains("class"); }
+
+std::string session_of(const HttpRequest& request) {
+  const auto it = request.query.find("session");
+  return it == request.query.end() ? std::string() : it->second;
+}
+
+}  // namespace
+
+std::optional<HttpResponse> StreamRouter::check_upgrade(const HttpRequest& request) {
+  if (wants_class(request)) {
+    if (request.query.at("class") != "1")
+      return error_response(400, "invalid_field", "must be 1 (the class's state)", "query.class");
+    return directory_.stream("").hub->check_upgrade(request);  // the main session's host, origin, token rules
+  }
+  const SessionDirectory::StreamTarget target = directory_.stream(session_of(request));
+  if (!target.hub) return error_response(404, "not_found", "no session with id '" + session_of(request) + "'",
+                                         "query.session");
+  return target.hub->check_upgrade(request);
+}
+
+std::uint64_t StreamRouter::join(std::shared_ptr<StreamSink> sink, const HttpRequest& upgrade) {
+  SessionDirectory::StreamTarget target = directory_.stream(session_of(upgrade));
+  std::uint64_t id = 0;
+  {
+    const std::lock_guard lock(mutex_);
+    id = next_id_++;
+    if (wants_class(upgrade)) {
+      class_sockets_[id] = sink;
+      class_due_ = {};  // the class's state at once
+      return id;
+    }
+  }
+  if (!target.hub) {  // removed since the upgrade was checked
+    sink->close(1001, "the session was removed");
+    return id;
+  }
+  const std::uint64_t hub_id = target.hub->join(std::move(sink), upgrade);
+  const std::lock_guard lock(mutex_);
+  sockets_[id] = {std::move(target), hub_id};
+  return id;
+}
+
+std::optional<StreamRouter::Socket> StreamRouter::find(std::uint64_t id) {
+  const std::lock_guard lock(mutex_);
+  const auto it = sockets_.find(id);
+  if (it == sockets_.end()) return std::nullopt;
+  return it->second;
+}
+
+void StreamRouter::receive(std::uint64_t id, std::string text) {
+  if (const auto s = find(id)) s->target.hub->receive(s->hub_id, std::move(text));
+}
+
+void StreamRouter::leave(std::uint64_t id) {
+  std::optional<Socket> s;
+  {
+    const std::lock_guard lock(mutex_);
+    if (class_sockets_.erase(id) > 0) return;
+    const auto it = sockets_.find(id);
+    if (it == sockets_.end()) return;
+    s = std::move(it->second);
+    sockets_.erase(it);
+  }
+  s->target.hub->leave(s->hub_id);
+}
+
+void StreamRouter::send_class() {
+  std::vector<std::shared_ptr<StreamSink>> sinks;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    if (class_sockets_.empty() || now < class_due_) return;
+    class_due_ = now + kClassPeriod;
+    for (const auto& [id, sink] : class_sockets_)
+      if (auto s = sink.lock()) sinks.push_back(std::move(s));
+  }
+  if (sinks.empty()) return;
+  const auto text = std::make_shared<const std::string>(directory_.class_message());  // one buffer for all
+  for (const auto& sink : sinks) sink->send({text, OutboundMessage::Kind::state, false});
+}
+
+std::chrono::steady_clock::duration StreamRouter::tick() {
+  send_class();
+  std::chrono::steady_clock::duration next = kClassPeriod;
+  for (const SessionDirectory::StreamTarget& t : directory_.hubs()) next = std::min(next, t.hub->tick());
+  return next;
+}
+
+}  // namespace psplab::net

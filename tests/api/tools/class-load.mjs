@@ -1,0 +1,45 @@
+// A class from outside: N student sessions forked from the teacher's, a socket at 60 Hz on each and on
+// the main one, for S seconds; prints per session the loop's overruns and steps (real-time factor),
+// the frames each socket got against 60 per second, and the server's memory per session.
+//   [PSPLAB_BINARY=…/psplab] node tests/api/tools/class-load.mjs [sessions=30] [seconds=60]
+// Starts its own `psplab serve` (build/release unless PSPLAB_BINARY names another) on a free loopback port.
+import { startServer, api, connect, metric, rss, sleep } from "../lib/server.js";
+
+const n = Number(process.argv[2] ?? 30);
+const seconds = Number(process.argv[3] ?? 60);
+const server = await startServer(["--rate-limit", "0", "--max-sessions", String(Math.max(n, 1))]);
+const base = rss(server.proc.pid);
+const ids = ["main"];
+for (let k = 0; k < n; ++k) {
+  const r = await api(server, "POST", "/api/v1/sessions", { name: `student ${k}` });
+  if (r.status !== 201) throw new Error(`session ${k}: ${r.status} ${r.text}`);
+  ids.push(r.json.id);
+}
+const perSession = (rss(server.proc.pid) - base) / Math.max(n, 1);
+const prefix = (id) => (id === "main" ? "/api/v1" : `/api/v1/sessions/${id}`);
+const figures = async () => Promise.all(ids.map(async (id) => {
+  const text = (await api(server, "GET", `${prefix(id)}/metrics`)).text;
+  return { overruns: metric(text, "psplab_loop_overruns_total"), steps: metric(text, "psplab_loop_steps_total") };
+}));
+const sockets = [];
+for (const id of ids) sockets.push(await connect(server, id === "main" ? "?rate=60" : `?session=${id}&rate=60`));
+await sleep(2000);  // settled
+const before = await figures();
+const framesBefore = sockets.map((c) => c.frames.length);
+const t0 = performance.now();
+await sleep(seconds * 1000);
+const wall = (performance.now() - t0) / 1000;
+const after = await figures();
+const frames = sockets.map((c, k) => (c.frames.length - framesBefore[k]) / (60 * wall));
+const overruns = after.map((a, k) => a.overruns - before[k].overruns);
+const rtf = after.map((a, k) => (a.steps - before[k].steps) / 1000 / wall);
+const sum = (xs) => xs.reduce((a, b) => a + b, 0);
+console.log(`${n} student sessions + the main one, a 60 Hz socket on each, ${wall.toFixed(1)} s:`);
+console.log(`  memory per student session: ${(perSession / 2 ** 20).toFixed(1)} MiB (RSS ${
+  (rss(server.proc.pid) / 2 ** 20).toFixed(0)} MiB in all)`);
+console.log(`  overruns: main ${overruns[0]}, students total ${sum(overruns.slice(1))}, worst ${Math.max(...overruns)}`);
+console.log(`  real-time factor: min ${Math.min(...rtf).toFixed(3)}, mean ${(sum(rtf) / rtf.length).toFixed(3)}`);
+console.log(`  frames delivered (of 60/s): min ${(100 * Math.min(...frames)).toFixed(1)} %, mean ${
+  (100 * sum(frames) / frames.length).toFixed(1)} %`);
+for (const c of sockets) await c.close();
+await server.stop();

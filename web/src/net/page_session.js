@@ -1,0 +1,30 @@
+// Which session the page shows and with what token: ?session=ID&token=T (the link the server or the
+// join page gave), remembered in the browser's storage per session, so that a reload of ?session=ID
+// returns to the same robot with its rights.
+
+/**
+ * @param {URLSearchParams} params the page's query  @param {Storage} storage e.g. localStorage
+ * @returns {{session: (string|undefined), token: (string|undefined)}}
+ */
+export function pageSession(params, storage) {
+  const session = params.get("session") || undefined;
+  let token = params.get("token") || undefined;
+  const key = session ? `psplab.token.${session}` : undefined;
+  try {
+    if (key && token) storage.setItem(key, token);
+    if (key && !token) token = storage.getItem(key) || undefined;
+  } catch {
+    // storage blocked (private mode): the address's token only
+  }
+  return { session, token };
+}
+
+/** Shows whose robot a student session's page draws ("Ada's robot"), from GET /sessions/{id}. */
+export async function showOwner(api, session, element) {
+  if (!session) return;
+  const r = await api.get("");
+  if (!r.ok) return;
+  element.textContent = `${r.body.name}'s robot`;
+  element.title = `session ${r.body.id} on this server`;
+  element.hidden = false;
+}
