@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "server/batch/run_score.hpp"
 #include "server/io/json_input.hpp"
 #include "server/io/rules_json.hpp"
 #include "server/io/samples_csv.hpp"
@@ -21,14 +22,6 @@ struct WindowStats {
   double sum_sq_tool = 0, max_tool = 0;
   Vec3 sum_sq_angle = Vec3::Zero();
   long samples = 0;
-};
-
-/// Response to one perturbing timeline entry: peak error and settling.
-struct Response {
-  const TimedChange* change;
-  double until;                 ///< next perturbation or the end [s]
-  double peak = 0, peak_time = 0;
-  double last_above = -1;       ///< last time the error exceeded the threshold [s]
 };
 
 Simulation cold_start_learning(const Scenario& s) {
@@ -83,18 +76,14 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
 
   std::vector<WindowStats> windows;
   for (const ReportWindow& w : s.windows) windows.push_back({&w});
-  std::vector<Response> responses;
-  for (const TimedChange& tc : s.timeline)
-    if (tc.action.perturbs) responses.push_back({&tc, s.duration});
-  for (std::size_t i = 0; i + 1 < responses.size(); ++i) responses[i].until = responses[i + 1].change->time;
+  RunScore score(score_setup(s));
 
   const double period = s.simulation.control_period;
   const auto total_steps = static_cast<long>(std::llround(s.duration / period));
   Vec3 max_torque = Vec3::Zero();
-  Vec3 saturation_time = Vec3::Zero();
   std::array<int, 3> added{}, pruned{};
   double compute_sum = 0, compute_max = 0;
-  double last_rule_change = 0, max_tool = 0;
+  double last_rule_change = 0;
   json rules_over_time = json::array();
   std::array<int, 3> previous_rules{-1, -1, -1};
   long done = 0;
@@ -108,7 +97,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       const auto now = std::chrono::steady_clock::now().time_since_epoch();
       write_samples_csv_row(csv, {robot, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(), x});
     }
-    max_tool = std::max(max_tool, x.tool_error);
+    score.add(x);
     for (WindowStats& w : windows) {
       if (x.time < w.window->from || x.time > w.window->to) continue;
       w.sum_sq_tool += x.tool_error * x.tool_error;
@@ -116,13 +105,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       w.sum_sq_angle += x.angle_error.cwiseAbs2();
       ++w.samples;
     }
-    for (Response& r : responses) {
-      if (x.time < r.change->time || x.time >= r.until) continue;
-      if (x.tool_error > r.peak) r.peak = x.tool_error, r.peak_time = x.time;
-      if (x.tool_error > s.recovery_threshold) r.last_above = x.time;
-    }
     max_torque = max_torque.cwiseMax(x.torque.cwiseAbs());
-    for (int j = 0; j < 3; ++j) saturation_time[j] += x.saturated[j] ? period : 0.0;
     for (const SimulationEvent& e : sim.last_events()) {
       if (e.event.kind == ControllerEventKind::rule_added) ++added[e.joint], last_rule_change = e.time;
       if (e.event.kind == ControllerEventKind::rule_pruned) ++pruned[e.joint], last_rule_change = e.time;
@@ -146,17 +129,20 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
                            {"tool_error_max_mm", kMm * w.max_tool},
                            {"angle_error_rms_rad", to_json((w.sum_sq_angle / n).cwiseSqrt())}});
   }
+  if (sim.fault()) score.set_fault(sim.fault_text(), sim.time());
   json response_json = json::array();
-  for (const Response& r : responses) {
-    const bool settled = r.last_above < r.until - period;  // below the threshold at the window's end
-    response_json.push_back(
-        {{"time", r.change->time},
-         {"action", r.change->action.key},
-         {"peak_error_mm", kMm * r.peak},
-         {"peak_time", r.peak_time},
-         {"threshold_mm", kMm * s.recovery_threshold},
-         {"recovered", settled},
-         {"recovery_time_s", settled ? json(std::max(0.0, r.last_above + period - r.change->time)) : json(nullptr)}});
+  std::size_t i = 0;
+  for (const TimedChange& tc : s.timeline) {
+    if (!tc.action.perturbs) continue;
+    const DisturbanceResponse& r = score.responses()[i];
+    const std::optional<double> recovery = score.recovery_time(i++);
+    response_json.push_back({{"time", r.time},
+                             {"action", tc.action.key},
+                             {"peak_error_mm", kMm * r.peak},
+                             {"peak_time", r.peak_time},
+                             {"threshold_mm", kMm * s.recovery_threshold},
+                             {"recovered", recovery.has_value()},
+                             {"recovery_time_s", recovery ? json(*recovery) : json(nullptr)}});
   }
   std::array<RuleSet, 3> final_rules;
   std::array<int, 3> final_count{};
@@ -176,11 +162,11 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       {"completed", done == total_steps},
       {"fault", sim.fault() ? json(sim.fault_text()) : json(nullptr)},
       {"windows", window_json},
-      {"tool_error_max_mm", kMm * max_tool},
+      {"tool_error_max_mm", kMm * score.tool_error_max()},
       {"torque",
        {{"max_abs", to_json(max_torque)},
         {"limit", s.robot->params().torque_max},
-        {"saturation_time_s", to_json(saturation_time)}}},
+        {"saturation_time_s", to_json(score.saturation_time_per_motor())}}},
       {"rules",
        {{"final", final_count},
         {"added", added},
@@ -190,6 +176,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       {"disturbance_responses", response_json},
       {"compute_time_us", {{"mean", 1e6 * compute_sum / steps_run}, {"max", 1e6 * compute_max}}},
       {"changes", changes},
+      {"score", score.score_json()},
   };
   if (out_dir) {
     std::ofstream(*out_dir / "summary.json") << summary.dump(2) << "\n";

@@ -1,6 +1,7 @@
 #pragma once
-// Runs a parsed scenario headless and reports it: samples.csv (decimated), summary.json and
-// rules.json (the final rules, loadable as a warm start) in the output folder.
+// Runs a parsed scenario headless and reports it: samples.csv (decimated), summary.json (with the
+// run's "score", server/batch/run_score.hpp) and rules.json (the final rules, loadable as a warm
+// start) in the output folder.
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
