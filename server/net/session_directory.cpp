@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "server/io/json_input.hpp"
+#include "server/io/scenario.hpp"
 #include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
 
@@ -13,6 +14,8 @@ using nlohmann::json;
 namespace {
 
 constexpr std::string_view kSessionsPath = "/api/v1/sessions";
+constexpr std::string_view kChallengePath = "/api/v1/challenge";
+constexpr double kMaxChallengeDuration = 300;  // [s] of simulated time: scoring 31 runs takes a few seconds
 constexpr double kErrorWindow = 5.0;  // [s] of simulated time behind the tool-error RMS of the list
 constexpr std::size_t kPathSamples = 4000;  // the class view's tool path: the last 4 s at 1 kHz …
 constexpr std::size_t kPathPoints = 40;     // … as this many points
@@ -66,10 +69,11 @@ SessionDirectory::SessionDirectory(DirectoryContext context) : context_(std::mov
 SessionDirectory::~SessionDirectory() = default;
 
 bool SessionDirectory::owns(std::string_view path) {
-  return path == kSessionsPath || path.starts_with(std::string(kSessionsPath) + "/");
+  return path == kSessionsPath || path.starts_with(std::string(kSessionsPath) + "/") || path == kChallengePath;
 }
 
 std::string SessionDirectory::allowed_methods(std::string_view path, const ApiRoutes& api) {
+  if (path == kChallengePath) return "GET, HEAD, POST";
   const std::string_view rest = path.substr(kSessionsPath.size());
   if (rest.empty() || rest == "/") return "GET, HEAD, POST";
   const std::string_view tail = rest.substr(1);
@@ -95,6 +99,7 @@ std::size_t SessionDirectory::size() const {
 void SessionDirectory::handle(const HttpRequest& request, Done done) {
   collect();
   try {
+    if (request.path == kChallengePath) return challenge(request, done);
     const std::string_view rest = std::string_view(request.path).substr(kSessionsPath.size());
     const bool read = request.method == "GET" || request.method == "HEAD";
     if (rest.empty() || rest == "/") {
@@ -347,6 +352,64 @@ json SessionDirectory::describe(const std::string& id, live::LiveSession& sessio
           {"fault", main.fault.empty() ? json(nullptr) : json(main.fault)}};
   if (with_path) entry["path"] = std::move(path);
   return entry;
+}
+
+void SessionDirectory::challenge(const HttpRequest& request, Done& done) {
+  if (request.method == "GET" || request.method == "HEAD") {
+    const auto format = request.query.find("format");
+    if (format == request.query.end() || format->second == "json")
+      return done(json_response(200, challenge_.results()));
+    if (format->second != "csv") throw ApiError(400, "invalid_field", "must be json or csv", "query.format");
+    HttpResponse r;
+    r.content_type = "text/csv; charset=utf-8";
+    r.headers.emplace_back("Content-Disposition", "attachment; filename=\"challenge.csv\"");
+    r.body = challenge_.results_csv();
+    return done(std::move(r));
+  }
+  if (request.method != "POST") throw ApiError(405, "method_not_allowed", "use GET or POST", "method");
+  if (auto refusal = check_rights(request, "", true)) return done(std::move(*refusal));
+  const json body = parse_body(request);
+  for (const auto& [key, value] : body.items())
+    if (key != "scenario") throw ApiError(400, "invalid_field", "unknown member (allowed: scenario)", key);
+  const auto it = body.find("scenario");
+  if (it == body.end() || !it->is_object())
+    throw ApiError(400, "invalid_field", "must be a scenario object", "scenario");
+  const json& challenge = *it;
+  const auto duration = challenge.find("duration");
+  if (duration == challenge.end() || !duration->is_number() || !(duration->get<double>() > 0) ||
+      duration->get<double>() > kMaxChallengeDuration)
+    throw ApiError(400, "invalid_field", "must be a number of seconds in (0, " +
+                                            json(kMaxChallengeDuration).dump() + "]", "scenario.duration");
+  std::vector<Contestant> contestants{
+      {std::string(kMainSessionId), "teacher", context_.main.view()->robots[0].controller}};
+  std::vector<std::pair<live::LiveSession*, std::shared_ptr<Entry>>> live{{&context_.main, nullptr}};
+  {
+    const std::lock_guard lock(mutex_);
+    for (const auto& [id, e] : entries_) {
+      contestants.push_back({id, e->name, e->session->view()->robots[0].controller});
+      live.emplace_back(e->session.get(), e);
+    }
+  }
+  std::vector<std::shared_ptr<live::ScenarioStart>> starts;  // all checked before any session changes
+  for (std::size_t k = 0; k < contestants.size(); ++k) {
+    try {
+      const json scenario = contestant_scenario(challenge, contestants[k].controller);
+      if (k == 0) parse_scenario(scenario, ".");  // as the scoring will read it
+      starts.push_back(live[k].first->prepare_scenario(scenario));
+    } catch (const InputError& e) {
+      if (k > 0) {  // this student's gains do not fit the challenge: scored as refused, not loaded
+        starts.push_back(nullptr);
+        continue;
+      }
+      throw ApiError(400, "invalid_field", e.message(), e.field().empty() ? "scenario" : "scenario." + e.field());
+    }
+  }
+  challenge_.start(challenge, contestants);
+  for (std::size_t k = 0; k < live.size(); ++k)  // the students watch their robot run it
+    if (starts[k]) live[k].first->submit(live::LoadScenario{starts[k]}, {});
+  if (context_.log) context_.log("challenge '" + challenge.value("name", "") + "' started for " +
+                                 std::to_string(contestants.size()) + " sessions");
+  done(json_response(202, challenge_.results()));
 }
 
 void SessionDirectory::remove(const std::string& id, Done done) {

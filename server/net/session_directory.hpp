@@ -20,6 +20,7 @@
 #include "server/live/scenario_start.hpp"
 #include "server/net/access.hpp"
 #include "server/net/api_routes.hpp"
+#include "server/net/class_challenge.hpp"
 #include "server/net/origin_policy.hpp"
 #include "server/net/stream_hub.hpp"
 
@@ -59,7 +60,7 @@ class SessionDirectory {
   /// Socket commands of a student's socket come back through `site` (set once, before serving).
   void set_site(HttpHandler& site) { site_ = &site; }
 
-  /// True when `path` is /api/v1/sessions or below: handle() answers it.
+  /// True when `path` is /api/v1/sessions or below, or /api/v1/challenge: handle() answers it.
   static bool owns(std::string_view path);
   /// The methods a path below /api/v1/sessions answers (a session's route: as `api` answers it).
   static std::string allowed_methods(std::string_view path, const ApiRoutes& api);
@@ -99,6 +100,8 @@ class SessionDirectory {
   nlohmann::json describe(const std::string& id, live::LiveSession& session, StreamHub& hub,
                           const std::string& name, bool with_path = false) const;
   void remove(const std::string& id, Done done);
+  /// GET /api/v1/challenge (JSON or ?format=csv), POST {"scenario"} (the teacher): starts it.
+  void challenge(const HttpRequest& request, Done& done);
   /// Refuses a write of another session's student, or a teacher's action by a student.
   /// `inner` is the route below the session ("/controller"): a locked class refuses a student's
   /// writes to its gains.
@@ -114,7 +117,8 @@ class SessionDirectory {
   std::map<std::string, std::string> student_tokens_;      ///< token → session id
   std::vector<std::shared_ptr<Entry>> retired_;            ///< removed, freed by collect()
   std::size_t creating_ = 0;                               ///< forks under way (count toward the limit)
-  bool gains_locked_ = false;                              ///< PATCH /sessions {"gains_locked"}: students' gains fixed
+  bool gains_locked_ = false;
+  ClassChallenge challenge_;                              ///< PATCH /sessions {"gains_locked"}: students' gains fixed
 };
 
 }  // namespace psplab::net

@@ -1,9 +1,11 @@
 // The teacher's view on a projector (1920×1080): one socket for the class shows every session live,
 // each card opens that session's dashboard, and the actions reach every session at once (push,
-// lock the students' gains, remove).
+// lock the students' gains, remove, a challenge with its leaderboard).
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { api, metric, startServer } from "../api/lib/server.js";
+import { readFileSync } from "node:fs";
+import { join } from "node:path";
+import { api, metric, repo, scenarioFile, startServer } from "../api/lib/server.js";
 import { launch, openPage, screenshot, until, unexpectedProblems } from "./lib/browser.js";
 
 test("the class on a projector: live cards, one socket, actions on every session", async () => {
@@ -50,6 +52,20 @@ test("the class on a projector: live cards, one socket, actions on every session
     assert.equal((await api(server, "GET", "/api/v1/sessions")).json.sessions.length, 3);
     const metrics = (await api(server, "GET", "/api/v1/metrics")).text;
     assert.equal(metric(metrics, "psplab_ws_clients"), 1, "the page watches the whole class through one socket");
+
+    // a challenge file: every session runs it, the leaderboard ranks them, here and on a student's page
+    const challenge = JSON.parse(readFileSync(join(repo, "assets/challenges/helix-payload.json"), "utf8"));
+    challenge.duration = 4;
+    challenge.timeline = challenge.timeline.filter((e) => e.time < 4);
+    challenge.output.windows = [{ name: "all", from: 0, to: 4 }];
+    const { file } = scenarioFile(challenge);
+    await page.setInputFiles("#act-challenge", file);
+    await until(page, (p) => p.locator("#leaderboard-rows tr").count().then((n) => n === 3), "three ranked rows");
+    assert.deepEqual((await page.locator("#leaderboard-rows tr td:first-child").allTextContents()), ["1", "2", "3"]);
+    const student = await openPage(browser.context, `${server.origin}/?session=${students[0].id}`);
+    await until(student, (p) => p.locator("#leaderboard-rows tr").count().then((n) => n === 3), "the student's board");
+    assert.equal(await student.locator("#leaderboard-rows tr[data-mine] td:nth-child(2)").textContent(), "Ada");
+    await screenshot(page, "teacher-leaderboard");
     assert.deepEqual(unexpectedProblems(page), []);
   } finally {
     await browser.close();

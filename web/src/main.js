@@ -16,6 +16,7 @@ import { CONTROLLER_NAMES } from "./panel/controller_section.js";
 import { StatusBar } from "./status/status_bar.js";
 import { FaultBanner } from "./status/fault_banner.js";
 import { DemoBanner } from "./status/demo_banner.js";
+import { showLeaderboard } from "./status/leaderboard.js";
 import { samplesCsv } from "./export/samples_csv.js";
 import { download } from "./panel/dom.js";
 
@@ -27,6 +28,7 @@ const $ = (id) => document.getElementById(id);
 const { session, token } = pageSession(new URLSearchParams(location.search), window.localStorage);
 const api = new ApiClient(location.origin, token, session);
 showOwner(api, session, $("st-session"));
+showLeaderboard($("leaderboard"), $("leaderboard-title"), $("leaderboard-rows"), session ?? "main");
 const view = new SceneView($("scene"));
 const plots = new PlotSet($("plot-area"));
 const panel = new ControlPanel({ body: $("panel-body"), lock: $("panel-lock"), log: $("panel-log") }, api);

@@ -2,6 +2,8 @@
 // (/ws?class=1, a "class" message twice a second: name, error, rules, gains, fault, clients, the
 // tool path of the last 4 s), each card opening that session's dashboard; and actions on every
 // session at once through the REST API with the teacher's token.
+import { showLeaderboard } from "../status/leaderboard.js";
+
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
 const token = params.get("token") || undefined;
@@ -133,6 +135,19 @@ $("act-trajectory").onchange = (e) => {
 $("act-lock").onclick = () => call("PATCH", "/sessions", { gains_locked: !locked })
   .then((r) => say(r.gains_locked ? "students' gains locked" : "students' gains unlocked"),
     (e) => say(e.message, true));
+$("act-challenge").onchange = async (e) => {
+  const file = e.target.files[0];
+  if (!file) return;
+  try {
+    const scenario = JSON.parse(await file.text());
+    await call("POST", "/challenge", { scenario });
+    say(`challenge ${scenario.name ?? file.name} started: every session runs it with its own gains`);
+  } catch (x) {
+    say(`challenge refused: ${x.message}`, true);
+  }
+  e.target.value = "";
+};
+showLeaderboard($("leaderboard"), $("leaderboard-title"), $("leaderboard-rows"));
 if (!token) say("Open this page with the server's token (/teacher?token=…) to act on the class.");
 connect();
 window.psplabTeacher = { sessions: () => sessions, locked: () => locked };
