@@ -1,6 +1,7 @@
 // A class from outside: N student sessions forked from the teacher's, a socket at 60 Hz on each and on
 // the main one, for S seconds; prints per session the loop's overruns and steps (real-time factor),
-// the frames each socket got against 60 per second, and the server's memory per session.
+// the frames each socket got against 60 per second, and the server's memory per session; the
+// students' overruns per quarter of the run show whether they grow.
 //   [PSPLAB_BINARY=…/psplab] node tests/api/tools/class-load.mjs [sessions=30] [seconds=60]
 // Starts its own `psplab serve` (build/release unless PSPLAB_BINARY names another) on a free loopback port.
 import { startServer, api, connect, metric, rss, sleep } from "../lib/server.js";
@@ -27,9 +28,16 @@ await sleep(2000);  // settled
 const before = await figures();
 const framesBefore = sockets.map((c) => c.frames.length);
 const t0 = performance.now();
-await sleep(seconds * 1000);
+const quarters = [];
+let last = before;
+for (let q = 1; q <= 4; ++q) {
+  await sleep(t0 + (q * seconds * 1000) / 4 - performance.now());
+  const now = await figures();
+  quarters.push(now.slice(1).reduce((s, x, k) => s + x.overruns - last[k + 1].overruns, 0));
+  last = now;
+}
 const wall = (performance.now() - t0) / 1000;
-const after = await figures();
+const after = last;
 const frames = sockets.map((c, k) => (c.frames.length - framesBefore[k]) / (60 * wall));
 const overruns = after.map((a, k) => a.overruns - before[k].overruns);
 const rtf = after.map((a, k) => (a.steps - before[k].steps) / 1000 / wall);
@@ -38,6 +46,7 @@ console.log(`${n} student sessions + the main one, a 60 Hz socket on each, ${wal
 console.log(`  memory per student session: ${(perSession / 2 ** 20).toFixed(1)} MiB (RSS ${
   (rss(server.proc.pid) / 2 ** 20).toFixed(0)} MiB in all)`);
 console.log(`  overruns: main ${overruns[0]}, students total ${sum(overruns.slice(1))}, worst ${Math.max(...overruns)}`);
+console.log(`  students' overruns per quarter: ${quarters.join(", ")}`);
 console.log(`  real-time factor: min ${Math.min(...rtf).toFixed(3)}, mean ${(sum(rtf) / rtf.length).toFixed(3)}`);
 console.log(`  frames delivered (of 60/s): min ${(100 * Math.min(...frames)).toFixed(1)} %, mean ${
   (100 * sum(frames) / frames.length).toFixed(1)} %`);
