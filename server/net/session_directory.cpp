@@ -1,5 +1,6 @@
 #include "server/net/session_directory.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "server/io/json_input.hpp"
@@ -66,7 +67,11 @@ struct SessionDirectory::Entry {
 
 SessionDirectory::SessionDirectory(DirectoryContext context) : context_(std::move(context)) {}
 
-SessionDirectory::~SessionDirectory() = default;
+SessionDirectory::~SessionDirectory() {
+  // Stopped first: a reply handler still running on a session's worker may hold the last reference
+  // to its entry otherwise, and an entry must not be freed on its own session's thread.
+  for (const auto& [id, e] : entries_) e->session->stop();
+}
 
 bool SessionDirectory::owns(std::string_view path) {
   return path == kSessionsPath || path.starts_with(std::string(kSessionsPath) + "/") || path == kChallengePath;
@@ -167,6 +172,8 @@ void SessionDirectory::handle(const HttpRequest& request, Done done) {
     done(error_response(e));
   } catch (const InputError& e) {
     done(error_response(400, "invalid_field", e.message(), e.field()));
+  } catch (const std::exception& e) {  // a defect: answered (and logged by the site), the server goes on
+    done(error_response(500, "internal_error", std::string("internal error: ") + e.what()));
   }
 }
 
@@ -213,11 +220,16 @@ void SessionDirectory::create(const json& body, Done& done) {
     if (key != "name" && key != "from")
       throw ApiError(400, "invalid_field", "unknown member (allowed: name, from)", key);
   const auto name_it = body.find("name");
+  const auto characters = [](const std::string& s) {  // UTF-8 code points: bytes that start one
+    return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+  };
   if (name_it == body.end() || !name_it->is_string() || name_it->get<std::string>().empty() ||
-      name_it->get<std::string>().size() > kMaxSessionName)
+      characters(name_it->get<std::string>()) > kMaxSessionName)
     throw ApiError(400, "invalid_field", "must be a string of 1 to " + std::to_string(kMaxSessionName) + " characters",
                    "name");
   std::string name = name_it->get<std::string>();
+  if (std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw ApiError(400, "invalid_field", "must not hold control characters (it goes to the log)", "name");
   json from = body.value("from", json{{"session", kMainSessionId}});
   if (!from.is_object() || from.size() != 1 || !(from.contains("session") || from.contains("scenario")))
     throw ApiError(400, "invalid_field", "must be {\"session\": ID} or {\"scenario\": {…}}", "from");

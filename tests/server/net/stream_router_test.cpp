@@ -1,0 +1,109 @@
+// The router without sockets: /ws goes to the main hub, ?session= to a student's, an unknown one is
+// refused at the upgrade, and a class socket gets the class's state on the timer.
+#include "server/net/stream_router.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <future>
+#include <mutex>
+#include <vector>
+
+#include "tests/server/net/class_testing.hpp"
+
+namespace psplab::net {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+struct RecordingSink final : StreamSink {
+  std::mutex mutex;
+  std::vector<std::string> texts;
+  std::optional<std::uint16_t> closed;
+  void send(OutboundMessage m) override {
+    const std::lock_guard lock(mutex);
+    if (!m.binary) texts.push_back(*m.payload);
+  }
+  void close(std::uint16_t code, std::string) override {
+    const std::lock_guard lock(mutex);
+    closed = code;
+  }
+  std::vector<json> messages(const std::string& type) {
+    const std::lock_guard lock(mutex);
+    std::vector<json> out;
+    for (const std::string& t : texts)
+      if (json j = json::parse(t); j.value("type", "") == type) out.push_back(j);
+    return out;
+  }
+};
+
+class StreamRouterTest : public ::testing::Test {
+ protected:
+  static HttpRequest upgrade(const std::string& target) {
+    HttpRequest r;
+    r.method = "GET";
+    EXPECT_TRUE(parse_target(target, r.path, r.query));
+    r.host = "127.0.0.1:8080";
+    r.client = "127.0.0.1:9";
+    return r;
+  }
+  std::string create(const std::string& name) {
+    HttpRequest r = upgrade("/api/v1/sessions");
+    r.method = "POST";
+    r.body = json{{"name", name}}.dump();
+    r.content_type = "application/json";
+    std::promise<HttpResponse> answered;
+    site_.handle(r, [&](HttpResponse x) { answered.set_value(std::move(x)); });
+    return json::parse(answered.get_future().get().body)["id"];
+  }
+
+  ClassRig rig_{std::nullopt, 4};
+  live::LiveSession& main_ = rig_.main;
+  Site& site_ = rig_.site;
+  StreamHub& hub_ = rig_.hub;
+  SessionDirectory& directory_ = rig_.directory;
+  StreamRouter router_{directory_};
+};
+
+TEST_F(StreamRouterTest, EachSocketJoinsItsSessionsHub) {
+  const std::string id = create("Ada");
+  EXPECT_FALSE(router_.check_upgrade(upgrade("/ws")));
+  EXPECT_FALSE(router_.check_upgrade(upgrade("/ws?session=" + id)));
+  const auto refused = router_.check_upgrade(upgrade("/ws?session=feedbeef"));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 404);
+  auto main_sink = std::make_shared<RecordingSink>(), ada_sink = std::make_shared<RecordingSink>();
+  const std::uint64_t a = router_.join(main_sink, upgrade("/ws"));
+  const std::uint64_t b = router_.join(ada_sink, upgrade("/ws?session=" + id));
+  EXPECT_NE(a, b);
+  const json main_hello = main_sink->messages("hello").at(0), ada_hello = ada_sink->messages("hello").at(0);
+  EXPECT_EQ(main_hello["session"], main_.id());
+  EXPECT_NE(ada_hello["session"], main_.id()) << "the student's own session";
+  EXPECT_EQ(hub_.client_count(), 1u);
+  router_.leave(b);
+  router_.leave(a);
+  EXPECT_EQ(hub_.client_count(), 0u);
+}
+
+TEST_F(StreamRouterTest, AClassSocketGetsEverySessionOnTheTimer) {
+  create("Ada");
+  create("Bob");
+  auto sink = std::make_shared<RecordingSink>();
+  EXPECT_FALSE(router_.check_upgrade(upgrade("/ws?class=1")));
+  EXPECT_TRUE(router_.check_upgrade(upgrade("/ws?class=2")));
+  const std::uint64_t id = router_.join(sink, upgrade("/ws?class=1"));
+  EXPECT_LE(router_.tick(), kClassPeriod);
+  auto classes = sink->messages("class");
+  ASSERT_EQ(classes.size(), 1u) << "at once";
+  const json& sessions = classes[0]["sessions"];
+  ASSERT_EQ(sessions.size(), 3u);
+  EXPECT_EQ(sessions[0]["id"], "main");
+  EXPECT_TRUE(sessions[1]["path"].is_array());
+  router_.tick();
+  EXPECT_EQ(sink->messages("class").size(), 1u) << "not before the period";
+  router_.leave(id);
+}
+
+}  // namespace
+}  // namespace psplab::net
