@@ -34,7 +34,9 @@ constexpr const char* kUsage =
     "  params                                   every controller parameter (unit, range, default, meaning),\n"
     "                                           the robot defaults and the trajectory kinds\n"
     "  bench-ws [--mode ws|state] [--port P] [--clients N] [--rate HZ] [--duration S] [--server-pid PID]\n"
-    "                                           load a running `psplab serve`: frames, latency, jitter, CPU\n"
+    "                                           load a running `psplab serve`: frames, latency, jitter, CPU;\n"
+    "                                           --sessions N [--token T]: N student sessions too, clients\n"
+    "                                           spread over them, each session's loop in the report\n"
     "common option: --robot FILE.json          robot parameter overrides (RobotParams names, SI units)\n";
 
 /// The lines of `usage` (a list of "  name …" entries with indented continuation lines) that describe

@@ -16,6 +16,10 @@ struct BenchOptions {
   double warmup = 1;             ///< time between the last client's hello and the window [s]
   std::string format = "binary"; ///< state frame encoding asked for
   int server_pid = 0;            ///< 0: no CPU figure
+  /// ws mode: student sessions to create first (POST /api/v1/sessions) and remove after; the clients
+  /// go to the main session and these in turn (client k to session k mod (sessions + 1)).
+  int sessions = 0;
+  std::string token;             ///< the teacher's token for creating them ("" on an open server)
 };
 
 /// Reads the options after "bench-ws"; throws InputError naming a bad one.

@@ -56,27 +56,37 @@ constexpr const char* kFramesSent = "psplab_ws_frames_sent_total";
 constexpr const char* kFramesDropped = "psplab_ws_frames_dropped_total";
 constexpr const char* kBytesSent = "psplab_ws_bytes_sent_total";
 
-/// One blocking GET on its own connection (for /api/v1/metrics around the window).
-std::optional<std::string> http_get(const std::string& host, const std::string& port, const std::string& target) {
+/// One blocking request on its own connection (metrics around the window, the sessions); the body
+/// of a 2xx answer, nothing otherwise.
+std::optional<std::string> http_call(const BenchOptions& o, http::verb method, const std::string& target,
+                                     const std::string& body = {}) {
   try {
     asio::io_context ioc;
     tcp::resolver resolver(ioc);
     beast::tcp_stream stream(ioc);
-    stream.expires_after(std::chrono::seconds(5));
-    stream.connect(resolver.resolve(host, port));
-    http::request<http::empty_body> req{http::verb::get, target, 11};
-    req.set(http::field::host, host);
+    stream.expires_after(std::chrono::seconds(10));
+    stream.connect(resolver.resolve(o.host, o.port));
+    http::request<http::string_body> req{method, target, 11};
+    req.set(http::field::host, o.host);
+    if (method != http::verb::get) req.set(http::field::content_type, "application/json");
+    if (!o.token.empty()) req.set(http::field::authorization, "Bearer " + o.token);
+    req.body() = body;
+    req.prepare_payload();
     http::write(stream, req);
     beast::flat_buffer buffer;
     http::response<http::string_body> res;
     http::read(stream, buffer, res);
     beast::error_code ignored;
     stream.socket().shutdown(tcp::socket::shutdown_both, ignored);
-    if (res.result() != http::status::ok) return std::nullopt;
+    if (res.result_int() / 100 != 2) return std::nullopt;
     return res.body();
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+std::optional<std::string> http_get(const BenchOptions& o, const std::string& target) {
+  return http_call(o, http::verb::get, target);
 }
 
 // ---- the measured window -----------------------------------------------------------------
@@ -100,8 +110,9 @@ struct ClientStats {
 /// One WebSocket subscriber.
 class WsClient : public std::enable_shared_from_this<WsClient> {
  public:
-  WsClient(asio::io_context& ioc, const BenchOptions& options, const Window& window)
-      : ws_(ioc), options_(options), window_(window) {}
+  /// `session`: a student session's id ("" for the main session).
+  WsClient(asio::io_context& ioc, const BenchOptions& options, const Window& window, std::string session)
+      : ws_(ioc), options_(options), window_(window), session_(std::move(session)) {}
 
   void start(const tcp::resolver::results_type& endpoints) {
     beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(10));
@@ -135,8 +146,8 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
     if (ec) return fail("connect", ec);
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-    const std::string target =
-        "/ws?rate=" + std::to_string(static_cast<int>(options_.rate)) + "&format=" + options_.format;
+    const std::string target = "/ws?rate=" + std::to_string(static_cast<int>(options_.rate)) + "&format=" +
+                               options_.format + (session_.empty() ? "" : "&session=" + session_);
     ws_.async_handshake(options_.host + ":" + options_.port, target,
                         beast::bind_front_handler(&WsClient::on_handshake, shared_from_this()));
   }
@@ -186,6 +197,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   beast::flat_buffer buffer_;
   const BenchOptions& options_;
   const Window& window_;
+  std::string session_;
   State state_ = State::connecting;
   bool closing_ = false;  ///< close() was called: errors from here on are the end of the run
   bool hello_ = false;
@@ -197,7 +209,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
 /// One keep-alive HTTP connection sending GET /api/v1/state back to back.
 class StateClient : public std::enable_shared_from_this<StateClient> {
  public:
-  StateClient(asio::io_context& ioc, const BenchOptions& options, const Window& window)
+  StateClient(asio::io_context& ioc, const BenchOptions& options, const Window& window, const std::string&)
       : stream_(ioc), window_(window), request_{http::verb::get, "/api/v1/state", 11} {
     request_.set(http::field::host, options.host + ":" + options.port);
     request_.keep_alive(true);
@@ -290,14 +302,59 @@ double own_cpu_seconds() {
 }
 
 /// Runs the clients through connect → warm-up → window → close and builds the report.
+/// Creates `--sessions` student sessions; their ids, "" first for the main session.
+std::vector<std::string> create_sessions(const BenchOptions& options) {
+  std::vector<std::string> ids{""};
+  for (int k = 0; k < options.sessions; ++k) {
+    const auto made = http_call(options, http::verb::post, "/api/v1/sessions",
+                                json{{"name", "bench-ws " + std::to_string(k)}}.dump());
+    if (!made)
+      throw InputError("--sessions", "the server refused session " + std::to_string(k + 1) +
+                                         " (its --max-sessions, or the teacher's --token?)");
+    ids.push_back(json::parse(*made).at("id").get<std::string>());
+  }
+  return ids;
+}
+
+/// GET /metrics of every session, main first.
+std::vector<MetricSamples> session_metrics(const BenchOptions& options, const std::vector<std::string>& ids) {
+  std::vector<MetricSamples> out;
+  for (const std::string& id : ids)
+    out.push_back(parse_prometheus(
+        http_get(options, id.empty() ? "/api/v1/metrics" : "/api/v1/sessions/" + id + "/metrics").value_or("")));
+  return out;
+}
+
+/// {"count", "overruns_total", "overruns_worst", "realtime_factor_min", "realtime_factor_mean"} of the
+/// student sessions' loops over the window (the main session is the report's "loop").
+json sessions_report(const std::vector<MetricSamples>& before, const std::vector<MetricSamples>& after,
+                     double control_period, double measured) {
+  double total = 0, worst = 0, rtf_min = 1e300, rtf_sum = 0;
+  for (std::size_t k = 1; k < before.size(); ++k) {
+    const double overruns = counter_delta(before[k], after[k], kOverruns).value_or(0);
+    const double rtf = counter_delta(before[k], after[k], kSteps).value_or(0) * control_period / measured;
+    total += overruns;
+    worst = std::max(worst, overruns);
+    rtf_min = std::min(rtf_min, rtf);
+    rtf_sum += rtf;
+  }
+  const double n = static_cast<double>(before.size() - 1);
+  return {{"count", before.size() - 1},
+          {"overruns_total", total},
+          {"overruns_worst", worst},
+          {"realtime_factor_min", n > 0 ? json(rtf_min) : json(nullptr)},
+          {"realtime_factor_mean", n > 0 ? json(rtf_sum / n) : json(nullptr)}};
+}
+
 template <class Client>
 json run_clients(const BenchOptions& options, std::ostream& err) {
   asio::io_context ioc;
   Window window;
   const auto endpoints = tcp::resolver(ioc).resolve(options.host, options.port);
+  const std::vector<std::string> sessions = create_sessions(options);
   std::vector<std::shared_ptr<Client>> clients;
   for (int i = 0; i < options.clients; ++i) {
-    clients.push_back(std::make_shared<Client>(ioc, options, window));
+    clients.push_back(std::make_shared<Client>(ioc, options, window, sessions[i % sessions.size()]));
     clients.back()->start(endpoints);
   }
   const auto run_until = [&](const std::function<bool()>& done, Clock::time_point deadline) {
@@ -320,8 +377,8 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   run_until([] { return false; },
             Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.warmup)));
 
-  const std::string metrics_url = "/api/v1/metrics";
-  const MetricSamples before = parse_prometheus(http_get(options.host, options.port, metrics_url).value_or(""));
+  const std::vector<MetricSamples> sessions_before = session_metrics(options, sessions);
+  const MetricSamples& before = sessions_before.front();
   const auto cpu_before = options.server_pid ? read_process_cpu(options.server_pid) : std::nullopt;
   const double own_before = own_cpu_seconds();
   window.start = Clock::now();
@@ -331,9 +388,12 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   const double measured = std::chrono::duration<double>(Clock::now() - window.start).count();
   const auto cpu_after = options.server_pid ? read_process_cpu(options.server_pid) : std::nullopt;
   const double own_used = own_cpu_seconds() - own_before;
-  const MetricSamples after = parse_prometheus(http_get(options.host, options.port, metrics_url).value_or(""));
+  const std::vector<MetricSamples> sessions_after = session_metrics(options, sessions);
+  const MetricSamples& after = sessions_after.front();
   for (const auto& c : clients) c->close();
   run_until(all(&Client::closed), Clock::now() + std::chrono::seconds(3));
+  for (std::size_t k = 1; k < sessions.size(); ++k)
+    http_call(options, http::verb::delete_, "/api/v1/sessions/" + sessions[k]);
 
   std::vector<std::uint64_t> frames;
   std::vector<double> latency, oldest;
@@ -409,6 +469,11 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   if (cpu_before && cpu_after)
     report["server_cpu_percent"] = 100.0 * (cpu_after->total() - cpu_before->total()) / measured;
   report["bench_cpu_percent"] = 100.0 * own_used / measured;
+  if (options.sessions > 0) {
+    const auto config = http_get(options, "/api/v1/config");
+    const double period = config ? json::parse(*config)["simulation"].value("control_period", 1e-3) : 1e-3;
+    report["sessions"] = sessions_report(sessions_before, sessions_after, period, measured);
+  }
   return report;
 }
 

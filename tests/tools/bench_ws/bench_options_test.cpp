@@ -44,6 +44,17 @@ TEST(BenchOptions, ReadsEveryOption) {
   EXPECT_EQ(b.server_pid, 42);
 }
 
+TEST(BenchOptions, SessionsGiveOneClientEachUnlessTold) {
+  const BenchOptions b = parse({"--sessions", "30", "--token", "teacher"});
+  EXPECT_EQ(b.sessions, 30);
+  EXPECT_EQ(b.clients, 31) << "the main session and each student's";
+  EXPECT_EQ(b.token, "teacher");
+  EXPECT_EQ(parse({"--sessions", "3", "--clients", "12"}).clients, 12);
+  EXPECT_EQ(parse({}).sessions, 0);
+  EXPECT_EQ(refusal({"--sessions", "201"}), "--sessions: must be a whole number in [0, 200], got '201'");
+  EXPECT_EQ(refusal({"--mode", "state", "--sessions", "2"}), "--sessions: needs --mode ws");
+}
+
 TEST(BenchOptions, RefusalsNameTheOptionAndTheLimit) {
   EXPECT_EQ(refusal({"--mode", "udp"}), "--mode: must be ws or state, got 'udp'");
   EXPECT_EQ(refusal({"--clients", "0"}), "--clients: must be a whole number in [1, 10000], got '0'");
