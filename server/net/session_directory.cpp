@@ -38,6 +38,14 @@ class SessionCommands final : public HttpHandler {
 /// 8 hex digits: short enough for a link, unguessable enough beside its token.
 std::string session_id() { return generate_token().substr(0, 8); }
 
+/// 405 with the Allow header.
+HttpResponse method_not_allowed(const HttpRequest& request, const std::string& allow) {
+  HttpResponse r = error_response(405, "method_not_allowed",
+                                  request.method + " is not allowed here (allowed: " + allow + ")", "method");
+  r.headers.emplace_back("Allow", allow);
+  return r;
+}
+
 json parse_body(const HttpRequest& request) {
   if (request.body.empty()) return json::object();
   if (nests_deeper_than(request.body, kMaxJsonDepth))
@@ -80,7 +88,7 @@ bool SessionDirectory::owns(std::string_view path) {
 std::string SessionDirectory::allowed_methods(std::string_view path, const ApiRoutes& api) {
   if (path == kChallengePath) return "GET, HEAD, POST";
   const std::string_view rest = path.substr(kSessionsPath.size());
-  if (rest.empty() || rest == "/") return "GET, HEAD, POST";
+  if (rest.empty() || rest == "/") return "GET, HEAD, POST, PATCH";
   const std::string_view tail = rest.substr(1);
   const std::size_t slash = tail.find('/');
   if (slash == std::string_view::npos) return "GET, HEAD, DELETE";
@@ -125,7 +133,7 @@ void SessionDirectory::handle(const HttpRequest& request, Done done) {
         if (context_.log) context_.log(std::string("students' gains ") + (locked() ? "locked" : "unlocked"));
         return done(json_response(200, {{"gains_locked", locked()}}));
       }
-      if (request.method != "POST") throw ApiError(405, "method_not_allowed", "use GET, POST or PATCH", "method");
+      if (request.method != "POST") return done(method_not_allowed(request, "GET, HEAD, POST, PATCH"));
       json body = parse_body(request);
       if (const auto code = body.find("class"); code != body.end()) {  // a student joins with the class link
         if (!code->is_string() || !constant_time_equal(code->get<std::string>(), context_.class_code))
@@ -146,7 +154,7 @@ void SessionDirectory::handle(const HttpRequest& request, Done done) {
         if (auto refusal = check_rights(request, id, true)) return done(std::move(*refusal));
         return remove(id, std::move(done));
       }
-      if (!read) throw ApiError(405, "method_not_allowed", "use GET or DELETE on one session", "method");
+      if (!read) return done(method_not_allowed(request, "GET, HEAD, DELETE"));
       if (id == kMainSessionId)
         return done(json_response(200, describe(id, context_.main, context_.main_hub, "teacher")));
       const std::lock_guard lock(mutex_);
@@ -378,7 +386,7 @@ void SessionDirectory::challenge(const HttpRequest& request, Done& done) {
     r.body = challenge_.results_csv();
     return done(std::move(r));
   }
-  if (request.method != "POST") throw ApiError(405, "method_not_allowed", "use GET or POST", "method");
+  if (request.method != "POST") return done(method_not_allowed(request, "GET, HEAD, POST"));
   if (auto refusal = check_rights(request, "", true)) return done(std::move(*refusal));
   const json body = parse_body(request);
   for (const auto& [key, value] : body.items())
