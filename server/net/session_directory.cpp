@@ -61,6 +61,7 @@ json parse_body(const HttpRequest& request) {
 
 struct SessionDirectory::Entry {
   std::string id, name, token;
+  std::uint64_t serial = 0;  ///< order of creation: the list's order
   AccessPolicy access;
   std::unique_ptr<live::LiveSession> session;
   std::unique_ptr<ApiRoutes> api;
@@ -320,6 +321,7 @@ void SessionDirectory::start_entry(std::string name, live::LiveConfig config,
     const std::lock_guard lock(mutex_);
     --creating_;
     student_tokens_[entry->token] = entry->id;
+    entry->serial = ++serial_;
     entries_[entry->id] = entry;
   }
   if (context_.log) context_.log("session " + entry->id + " '" + entry->name + "' created");  // never its token
@@ -337,6 +339,7 @@ json SessionDirectory::list(bool with_paths) const {
     const std::lock_guard lock(mutex_);
     for (const auto& [id, e] : entries_) entries.push_back(e);
   }
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a->serial < b->serial; });
   for (const auto& e : entries) out.push_back(describe(e->id, *e->session, *e->hub, e->name, with_paths));
   return out;
 }

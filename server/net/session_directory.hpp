@@ -64,7 +64,8 @@ class SessionDirectory {
   static bool owns(std::string_view path);
   /// The methods a path below /api/v1/sessions answers (a session's route: as `api` answers it).
   static std::string allowed_methods(std::string_view path, const ApiRoutes& api);
-  /// Answers /api/v1/sessions… (create, list, one session, delete, or a route of one session).
+  /// Answers /api/v1/sessions… (create, list in the order of creation, one session, delete, or a
+  /// route of one session).
   void handle(const HttpRequest& request, Done done);
   /// 403 when a write to the main session's routes carries a student's token (it writes its own
   /// session only); nothing otherwise.
@@ -117,6 +118,7 @@ class SessionDirectory {
   std::map<std::string, std::string> student_tokens_;      ///< token → session id
   std::vector<std::shared_ptr<Entry>> retired_;            ///< removed, freed by collect()
   std::size_t creating_ = 0;                               ///< forks under way (count toward the limit)
+  std::uint64_t serial_ = 0;                               ///< sessions created so far
   bool gains_locked_ = false;
   ClassChallenge challenge_;                              ///< PATCH /sessions {"gains_locked"}: students' gains fixed
 };

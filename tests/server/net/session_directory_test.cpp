@@ -107,6 +107,9 @@ TEST_F(SessionDirectoryTest, TheClassCodeLetsAStudentJoinWithoutTheTeachersToken
 TEST_F(SessionDirectoryTest, RemovesStopsAndHoldsTheLimit) {
   std::vector<std::string> ids;
   for (const char* name : {"a", "b", "c"}) ids.push_back(create({{"name", name}})["id"]);
+  const json listed = body_of(call("GET", "/api/v1/sessions"))["sessions"];
+  ASSERT_EQ(listed.size(), 4u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(listed[k + 1]["id"], ids[k]) << "in the order of creation";
   const HttpResponse over = call("POST", "/api/v1/sessions", {{"name", "d"}});
   EXPECT_EQ(over.status, 409);
   EXPECT_EQ(body_of(over)["error"]["field"], "sessions");
