@@ -13,6 +13,7 @@
 #include "server/io/json_input.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/loop_clock.hpp"
+#include "server/live/loop_group.hpp"
 #include "server/net/api_routes.hpp"
 #include "server/net/demo_library.hpp"
 #include "server/net/http_server.hpp"
@@ -176,6 +177,11 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   const net::AccessPolicy access(token, open_writes, net::is_loopback_host(host));
   const net::OriginPolicy origins({host, list_option(opts, "allow-host"), list_option(opts, "allow-origin")});
+  // One simulation thread steps the main session and every student's, on one set of deadlines.
+  const auto max_sessions = static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200));
+  live::LoopGroup loops({config.realtime_priority, config.spin_ns, config.loop_cpu, 1 + max_sessions});
+  log(loops.setup_message());
+  config.group = &loops;
   live::LiveSession session(config);
   net::NetMetrics metrics;
   net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
@@ -200,7 +206,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   student.auto_reset = 0;
   net::SessionDirectory sessions({session, api, hub, student, access, origins, limiter, metrics,
                                   std::chrono::steady_clock::now(), log_line,
-                                  static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200)),
+                                  max_sessions,
                                   net::generate_token().substr(0, 6)});
   site.attach(sessions);
   sessions.set_site(site);

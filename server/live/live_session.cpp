@@ -69,17 +69,27 @@ void LiveSession::start() {
   Impl& m = *impl_;
   if (m.started) return;
   m.started = true;
-  m.accepting.store(true);
-  m.loop_thread = std::thread([&m] {
-    m.run_loop();
-    m.loop_done.store(true, std::memory_order_release);
-  });
+  if (m.config.group) {
+    m.group = m.config.group;
+  } else {
+    m.own_group = std::make_unique<LoopGroup>(
+        LoopGroupConfig{m.config.realtime_priority, m.config.spin_ns, m.config.loop_cpu, 1});
+    m.group = m.own_group.get();
+    m.log(m.own_group->setup_message());
+  }
   m.worker_thread = std::thread([&m] {
     if (m.config.loop_cpu >= 0) pin_thread(cpus_except(m.config.loop_cpu));  // off the loop's core
     m.run_worker();
   });
-  while (!m.realtime_ready.load(std::memory_order_acquire)) std::this_thread::yield();
-  if (!m.realtime_message.empty()) m.log(m.realtime_message);
+  try {
+    m.group->join(m);
+  } catch (const std::length_error& e) {
+    m.loop_done.store(true, std::memory_order_release);
+    m.worker_thread.join();
+    m.stopped = true;
+    throw;
+  }
+  m.accepting.store(true);
   m.log("live session " + m.id + " started");
 }
 
@@ -89,11 +99,13 @@ void LiveSession::stop() {
   m.stopped = true;
   m.accepting.store(false);
   while (m.submitting.load() != 0) std::this_thread::yield();
-  m.stopping.store(true, std::memory_order_release);
-  m.status().wake.fetch_add(1);
-  m.status().wake.notify_all();
-  m.loop_thread.join();
+  m.group->leave(m);  // from here on this thread is the loop's side
+  m.outbox().flush();
+  m.core->finish_step_request();
+  m.outbox().flush();
+  m.loop_done.store(true, std::memory_order_release);
   m.worker_thread.join();
+  m.own_group.reset();
   m.log("live session " + m.id + " stopped");
 }
 

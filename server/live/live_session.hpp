@@ -4,9 +4,10 @@
 // No networking: the HTTP/WebSocket layer (server/net/) sits on this API.
 //
 // Threads:
-//   * the simulation thread (real time): steps every robot once per control period against
-//     absolute deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC; deadline spacing
-//     control_period / speed), asks for SCHED_FIFO and logs when it is refused. It never waits on a
+//   * the simulation thread (real time, a LoopGroup's: its own, or one shared with other sessions,
+//     loop_group.hpp): steps every robot once per control period against absolute deadlines
+//     (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC; deadline spacing control_period / speed),
+//     asks for SCHED_FIFO and logs when it is refused. It never waits on a
 //     lock, does no I/O and allocates nothing in steady state, nor for a gain, a condition, a push
 //     or a pause: a command leaves a fixed-size snapshot of the robots, and the worker writes the
 //     view, the descriptions and the reply from it (session_book.hpp). Commands reach it through a bounded
@@ -35,6 +36,8 @@
 
 namespace psplab::live {
 
+class LoopGroup;
+
 /// How a session starts and runs.
 struct LiveConfig {
   /// The start configuration in the scenario format `psplab run` reads (robot, simulation,
@@ -50,11 +53,14 @@ struct LiveConfig {
   std::size_t sample_capacity = 1u << 16;      ///< samples kept per robot (power of two), allocated up front
   std::size_t command_capacity = 256;          ///< queued commands before submit() answers busy
   std::size_t event_log_capacity = 1u << 14;   ///< events kept for events_since()
+  /// The thread that steps this session, shared with other sessions (it must outlive the session;
+  /// its own settings then replace realtime_priority and spin_ns). Null: a thread of its own.
+  LoopGroup* group = nullptr;
   bool realtime_priority = true;               ///< try SCHED_FIFO for the simulation thread
   /// Sleep-then-spin: the simulation thread sleeps until this long before a deadline, then polls
   /// the clock [ns] (0: sleeps to the deadline). Costs up to spin_ns per period of CPU.
   std::int64_t spin_ns = 0;
-  /// Pins the simulation thread to this CPU and the worker to the others (-1: no pinning).
+  /// Pins the simulation thread (of its own) to this CPU and the worker to the others (-1: no pinning).
   int loop_cpu = -1;
   /// One log line (start, stop, refused SCHED_FIFO, …); called from non-real-time threads. May be empty.
   std::function<void(const std::string&)> log;
@@ -150,7 +156,8 @@ class LiveSession {
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;
 
-  /// Starts the simulation and worker threads. Call once.
+  /// Starts the worker thread and the simulation (on the group's thread, or on a thread of its own).
+  /// Call once. Throws std::length_error when the group is full.
   void start();
   /// Stops both threads and joins them; commands still queued are answered with ErrorCode::stopped.
   /// Idempotent; no handler runs after it returns.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "server/live/loop_clock.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/live/session_export.hpp"
 
@@ -181,19 +182,17 @@ bool LoopCore::step_robots(std::int64_t wall_ns) {
   return !faulted();
 }
 
-bool LoopCore::run_step_slice() {
+bool LoopCore::run_step_slice(std::int64_t end_ns) {
   if (!step_request_) return false;
-  const auto now = [] { return std::chrono::steady_clock::now().time_since_epoch().count(); };
-  const std::int64_t begin = now();
-  std::int64_t wall_ns = begin;
+  std::int64_t wall_ns = now_ns();
   for (std::int64_t k = 0; k < kStepSliceSteps && steps_left_ > 0; ++k) {
     if (!step(wall_ns)) {
       steps_left_ = 0;
       break;
     }
     --steps_left_;
-    wall_ns = now();
-    if (wall_ns - begin >= kStepSliceBudgetNs) break;
+    wall_ns = now_ns();
+    if (wall_ns >= end_ns) break;
   }
   if (steps_left_ == 0) finish_step_request();
   return true;

@@ -29,7 +29,6 @@ struct SharedStatus {
   std::atomic<std::int64_t> step{0};
   std::atomic<bool> paused{false};
   std::atomic<double> speed{1.0};
-  std::atomic<std::uint32_t> wake{0};  ///< bumped by submit(): wakes a paused simulation thread
 };
 
 /// Most steps of one StepN slice, and its wall-time budget: between slices the loop applies other
@@ -52,9 +51,9 @@ class LoopCore {
   /// stamps the samples. Returns false (doing nothing) while the main robot is faulted. No allocation in steady state.
   bool step(std::int64_t wall_ns);
   /// While paused, a StepN runs in slices between commands: runs the next slice (at most
-  /// kStepSliceSteps steps or kStepSliceBudget of wall time, whichever is first) and replies once
-  /// the steps are done. False when no StepN is running.
-  bool run_step_slice();
+  /// kStepSliceSteps steps, or until `end_ns` of CLOCK_MONOTONIC, whichever is first; at least one
+  /// step) and replies once the steps are done. False when no StepN is running.
+  bool run_step_slice(std::int64_t end_ns);
   bool stepping() const { return step_request_ != nullptr; }
   /// An exception nothing foresaw, at `where`: faults every robot (the last good states kept; the
   /// fault event carries the message to the log) so that the session stops until reset.

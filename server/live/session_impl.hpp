@@ -1,10 +1,7 @@
 #pragma once
 // LiveSession's insides (live_session.hpp), shared by the files that implement it:
-// live_session.cpp (construction, the API, reads), realtime_loop.cpp (the simulation thread) and
+// live_session.cpp (construction, the API, reads), realtime_loop.cpp (its passes on the group's thread) and
 // session_worker.cpp (the worker thread: events, export record, replies, auto reset).
-#include <pthread.h>
-#include <sched.h>
-
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -16,13 +13,14 @@
 #include "server/live/bounded_queue.hpp"
 #include "server/live/event_log.hpp"
 #include "server/live/live_session.hpp"
+#include "server/live/loop_group.hpp"
 #include "server/live/loop_parts.hpp"
 
 namespace psplab::live {
 
 using Clock = std::chrono::steady_clock;
 
-struct LiveSession::Impl {
+struct LiveSession::Impl final : LoopMember {
   /// Parses the start scenario and builds the loop's parts; throws InputError naming a bad setting.
   /// With `start`, the robots, trajectory and info come from it (a fork), not from c.scenario.
   Impl(LiveConfig c, std::optional<ScenarioStart> start);
@@ -31,18 +29,13 @@ struct LiveSession::Impl {
     if (config.log) config.log(line);
   }
 
-  // --- simulation thread (realtime_loop.cpp) ---
-  /// Asks for SCHED_FIFO when configured; records whether it was granted.
-  void realtime_setup();
-  /// With SCHED_FIFO granted: FIFO while stepping in real time, normal priority while stepping as
-  /// fast as possible (which never sleeps and would otherwise starve the other threads of its core).
-  void follow_speed(double speed);
+  // --- the group's thread (realtime_loop.cpp) ---
+  NextPass pass(std::int64_t scheduled_ns, std::int64_t woke_ns, std::int64_t slice_end_ns) override;
+  LoopCounters& loop_counters() override { return counters(); }
+  /// pass() without the guard: commands, then a step (or steps until the slice ends, or a StepN slice).
+  NextPass step_pass(std::int64_t scheduled_ns, std::int64_t woke_ns, std::int64_t slice_end_ns);
   /// Applies queued commands while the outbox has room for their replies and events.
   void drain_commands();
-  /// Steps on deadlines (or as fast as possible) until stop(); an exception faults the session.
-  void run_loop();
-  /// One pass: commands, then a step (or a StepN slice, or a wait while paused); false on stop.
-  bool loop_once(std::int64_t& deadline);
   bool inbox_empty_hint() const { return inbox.free_cells() == inbox.capacity(); }
 
   // --- worker thread (session_worker.cpp) ---
@@ -83,14 +76,12 @@ struct LiveSession::Impl {
 
   std::atomic<bool> accepting{false};
   std::atomic<int> submitting{0};
-  std::atomic<bool> stopping{false};
-  std::atomic<bool> loop_done{false};
-  std::atomic<bool> realtime_ready{false};
-  std::string realtime_message;
-  bool realtime_granted = false;  ///< simulation thread only
-  std::uint64_t iterations = 0;   ///< simulation thread only: loop passes that stepped in real time
-  sched_param realtime_param{};
-  std::thread loop_thread, worker_thread;
+  std::atomic<bool> loop_done{false};  ///< the session has left its group: the outbox gets no more items
+  std::unique_ptr<LoopGroup> own_group;  ///< the thread of its own, when LiveConfig::group is null
+  LoopGroup* group = nullptr;           ///< the group that steps it, from start()
+  std::int64_t deadline = 0;            ///< group thread only: the next step's deadline [ns, CLOCK_MONOTONIC]
+  bool clock_started = false;           ///< group thread only: `deadline` is set
+  std::thread worker_thread;
   bool started = false, stopped = false;
 };
 

@@ -79,8 +79,7 @@ SubmitStatus LiveSession::Impl::enqueue(Command command, ReplyHandler on_reply) 
     counters().count_busy();
     return SubmitStatus::busy;
   }
-  status().wake.fetch_add(1);
-  status().wake.notify_one();
+  group->wake();
   return SubmitStatus::accepted;
 }
 

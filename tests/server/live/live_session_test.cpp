@@ -9,6 +9,7 @@
 #include "server/batch/ghost_runs.hpp"
 #include "server/io/json_input.hpp"
 #include "server/live/live_json.hpp"
+#include "server/live/loop_group.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/io/scenario.hpp"
 #include "server/batch/scenario_run.hpp"
@@ -343,7 +344,7 @@ TEST(LiveSession, RealTimeStepsAreTimedAgainstDeadlines) {
   while (s.state().step < 20) std::this_thread::yield();
   ok(s, Pause{});
   const LoopMetrics m = s.metrics();
-  EXPECT_GE(m.jitter.count, 20u);  // one wake-up per real-time step
+  EXPECT_GE(m.jitter.count * kCatchUpSteps, 20u);  // one wake-up per real-time step, or per catch-up of a few
   EXPECT_GE(m.compute.count, 20u);
   EXPECT_EQ(m.steps, static_cast<std::uint64_t>(s.state().step));
 }

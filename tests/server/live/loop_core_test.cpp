@@ -5,6 +5,7 @@
 #include <atomic>
 
 #include "server/live/command_json.hpp"
+#include "server/live/loop_clock.hpp"
 #include "server/live/scenario_start.hpp"
 #include "tests/server/live/live_testing.hpp"
 
@@ -197,7 +198,7 @@ TEST(LoopCore, ALongStepRequestRunsInSlicesWithOtherCommandsBetween) {
   EXPECT_TRUE(rig.core->stepping());
   int slices = 0;
   bool read_between = false;
-  while (rig.core->run_step_slice()) {
+  while (rig.core->run_step_slice(now_ns() + kStepSliceBudgetNs)) {
     ++slices;
     EXPECT_LE(rig.core->steps(), static_cast<std::int64_t>(slices) * kStepSliceSteps);
     if (slices == 3) {
@@ -223,7 +224,7 @@ TEST(LoopCore, ResumeCutsARunningStepRequestShort) {
   CoreRig rig;
   rig.apply(R"({"op": "pause"})");
   rig.apply(R"({"op": "step", "steps": 100000})");
-  ASSERT_TRUE(rig.core->run_step_slice());
+  ASSERT_TRUE(rig.core->run_step_slice(now_ns() + kStepSliceBudgetNs));
   rig.drain();
   rig.apply(R"({"op": "resume"})");
   auto items = rig.drain();
@@ -232,7 +233,7 @@ TEST(LoopCore, ResumeCutsARunningStepRequestShort) {
   ASSERT_TRUE(items[0].command->state) << "the step request answers first, with the steps it ran";
   EXPECT_LT(items[0].command->state->step, 100000);
   EXPECT_EQ(items[1].kind, EventKind::resumed);
-  EXPECT_FALSE(rig.core->run_step_slice());
+  EXPECT_FALSE(rig.core->run_step_slice(now_ns() + kStepSliceBudgetNs));
 }
 
 TEST(LoopCore, HoldsAtMostTheDocumentedNumberOfDisturbancesAndDropsFinishedOnes) {

@@ -1,0 +1,135 @@
+#include "server/live/loop_group.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <thread>
+
+#include "server/live/live_session.hpp"
+#include "server/live/loop_clock.hpp"
+#include "tests/server/live/live_testing.hpp"
+
+namespace psplab::live {
+namespace {
+
+using testing::ok;
+
+/// A session of `group` (paused, speed 1 once resumed).
+LiveConfig member_config(LoopGroup& group) {
+  LiveConfig c = testing::paused_config();
+  c.speed = 1.0;
+  c.group = &group;
+  return c;
+}
+
+std::vector<std::int64_t> stamps(const LiveSession& s) {
+  std::vector<StampedSample> out;
+  s.copy_since(kMainRobot, 0, out);
+  std::vector<std::int64_t> wall;
+  for (const StampedSample& x : out) wall.push_back(x.wall_ns);
+  return wall;
+}
+
+TEST(LoopGroup, SessionsThatStartApartStepInTheSamePasses) {
+  LoopGroup group({false, 0, -1, 4});
+  LiveSession a(member_config(group)), b(member_config(group));
+  a.start();
+  ok(a, Resume{});
+  std::this_thread::sleep_for(std::chrono::microseconds(2300));  // b's clock starts 2.3 periods later
+  b.start();
+  ok(b, Resume{});
+  while (b.state().step < 200) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ok(a, Pause{});
+  ok(b, Pause{});
+  EXPECT_EQ(group.member_count(), 2u);
+  const std::vector<std::int64_t> ta = stamps(a), tb = stamps(b);
+  // Separate clocks would step b anywhere within a's period; one set of deadlines steps b in the
+  // pass that steps a, a few µs after it.
+  std::size_t shared = 0;
+  for (const std::int64_t t : tb) {
+    const auto next_a = std::lower_bound(ta.begin(), ta.end(), t - kMergeWindowNs);
+    if (next_a != ta.end() && *next_a <= t) ++shared;
+  }
+  EXPECT_GE(shared, tb.size() * 9 / 10) << shared << " of " << tb.size() << " steps of b in a pass that stepped a";
+}
+
+TEST(LoopGroup, APausedMemberAnswersACommandWhileTheOthersRunOrWhenAllWait) {
+  LoopGroup group({false, 0, -1, 2});
+  LiveSession running(member_config(group)), paused(member_config(group));
+  running.start();
+  paused.start();
+  EXPECT_EQ(ok(paused, StepN{5}).step, 5) << "every member paused: the group waits for this command";
+  ok(running, Resume{});
+  EXPECT_EQ(ok(paused, StepN{5}).step, 10) << "answered at the running member's next deadline";
+  EXPECT_TRUE(paused.state().paused);
+}
+
+TEST(LoopGroup, AnUnlimitedMemberSharesTheThreadWithARealTimeOne) {
+  LoopGroup group({false, 0, -1, 2});
+  LiveConfig fast = member_config(group);
+  fast.speed = kUnlimitedSpeed;
+  LiveSession realtime(member_config(group)), unlimited(fast);
+  realtime.start();
+  unlimited.start();
+  const std::int64_t begin = now_ns();
+  ok(realtime, Resume{});
+  ok(unlimited, Resume{});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ok(unlimited, Pause{});
+  ok(realtime, Pause{});
+  const double elapsed_periods = static_cast<double>(now_ns() - begin) / 1e6;
+  const auto rt_steps = static_cast<double>(realtime.state().step);
+  EXPECT_GT(rt_steps, 0.5 * elapsed_periods) << "the real-time member keeps stepping";
+  EXPECT_LE(rt_steps, elapsed_periods + 1) << "and never faster than its deadlines";
+  EXPECT_GT(static_cast<double>(unlimited.state().step), rt_steps) << "the unlimited one steps in every pass's slice";
+}
+
+TEST(LoopGroup, MembersLeaveAndJoinWhileOthersRun) {
+  LoopGroup group({false, 0, -1, 3});
+  LiveSession steady(member_config(group));
+  steady.start();
+  ok(steady, Resume{});
+  for (int k = 0; k < 20; ++k) {
+    auto s = std::make_unique<LiveSession>(member_config(group));
+    s->start();
+    ok(*s, Resume{});
+    while (s->state().step < 3) std::this_thread::yield();
+    EXPECT_EQ(group.member_count(), 2u);
+    s.reset();  // leaves the group and is freed while the group's thread goes on
+  }
+  EXPECT_EQ(group.member_count(), 1u);
+  const std::int64_t before = steady.state().step;
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_GT(steady.state().step, before);
+}
+
+TEST(LoopGroup, AFullGroupRefusesAnotherSession) {
+  LoopGroup group({false, 0, -1, 1});
+  LiveSession first(member_config(group)), second(member_config(group));
+  first.start();
+  EXPECT_THROW(second.start(), std::length_error);
+  EXPECT_EQ(second.call(StepN{1}).error.code, ErrorCode::stopped);
+  EXPECT_EQ(ok(first, StepN{2}).step, 2);
+}
+
+TEST(LoopGroup, ItsThreadsPrioritySpinAndCpuTimeReachEveryMember) {
+  LoopGroup group({true, 200'000, -1, 2});
+  EXPECT_NE(group.setup_message().find("steps up to 2 sessions"), std::string::npos) << group.setup_message();
+  LiveSession a(member_config(group)), b(member_config(group));
+  a.start();
+  b.start();
+  EXPECT_EQ(a.metrics().realtime_priority, group.realtime_granted());
+  ok(a, Resume{});
+  ok(b, Resume{});
+  while (b.state().step < 1100) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ok(a, Pause{});
+  ok(b, Pause{});
+  for (const LiveSession* s : {&a, &b}) {
+    EXPECT_GT(s->metrics().spin_s, 0);
+    EXPECT_GT(s->metrics().cpu_s, 0) << "set every 1024 passes";
+  }
+}
+
+}  // namespace
+}  // namespace psplab::live
