@@ -200,8 +200,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                                                     : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
   net::Site site(api, net::StaticFiles(web), origins, log_line);
   net::StreamHub hub(session, access, origins, site, metrics, log_line);
-  live::LiveConfig student = config;  // a student session: no spinning (many loops share the CPU), 16 s of samples
-  student.spin_ns = 0;
+  live::LiveConfig student = config;  // a student session: on the same thread, 16 s of samples, no auto reset
   student.sample_capacity = 1u << 14;
   student.auto_reset = 0;
   net::SessionDirectory sessions({session, api, hub, student, access, origins, limiter, metrics,

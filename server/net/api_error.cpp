@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "server/io/json_input.hpp"
+
 namespace psplab::net {
 
 nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& field) {
@@ -24,6 +26,20 @@ HttpResponse error_response(int status, const std::string& code, const std::stri
 
 HttpResponse error_response(const ApiError& e) {
   return error_response(e.status(), e.code(), e.what(), e.field());
+}
+
+HttpResponse current_error_response() {
+  try {
+    throw;
+  } catch (const ApiError& e) {
+    return error_response(e);
+  } catch (const InputError& e) {
+    return error_response(400, "invalid_field", e.message(), e.field());
+  } catch (const std::exception& e) {
+    return error_response(500, "internal_error", std::string("internal error: ") + e.what());
+  } catch (...) {
+    return error_response(500, "internal_error", "internal error: unknown exception");
+  }
 }
 
 }  // namespace psplab::net

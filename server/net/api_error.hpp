@@ -36,5 +36,9 @@ HttpResponse error_response(int status, const std::string& code, const std::stri
                             const std::string& field = {});
 /// The response for a caught ApiError.
 HttpResponse error_response(const ApiError& e);
+/// The response for the exception being handled (call it inside a catch block): an ApiError as it
+/// says, an InputError as 400 invalid_field naming its field, anything else 500 internal_error (a
+/// defect: answered, and logged by the site, and the server goes on).
+HttpResponse current_error_response();
 
 }  // namespace psplab::net

@@ -217,12 +217,8 @@ void ApiRoutes::handle(const HttpRequest& request, Done done) {
   }
   try {
     dispatch(*found, Call{request, json::object(), param, done});
-  } catch (const ApiError& e) {
-    done(error_response(e));
-  } catch (const InputError& e) {
-    done(error_response(400, "invalid_field", e.message(), e.field()));
-  } catch (const std::exception& e) {  // a defect: answered (and logged by the site), the server goes on
-    done(error_response(500, "internal_error", std::string("internal error: ") + e.what()));
+  } catch (...) {
+    done(current_error_response());
   }
 }
 

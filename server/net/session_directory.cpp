@@ -177,12 +177,8 @@ void SessionDirectory::handle(const HttpRequest& request, Done done) {
     }
     // the entry lives until the reply is out, even if it is removed meanwhile
     entry->api->handle(forwarded, [entry, done = std::move(done)](HttpResponse r) { done(std::move(r)); });
-  } catch (const ApiError& e) {
-    done(error_response(e));
-  } catch (const InputError& e) {
-    done(error_response(400, "invalid_field", e.message(), e.field()));
-  } catch (const std::exception& e) {  // a defect: answered (and logged by the site), the server goes on
-    done(error_response(500, "internal_error", std::string("internal error: ") + e.what()));
+  } catch (...) {
+    done(current_error_response());
   }
 }
 
