@@ -7,11 +7,14 @@ set(allowed_server/batch "engine;server/io")
 set(allowed_server/crosscheck "engine")
 set(allowed_server/report "engine;server/io;server/batch;server/crosscheck")
 set(allowed_server/live "engine;server/io;server/batch")
-set(allowed_server/net "engine;server/io;server/batch;server/live")
+set(allowed_server/store "engine;server/io")
+set(allowed_server/net "engine;server/io;server/batch;server/live;server/store")
 set(allowed_tools/bench_ws "engine;server/io;server/batch;server/live;server/net")
-set(allowed_server/cli "engine;server/io;server/batch;server/crosscheck;server/report;server/live;server/net;tools/bench_ws")
+set(allowed_server/cli
+    "engine;server/io;server/batch;server/crosscheck;server/report;server/live;server/store;server/net;tools/bench_ws")
 set(allowed_server "server/cli")  # main.cpp
-set(layers engine server/io server/batch server/crosscheck server/report server/live server/net tools/bench_ws server/cli)
+set(layers engine server/io server/batch server/crosscheck server/report server/live server/store server/net
+    tools/bench_ws server/cli)
 
 set(violations "")
 file(GLOB_RECURSE sources RELATIVE ${ROOT} ${ROOT}/engine/*.[ch]pp ${ROOT}/server/*.[ch]pp ${ROOT}/tools/*.[ch]pp)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Installs what the psplab runtime needs on Debian 12 beyond the base system: the shared libraries
-# the binary links beyond libc/libstdc++ (MuJoCo, for `psplab mujoco-check`; tests/docker checks
+# the binary links beyond libc/libstdc++ (MuJoCo, for `psplab mujoco-check`; SQLite, the store; tests/docker checks
 # the list against `ldd`) and curl for the container's HEALTHCHECK. With `--user NAME` it also creates that unprivileged system user
 # (the Dockerfile's runtime stage). Idempotent; CI runs it too (tests/docker).
 set -euo pipefail
 user=""
 if [ "${1:-}" = "--user" ]; then user=${2:?--user needs a name}; fi
 
-packages=(libmujoco2.2.2 curl ca-certificates)
+packages=(libmujoco2.2.2 libsqlite3-0 curl ca-certificates)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,45 @@
+#include "server/store/schema.hpp"
+
+#include <string>
+
+namespace psplab::store {
+
+const std::vector<std::string_view>& migrations() {
+  static const std::vector<std::string_view> all = {
+      R"(CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+         CREATE TABLE sessions (
+           id TEXT PRIMARY KEY,
+           serial INTEGER NOT NULL,
+           name TEXT NOT NULL,
+           token_hash TEXT NOT NULL,
+           step INTEGER NOT NULL,
+           time REAL NOT NULL,
+           checkpoint TEXT NOT NULL,
+           export TEXT NOT NULL,
+           saved_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));)",
+      R"(CREATE TABLE challenges (
+           id INTEGER PRIMARY KEY,
+           state TEXT NOT NULL,
+           scenario TEXT NOT NULL,
+           results TEXT NOT NULL,
+           saved_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));)",
+  };
+  return all;
+}
+
+int schema_version(SqliteDb& db) { return std::stoi(db.scalar("PRAGMA user_version").value_or("0")); }
+
+void migrate(SqliteDb& db, int target) {
+  const int found = schema_version(db);
+  if (found > kSchemaVersion)
+    throw StoreError(db.file(), "schema version " + std::to_string(found) + " is newer than this psplab's (" +
+                                    std::to_string(kSchemaVersion) + "); use a newer psplab or another --data folder");
+  for (int k = found + 1; k <= target; ++k) {
+    Transaction t(db);
+    db.exec(migrations()[static_cast<std::size_t>(k - 1)]);
+    db.exec("PRAGMA user_version = " + std::to_string(k));
+    t.commit();
+  }
+}
+
+}  // namespace psplab::store
