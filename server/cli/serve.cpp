@@ -206,7 +206,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   net::SessionDirectory sessions({session, api, hub, student, access, origins, limiter, metrics,
                                   std::chrono::steady_clock::now(), log_line,
                                   max_sessions,
-                                  net::generate_token().substr(0, 6)});
+                                  net::generate_token().substr(0, 6), {}});
   site.attach(sessions);
   sessions.set_site(site);
   net::StreamRouter streams(sessions);

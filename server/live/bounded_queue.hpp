@@ -68,6 +68,12 @@ class BoundedQueue {
     }
   }
 
+  /// True when the next try_pop would find a value (for the one consumer; a hint for anyone else).
+  bool has_item() const {
+    const std::size_t pos = head_.load(std::memory_order_relaxed);
+    return cells_[pos & mask_].seq.load(std::memory_order_acquire) == pos + 1;
+  }
+
   /// Free cells now (exact only while no one pushes or pops; a hint otherwise).
   std::size_t free_cells() const {
     const std::size_t used = tail_.load(std::memory_order_acquire) - head_.load(std::memory_order_acquire);

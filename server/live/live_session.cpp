@@ -104,6 +104,7 @@ void LiveSession::stop() {
   m.core->finish_step_request();
   m.outbox().flush();
   m.loop_done.store(true, std::memory_order_release);
+  m.outbox().doorbell().ring();
   m.worker_thread.join();
   m.own_group.reset();
   m.log("live session " + m.id + " stopped");

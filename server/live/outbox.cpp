@@ -12,7 +12,10 @@ Outbox::Outbox(std::size_t capacity, LoopCounters& counters) : queue_(capacity),
 }
 
 void Outbox::flush() {
-  while (overflow_head_ < overflow_.size() && queue_.try_push(overflow_[overflow_head_])) ++overflow_head_;
+  while (overflow_head_ < overflow_.size() && queue_.try_push(overflow_[overflow_head_])) {
+    ++overflow_head_;
+    sent_ = true;
+  }
   if (overflow_head_ == overflow_.size()) {
     overflow_.clear();  // keeps the capacity
     overflow_head_ = 0;
@@ -43,7 +46,10 @@ void Outbox::send(OutItem item, bool is_event) {
     }
     item.seq = ++seq_;
   }
-  if (overflow_.empty() && queue_.try_push(item)) return;
+  if (overflow_.empty() && queue_.try_push(item)) {
+    sent_ = true;
+    return;
+  }
   overflow_.push_back(std::move(item));  // within the reserved capacity (callers check has_room)
 }
 

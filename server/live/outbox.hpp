@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "server/live/bounded_queue.hpp"
+#include "server/live/doorbell.hpp"
 #include "server/live/command.hpp"
 #include "server/live/event.hpp"
 #include "server/live/live_session.hpp"
@@ -73,11 +74,21 @@ class Outbox {
   void flush();
   /// Room for at least `n` more items now (queue free cells + overflow space).
   bool has_room(std::size_t n) const;
+  /// Wakes the worker if anything reached the queue since the last call (the end of a loop pass).
+  void ring_if_sent() {
+    if (!sent_) return;
+    sent_ = false;
+    doorbell_.ring();
+  }
+  /// The worker sleeps on it (Doorbell::wait) when the queue is empty.
+  Doorbell& doorbell() { return doorbell_; }
   BoundedQueue<OutItem>& queue() { return queue_; }
   std::uint64_t last_seq() const { return seq_; }
 
  private:
   BoundedQueue<OutItem> queue_;
+  Doorbell doorbell_;
+  bool sent_ = false;              ///< an item reached the queue since the last ring_if_sent()
   std::vector<OutItem> overflow_;  ///< reserved once; never grows
   std::size_t overflow_head_ = 0;
   LoopCounters& counters_;

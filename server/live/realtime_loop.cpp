@@ -15,12 +15,15 @@ void LiveSession::Impl::drain_commands() {
 
 NextPass LiveSession::Impl::pass(std::int64_t scheduled_ns, std::int64_t woke_ns, std::int64_t slice_end_ns) {
   try {
-    return step_pass(scheduled_ns, woke_ns, slice_end_ns);
+    const NextPass next = step_pass(scheduled_ns, woke_ns, slice_end_ns);
+    outbox().ring_if_sent();
+    return next;
   } catch (const std::exception& e) {  // nothing here should throw; if it does, the session faults
     core->fail("the simulation loop", &e);
   } catch (...) {
     core->fail("the simulation loop", nullptr);
   }
+  outbox().ring_if_sent();
   return {NextPass::Kind::on_wake, 0};
 }
 

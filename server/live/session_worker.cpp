@@ -1,6 +1,8 @@
 // LiveSession's worker thread (session_impl.hpp): takes what the simulation thread sends (replies,
 // events) through the session's book (views, reply bodies, the export record), keeps the event log
 // and runs the handlers.
+#include <algorithm>
+
 #include "server/live/event_text.hpp"
 #include "server/live/live_json.hpp"
 #include "server/live/session_impl.hpp"
@@ -8,7 +10,8 @@
 namespace psplab::live {
 namespace {
 
-constexpr auto kWorkerIdle = std::chrono::milliseconds(1);  // sleep when the outbox is empty
+// Longest sleep of an idle worker: the loop's doorbell wakes it sooner for every item.
+constexpr auto kWorkerIdle = std::chrono::milliseconds(100);
 
 std::string item_text(const OutItem& item) {
   if (item.command) return "the reply to " + std::string(command_name(item.command->command));
@@ -102,7 +105,11 @@ void LiveSession::Impl::run_worker() {
         }
         break;
       }
-      std::this_thread::sleep_for(kWorkerIdle);
+      auto idle = std::chrono::duration_cast<std::chrono::nanoseconds>(kWorkerIdle);
+      if (auto_reset_due)
+        idle = std::clamp(std::chrono::duration_cast<std::chrono::nanoseconds>(*auto_reset_due - Clock::now()),
+                          std::chrono::nanoseconds(0), idle);
+      outbox().doorbell().wait(idle, [&] { return outbox().queue().has_item() || loop_done.load(); });
     }
   }
   // commands the loop never took

@@ -1,5 +1,7 @@
 #include "server/net/access.hpp"
 
+#include "server/store/token_hash.hpp"
+
 #include <cctype>
 #include <random>
 #include <stdexcept>
@@ -15,8 +17,8 @@ AccessPolicy::AccessPolicy(std::optional<std::string> token, bool open_writes, b
   }
 }
 
-AccessPolicy::AccessPolicy(const AccessPolicy& server, std::string student_token)
-    : token_(server.token_), student_token_(std::move(student_token)) {}
+AccessPolicy::AccessPolicy(const AccessPolicy& server, std::string student_token_hash)
+    : token_(server.token_), student_token_hash_(std::move(student_token_hash)) {}
 
 std::optional<std::string_view> bearer_token(std::string_view authorization) {
   constexpr std::string_view kBearer = "Bearer ";
@@ -37,7 +39,7 @@ std::string_view AccessPolicy::check_header(std::string_view authorization) cons
 std::string_view AccessPolicy::check_token(std::string_view token) const {
   if (!token_) return {};
   if (token.empty()) return "missing";
-  const bool student = student_token_ && constant_time_equal(token, *student_token_);
+  const bool student = student_token_hash_ && constant_time_equal(store::token_hash(token), *student_token_hash_);
   return constant_time_equal(token, *token_) || student ? std::string_view{} : std::string_view{"invalid"};
 }
 

@@ -16,9 +16,10 @@ class AccessPolicy {
   /// `token`: the --token value or nothing; `open_writes`: --open-writes; `loopback_listener`:
   /// whether the listening address is a loopback one. Generates a token when the rule needs one.
   AccessPolicy(std::optional<std::string> token, bool open_writes, bool loopback_listener);
-  /// A student session's rule: the server's (teacher's) token, or `student_token`, writes it; open
-  /// when the server's rule is open.
-  AccessPolicy(const AccessPolicy& server, std::string student_token);
+  /// A student session's rule: the server's (teacher's) token, or the student's token whose
+  /// store::token_hash() is `student_token_hash`, writes it; open when the server's rule is open.
+  /// Only the hash is kept, so that a session restored from the store checks the same token.
+  AccessPolicy(const AccessPolicy& server, std::string student_token_hash);
 
   /// The token writes need, if any.
   const std::optional<std::string>& token() const { return token_; }
@@ -35,7 +36,7 @@ class AccessPolicy {
 
  private:
   std::optional<std::string> token_;
-  std::optional<std::string> student_token_;  ///< a student session's own token
+  std::optional<std::string> student_token_hash_;  ///< a student session's own token, hashed
   bool generated_ = false;
 };
 

@@ -86,6 +86,21 @@ json ClassChallenge::results() const {
   return out;
 }
 
+void ClassChallenge::restore(const json& stored) {
+  if (!stored.is_object() || stored.value("state", "") != "done" || !stored["scenario"].is_object() ||
+      !stored["results"].is_array() || !stored["contestants"].is_number_unsigned())
+    throw InputError("challenge", "must be the results of a finished challenge");
+  const std::lock_guard lock(mutex_);
+  if (running_) return;
+  info_ = stored["scenario"];
+  contestants_ = stored["contestants"].get<std::size_t>();
+  results_.clear();
+  for (json r : stored["results"]) {
+    r.erase("rank");  // results() ranks them by their order
+    results_.push_back(std::move(r));
+  }
+}
+
 std::string ClassChallenge::results_csv() const {
   const json r = results();
   std::ostringstream csv;

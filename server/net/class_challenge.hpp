@@ -42,6 +42,9 @@ class ClassChallenge {
   nlohmann::json results() const;
   /// The results as CSV: rank, session, name, the score's figures, fault.
   std::string results_csv() const;
+  /// Brings back a finished challenge's results() (from the store, after a restart) when none is
+  /// running. Throws InputError naming the field when `stored` is not such a document.
+  void restore(const nlohmann::json& stored);
 
  private:
   void score_all(nlohmann::json challenge, std::vector<Contestant> contestants);

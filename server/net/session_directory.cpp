@@ -1,5 +1,7 @@
 #include "server/net/session_directory.hpp"
 
+#include "server/store/token_hash.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -60,15 +62,15 @@ json parse_body(const HttpRequest& request) {
 }  // namespace
 
 struct SessionDirectory::Entry {
-  std::string id, name, token;
+  std::string id, name, token_hash;  ///< the token itself is only in the reply that created the session
   std::uint64_t serial = 0;  ///< order of creation: the list's order
   AccessPolicy access;
   std::unique_ptr<live::LiveSession> session;
   std::unique_ptr<ApiRoutes> api;
   std::unique_ptr<SessionCommands> commands;
   std::unique_ptr<StreamHub> hub;
-  Entry(std::string i, std::string n, const AccessPolicy& server)
-      : id(std::move(i)), name(std::move(n)), token(generate_token()), access(server, token) {}
+  Entry(std::string i, std::string n, const AccessPolicy& server, std::string hash)
+      : id(std::move(i)), name(std::move(n)), token_hash(std::move(hash)), access(server, token_hash) {}
   ~Entry() {
     if (session) session->stop();  // before the hub its event handler publishes to
   }
@@ -94,6 +96,11 @@ std::string SessionDirectory::allowed_methods(std::string_view path, const ApiRo
   const std::size_t slash = tail.find('/');
   if (slash == std::string_view::npos) return "GET, HEAD, DELETE";
   return api.allowed_methods(tail.substr(slash));
+}
+
+void SessionDirectory::lock_gains(bool locked) {
+  const std::lock_guard lock(mutex_);
+  gains_locked_ = locked;
 }
 
 bool SessionDirectory::locked() const {
@@ -186,8 +193,8 @@ std::optional<HttpResponse> SessionDirectory::check_rights(const HttpRequest& re
                                                            bool teacher_only, std::string_view inner) const {
   if (const auto bearer = bearer_token(request.authorization)) {
     const std::lock_guard lock(mutex_);
-    for (const auto& [token, owner] : student_tokens_) {
-      if (!constant_time_equal(*bearer, token)) continue;
+    if (const auto it = student_hashes_.find(store::token_hash(*bearer)); it != student_hashes_.end()) {
+      const std::string& owner = it->second;
       if (teacher_only)
         return error_response(403, "forbidden",
                               "this is the token of the student session '" + owner +
@@ -291,21 +298,35 @@ void SessionDirectory::create(const json& body, Done& done) {
   }
 }
 
+std::shared_ptr<SessionDirectory::Entry> SessionDirectory::build_entry(const std::string& id, std::string name,
+                                                                       std::string token_hash, live::LiveConfig config,
+                                                                       std::shared_ptr<live::ScenarioStart> start) {
+  auto entry = std::make_shared<Entry>(id, std::move(name), context_.access, std::move(token_hash));
+  entry->session = start ? std::make_unique<live::LiveSession>(std::move(config), std::move(*start))
+                         : std::make_unique<live::LiveSession>(std::move(config));
+  entry->api = std::make_unique<ApiRoutes>(ApiContext{*entry->session, entry->access, context_.limiter,
+                                                      context_.metrics, context_.started, nullptr});
+  entry->commands = std::make_unique<SessionCommands>(site_, id);
+  entry->hub = std::make_unique<StreamHub>(*entry->session, entry->access, context_.origins, *entry->commands,
+                                           context_.metrics, context_.log);
+  entry->session->set_event_handler([hub = entry->hub.get()](const live::Event& e) { hub->publish(e); });
+  entry->session->start();
+  return entry;
+}
+
+void SessionDirectory::register_entry(const std::shared_ptr<Entry>& entry, std::uint64_t serial) {
+  student_hashes_[entry->token_hash] = entry->id;
+  entry->serial = serial;
+  serial_ = std::max(serial_, serial);
+  entries_[entry->id] = entry;
+}
+
 void SessionDirectory::start_entry(std::string name, live::LiveConfig config,
                                    std::shared_ptr<live::ScenarioStart> start, Done done) {
+  const std::string token = generate_token();
   std::shared_ptr<Entry> entry;
   try {
-    std::string id = session_id();
-    entry = std::make_shared<Entry>(id, std::move(name), context_.access);
-    entry->session = start ? std::make_unique<live::LiveSession>(std::move(config), std::move(*start))
-                           : std::make_unique<live::LiveSession>(std::move(config));
-    entry->api = std::make_unique<ApiRoutes>(ApiContext{*entry->session, entry->access, context_.limiter,
-                                                        context_.metrics, context_.started, nullptr});
-    entry->commands = std::make_unique<SessionCommands>(site_, id);
-    entry->hub = std::make_unique<StreamHub>(*entry->session, entry->access, context_.origins, *entry->commands,
-                                             context_.metrics, context_.log);
-    entry->session->set_event_handler([hub = entry->hub.get()](const live::Event& e) { hub->publish(e); });
-    entry->session->start();
+    entry = build_entry(session_id(), std::move(name), store::token_hash(token), std::move(config), std::move(start));
   } catch (const std::exception& e) {
     {
       const std::lock_guard lock(mutex_);
@@ -316,15 +337,31 @@ void SessionDirectory::start_entry(std::string name, live::LiveConfig config,
   {
     const std::lock_guard lock(mutex_);
     --creating_;
-    student_tokens_[entry->token] = entry->id;
-    entry->serial = ++serial_;
-    entries_[entry->id] = entry;
+    register_entry(entry, serial_ + 1);
   }
   if (context_.log) context_.log("session " + entry->id + " '" + entry->name + "' created");  // never its token
   done(json_response(201, {{"id", entry->id},
                            {"name", entry->name},
-                           {"token", entry->token},
-                           {"url", "/?session=" + entry->id + "&token=" + entry->token}}));
+                           {"token", token},
+                           {"url", "/?session=" + entry->id + "&token=" + token}}));
+}
+
+void SessionDirectory::restore(RestoredSession restored) {
+  auto entry = build_entry(restored.id, std::move(restored.name), std::move(restored.token_hash),
+                           std::move(restored.config), std::move(restored.start));
+  {
+    const std::lock_guard lock(mutex_);
+    register_entry(entry, restored.serial);
+  }
+  if (context_.log) context_.log("session " + entry->id + " '" + entry->name + "' restored");
+}
+
+std::vector<SessionDirectory::Member> SessionDirectory::members() const {
+  std::vector<Member> out;
+  const std::lock_guard lock(mutex_);
+  for (const auto& [id, e] : entries_) out.push_back({id, e->name, e->token_hash, e->serial, e->session.get(), e});
+  std::sort(out.begin(), out.end(), [](const Member& a, const Member& b) { return a.serial < b.serial; });
+  return out;
 }
 
 json SessionDirectory::list(bool with_paths) const {
@@ -442,7 +479,7 @@ void SessionDirectory::remove(const std::string& id, Done done) {
       return done(error_response(404, "not_found", "no session with id '" + id + "'", "session"));
     entry = it->second;
     entries_.erase(it);
-    student_tokens_.erase(entry->token);
+    student_hashes_.erase(entry->token_hash);
   }
   entry->session->stop();
   entry->hub->close_all(1001, "the session was removed");
@@ -451,6 +488,7 @@ void SessionDirectory::remove(const std::string& id, Done done) {
     retired_.push_back(entry);
   }
   if (context_.log) context_.log("session " + id + " '" + entry->name + "' removed");
+  if (context_.removed) context_.removed(id);
   done(json_response(200, {{"id", id}, {"removed", true}}));
 }
 

@@ -47,6 +47,8 @@ struct DirectoryContext {
   /// The class link's code (/join?class=CODE): a body {"name", "class": CODE} creates a session
   /// forked from the main one without the teacher's token (a student joining).
   std::string class_code;
+  /// Called with a student session's id after DELETE /sessions/{id} removed it (may be empty).
+  std::function<void(const std::string&)> removed;
 };
 
 class SessionDirectory {
@@ -88,6 +90,31 @@ class SessionDirectory {
   const std::string& class_code() const { return context_.class_code; }
   /// PATCH /sessions {"gains_locked"}: students' writes to their controller are refused.
   bool locked() const;
+  /// Sets what PATCH /sessions {"gains_locked"} sets (a restart restores it).
+  void lock_gains(bool locked);
+  ClassChallenge& challenge() { return challenge_; }
+  const ClassChallenge& challenge() const { return challenge_; }
+
+  /// A student session brought back from the store (session_keeper.hpp): its id, name, token hash
+  /// and place in the list as they were, its robots from its last checkpoint.
+  struct RestoredSession {
+    std::string id, name, token_hash;
+    std::uint64_t serial = 0;
+    live::LiveConfig config;                    ///< the student sessions' config, paused and speed as stored
+    std::shared_ptr<live::ScenarioStart> start;  ///< the robots at the checkpoint's step
+  };
+  /// Builds, starts and lists a restored session (before the server serves). Throws what building
+  /// its session throws.
+  void restore(RestoredSession restored);
+  /// A student session as the store keeps it.
+  struct Member {
+    std::string id, name, token_hash;
+    std::uint64_t serial = 0;
+    live::LiveSession* session = nullptr;
+    std::shared_ptr<const void> keep;  ///< keeps the session alive while it is used
+  };
+  /// Every student session now, in the order they were made.
+  std::vector<Member> members() const;
 
   struct Entry;
 
@@ -97,6 +124,11 @@ class SessionDirectory {
   /// Builds, starts and registers a session of `config` (from `start` when given: a fork), then
   /// answers 201 {"id", "name", "token", "url"}.
   void start_entry(std::string name, live::LiveConfig config, std::shared_ptr<live::ScenarioStart> start, Done done);
+  /// Builds and starts a session's entry (not yet listed). Throws what building the session throws.
+  std::shared_ptr<Entry> build_entry(const std::string& id, std::string name, std::string token_hash,
+                                     live::LiveConfig config, std::shared_ptr<live::ScenarioStart> start);
+  /// Lists `entry` as the session with this serial (under mutex_).
+  void register_entry(const std::shared_ptr<Entry>& entry, std::uint64_t serial);
   nlohmann::json list(bool with_paths = false) const;
   nlohmann::json describe(const std::string& id, live::LiveSession& session, StreamHub& hub,
                           const std::string& name, bool with_path = false) const;
@@ -115,7 +147,7 @@ class SessionDirectory {
   HttpHandler* site_ = nullptr;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Entry>> entries_;  ///< by id
-  std::map<std::string, std::string> student_tokens_;      ///< token → session id
+  std::map<std::string, std::string> student_hashes_;      ///< store::token_hash() of a token → session id
   std::vector<std::shared_ptr<Entry>> retired_;            ///< removed, freed by collect()
   std::size_t creating_ = 0;                               ///< forks under way (count toward the limit)
   std::uint64_t serial_ = 0;                               ///< sessions created so far

@@ -20,22 +20,9 @@ using namespace std::chrono_literals;
 class SessionDirectoryTest : public ::testing::Test {
  protected:
 
-  /// One request through the site, waiting for its (maybe later) answer.
   HttpResponse call(const std::string& method, const std::string& target, const json& body = nullptr,
                     const std::string& token = "teacher-token") {
-    HttpRequest r;
-    r.method = method;
-    EXPECT_TRUE(parse_target(target, r.path, r.query));
-    if (!body.is_null()) r.body = body.dump();
-    r.content_type = "application/json";
-    r.host = "127.0.0.1:8080";
-    if (!token.empty()) r.authorization = "Bearer " + token;
-    r.client = r.client_key = "127.0.0.1";
-    auto answered = std::make_shared<std::promise<HttpResponse>>();
-    auto future = answered->get_future();
-    site_.handle(r, [answered](HttpResponse x) { answered->set_value(std::move(x)); });
-    EXPECT_EQ(future.wait_for(10s), std::future_status::ready) << method << " " << target;
-    return future.get();
+    return rig_.call(method, target, body, token);
   }
   static json body_of(const HttpResponse& r) { return json::parse(r.body); }
   json create(const json& body, const std::string& token = "teacher-token") {
