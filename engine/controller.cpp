@@ -93,18 +93,66 @@ void JointController::set_param(std::string_view name, double value) {
 }
 
 void JointController::load_rules(const RuleSet& set) {
-  if (!set.rules.empty()) {
-    throw ParamError("rules", "controller '" + std::string(kind()) + "' has no fuzzy rules, got " +
-                                  std::to_string(set.rules.size()));
-  }
-  load_integral(set.integral);
+  check_rule_set(set);
+  take_rules(set, set);
 }
 
-void JointController::load_integral(double integral) {
-  if (!std::isfinite(integral)) {
-    throw ParamError("integral", "must be finite, got " + number_text(integral));
+void JointController::check_rules(std::span<const FuzzyRule> rules) const {
+  if (!rules.empty()) {
+    throw ParamError(
+        "rules", "controller '" + std::string(kind()) + "' has no fuzzy rules, got " + std::to_string(rules.size()));
   }
-  integral_ = initial_integral_ = integral;
+}
+
+void JointController::check_rule_set(const RuleSet& set) const {
+  check_rules(set.rules);
+  if (!std::isfinite(set.integral)) {
+    throw ParamError("integral", "must be finite, got " + number_text(set.integral));
+  }
+}
+
+void JointController::take_rules(const RuleSet& current, const RuleSet& initial) {
+  integral_ = current.integral;
+  initial_integral_ = initial.integral;
+}
+
+ControllerState JointController::state() const {
+  ControllerState s{.kind = std::string(kind()),
+                    .params = {},
+                    .learned = export_rules(),
+                    .initial = {{}, initial_integral_},
+                    .last_clip = last_clip_,
+                    .events = events_};
+  for (std::size_t i = 0; i < specs_.size(); ++i) s.params.emplace_back(specs_[i].name, param_at(i));
+  return s;
+}
+
+void JointController::restore(const ControllerState& state) {
+  // Every parameter once: a state that leaves one out would silently keep its default.
+  for (const ParamSpec& spec : specs_) {
+    const auto given = std::count_if(state.params.begin(), state.params.end(),
+                                     [&](const auto& param) { return param.first == spec.name; });
+    if (given != 1)
+      throw ParamError("params." + std::string(spec.name), given == 0 ? "is missing" : "is given more than once");
+  }
+  const auto within = [](const std::string& parent, const auto& check) {
+    try {
+      check();
+    } catch (const ParamError& e) {
+      throw ParamError(parent + "." + e.field(), e.reason());
+    }
+  };
+  for (const auto& [name, value] : state.params) within("params", [&] { set_param(name, value); });
+  within("learned", [&] { check_rule_set(state.learned); });
+  within("initial", [&] { check_rule_set(state.initial); });
+  if (state.last_clip < -1 || state.last_clip > 1)
+    throw ParamError("last_clip", "must be -1, 0 or 1, got " + std::to_string(state.last_clip));
+  for (std::size_t i = 0; i < state.events.size(); ++i)
+    if (state.events[i].rule < -1)
+      throw ParamError("events[" + std::to_string(i) + "].rule", "must be >= -1 (-1: no rule)");
+  take_rules(state.learned, state.initial);
+  last_clip_ = state.last_clip;
+  events_ = state.events;
 }
 
 std::unique_ptr<JointController> make_controller(std::string_view kind) {
@@ -115,6 +163,12 @@ std::unique_ptr<JointController> make_controller(std::string_view kind) {
   std::string known;
   for (const std::string_view name : kKinds) known += (known.empty() ? "" : ", ") + std::string(name);
   throw ParamError("kind", "unknown controller '" + std::string(kind) + "' (known: " + known + ")");
+}
+
+std::unique_ptr<JointController> make_controller(const ControllerState& state) {
+  auto controller = make_controller(state.kind);
+  controller->restore(state);
+  return controller;
 }
 
 std::span<const std::string_view> controller_kinds() { return kKinds; }

@@ -56,6 +56,7 @@ enum class ControllerEventKind {
 struct ControllerEvent {
   ControllerEventKind kind;  ///< what happened.
   int rule;                  ///< the rule it concerns (see ControllerEventKind), −1 if none.
+  bool operator==(const ControllerEvent&) const = default;
 };
 
 /// One Gaussian fuzzy rule over the inputs z = (e, ė).
@@ -65,12 +66,28 @@ struct FuzzyRule {
   double weight = 0;               ///< ξ_k [N·m]: consequent weight.
   double firing = 0;               ///< Γ_k [-]: firing strength at the last update, in [0, 1].
   double significance = 1;         ///< I_k [-]: SOFNN pruning index in (0, 1]; DGFNC neither reads nor changes it.
+  bool operator==(const FuzzyRule&) const = default;
 };
 
 /// A controller's learned state: what export_rules() gives and load_rules() takes (warm start).
 struct RuleSet {
   std::vector<FuzzyRule> rules;  ///< the rule base, in order (empty for PID and SMC).
   double integral = 0;           ///< ∫e dt [rad·s] of the sliding surface / PID integral.
+  bool operator==(const RuleSet&) const = default;
+};
+
+/// A controller's complete state, its parameters included: what state() gives and
+/// make_controller(const ControllerState&) rebuilds (a checkpoint). The rebuilt controller's updates
+/// are bit-identical to the original's.
+struct ControllerState {
+  std::string kind;  ///< "dgfnc", "pid", "smc" or "sofnn".
+  /// Every parameter of the kind (its param_specs(), each once, in any order): name and value in its unit.
+  std::vector<std::pair<std::string, double>> params;
+  RuleSet learned;    ///< the rules now, with Γ_k of the last update, and ∫e dt now (export_rules()).
+  RuleSet initial;    ///< the warm-start set reset() returns to: loaded rules and integral, or none and 0.
+  int last_clip = 0;  ///< sign of the last command when it was clipped at ±torque_max (+1 or −1), 0 when not.
+  std::vector<ControllerEvent> events;  ///< the events of the last update.
+  bool operator==(const ControllerState&) const = default;
 };
 
 /// One tunable parameter of a controller kind, as a UI or a configuration file sees it.
@@ -207,7 +224,10 @@ class JointController {
   /// Warm start: validates the set (at most r_max rules, all numbers finite, widths > 0, firing in
   /// [0, 1], significance in (0, 1]; no rules at all for PID and SMC), then makes it the current
   /// state and what reset() returns to. Throws ParamError naming the first bad field, changing nothing.
-  virtual void load_rules(const RuleSet& set);
+  void load_rules(const RuleSet& set);
+  /// Everything that makes this controller's next updates: parameters, rules, integral, warm-start set,
+  /// last clip and the last update's events (a checkpoint; make_controller(state()) rebuilds it).
+  virtual ControllerState state() const;
 
   /// Sign of the last command when it was clipped at ±torque_max (+1 or −1), 0 when it was not.
   int last_clip() const { return last_clip_; }
@@ -232,6 +252,11 @@ class JointController {
   virtual void control(const JointSignals& in, ControlOutput& out) = 0;
   /// Extra validation of a value that is already known, finite and in range (throw ParamError).
   virtual void check_param(const ParamSpec& /*spec*/, double /*value*/) const {}
+  /// Throws ParamError (field "rules" or "rules[k].<member>") unless this kind may hold `rules`:
+  /// PID and SMC hold none.
+  virtual void check_rules(std::span<const FuzzyRule> rules) const;
+  /// Takes two checked sets: `current` now, `initial` for reset() (the rules and the integral of each).
+  virtual void take_rules(const RuleSet& current, const RuleSet& initial);
 
   const ControllerParams& params() const { return params_; }
   /// ∫e dt [rad·s], including this step's e during control().
@@ -240,14 +265,17 @@ class JointController {
   double surface(const ControlOutput& out, double k1, double k2) const {
     return out.error_rate + k1 * out.error + k2 * integral_;
   }
-  /// Validates and sets the integral and its warm-start value (load_rules' common part).
-  void load_integral(double integral);
   void emit(ControllerEventKind kind, int rule) { events_.push_back({kind, rule}); }
 
  private:
   static constexpr std::size_t kReservedEvents = 8;
 
   std::size_t index_of(std::string_view name) const;
+  /// check_rules() and a finite integral.
+  void check_rule_set(const RuleSet& set) const;
+  /// Makes `state` this controller's (a fresh one of its kind); throws ParamError naming the field.
+  void restore(const ControllerState& state);
+  friend std::unique_ptr<JointController> make_controller(const ControllerState& state);
 
   std::span<const ParamSpec> specs_;
   std::span<double ControllerParams::* const> members_;
@@ -261,6 +289,11 @@ class JointController {
 /// A new controller of `kind` ("dgfnc", "pid", "smc", "sofnn") with default parameters.
 /// Throws ParamError (field "kind") for any other name.
 std::unique_ptr<JointController> make_controller(std::string_view kind);
+
+/// A controller in `state` (of another controller's state()): its updates continue bit for bit as
+/// that controller's would. Throws ParamError naming the first bad field: "kind", "params.<name>",
+/// "learned.rules[k].<member>", "initial.integral", "last_clip", "events[i].rule" …
+std::unique_ptr<JointController> make_controller(const ControllerState& state);
 
 /// Every name make_controller accepts, in alphabetical order.
 std::span<const std::string_view> controller_kinds();

@@ -64,14 +64,25 @@ struct PlantConditions {
 /// The model's nominal conditions.
 PlantConditions nominal_conditions(const RobotModel& model);
 
+/// Where a GaussianNoise is in its sequence: a generator built from it continues bit for bit.
+struct GaussianNoiseState {
+  std::uint64_t counter = 1;  ///< the splitmix64 state word (the seed before the first draw)
+  double spare = 0;           ///< the second sample of the last Box–Muller pair [-]
+  bool has_spare = false;     ///< next() returns `spare` before it draws again
+};
+
 /// Deterministic Gaussian source (splitmix64 + Box–Muller): the same seed gives the same
 /// sequence on every platform and library, so noisy runs are reproducible bit for bit.
 class GaussianNoise {
  public:
   explicit GaussianNoise(std::uint64_t seed = 1) : state_(seed) {}
+  /// Continues from `state` (of another generator's state()).
+  explicit GaussianNoise(const GaussianNoiseState& state)
+      : state_(state.counter), spare_(state.spare), has_spare_(state.has_spare) {}
   void reseed(std::uint64_t seed) { state_ = seed; has_spare_ = false; }
   /// One standard normal sample.
   double next();
+  GaussianNoiseState state() const { return {state_, spare_, has_spare_}; }
 
  private:
   double uniform();  ///< in (0, 1)

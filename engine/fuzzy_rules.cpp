@@ -34,23 +34,33 @@ bool all_finite(const std::array<double, 2>& values) {
 
 }  // namespace
 
-void FuzzyNeuralController::load_rules(const RuleSet& set) {
+void FuzzyNeuralController::check_rules(std::span<const FuzzyRule> rules) const {
   const auto r_max = static_cast<std::size_t>(params().r_max);
-  if (set.rules.size() > r_max) {
-    throw ParamError("rules", "at most r_max = " + std::to_string(r_max) + " rules, got " +
-                                  std::to_string(set.rules.size()));
+  if (rules.size() > r_max) {
+    throw ParamError("rules",
+                     "at most r_max = " + std::to_string(r_max) + " rules, got " + std::to_string(rules.size()));
   }
-  for (std::size_t k = 0; k < set.rules.size(); ++k) {
-    const FuzzyRule& rule = set.rules[k];
+  for (std::size_t k = 0; k < rules.size(); ++k) {
+    const FuzzyRule& rule = rules[k];
     require(all_finite(rule.centre), k, "centre", "finite");
     require(all_finite(rule.width) && rule.width[0] > 0 && rule.width[1] > 0, k, "width", "finite and > 0");
     require(std::isfinite(rule.weight), k, "weight", "finite");
     require(rule.firing >= 0 && rule.firing <= 1, k, "firing", "in [0, 1]");
     require(rule.significance > 0 && rule.significance <= 1, k, "significance", "in (0, 1]");
   }
-  load_integral(set.integral);
-  initial_rules_ = set.rules;
-  rules_ = set.rules;
+}
+
+void FuzzyNeuralController::take_rules(const RuleSet& current, const RuleSet& initial) {
+  JointController::take_rules(current, initial);
+  initial_rules_ = initial.rules;
+  rules_.reserve(static_cast<std::size_t>(params().r_max));  // growth up to r_max allocates nothing
+  rules_ = current.rules;
+}
+
+ControllerState FuzzyNeuralController::state() const {
+  ControllerState s = JointController::state();
+  s.initial.rules = initial_rules_;
+  return s;
 }
 
 void FuzzyNeuralController::reset() {

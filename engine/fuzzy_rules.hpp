@@ -105,7 +105,7 @@ class FuzzyNeuralController : public JointController {
  public:
   std::span<const FuzzyRule> rules() const final { return rules_; }
   RuleSet export_rules() const final { return {rules_, integral()}; }
-  void load_rules(const RuleSet& set) final;
+  ControllerState state() const final;
   void reset() final;
 
  protected:
@@ -127,6 +127,9 @@ class FuzzyNeuralController : public JointController {
   void control(const JointSignals& in, ControlOutput& out) final;
   /// r_max may not drop below the current rule count or the warm-start set's.
   void check_param(const ParamSpec& spec, double value) const final;
+  /// At most r_max rules, every number finite, widths > 0, firing in [0, 1], significance in (0, 1].
+  void check_rules(std::span<const FuzzyRule> rules) const final;
+  void take_rules(const RuleSet& current, const RuleSet& initial) final;
 
   std::vector<FuzzyRule> rules_;          // reserved to r_max: no allocation while updating
   std::vector<FuzzyRule> initial_rules_;  // the warm-start set reset() returns to

@@ -47,6 +47,12 @@ class ReferenceGenerator {
   bool ok() const { return ok_; }
   /// Restarts the Newton iteration from `d` (after a reset or a trajectory switch).
   void seed(const Vec3& d);
+  /// Continues from another generator's last() and ok() (a checkpoint): the next update starts its
+  /// Newton iteration at last.position and holds `last` if IK fails.
+  void restore(const JointReference& last, bool ok) {
+    last_ = last;
+    ok_ = ok;
+  }
 
  private:
   const RobotModel* model_;

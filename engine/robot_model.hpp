@@ -41,6 +41,8 @@ struct RobotParams {
   // --- stroke hard stops (choice: spec silent on numbers) ---
   double stop_stiffness = 1e6;  ///< [N/m] spring beyond the stroke ends.
   double stop_damping = 2e3;    ///< [N·s/m] damper beyond the stroke ends (pushes only).
+
+  bool operator==(const RobotParams&) const = default;
 };
 
 /// Thrown when a parameter is out of its range; what() names the field and the limit.

@@ -17,7 +17,36 @@ void require(bool ok, std::string_view field, std::string_view message) {
   if (!ok) throw SimulationError(std::string(field), std::string(message));
 }
 
+/// require() of the member `member` of `parent` ("disturbances[2]" + "start").
+void require(bool ok, std::string_view parent, std::string_view member, std::string_view message) {
+  if (!ok) throw SimulationError(std::string(parent) + "." + std::string(member), std::string(message));
+}
+
 bool in_range(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
+
+/// "name[index]", a field of one element of a list.
+std::string element(std::string_view name, std::size_t index) {
+  return std::string(name) + "[" + std::to_string(index) + "]";
+}
+
+/// Runs `check`, naming its SimulationError's field under `parent` ("conditions" + "payload").
+template <class Check>
+void within(const std::string& parent, const Check& check) {
+  try {
+    check();
+  } catch (const SimulationError& e) {
+    throw SimulationError(parent + "." + e.field(), e.reason());
+  }
+}
+
+/// A disturbance's own numbers (`field` names it: "disturbance", "disturbances[2]").
+void validate_disturbance(const Disturbance& d, std::string_view field) {
+  require(std::isfinite(d.start), field, "start", "must be finite");
+  require(d.duration > 0 && !std::isnan(d.duration), field, "duration", "must be > 0 s");
+  require(d.force.allFinite() && d.moment.allFinite(), field, "force", "must be finite");
+  require(d.profile != DisturbanceProfile::sine || in_range(d.frequency, 1e-3, 500.0), field, "frequency",
+          "must be in [0.001, 500] Hz");
+}
 
 void validate_config(const SimulationConfig& c) {
   require(in_range(c.control_period, 1e-4, 0.1), "control_period", "must be in [0.0001, 0.1] s");
@@ -26,14 +55,20 @@ void validate_config(const SimulationConfig& c) {
   require(in_range(c.loop_time_per_rule, 0.0, 1.0), "loop_time_per_rule", "must be in [0, 1] s");
 }
 
-void require_reachable(const RobotModel& model, const Trajectory* trajectory) {
-  require(trajectory != nullptr, "trajectory", "is missing");
+void require_reachable(const RobotModel& model, const Trajectory* trajectory, std::string_view field = "trajectory") {
+  require(trajectory != nullptr, field, "is missing");
   if (const auto bad = find_unreachable(model, *trajectory)) {
     std::ostringstream os;
     os << "leaves the workspace at t = " << bad->time << " s, tool point (" << bad->point.x() << ", "
        << bad->point.y() << ", " << bad->point.z() << ") m: " << to_string(bad->reason);
-    throw SimulationError("trajectory", os.str());
+    throw SimulationError(std::string(field), os.str());
   }
+}
+
+bool all_finite(const JointReference& r) {
+  return r.tool.position.allFinite() && r.tool.velocity.allFinite() && r.tool.acceleration.allFinite() &&
+         r.position.allFinite() && r.velocity.allFinite() && r.acceleration.allFinite() && r.angle.allFinite() &&
+         r.rate.allFinite() && r.angular_acceleration.allFinite();
 }
 
 std::string vec_text(const Vec3& v) {
@@ -56,6 +91,108 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Simulation
   }
   disturbances_.reserve(kMaxHeldDisturbances);
   place_at_trajectory_start();
+}
+
+Simulation::Simulation(std::shared_ptr<const RobotModel> model, const SimulationCheckpoint& c)
+    : model_(std::move(model)),
+      config_(c.config),
+      requested_(c.requested_trajectory),
+      trajectory_(c.trajectory),
+      trajectory_origin_(c.trajectory_origin),
+      references_(*model_),
+      state_(c.state),
+      nominal_(nominal_conditions(*model_)),
+      conditions_(c.conditions),
+      next_disturbance_id_(c.next_disturbance_id),
+      noise_(c.noise),
+      timeline_(c.timeline),
+      changes_(c.changes),
+      disturbance_events_(c.disturbance_events),
+      events_(c.events),
+      command_(c.command),
+      sample_(c.sample),
+      fault_(c.fault),
+      fault_limit_(c.fault_limit),
+      steps_(c.steps),
+      last_compute_time_(c.last_compute_time) {
+  require(model_->params() == c.robot, "robot", "differs from the parameters of the model to restore on");
+  validate_config(config_);
+  require_reachable(*model_, requested_.get(), "requested_trajectory");
+  if (trajectory_ != requested_) require_reachable(*model_, trajectory_.get(), "trajectory");
+  require(steps_ >= 0, "steps", "must be >= 0");
+  // Step times are whole periods (integrate_period), so a checkpoint's time and step count agree.
+  require(state_.time == static_cast<double>(steps_) * config_.control_period, "state.time",
+          "must be steps · control_period");
+  require(state_.position.allFinite(), "state.position", "must be finite");
+  require(state_.velocity.allFinite(), "state.velocity", "must be finite");
+  require(in_range(trajectory_origin_, 0.0, state_.time), "trajectory_origin", "must be in [0, state.time] s");
+  for (std::size_t j = 0; j < controllers_.size(); ++j) {
+    try {
+      controllers_[j] = make_controller(c.controllers[j]);
+    } catch (const ParamError& e) {
+      throw SimulationError(element("controllers", j) + "." + e.field(), e.reason());
+    }
+  }
+  require(all_finite(c.reference), "reference", "must be finite");
+  references_.restore(c.reference, c.reference_ok);
+  within("conditions", [&] {
+    check(SetPayload{conditions_.payload_mass});
+    check(SetFriction{conditions_.friction.viscous, conditions_.friction.coulomb});
+    require(conditions_.friction.smoothing == nominal_.friction.smoothing, "friction.smoothing",
+            "must be the model's coulomb_smoothing (no change sets it)");
+    check(SetFault{conditions_.fault_factor});
+    check(SetSensorNoise{conditions_.noise});
+  });
+  require(c.disturbances.size() <= kMaxHeldDisturbances, "disturbances",
+          "at most " + std::to_string(kMaxHeldDisturbances) + " held at once");
+  std::uint64_t last_id = 0;
+  for (std::size_t i = 0; i < c.disturbances.size(); ++i) {
+    const Disturbance& d = c.disturbances[i];
+    validate_disturbance(d, element("disturbances", i));
+    require(d.id > last_id, element("disturbances", i), "id", "must be above the previous disturbance's");
+    last_id = d.id;
+  }
+  require(next_disturbance_id_ > last_id, "next_disturbance_id", "must be above every held disturbance's id");
+  disturbances_.reserve(kMaxHeldDisturbances);
+  disturbances_.assign(c.disturbances.begin(), c.disturbances.end());
+  for (std::size_t i = 0; i < timeline_.size(); ++i)
+    require(!std::isnan(timeline_[i].first) && (i == 0 || timeline_[i - 1].first <= timeline_[i].first),
+            element("timeline", i), "time", "must be a number, not before the time of the entry ahead of it");
+  require(command_.allFinite(), "command", "must be finite");
+  for (std::size_t i = 0; i < events_.size(); ++i)
+    require(events_[i].joint >= 0 && events_[i].joint <= 2, element("events", i), "joint", "must be 0, 1 or 2");
+  require(fault_limit_ == Reach::ok || fault_ == Fault::out_of_workspace, "fault_limit",
+          "must be ok unless the fault is out_of_workspace");
+  require(std::isfinite(last_compute_time_) && last_compute_time_ >= 0, "last_compute_time", "must be a time >= 0 s");
+  pose_ = forward_kinematics(*model_, state_.position);
+}
+
+SimulationCheckpoint Simulation::checkpoint() const {
+  std::array<ControllerState, 3> controllers;
+  for (std::size_t j = 0; j < controllers.size(); ++j) controllers[j] = controllers_[j]->state();
+  return {.robot = model_->params(),
+          .config = config_,
+          .requested_trajectory = requested_,
+          .trajectory = trajectory_,
+          .trajectory_origin = trajectory_origin_,
+          .controllers = std::move(controllers),
+          .reference = references_.last(),
+          .reference_ok = references_.ok(),
+          .state = state_,
+          .conditions = conditions_,
+          .disturbances = disturbances_,
+          .next_disturbance_id = next_disturbance_id_,
+          .noise = noise_.state(),
+          .timeline = timeline_,
+          .command = command_,
+          .sample = sample_,
+          .events = events_,
+          .changes = changes_,
+          .disturbance_events = disturbance_events_,
+          .fault = fault_,
+          .fault_limit = fault_limit_,
+          .steps = steps_,
+          .last_compute_time = last_compute_time_};
 }
 
 void Simulation::place_at_trajectory_start() {
@@ -128,12 +265,7 @@ void Simulation::check(const Change& change) const {
                    for (int j = 0; j < 3; ++j) controllers_[j]->clone()->load_rules(c.rules[j]);
                  },
                  [&](const AddDisturbance& c) {
-                   const Disturbance& d = c.disturbance;
-                   require(std::isfinite(d.start), "disturbance.start", "must be finite");
-                   require(d.duration > 0 && !std::isnan(d.duration), "disturbance.duration", "must be > 0 s");
-                   require(d.force.allFinite() && d.moment.allFinite(), "disturbance.force", "must be finite");
-                   require(d.profile != DisturbanceProfile::sine || in_range(d.frequency, 1e-3, 500.0),
-                           "disturbance.frequency", "must be in [0.001, 500] Hz");
+                   validate_disturbance(c.disturbance, "disturbance");
                    if (disturbances_.size() >= kMaxHeldDisturbances)
                      throw SimulationLimitError("disturbance", "at most " + std::to_string(kMaxHeldDisturbances) +
                                                                    " disturbances at once (pending or active); "

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -100,6 +101,7 @@ struct ChangeRecord {
   std::int64_t step;  ///< index of the first step that ran with the change
   double time;        ///< simulated time of that step [s]
   std::string what;   ///< human-readable description
+  bool operator==(const ChangeRecord&) const = default;
 };
 
 /// Bits of Sample::disturbances.
@@ -141,13 +143,56 @@ struct Sample {
 struct DisturbanceEvent {
   std::uint64_t id = 0;
   bool started = false;  ///< true: started; false: ended
+  bool operator==(const DisturbanceEvent&) const = default;
 };
 
 /// A controller event with the joint and time it happened.
 struct SimulationEvent {
-  double time;
-  int joint;
+  double time;  ///< simulated time of the step [s]
+  int joint;    ///< 0, 1 or 2
   ControllerEvent event;
+  bool operator==(const SimulationEvent&) const = default;
+};
+
+/// Everything a Simulation holds besides its model, as plain data: what checkpoint() gives and the
+/// restoring constructor takes. A simulation restored from it steps bit for bit as the original
+/// would (as a copy does), and its checkpoint() equals this one. Times are simulated seconds,
+/// positions in the base frame {B}, joint quantities in actuator or motor-angle space per joint.
+/// Not held, because they follow from what is: the platform pose (forward kinematics of
+/// state.position) and the nominal conditions (the model's).
+struct SimulationCheckpoint {
+  RobotParams robot;        ///< the parameters of the model it ran on (restoring checks the model has them)
+  SimulationConfig config;  ///< timing, numerics, noise seed
+  /// The trajectory last requested (construction or SetTrajectory): where reset() starts. Never null.
+  std::shared_ptr<const Trajectory> requested_trajectory;
+  /// What the reference follows: requested_trajectory, or a Transition onto it (a blend in progress,
+  /// possibly from an earlier blend). Never null.
+  std::shared_ptr<const Trajectory> trajectory;
+  double trajectory_origin = 0;  ///< simulated time [s] at which `trajectory`'s t = 0 is, in [0, state.time]
+  std::array<ControllerState, 3> controllers;  ///< each joint's controller: kind, parameters, rules, integral
+  /// The reference generator's last output: its position d_ref [m] is the next IK's start, and the
+  /// whole of it is held if that IK fails.
+  JointReference reference;
+  bool reference_ok = true;               ///< false once the generator has held a reference because IK failed
+  RobotState state;                       ///< d [m], ḋ [m/s], t [s]; t = steps · control_period
+  PlantConditions conditions;             ///< payload, friction, fault factors and sensor noise now
+  std::vector<Disturbance> disturbances;  ///< held (pending or active), in order of id, with their ids
+  std::uint64_t next_disturbance_id = 1;  ///< the id of the next AddDisturbance, above every held one
+  GaussianNoiseState noise;               ///< the sensor-noise generator where it is in its sequence
+  /// Scheduled changes not yet applied: (time [s], change), sorted by time (stable: equal times in
+  /// the order they were scheduled).
+  std::vector<std::pair<double, Change>> timeline;
+  Vec3 command = Vec3::Zero();          ///< motor torques [N·m] held over the period (ZOH), the last step's
+  Sample sample;                        ///< the last step's (a fault keeps the last good one)
+  std::vector<SimulationEvent> events;  ///< controller events of the last step
+  std::vector<ChangeRecord> changes;    ///< scheduled changes the last step applied or refused
+  std::vector<DisturbanceEvent> disturbance_events;  ///< disturbances the last step started or ended
+  std::optional<Fault> fault;                        ///< what stopped the run; none while it runs
+  Reach fault_limit = Reach::ok;                     ///< the workspace limit, with Fault::out_of_workspace only
+  std::int64_t steps = 0;                            ///< steps taken since the start or the last reset
+  /// Wall-clock time [s] of the last step's reference + control stages: with LoopTiming::measured the
+  /// next step's Δt in C_t.
+  double last_compute_time = 0;
 };
 
 /// The closed-loop simulation. The model is shared and immutable; everything else is owned.
@@ -157,6 +202,12 @@ class Simulation {
   /// Throws SimulationError if the trajectory is unreachable or the configuration invalid.
   Simulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config,
              std::shared_ptr<const Trajectory> trajectory, const std::string& controller_kind = "dgfnc");
+  /// Continues from `checkpoint` (of checkpoint(), possibly after a trip through storage) on `model`,
+  /// which must have checkpoint.robot's parameters: stepping gives the samples the checkpointed
+  /// simulation would have given, bit for bit. Validates everything first and throws SimulationError
+  /// naming the field ("robot", "state.time", "controllers[1].params.k1", "disturbances[0].duration",
+  /// "timeline[2].time" …) and the limit or the inconsistency.
+  Simulation(std::shared_ptr<const RobotModel> model, const SimulationCheckpoint& checkpoint);
   /// An independent copy: same model (shared), state, controllers (cloned), disturbances, timeline
   /// and log; stepping both gives bit-identical samples.
   Simulation(const Simulation& other) = default;
@@ -178,6 +229,9 @@ class Simulation {
   /// Queues a change for the first step whose time is ≥ `time` (validated when it is applied;
   /// use apply() for immediate validation).
   void schedule(double time, Change change);
+
+  /// The complete mutable state, as complete as a copy (see SimulationCheckpoint).
+  SimulationCheckpoint checkpoint() const;
 
   /// Advances one control period. Returns false (and does nothing) once a fault has stopped it.
   bool step();

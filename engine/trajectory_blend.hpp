@@ -51,6 +51,9 @@ class Transition final : public Trajectory {
   Transition(std::shared_ptr<const Trajectory> from, double from_time, std::shared_ptr<const Trajectory> to,
              double duration);
 
+  const std::shared_ptr<const Trajectory>& from() const { return from_; }
+  /// The time [s] of `from` at which the blend starts.
+  double from_time() const { return from_time_; }
   const std::shared_ptr<const Trajectory>& to() const { return to_; }
   double duration() const { return duration_; }
   /// 1 + the depth of `from` when it is itself a Transition.

@@ -7,6 +7,7 @@
 add_executable(psplab_fuzz
   json_boundary_fuzz.cpp
   ${PROJECT_SOURCE_DIR}/server/io/action_json.cpp
+  ${PROJECT_SOURCE_DIR}/server/io/checkpoint_json.cpp
   ${PROJECT_SOURCE_DIR}/server/io/cli_options.cpp
   ${PROJECT_SOURCE_DIR}/server/io/disturbance_json.cpp
   ${PROJECT_SOURCE_DIR}/server/io/json_input.cpp

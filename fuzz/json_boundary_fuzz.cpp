@@ -3,16 +3,16 @@
 // One input is JSON text. It is parsed once with nlohmann-json (the raw text also goes to the CLI
 // vector parser and the HTTP request-target parser), then EVERY boundary parser runs on the root
 // and on each nested value: scenario, trajectory and trajectory change, disturbance, robot, rule
-// sets, controller choice, the live command parser both as a socket message {"op", …} and as the
-// REST body of each op named by a member key, the timeline action named by a member key, the CLI
-// option and vector parsers on string arrays and strings, and the request-target parser on
-// strings. A shipped scenario as seed so exercises every sub-parser directly on its parts.
+// sets, simulation checkpoint, controller choice, the live command parser both as a socket message
+// {"op", …} and as the REST body of each op named by a member key, the timeline action named by a
+// member key, the CLI option and vector parsers on string arrays and strings, and the request-target
+// parser on strings. A shipped scenario as seed so exercises every sub-parser directly on its parts.
 // Whatever a parser accepts is then checked and used:
 //   - no NaN or infinity anywhere in the parsed result (the one documented infinity: the
 //     duration of a step or sine disturbance);
 //   - trajectories sample to finite positions, velocities and accelerations;
 //   - a parsed scenario (or rule set) runs a few control steps with every change applied, and
-//     every sample stays finite.
+//     every sample stays finite; so does a simulation restored from a parsed checkpoint.
 // The only exceptions an input may cause are FieldError and its boundary subclasses (InputError,
 // TrajectoryError, SimulationError …), and the controller's ParamError only where timeline changes
 // are applied together; anything else escapes and libFuzzer reports it as a crash, as it does for
@@ -31,6 +31,7 @@
 
 #include "engine/simulation.hpp"
 #include "server/io/action_json.hpp"
+#include "server/io/checkpoint_json.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/disturbance_json.hpp"
 #include "server/io/json_input.hpp"
@@ -298,6 +299,11 @@ void fuzz_value(const json& v, bool files_ok) {
                    parse_trajectory(json{{"kind", "circle"}}, "t"));
     sim.apply(SetControllerParam{"r_max", 200, -1});  // room for any rule count the parser allows
     sim.apply(LoadRules{rules});  // a ParamError here: the parser accepted rules no controller loads
+    run_steps(sim);
+  });
+  attempt([&] {
+    const SimulationCheckpoint checkpoint = checkpoint_from_json(v, "checkpoint");
+    Simulation sim(std::make_shared<const RobotModel>(checkpoint.robot), checkpoint);  // or SimulationError
     run_steps(sim);
   });
   if (v.is_object()) fuzz_members(v);

@@ -1,5 +1,6 @@
 #include "server/io/disturbance_json.hpp"
 
+#include <cmath>
 #include <limits>
 
 #include "server/io/json_input.hpp"
@@ -43,6 +44,16 @@ Disturbance parse_disturbance(const json& j, const std::string& path, double sta
   optional_field(j, "frequency", path,
                  [&](const json& v, const std::string& f) { d.frequency = read_number(v, f, 1e-3, 500); });
   return d;
+}
+
+json disturbance_to_json(const Disturbance& d) {
+  json j = {{"channel", to_string(d.channel)},
+            {"profile", to_string(d.profile)},
+            {d.channel == DisturbanceChannel::motor_torque ? "torque" : "force", to_json(d.force)},
+            {"frequency", d.frequency}};
+  if (d.channel == DisturbanceChannel::platform_wrench) j["moment"] = to_json(d.moment);
+  if (!(std::isinf(d.duration) && d.profile != DisturbanceProfile::impulse)) j["duration"] = d.duration;
+  return j;
 }
 
 }  // namespace psplab

@@ -11,4 +11,9 @@ namespace psplab {
 /// `start` [s]; throws InputError naming the field, the value and the limit.
 Disturbance parse_disturbance(const nlohmann::json& j, const std::string& path, double start);
 
+/// The object parse_disturbance() reads back to the same disturbance (its start, id and started
+/// aside): "moment" only for platform_wrench, "duration" left out when it is infinite (the parser's
+/// default for step and sine).
+nlohmann::json disturbance_to_json(const Disturbance& d);
+
 }  // namespace psplab

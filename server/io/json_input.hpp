@@ -4,8 +4,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "engine/field_error.hpp"
 #include "engine/types.hpp"
@@ -59,8 +62,7 @@ void optional_field(const nlohmann::json& object, const std::string& key, const 
 
 /// One of a fixed set of names, mapped to its value; throws InputError listing the allowed names.
 template <class E>
-E read_enum(const nlohmann::json& value, const std::string& path,
-            std::initializer_list<std::pair<const char*, E>> names) {
+E read_enum(const nlohmann::json& value, const std::string& path, std::span<const std::pair<const char*, E>> names) {
   const std::string s = read_string(value, path);
   std::string list;
   for (const auto& [name, e] : names) {
@@ -68,6 +70,19 @@ E read_enum(const nlohmann::json& value, const std::string& path,
     list += (list.empty() ? "" : ", ") + std::string(name);
   }
   throw InputError(path, "must be one of " + list + ", got \"" + s + "\"");
+}
+template <class E>
+E read_enum(const nlohmann::json& value, const std::string& path,
+            std::initializer_list<std::pair<const char*, E>> names) {
+  return read_enum(value, path, std::span<const std::pair<const char*, E>>(names.begin(), names.size()));
+}
+
+/// The name of `value` in a table of names (the inverse of read_enum).
+template <class E>
+const char* enum_name(E value, std::span<const std::pair<const char*, std::type_identity_t<E>>> names) {
+  for (const auto& [name, e] : names)
+    if (e == value) return name;
+  throw std::invalid_argument("a value without a name in its table");
 }
 
 /// Parses "a,b,c" (a command-line vector) into three finite numbers, each within ±limit.

@@ -1,6 +1,7 @@
 #include "server/io/scenario.hpp"
 
 #include <algorithm>
+#include <array>
 #include <fstream>
 
 #include "server/io/action_json.hpp"
@@ -14,33 +15,10 @@ namespace {
 
 using nlohmann::json;
 
-SimulationConfig parse_simulation(const json& j, const std::string& path) {
-  require_keys(j, path, {"control_period", "substeps", "integrator", "loop_timing", "noise_seed",
-                         "loop_time_base", "loop_time_per_rule"});
-  SimulationConfig c;
-  optional_field(j, "control_period", path,
-                 [&](const json& v, const std::string& f) { c.control_period = read_number(v, f, 1e-4, 0.1); });
-  optional_field(j, "substeps", path, [&](const json& v, const std::string& f) {
-    c.substeps = static_cast<int>(read_integer(v, f, 1, 100));
-  });
-  optional_field(j, "integrator", path, [&](const json& v, const std::string& f) {
-    c.integrator = read_enum<Integrator>(
-        v, f, {{"rk4", Integrator::rk4}, {"semi_implicit_euler", Integrator::semi_implicit_euler}});
-  });
-  optional_field(j, "loop_timing", path, [&](const json& v, const std::string& f) {
-    c.loop_timing =
-        read_enum<LoopTiming>(v, f, {{"modelled", LoopTiming::modelled}, {"measured", LoopTiming::measured}});
-  });
-  optional_field(j, "noise_seed", path, [&](const json& v, const std::string& f) {
-    if (!v.is_number_unsigned()) throw InputError(f, "must be a non-negative integer");
-    c.noise_seed = v.get<std::uint64_t>();
-  });
-  optional_field(j, "loop_time_base", path,
-                 [&](const json& v, const std::string& f) { c.loop_time_base = read_number(v, f, 0, 1); });
-  optional_field(j, "loop_time_per_rule", path,
-                 [&](const json& v, const std::string& f) { c.loop_time_per_rule = read_number(v, f, 0, 1); });
-  return c;
-}
+constexpr std::array<std::pair<const char*, Integrator>, 2> kIntegratorNames{
+    {{"rk4", Integrator::rk4}, {"semi_implicit_euler", Integrator::semi_implicit_euler}}};
+constexpr std::array<std::pair<const char*, LoopTiming>, 2> kLoopTimingNames{
+    {{"modelled", LoopTiming::modelled}, {"measured", LoopTiming::measured}}};
 
 /// One entry; `kind` is the controller kind in effect at its time (its params are checked against it).
 TimedChange parse_timeline_entry(const json& j, const std::string& path, const Scenario& s, const std::string& kind) {
@@ -91,7 +69,7 @@ Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
                            604800.0);  // up to a week: exported live sessions
   s.robot =
       std::make_shared<const RobotModel>(j.contains("robot") ? robot_from_json(j["robot"], "robot") : RobotModel{});
-  if (j.contains("simulation")) s.simulation = parse_simulation(j["simulation"], "simulation");
+  if (j.contains("simulation")) s.simulation = parse_simulation_config(j["simulation"], "simulation");
   s.trajectory = parse_reachable_trajectory(required_field(j, "trajectory", ""), "trajectory", *s.robot);
   ControllerChoice controller = parse_controller_choice(required_field(j, "controller", ""), "controller");
   s.controller = std::move(controller.kind);
@@ -155,6 +133,43 @@ Scenario load_scenario(const std::filesystem::path& file, const std::optional<st
   if (preset && j.is_object() && j.contains("controller") && j["controller"].is_object())
     j["controller"]["preset"] = *preset;
   return parse_scenario(j, file.parent_path());
+}
+
+SimulationConfig parse_simulation_config(const json& j, const std::string& path) {
+  require_keys(j, path,
+               {"control_period", "substeps", "integrator", "loop_timing", "noise_seed", "loop_time_base",
+                "loop_time_per_rule"});
+  SimulationConfig c;
+  optional_field(j, "control_period", path,
+                 [&](const json& v, const std::string& f) { c.control_period = read_number(v, f, 1e-4, 0.1); });
+  optional_field(j, "substeps", path, [&](const json& v, const std::string& f) {
+    c.substeps = static_cast<int>(read_integer(v, f, 1, 100));
+  });
+  optional_field(j, "integrator", path, [&](const json& v, const std::string& f) {
+    c.integrator = read_enum<Integrator>(v, f, kIntegratorNames);
+  });
+  optional_field(j, "loop_timing", path, [&](const json& v, const std::string& f) {
+    c.loop_timing = read_enum<LoopTiming>(v, f, kLoopTimingNames);
+  });
+  optional_field(j, "noise_seed", path, [&](const json& v, const std::string& f) {
+    if (!v.is_number_unsigned()) throw InputError(f, "must be a non-negative integer");
+    c.noise_seed = v.get<std::uint64_t>();
+  });
+  optional_field(j, "loop_time_base", path,
+                 [&](const json& v, const std::string& f) { c.loop_time_base = read_number(v, f, 0, 1); });
+  optional_field(j, "loop_time_per_rule", path,
+                 [&](const json& v, const std::string& f) { c.loop_time_per_rule = read_number(v, f, 0, 1); });
+  return c;
+}
+
+json simulation_config_json(const SimulationConfig& c) {
+  return {{"control_period", c.control_period},
+          {"substeps", c.substeps},
+          {"integrator", enum_name(c.integrator, kIntegratorNames)},
+          {"loop_timing", enum_name(c.loop_timing, kLoopTimingNames)},
+          {"noise_seed", c.noise_seed},
+          {"loop_time_base", c.loop_time_base},
+          {"loop_time_per_rule", c.loop_time_per_rule}};
 }
 
 }  // namespace psplab

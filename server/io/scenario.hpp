@@ -53,6 +53,13 @@ struct Scenario {
   double recovery_threshold = 2e-5;           ///< [m] tool error counted as "recovered" below it
 };
 
+/// The "simulation" object of a scenario: {"control_period", "substeps", "integrator", "loop_timing",
+/// "noise_seed", "loop_time_base", "loop_time_per_rule"}, each optional (SimulationConfig's default).
+/// Throws InputError naming the field.
+SimulationConfig parse_simulation_config(const nlohmann::json& j, const std::string& path);
+/// Every field of `config` in that format.
+nlohmann::json simulation_config_json(const SimulationConfig& config);
+
 /// Parses a scenario from JSON; `base_dir` resolves relative file paths. Throws InputError.
 Scenario parse_scenario(const nlohmann::json& j, const std::filesystem::path& base_dir);
 /// Reads and parses a scenario file, with its controller switched to `preset` when given (a preset of

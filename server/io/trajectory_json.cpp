@@ -98,6 +98,42 @@ std::shared_ptr<const Trajectory> parse_shape(const json& j, const std::string& 
   throw InputError(join_path(path, "kind"), "unknown trajectory \"" + kind + "\" (one of: " + kinds + ")");
 }
 
+/// The kind and parameters of one of trajectory_kinds() (what parse_shape reads).
+json shape_to_json(const Trajectory& t) {
+  if (const auto* circle = dynamic_cast<const Circle*>(&t)) {
+    const CircleParams& p = circle->params();
+    return {{"kind", Circle::kKind}, {"centre", to_json(p.centre)}, {"radius", p.radius}, {"period", p.period},
+            {"phase", p.phase},      {"clockwise", p.clockwise}};
+  }
+  if (const auto* helix = dynamic_cast<const Helix*>(&t)) {
+    const HelixParams& p = helix->params();
+    return {{"kind", Helix::kKind},    {"centre_xy", {p.centre_xy.x(), p.centre_xy.y()}},
+            {"radius", p.radius},      {"period", p.period},
+            {"phase", p.phase},        {"clockwise", p.clockwise},
+            {"z_start", p.z_start},    {"rise", p.rise},
+            {"turns", p.turns},        {"after", p.after == HelixEnd::kRepeat ? "repeat" : "hold"},
+            {"turn_time", p.turn_time}};
+  }
+  if (const auto* point = dynamic_cast<const Point*>(&t))
+    return {{"kind", Point::kKind}, {"position", to_json(point->params().position)}};
+  if (const auto* waypoints = dynamic_cast<const Waypoints*>(&t)) {
+    json points = json::array();
+    for (const Waypoint& w : waypoints->params().points)
+      points.push_back({{"position", to_json(w.position)}, {"duration", w.duration}, {"dwell", w.dwell}});
+    return {{"kind", Waypoints::kKind}, {"start", to_json(waypoints->params().start)}, {"points", points}};
+  }
+  if (const auto* eight = dynamic_cast<const FigureEight*>(&t)) {
+    const FigureEightParams& p = eight->params();
+    return {{"kind", FigureEight::kKind},
+            {"centre", to_json(p.centre)},
+            {"x_amplitude", p.x_amplitude},
+            {"y_amplitude", p.y_amplitude},
+            {"period", p.period}};
+  }
+  throw std::invalid_argument("a trajectory of kind '" + std::string(t.kind()) +
+                              "' that trajectory JSON cannot describe (only its kinds, each in at most one ramp_in)");
+}
+
 }  // namespace
 
 std::shared_ptr<const Trajectory> parse_trajectory(const json& j, const std::string& path) {
@@ -118,6 +154,17 @@ double parse_ramp_in(const json& j, const std::string& path) {
 SetTrajectory parse_trajectory_change(const json& j, const std::string& path) {
   auto trajectory = parse_trajectory(j, path);
   return {std::move(trajectory), parse_ramp_in(j, path)};
+}
+
+json trajectory_to_json(const Trajectory& trajectory) {
+  if (const auto* ramp = dynamic_cast<const RampIn*>(&trajectory)) {
+    json j = shape_to_json(ramp->inner());
+    j["ramp_in"] = ramp->ramp_time();
+    return j;
+  }
+  json j = shape_to_json(trajectory);
+  j["ramp_in"] = 0.0;
+  return j;
 }
 
 }  // namespace psplab

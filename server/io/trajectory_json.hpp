@@ -21,4 +21,9 @@ double parse_ramp_in(const nlohmann::json& j, const std::string& path);
 /// A change of trajectory during a run: the trajectory, joined over its ramp_in.
 SetTrajectory parse_trajectory_change(const nlohmann::json& j, const std::string& path);
 
+/// The object parse_trajectory() reads back to the same trajectory, bit for bit: "kind", every
+/// parameter, and "ramp_in" (the RampIn's time, 0 for a bare kind). Throws std::invalid_argument for
+/// what that format cannot describe: a Transition, a RampIn around anything but one of the kinds.
+nlohmann::json trajectory_to_json(const Trajectory& trajectory);
+
 }  // namespace psplab

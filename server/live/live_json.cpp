@@ -6,7 +6,7 @@
 
 #include "server/io/json_input.hpp"
 #include "server/io/robot_json.hpp"
-#include "server/io/rules_json.hpp"
+#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 
@@ -65,21 +65,6 @@ json controller_json(const ControllerView& controller) {
   return {{"kind", controller.kind}, {"params", params}};
 }
 
-json rules_with_firing_json(const std::array<RuleSet, 3>& sets) {
-  json out = json::array();
-  for (const RuleSet& set : sets) {
-    json rules = json::array();
-    for (const FuzzyRule& r : set.rules)
-      rules.push_back({{"centre", r.centre},
-                       {"width", r.width},
-                       {"weight", r.weight},
-                       {"firing", r.firing},
-                       {"significance", r.significance}});
-    out.push_back({{"integral", set.integral}, {"rules", rules}});
-  }
-  return out;
-}
-
 json disturbance_json(const DisturbanceView& d, double now) {
   return {{"id", d.id},
           {"value", d.value},
@@ -112,16 +97,6 @@ json view_json(const SessionView& view, double now) {
 json fault_json(const RobotView& robot) {
   if (robot.fault.empty()) return nullptr;
   return {{"text", robot.fault}, {"step", robot.fault_step}, {"time", robot.fault_time}};
-}
-
-json simulation_config_json(const SimulationConfig& c) {
-  return {{"control_period", c.control_period},
-          {"substeps", c.substeps},
-          {"integrator", c.integrator == Integrator::rk4 ? "rk4" : "semi_implicit_euler"},
-          {"loop_timing", c.loop_timing == LoopTiming::modelled ? "modelled" : "measured"},
-          {"noise_seed", c.noise_seed},
-          {"loop_time_base", c.loop_time_base},
-          {"loop_time_per_rule", c.loop_time_per_rule}};
 }
 
 json config_json(const LiveSession& session) {

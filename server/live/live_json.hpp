@@ -3,7 +3,6 @@
 // geometry for drawing, metrics (the parameter schema is params_schema_json(), server/io/params_json.hpp). Used by the
 // REST routes and the WebSocket hello/state frames. Units are SI throughout; vectors are [x, y, z] in the base frame
 // {B}.
-#include <array>
 #include <nlohmann/json.hpp>
 #include <span>
 
@@ -25,10 +24,6 @@ nlohmann::json state_json(const SessionState& state);
 
 /// {"kind", "params": [{name: value} ×3 joints]}.
 nlohmann::json controller_json(const ControllerView& controller);
-/// The rules of each joint as `sets` holds them (export_rules() of each): [{"integral", "rules":
-/// [{"centre", "width", "weight", "firing", "significance"}]} ×3] (rules_json's format plus firing Γ
-/// of the last update).
-nlohmann::json rules_with_firing_json(const std::array<RuleSet, 3>& sets);
 /// {"version", "trajectory", "robots": [{"robot", "controller", "fault"}], "disturbances": [...],
 ///  "conditions": {"payload", "friction": {"viscous", "coulomb"}, "fault", "noise": {"angle_std", "rate_std"}}}.
 nlohmann::json view_json(const SessionView& view, double now);
@@ -41,8 +36,6 @@ nlohmann::json disturbance_json(const DisturbanceView& disturbance, double now);
 nlohmann::json config_json(const LiveSession& session);
 /// A robot's fault: null while it runs, else {"text", "step", "time"} (what stopped it, when).
 nlohmann::json fault_json(const RobotView& robot);
-/// The simulation settings in the scenario file's "simulation" format.
-nlohmann::json simulation_config_json(const SimulationConfig& config);
 
 /// Geometry for drawing: {"base_radius", "base_points": [3 × [x,y,z] at d = 0], "axis": [0,0,1],
 /// "stroke": [min, max], "home", "arm_length", "arm_directions": [3 × {T} unit vectors],

@@ -68,7 +68,7 @@ void SessionBook::take_command(PendingCommand& p) {
                  [&](const GetController& g) {
                    r.body = controller_json(controller_view(*find_robot(p.snapshot, g.robot)));
                  },
-                 [&](const GetRules&) { r.body = rules_with_firing_json(*p.rules); },
+                 [&](const GetRules&) { r.body = rule_sets_to_json(*p.rules, RuleFiring::written); },
                  [&](const ExportSnapshot&) { r.body = rule_sets_to_json(*p.rules); },
                  [&](const ExportScenario&) { r.body = record_.scenario(r.step, control_period_, export_name_); },
                  [&](const LoadScenario& load) {

@@ -5,6 +5,7 @@
 #include "server/live/live_json.hpp"
 #include "server/io/robot_json.hpp"
 #include "server/io/rules_json.hpp"
+#include "server/io/scenario.hpp"
 
 namespace psplab::live {
 

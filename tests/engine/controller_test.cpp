@@ -207,6 +207,72 @@ TEST_P(ControllerKind, CloneContinuesIdenticallyAndIndependently) {
   EXPECT_EQ(controller_->param("torque_max"), 0.5);
 }
 
+TEST_P(ControllerKind, StateRebuildsAControllerThatContinuesBitForBit) {
+  controller_->set_param("torque_max", 0.002);  // clips now and then: the last clip is part of the state
+  if (GetParam() == "dgfnc") controller_->set_param("anti_windup", 1);
+  int i = 0;
+  for (; i < 700 || controller_->last_clip() == 0; ++i) {
+    ASSERT_LT(i, 5000) << "the command never clipped";
+    controller_->update(varied_signals(i));
+  }
+  const ControllerState state = controller_->state();
+  EXPECT_EQ(state.kind, GetParam());
+  EXPECT_EQ(state.params.size(), controller_->param_specs().size());
+  const auto rebuilt = make_controller(state);
+  EXPECT_EQ(rebuilt->state(), state);
+  for (const int end = i + 700; i < end; ++i) {
+    expect_bit_identical(controller_->update(varied_signals(i)), rebuilt->update(varied_signals(i)));
+    if (::testing::Test::HasFailure()) FAIL() << "outputs differ at step " << i;
+  }
+  EXPECT_EQ(rebuilt->state(), controller_->state());
+  rebuilt->reset();
+  controller_->reset();
+  EXPECT_EQ(rebuilt->state(), controller_->state());
+}
+
+TEST_P(ControllerKind, StateWithBadDataIsRefusedNamingTheField) {
+  for (int i = 0; i < 300; ++i) controller_->update(varied_signals(i));
+  const ControllerState good = controller_->state();
+  const auto field_of = [](const ControllerState& state) {
+    try {
+      make_controller(state);
+    } catch (const ParamError& error) {
+      return error.field();
+    }
+    return std::string("accepted");
+  };
+  ControllerState bad = good;
+  bad.kind = "lqr";
+  EXPECT_EQ(field_of(bad), "kind");
+  bad = good;
+  bad.params.erase(bad.params.begin());
+  EXPECT_EQ(field_of(bad), "params." + good.params.front().first);
+  bad = good;
+  bad.params.push_back(good.params.back());
+  EXPECT_EQ(field_of(bad), "params." + good.params.back().first);
+  bad = good;
+  bad.params.emplace_back("lambda", 1.0);
+  EXPECT_EQ(field_of(bad), "params.lambda");
+  bad = good;
+  bad.params.back().second = -1.0;
+  EXPECT_EQ(field_of(bad), "params." + good.params.back().first);
+  bad = good;
+  bad.initial.integral = std::nan("");
+  EXPECT_EQ(field_of(bad), "initial.integral");
+  bad = good;
+  bad.learned.rules.push_back({.centre = {0, 0}, .width = {0, 1}});
+  const bool has_rules = GetParam() == "dgfnc" || GetParam() == "sofnn";
+  EXPECT_EQ(field_of(bad),
+            has_rules ? "learned.rules[" + std::to_string(good.learned.rules.size()) + "].width" : "learned.rules");
+  bad = good;
+  bad.last_clip = 2;
+  EXPECT_EQ(field_of(bad), "last_clip");
+  bad = good;
+  bad.events.push_back({ControllerEventKind::rule_added, -2});
+  EXPECT_EQ(field_of(bad), "events[" + std::to_string(good.events.size()) + "].rule");
+  EXPECT_EQ(field_of(good), "accepted");
+}
+
 TEST_P(ControllerKind, ResetRestartsFromTheInitialState) {
   const auto fresh = make_controller(GetParam());
   for (int i = 0; i < 800; ++i) controller_->update(varied_signals(i));

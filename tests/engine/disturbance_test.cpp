@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace psplab {
 namespace {
@@ -37,6 +39,16 @@ TEST(Disturbance, GaussianNoiseIsSeededAndStandard) {
   EXPECT_TRUE(differs);
   EXPECT_NEAR(sum / n, 0.0, 0.01);
   EXPECT_NEAR(std::sqrt(sum_sq / n), 1.0, 0.01);
+}
+
+TEST(Disturbance, GaussianNoiseContinuesFromItsStateEvenBetweenAPairsSamples) {
+  GaussianNoise original(7);
+  for (int k = 0; k < 3; ++k) original.next();  // odd: the pair's second sample waits
+  ASSERT_TRUE(original.state().has_spare);
+  GaussianNoise resumed(original.state());
+  for (int k = 0; k < 10; ++k)
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(original.next()), std::bit_cast<std::uint64_t>(resumed.next()));
+  EXPECT_EQ(original.state().counter, resumed.state().counter);
 }
 
 }  // namespace

@@ -93,5 +93,35 @@ TEST(RobustAdaptation, AntiWindupHoldsIntegralAndWeightsInTheClippingDirection) 
   EXPECT_LT(held.rules()[0].weight, weight);
 }
 
+// The rule base's state (a checkpoint): the warm-start set stays apart from the learned rules.
+TEST(FuzzyRuleState, KeepsTheWarmStartSetApartFromTheLearnedRules) {
+  Dgfnc learner = one_rule(0.01);
+  learner.set_param("r_max", 25);
+  const RuleSet warm = learner.export_rules();
+  for (int i = 0; i < 50; ++i) learner.update(at(0.01 * std::sin(0.3 * i), 10.0 * std::cos(0.7 * i)));
+  ASSERT_GT(learner.rules().size(), warm.rules.size()) << "the inputs should grow rules";
+  const ControllerState state = learner.state();
+  EXPECT_EQ(state.initial, warm);
+  EXPECT_EQ(state.learned, learner.export_rules());
+  const auto rebuilt = make_controller(state);
+  rebuilt->reset();
+  EXPECT_EQ(rebuilt->export_rules(), warm);
+}
+
+TEST(FuzzyRuleState, RulesBeyondTheStatesRMaxAreRefused) {
+  Dgfnc learner = one_rule(0.01);
+  learner.set_param("r_max", 25);
+  for (int i = 0; i < 50; ++i) learner.update(at(0.01 * std::sin(0.3 * i), 10.0 * std::cos(0.7 * i)));
+  ControllerState state = learner.state();
+  for (auto& [name, value] : state.params)
+    if (name == "r_max") value = 1;
+  try {
+    make_controller(state);
+    FAIL() << "accepted " << state.learned.rules.size() << " rules with r_max = 1";
+  } catch (const ParamError& error) {
+    EXPECT_EQ(error.field(), "learned.rules");
+  }
+}
+
 }  // namespace
 }  // namespace psplab

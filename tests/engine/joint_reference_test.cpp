@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+
 namespace psplab {
 namespace {
 
@@ -22,6 +25,22 @@ TEST(JointReference, PositionsRatesAndAccelerationsAreConsistent) {
     EXPECT_LE((ref.velocity - (plus.position - minus.position) / (2 * h)).norm(), 1e-6);
     EXPECT_LE((ref.acceleration - (plus.velocity - minus.velocity) / (2 * h)).norm(), 1e-5);
     EXPECT_LE((ref.angle - model.screw_ratio() * ref.position).norm(), 1e-12);
+  }
+}
+
+TEST(JointReference, ARestoredGeneratorContinuesFromTheSameNewtonStart) {
+  const RobotModel model;
+  const Circle circle;
+  ReferenceGenerator original(model), restored(model);
+  for (int k = 0; k < 10; ++k) original.update(circle.sample(0.01 * k));
+  restored.restore(original.last(), original.ok());
+  for (int k = 10; k < 20; ++k) {
+    const JointReference a = original.update(circle.sample(0.01 * k));
+    const JointReference b = restored.update(circle.sample(0.01 * k));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.position[i]), std::bit_cast<std::uint64_t>(b.position[i]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.acceleration[i]), std::bit_cast<std::uint64_t>(b.acceleration[i]));
+    }
   }
 }
 

@@ -12,6 +12,13 @@ TEST(RobotModel, DefaultsAreValid) {
   EXPECT_NEAR(model.base_point(1).x(), 0.20 * std::cos(2.0 * kPi / 3.0), 1e-15);
 }
 
+TEST(RobotModel, ParamsCompareEveryField) {
+  RobotParams other;
+  EXPECT_EQ(other, RobotParams{});
+  other.platform_inertia.z() = 0.05;
+  EXPECT_NE(other, RobotParams{});
+}
+
 TEST(RobotModel, RejectsBadParametersNamingTheField) {
   RobotParams p;
   p.platform_mass = -1.0;

@@ -86,6 +86,16 @@ TEST(Transition, StartsOnTheOldPathAndEndsOnTheNewOneWithContinuousDerivatives) 
   EXPECT_DOUBLE_EQ(join.coverage_time(), duration + to->coverage_time());
 }
 
+TEST(Transition, NamesWhatItJoinsAndWhen) {
+  auto from = std::make_shared<const Circle>();
+  auto to = std::make_shared<const Point>();
+  const Transition join(from, 2.5, to, 0.75);
+  EXPECT_EQ(join.from(), from);
+  EXPECT_EQ(join.from_time(), 2.5);
+  EXPECT_EQ(join.to(), to);
+  EXPECT_EQ(join.duration(), 0.75);
+}
+
 TEST(Transition, NestsAtMostKMaxDepthDeep) {
   std::shared_ptr<const Trajectory> current = std::make_shared<const Circle>();
   for (int depth = 1; depth <= Transition::kMaxDepth; ++depth) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 
@@ -53,6 +54,19 @@ TEST(JsonInput, CommandLineIntegersParseStrictly) {
   EXPECT_EQ(parse_integer_argument("12", "--jobs", 1, 64), 12);
   for (const char* bad : {"0", "65", "1.5", "3x", "", "-2", " 4"})
     EXPECT_EQ(field_of([&] { parse_integer_argument(bad, "--jobs", 1, 64); }), "--jobs") << bad;
+}
+
+TEST(JsonInput, EnumNamesAreReadAndWrittenFromOneTable) {
+  enum class Shade { light, dark };
+  constexpr std::array<std::pair<const char*, Shade>, 2> kShades{{{"light", Shade::light}, {"dark", Shade::dark}}};
+  EXPECT_EQ(read_enum<Shade>(nlohmann::json(enum_name(Shade::dark, kShades)), "shade", kShades), Shade::dark);
+  try {
+    read_enum<Shade>(nlohmann::json("grey"), "shade", kShades);
+    FAIL() << "an unknown name was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "shade");
+    EXPECT_NE(std::string(e.what()).find("light, dark"), std::string::npos) << e.what();
+  }
 }
 
 TEST(JsonInput, PathsJoin) {

@@ -21,6 +21,18 @@ TEST(RulesJson, RuleSetsRoundTrip) {
   EXPECT_THROW(parse_rule_sets(json::array(), "rules"), InputError);
 }
 
+TEST(RulesJson, FiringIsWrittenOnRequestAndReadBack) {
+  RuleSet set{{{.centre = {0.1, -2.0}, .width = {2.0, 2.0}, .weight = 0.013, .firing = 0.75, .significance = 0.5}},
+              0.25};
+  EXPECT_FALSE(rule_set_to_json(set, RuleFiring::omitted)["rules"][0].contains("firing"));
+  const RuleSet back = parse_rule_set(rule_set_to_json(set, RuleFiring::written), "set");
+  EXPECT_EQ(back, set);
+  EXPECT_EQ(parse_rule_set(rule_set_to_json(set, RuleFiring::omitted), "set").rules[0].firing, 0.0);
+  json bad = rule_set_to_json(set, RuleFiring::written);
+  bad["rules"][0]["firing"] = 1.5;
+  EXPECT_THROW(parse_rule_set(bad, "set"), InputError);
+}
+
 TEST(RulesJson, BadRulesNameTheField) {
   json sets =
       json::parse(R"([{"rules": []}, {"rules": [{"centre": [0, 1], "width": [2], "weight": 0}]}, {"rules": []}])");

@@ -24,6 +24,17 @@ std::string error_field(const json& j) {
   return "";
 }
 
+TEST(Scenario, SimulationConfigIsWrittenAsItIsRead) {
+  const SimulationConfig config{.control_period = 2e-3, .substeps = 3, .integrator = Integrator::semi_implicit_euler,
+                                .loop_timing = LoopTiming::measured, .loop_time_base = 1e-6,
+                                .loop_time_per_rule = 3e-7, .noise_seed = 18446744073709551557ull};
+  const json written = simulation_config_json(config);
+  EXPECT_EQ(written["integrator"], "semi_implicit_euler");
+  const SimulationConfig back = parse_simulation_config(json::parse(written.dump()), "simulation");
+  EXPECT_EQ(simulation_config_json(back), written);
+  EXPECT_EQ(back.noise_seed, config.noise_seed) << "a seed above 2^53 stays whole";
+}
+
 TEST(Scenario, EveryShippedScenarioParses) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(PSPLAB_SOURCE_DIR) + "/assets/scenarios")) {
