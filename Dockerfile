@@ -1,5 +1,6 @@
 # psplab in a container: the dashboard on http://localhost:8080.
-#   docker build -t psplab . && docker run --rm -p 8080:8080 psplab
+#   docker build -t psplab . && docker run --rm -p 8080:8080 -v psplab-data:/data psplab
+# The store (sessions, rules, the class) lives in the /data volume: a restart restores it.
 # It listens on 0.0.0.0, so writes need a token: the server prints http://0.0.0.0:8080/?token=…
 # on start — open http://localhost:8080/?token=… to use the control panel.
 # Every RUN step is a script that CI runs too (scripts/test.sh; tests/docker/runtime_stage.test.js
@@ -14,8 +15,9 @@ RUN bash scripts/build.sh --app-only && bash scripts/stage-runtime.sh /stage
 # --- runtime: the binary, web/ with its npm files, assets/ — nothing else ---
 FROM debian:bookworm
 COPY scripts/install-runtime.sh /usr/local/lib/psplab/install-runtime.sh
-RUN bash /usr/local/lib/psplab/install-runtime.sh --user psplab && rm -rf /var/lib/apt/lists/*
+RUN bash /usr/local/lib/psplab/install-runtime.sh --user psplab --data /data && rm -rf /var/lib/apt/lists/*
 COPY --from=build /stage /opt/psplab
+VOLUME /data
 USER psplab
 WORKDIR /opt/psplab
 EXPOSE 8080
@@ -23,4 +25,4 @@ HEALTHCHECK --interval=30s --timeout=5s --start-period=10s CMD curl -fsS http://
 ENTRYPOINT ["/opt/psplab/bin/psplab"]
 # Inside a container the server cannot know the names it is reached by (the host's name, its LAN
 # address, a port mapping), so it answers to any Host; writes still need the printed token.
-CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--web", "/opt/psplab/web", "--demos", "/opt/psplab/assets/scenarios", "--allow-host", "*"]
+CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--web", "/opt/psplab/web", "--demos", "/opt/psplab/assets/scenarios", "--allow-host", "*", "--data", "/data"]

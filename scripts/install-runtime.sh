@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Installs what the psplab runtime needs on Debian 12 beyond the base system: the shared libraries
 # the binary links beyond libc/libstdc++ (MuJoCo, for `psplab mujoco-check`; SQLite, the store; tests/docker checks
-# the list against `ldd`) and curl for the container's HEALTHCHECK. With `--user NAME` it also creates that unprivileged system user
+# the list against `ldd`) and curl for the container's HEALTHCHECK. With `--user NAME` it also creates that unprivileged system user,
+# and with `--data DIR` after it the store's folder (psplab serve --data) owned by that user
 # (the Dockerfile's runtime stage). Idempotent; CI runs it too (tests/docker).
 set -euo pipefail
 user=""
+data=""
 if [ "${1:-}" = "--user" ]; then user=${2:?--user needs a name}; fi
+if [ "${3:-}" = "--data" ]; then data=${4:?--data needs a folder}; fi
 
 packages=(libmujoco2.2.2 libsqlite3-0 curl ca-certificates)
 missing=()
@@ -23,4 +26,7 @@ else
 fi
 if [ -n "$user" ] && ! id "$user" >/dev/null 2>&1; then
   "${sudo_cmd[@]}" useradd --system --no-create-home --shell /usr/sbin/nologin "$user"
+fi
+if [ -n "$data" ]; then
+  "${sudo_cmd[@]}" install -d -o "$user" -m 0750 "$data"
 fi

@@ -20,7 +20,7 @@ if [ "$cpus" -ge 2 ] && command -v taskset >/dev/null; then pin_bench="taskset -
 # mlockall needs an unlimited memlock limit (raising it needs root or CAP_SYS_RESOURCE)
 ulimit -l unlimited 2>/dev/null || echo "load: memlock limit stays $(ulimit -l) KiB: memory will not be locked" >&2
 
-"$psplab" serve --host 127.0.0.1 --port "$port" >"$out/serve.out" 2>"$out/serve.log" &
+"$psplab" serve --host 127.0.0.1 --port "$port" --data "$out/data" >"$out/serve.out" 2>"$out/serve.log" &
 server=$!
 trap 'kill -TERM "$server" 2>/dev/null || true' EXIT
 for _ in $(seq 50); do

@@ -9,18 +9,22 @@
 #include <mutex>
 #include <sstream>
 
+#include "server/cli/stored_class.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/loop_clock.hpp"
 #include "server/live/loop_group.hpp"
+#include "server/live/scenario_start.hpp"
 #include "server/net/api_routes.hpp"
 #include "server/net/demo_library.hpp"
 #include "server/net/http_server.hpp"
 #include "server/net/session_directory.hpp"
+#include "server/net/session_keeper.hpp"
 #include "server/net/site.hpp"
 #include "server/net/stream_router.hpp"
 #include "server/net/stream_hub.hpp"
+#include "server/store/store_writer.hpp"
 
 namespace psplab {
 namespace {
@@ -109,7 +113,7 @@ const char* const kServeUsage =
     "        [--demos DIR] [--loop-timing measured|modelled] [--paused] [--speed F] [--auto-reset S]\n"
     "        [--rate-limit N] [--max-clients N] [--max-clients-per-address N] [--header-timeout S]\n"
     "        [--max-body BYTES] [--threads N] [--ws-idle-timeout S] [--spin-us N] [--loop-cpu auto|none|K]\n"
-    "        [--no-mlock]\n"
+    "        [--no-mlock] [--data DIR] [--checkpoint-interval S]\n"
     "        [--allow-host NAME,…|*] [--allow-origin ORIGIN,…|*]\n"
     "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
     "                                           --port 0 picks a free port; prints the URL on stdout;\n"
@@ -125,7 +129,10 @@ const char* const kServeUsage =
     "                                           polls the clock the last N µs before a deadline (CPU: N/1000\n"
     "                                           of a core at 1 kHz); --loop-cpu (default auto: the last CPU\n"
     "                                           when there are two or more) pins it there and the other\n"
-    "                                           threads off it; --no-mlock: do not lock memory (mlockall)\n";
+    "                                           threads off it; --no-mlock: do not lock memory (mlockall);\n"
+    "                                           --data DIR (default ./psplab-data): the SQLite store that a\n"
+    "                                           restart restores every session from; --checkpoint-interval S\n"
+    "                                           in [0.1, 60] (default 1): simulated s between checkpoints\n";
 
 int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> args(argv.begin(), argv.end());
@@ -135,7 +142,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
                                "auto-reset", "rate-limit", "max-clients", "max-clients-per-address", "header-timeout",
                                "max-body", "threads", "ws-idle-timeout", "allow-host", "allow-origin",
-                               "spin-us", "loop-cpu", "max-sessions"});
+                               "spin-us", "loop-cpu", "max-sessions", "data", "checkpoint-interval"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
@@ -177,12 +184,34 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   const net::AccessPolicy access(token, open_writes, net::is_loopback_host(host));
   const net::OriginPolicy origins({host, list_option(opts, "allow-host"), list_option(opts, "allow-origin")});
-  // One simulation thread steps the main session and every student's, on one set of deadlines.
+  const double checkpoint_interval = opts.number("checkpoint-interval", 1.0, 0.1, 60);
   const auto max_sessions = static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200));
+
+  // The store first: a file that cannot be opened or read back stops the start, naming it.
+  std::unique_ptr<store::Store> store;
+  try {
+    store = std::make_unique<store::Store>(opts.get("data").value_or("psplab-data"));
+  } catch (const store::StoreError& e) {
+    throw InputError("--data", e.what());
+  }
+  const Scenario start_scenario = live::parse_live_scenario(config.scenario, {config.base_dir, config.loop_timing});
+  StoredClass stored = read_stored_class(*store, start_scenario.robot);
+  store::StoreWriter writer(*store, log_line);
+
+  // One simulation thread steps the main session and every student's, on one set of deadlines.
   live::LoopGroup loops({config.realtime_priority, config.spin_ns, config.loop_cpu, 1 + max_sessions});
   log(loops.setup_message());
   config.group = &loops;
-  live::LiveSession session(config);
+  std::unique_ptr<live::LiveSession> main_session;
+  if (stored.main) {
+    live::LiveConfig restored = config;
+    restored.start_paused = stored.main->start.paused;
+    restored.speed = stored.main->start.speed;
+    main_session = std::make_unique<live::LiveSession>(restored, std::move(stored.main->start.start));
+  } else {
+    main_session = std::make_unique<live::LiveSession>(config);
+  }
+  live::LiveSession& session = *main_session;
   net::NetMetrics metrics;
   net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
   const std::filesystem::path demos_dir = opts.get("demos")
@@ -203,13 +232,36 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   live::LiveConfig student = config;  // a student session: on the same thread, 16 s of samples, no auto reset
   student.sample_capacity = 1u << 14;
   student.auto_reset = 0;
+  std::unique_ptr<net::SessionKeeper> keeper;  // from when the class is restored; stopped before the directory
   net::SessionDirectory sessions({session, api, hub, student, access, origins, limiter, metrics,
                                   std::chrono::steady_clock::now(), log_line,
-                                  max_sessions,
-                                  net::generate_token().substr(0, 6), {}});
+                                  max_sessions, stored.class_code.value_or(net::generate_token().substr(0, 6)),
+                                  [&keeper](const std::string& id) {
+                                    if (keeper) keeper->forget(id);
+                                  }});
+  const struct StopKeeper {
+    std::unique_ptr<net::SessionKeeper>& keeper;
+    ~StopKeeper() { keeper.reset(); }
+  } stop_keeper{keeper};
   site.attach(sessions);
   sessions.set_site(site);
   net::StreamRouter streams(sessions);
+  for (StoredSession& s : stored.students) {
+    live::LiveConfig restored = student;
+    restored.start_paused = s.start.paused;
+    restored.speed = s.start.speed;
+    sessions.restore({s.record.id, s.record.name, s.record.token_hash, static_cast<std::uint64_t>(s.record.serial),
+                      restored, std::make_shared<live::ScenarioStart>(std::move(s.start.start))});
+  }
+  sessions.lock_gains(stored.gains_locked);
+  if (stored.challenge) sessions.challenge().restore(*stored.challenge);
+  keeper = std::make_unique<net::SessionKeeper>(
+      net::KeeperContext{session, sessions, writer, checkpoint_interval, log_line});
+  log("store " + store->file().string() + " (schema " + std::to_string(store->schema_version()) + "): " +
+      (stored.main ? "restored the main session at step " + std::to_string(stored.main->record.step) + " and " +
+                         std::to_string(stored.students.size()) + " student sessions"
+                   : std::string("a new class")) +
+      "; a checkpoint every " + json(checkpoint_interval).dump() + " s of simulated time");
   session.set_event_handler([&hub, &log](const live::Event& e) {
     hub.publish(e);
     if (logged(e.kind))
@@ -245,6 +297,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   server->run(threads,
               [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });
+  const std::size_t kept = keeper->checkpoint_all();
+  log("final checkpoint of " + std::to_string(kept) + " sessions written to " + store->file().string());
+  keeper.reset();
   session.stop();
   log("stopped after " + std::to_string(session.state().step) + " steps");
   return 0;

@@ -11,6 +11,7 @@ import { join } from "node:path";
 import { repo, api, connect, withTimeout, TIMEOUT } from "../api/lib/server.js";
 
 const stage = mkdtempSync(join(tmpdir(), "psplab-stage-"));
+const data = mkdtempSync(join(tmpdir(), "psplab-data-"));  // the image's /data volume
 const asRoot = process.getuid() === 0;
 let proc, server, exited;
 
@@ -28,6 +29,7 @@ function buildCommand() {
 
 before(async () => {
   chmodSync(stage, 0o755);
+  chmodSync(data, 0o777);
   // The image's build stage, as the image runs it: the binary only (after test.sh's full build this
   // only checks that it is current), then the staging.
   assert.equal(buildCommand(), "bash scripts/build.sh --app-only && bash scripts/stage-runtime.sh /stage");
@@ -35,7 +37,8 @@ before(async () => {
   execFileSync("bash", [join(repo, "scripts/stage-runtime.sh"), stage], { stdio: "inherit" });
   const [entry, ...args] = dockerCommand();
   assert.equal(entry, "/opt/psplab/bin/psplab");
-  const staged = args.map((a) => (a === "8080" ? "0" : a.replace("/opt/psplab", stage)));
+  assert.deepEqual(args.slice(-2), ["--data", "/data"], "the store in the /data volume");
+  const staged = args.map((a) => (a === "8080" ? "0" : a === "/data" ? data : a.replace("/opt/psplab", stage)));
   const binary = join(stage, "bin/psplab");
   const command = asRoot ? ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", binary, ...staged] :
                            [binary, ...staged];
@@ -65,6 +68,7 @@ after(async () => {
   if (proc && proc.exitCode === null) proc.kill("SIGTERM");
   if (exited) assert.equal(await withTimeout(exited, TIMEOUT, "the staged psplab did not stop"), 0);
   rmSync(stage, { recursive: true, force: true });
+  rmSync(data, { recursive: true, force: true });
 });
 
 test("the stage holds exactly the binary, web/ with its npm files, and assets/", () => {

@@ -21,7 +21,10 @@ export const TIMEOUT = 30_000;
  * Returns { url, origin, token, proc, log(): stderr so far, stop(signal) → exit code }.
  */
 export async function startServer(args = [], { host = "127.0.0.1" } = {}) {
-  const proc = spawn(binary, ["serve", "--host", host, "--port", "0", ...args], { stdio: ["ignore", "pipe", "pipe"] });
+  // Every server its own store, unless the test names one (a restart on the same --data restores it).
+  const data = args.includes("--data") ? [] : ["--data", mkdtempSync(join(tmpdir(), "psplab-data-"))];
+  const proc = spawn(binary, ["serve", "--host", host, "--port", "0", ...data, ...args],
+                     { stdio: ["ignore", "pipe", "pipe"] });
   let stderr = "";
   proc.stderr.on("data", (d) => (stderr += d));
   const exited = new Promise((resolve) => proc.on("exit", (code, signal) => resolve({ code, signal })));

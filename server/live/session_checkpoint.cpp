@@ -1,0 +1,64 @@
+#include "server/live/session_checkpoint.hpp"
+
+#include <cmath>
+
+#include "server/io/checkpoint_json.hpp"
+#include "server/io/json_input.hpp"
+
+namespace psplab::live {
+
+using nlohmann::json;
+
+json session_checkpoint(const ScenarioStart& forked, const SessionState& state) {
+  json robots = json::array();
+  if (forked.main) robots.push_back({{"slot", 0}, {"simulation", checkpoint_to_json(forked.main->checkpoint())}});
+  for (std::size_t k = 0; k < forked.ghosts.size(); ++k)
+    if (forked.ghosts[k])
+      robots.push_back({{"slot", k + 1}, {"simulation", checkpoint_to_json(forked.ghosts[k]->checkpoint())}});
+  return {{"version", kSessionCheckpointVersion},
+          {"step", state.step},
+          {"time", state.time},
+          {"paused", state.paused},
+          {"speed", std::isinf(state.speed) ? json("max") : json(state.speed)},
+          {"scenario",
+           {{"name", forked.info.name}, {"title", forked.info.title}, {"description", forked.info.description}}},
+          {"trajectory", forked.trajectory},
+          {"robots", std::move(robots)}};
+}
+
+RestoredStart restore_session(const json& j, const std::shared_ptr<const RobotModel>& model) {
+  if (!j.is_object()) throw InputError("", "must be a session checkpoint object");
+  require_keys(j, "", {"version", "step", "time", "paused", "speed", "scenario", "trajectory", "robots"});
+  if (read_integer(required_field(j, "version", ""), "version", kSessionCheckpointVersion,
+                   kSessionCheckpointVersion) != kSessionCheckpointVersion)
+    throw InputError("version", "must be " + std::to_string(kSessionCheckpointVersion));
+  RestoredStart out;
+  out.step = read_integer(required_field(j, "step", ""), "step", 0, INT64_MAX);
+  out.paused = read_bool(required_field(j, "paused", ""), "paused");
+  const json& speed = required_field(j, "speed", "");
+  out.speed = speed == "max" ? kUnlimitedSpeed : read_number(speed, "speed", kMinSpeed, kMaxSpeed);
+  const json& info = required_field(j, "scenario", "");
+  require_keys(info, "scenario", {"name", "title", "description"});
+  out.start.info = {read_string(required_field(info, "name", "scenario"), "scenario.name"),
+                    read_string(required_field(info, "title", "scenario"), "scenario.title"),
+                    read_string(required_field(info, "description", "scenario"), "scenario.description")};
+  out.start.trajectory = required_field(j, "trajectory", "");
+  if (!out.start.trajectory.is_object()) throw InputError("trajectory", "must be a trajectory object");
+  const json& robots = required_field(j, "robots", "");
+  if (!robots.is_array() || robots.empty() || robots.size() > 1 + kMaxGhosts)
+    throw InputError("robots", "must be an array of 1 to " + std::to_string(1 + kMaxGhosts) + " robots");
+  for (std::size_t k = 0; k < robots.size(); ++k) {
+    const std::string path = "robots[" + std::to_string(k) + "]";
+    require_keys(robots[k], path, {"slot", "simulation"});
+    const auto slot = read_integer(required_field(robots[k], "slot", path), path + ".slot", 0, kMaxGhosts);
+    if ((k == 0) != (slot == 0)) throw InputError(path + ".slot", "the main robot (slot 0) comes first, once");
+    std::optional<Simulation>& into = slot == 0 ? out.start.main : out.start.ghosts[static_cast<std::size_t>(slot - 1)];
+    if (into) throw InputError(path + ".slot", "slot " + std::to_string(slot) + " is given twice");
+    into.emplace(model, checkpoint_from_json(required_field(robots[k], "simulation", path), path + ".simulation"));
+  }
+  if (out.start.main->steps() != out.step)
+    throw InputError("step", "must be the main robot's step count (" + std::to_string(out.start.main->steps()) + ")");
+  return out;
+}
+
+}  // namespace psplab::live

@@ -1,0 +1,161 @@
+#include "server/net/session_keeper.hpp"
+
+#include <cmath>
+
+#include "server/live/session_checkpoint.hpp"
+#include "server/store/store.hpp"
+
+namespace psplab::net {
+
+using nlohmann::json;
+
+SessionKeeper::SessionKeeper(KeeperContext context) : context_(std::move(context)) {
+  const double period = context_.main.view()->simulation.control_period;
+  // due a little before the interval, so that what a crash loses (the steps since the last write,
+  // plus a scan period and the write) stays within it
+  const double due_s = std::max(context_.interval_s - 2 * std::chrono::duration<double>(kScanPeriod).count(),
+                                context_.interval_s / 2);
+  due_steps_ = std::max<std::int64_t>(1, std::llround(due_s / period));
+  thread_ = std::thread([this] { run(); });
+}
+
+SessionKeeper::~SessionKeeper() {
+  std::unique_lock lock(mutex_);
+  stopping_ = true;
+  changed_.notify_all();
+  lock.unlock();
+  thread_.join();
+  lock.lock();
+  changed_.wait(lock, [&] { return in_flight_ == 0; });  // their handlers use this keeper
+}
+
+std::vector<SessionKeeper::Target> SessionKeeper::targets() const {
+  std::vector<Target> out{{std::string(kMainSessionId), "teacher", "", 0, &context_.main, nullptr}};
+  for (SessionDirectory::Member& m : context_.directory.members())
+    out.push_back(
+        {std::move(m.id), std::move(m.name), std::move(m.token_hash), m.serial, m.session, std::move(m.keep)});
+  return out;
+}
+
+void SessionKeeper::run() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    lock.unlock();
+    for (const Target& t : targets()) checkpoint(t, false);
+    keep_class();
+    lock.lock();
+    changed_.wait_for(lock, kScanPeriod, [&] { return stopping_; });
+  }
+}
+
+bool SessionKeeper::checkpoint(const Target& t, bool force, std::function<void()> done) {
+  const auto state = std::make_shared<live::SessionState>(t.session->state());
+  const std::uint64_t seq = t.session->last_event_seq();
+  {
+    const std::lock_guard lock(mutex_);
+    Followed& f = followed_[t.id];
+    if (forgotten_.contains(t.id) || (f.in_flight && !force)) return false;
+    const bool due =
+        f.step < 0 || seq != f.event_seq || state->step < f.step || state->step - f.step >= due_steps_;
+    if (!force && !due) return false;
+    f.in_flight = true;
+    ++in_flight_;
+  }
+  // The handlers hold no reference to the session (the last one must never be dropped on its own
+  // worker): a session that stops first refuses the export, and the checkpoint is dropped.
+  store::SessionRecord record{t.id, static_cast<std::int64_t>(t.serial), t.name, t.token_hash, 0, 0, "", ""};
+  auto finish = [this, id = t.id, seq, done = std::move(done)](std::optional<std::int64_t> step) {
+    const std::lock_guard lock(mutex_);
+    Followed& f = followed_[id];
+    f.in_flight = false;
+    if (step) {
+      f.step = *step;
+      f.event_seq = seq;
+    }
+    --in_flight_;
+    changed_.notify_all();
+    if (done) done();
+  };
+  auto forked = std::make_shared<live::ScenarioStart>();
+  auto on_export = [this, record, forked, state, finish](const live::Reply& exported) {
+    if (!exported.ok) return finish(std::nullopt);
+    std::unique_lock lock(mutex_);
+    if (forgotten_.contains(record.id)) {
+      lock.unlock();
+      return finish(std::nullopt);
+    }
+    // posted under the lock, so that forget()'s removal is written after it, never before
+    context_.writer.post([this, record, forked, state, body = exported.body, finish](store::Store& s) mutable {
+      try {
+        record.step = state->step;
+        record.time = state->time;
+        record.checkpoint = live::session_checkpoint(*forked, *state).dump();
+        record.export_scenario = body.dump();
+        s.put_session(record);
+        ++written_;
+        finish(state->step);
+      } catch (...) {
+        finish(std::nullopt);
+        throw;  // the writer logs it
+      }
+    });
+  };
+  live::LiveSession* session = t.session;
+  auto on_fork = [session, state, on_export = std::move(on_export), finish](const live::Reply& r) mutable {
+    if (!r.ok) return finish(std::nullopt);
+    state->step = r.step;  // the step the robots were copied at
+    state->time = r.time;
+    if (session->submit(live::ExportScenario{}, std::move(on_export)) != live::SubmitStatus::accepted)
+      finish(std::nullopt);
+  };
+  if (t.session->submit(live::Fork{forked}, std::move(on_fork)) != live::SubmitStatus::accepted) {
+    finish(std::nullopt);
+    return false;
+  }
+  return true;
+}
+
+std::size_t SessionKeeper::checkpoint_all() {
+  std::size_t started = 0;
+  for (const Target& t : targets()) {
+    {  // one under way may hold an older step: wait for it, then take a fresh one
+      std::unique_lock lock(mutex_);
+      changed_.wait_for(lock, std::chrono::seconds(2), [&] { return !followed_[t.id].in_flight; });
+    }
+    if (checkpoint(t, true)) ++started;
+  }
+  {
+    std::unique_lock lock(mutex_);
+    changed_.wait_for(lock, std::chrono::seconds(10), [&] { return in_flight_ == 0; });
+  }
+  keep_class();
+  context_.writer.flush();
+  return started;
+}
+
+void SessionKeeper::forget(const std::string& id) {
+  const std::lock_guard lock(mutex_);
+  forgotten_.insert(id);
+  context_.writer.post([id](store::Store& s) { s.remove_session(id); });
+}
+
+void SessionKeeper::keep_class() {
+  const json meta = {{"class_code", context_.directory.class_code()}, {"gains_locked", context_.directory.locked()}};
+  const json challenge = context_.directory.challenge().results();
+  std::string class_text = meta.dump(), challenge_text = challenge.dump();
+  {
+    const std::lock_guard lock(mutex_);
+    if (class_text != class_state_) {
+      class_state_ = class_text;
+      context_.writer.post([class_text](store::Store& s) { s.set_meta("class", class_text); });
+    }
+    if (challenge.value("state", "none") == "done" && challenge_text != challenge_state_) {
+      challenge_state_ = challenge_text;
+      context_.writer.post([challenge, challenge_text](store::Store& s) {
+        s.put_challenge({1, "done", challenge.value("scenario", json()).dump(), challenge_text});  // the class's last
+      });
+    }
+  }
+}
+
+}  // namespace psplab::net

@@ -1,0 +1,109 @@
+// Bar `restart-restores`: real `psplab serve` processes on one --data folder. A session with changed
+// gains and learned rules, SIGTERM, a restart on the same folder: the same gains, rules and step, the
+// students' sessions with their names and tokens, the class link and the gains lock. SIGKILL loses at
+// most the checkpoint interval (1 s of simulated time). A corrupt or locked database file stops the
+// start with an error naming it, never a silent fresh start.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { mkdtempSync, writeFileSync, statSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { startServer, api, sleep } from "./lib/server.js";
+
+const teacher = "teacher-token-1234";
+const freshData = () => mkdtempSync(join(tmpdir(), "psplab-restart-"));
+const serve = (data, more = []) => startServer(["--token", teacher, "--data", data, "--rate-limit", "0", ...more]);
+const write = (server, method, path, body, token = teacher) => api(server, method, path, body, { token });
+const get = async (server, path) => (await api(server, "GET", path)).json;
+/** What must come back: step, gains and rules of a session (paused, so that they hold still). */
+const picture = async (server, prefix) => ({
+  step: (await get(server, `${prefix}/state`)).step,
+  controller: await get(server, `${prefix}/controller`),
+  rules: (await get(server, `${prefix}/controller/rules`)).map((j) => j.rules),
+  trajectory: await get(server, `${prefix}/trajectory`),
+});
+
+test("SIGTERM, then a restart on the same folder: gains, rules, step, students, tokens and the class come back",
+  async () => {
+    const data = freshData();
+    let server = await serve(data);
+    const link = await server.classLink();
+    assert.equal((await write(server, "PATCH", "/api/v1/controller", { params: { k1: 31, k2: 260 } })).status, 200);
+    assert.equal((await write(server, "PUT", "/api/v1/trajectory", { kind: "helix" })).status, 200);
+    await sleep(2500);  // learns rules on the new path
+    const student = (await write(server, "POST", "/api/v1/sessions", { name: "Ada" })).json;
+    const other = (await write(server, "POST", "/api/v1/sessions", { name: "Grace" })).json;
+    const prefix = `/api/v1/sessions/${student.id}`;
+    assert.equal((await write(server, "PATCH", `${prefix}/controller`, { params: { k2: 333 } }, student.token)).status,
+      200);
+    assert.equal((await write(server, "PATCH", "/api/v1/sessions", { gains_locked: true })).status, 200);
+    for (const p of ["/api/v1", prefix, `/api/v1/sessions/${other.id}`])
+      assert.equal((await write(server, "POST", `${p}/sim/pause`)).status, 200);
+    const before = { main: await picture(server, "/api/v1"), student: await picture(server, prefix) };
+    assert.ok(before.main.rules.every((rules) => rules.length > 0), "rules were learned");
+    assert.ok(before.main.step > 1000);
+    assert.equal(await server.stop("SIGTERM"), 0);
+    assert.match(server.log(), /final checkpoint of 3 sessions written to .*psplab\.db/);
+
+    server = await serve(data);
+    try {
+      assert.match(server.log(), /restored the main session at step \d+ and 2 student sessions/);
+      assert.deepEqual(await picture(server, "/api/v1"), before.main, "main: step, gains, rules, trajectory");
+      assert.deepEqual(await picture(server, prefix), before.student, "the student's session, likewise");
+      const code = (url) => new URL(url).searchParams.get("class");
+      assert.equal(code(await server.classLink()), code(link), "the same class code (the port is a new one)");
+      const listed = (await get(server, "/api/v1/sessions")).sessions;
+      assert.deepEqual(listed.map((s) => [s.id, s.name]),
+        [["main", "teacher"], [student.id, "Ada"], [other.id, "Grace"]]);
+      assert.equal((await get(server, "/api/v1/sessions")).gains_locked, true, "the gains lock");
+      // the student's token (kept only as a hash) still writes its own session, and only that one
+      assert.equal((await write(server, "POST", `${prefix}/sim/resume`, undefined, student.token)).status, 200);
+      assert.equal((await write(server, "POST", `/api/v1/sessions/${other.id}/sim/resume`, undefined, student.token))
+        .status, 403);
+      assert.equal((await write(server, "POST", `${prefix}/sim/pause`, undefined, "0".repeat(32))).status, 403);
+    } finally {
+      assert.equal(await server.stop("SIGTERM"), 0);
+    }
+  });
+
+test("SIGKILL loses at most the checkpoint interval (1 s of simulated time)", async () => {
+  const data = freshData();
+  let server = await serve(data);
+  await sleep(3000);
+  const last = (await get(server, "/api/v1/state")).step;
+  await server.stop("SIGKILL");
+  server = await serve(data);
+  try {
+    const restored = Number(server.log().match(/restored the main session at step (\d+)/)?.[1]);
+    assert.ok(restored >= last - 1000, `restored at step ${restored}, killed after step ${last}`);
+    assert.ok(restored <= last + 200, `restored at step ${restored}: not after the kill (${last} + a request)`);
+  } finally {
+    assert.equal(await server.stop("SIGTERM"), 0);
+  }
+});
+
+test("a corrupt or locked database file stops the start with an error naming it", async () => {
+  const corrupt = freshData();
+  const file = join(corrupt, "psplab.db");
+  writeFileSync(file, "x".repeat(8192));
+  await assert.rejects(serve(corrupt), (e) => {
+    assert.match(e.message, /exited with 2/);
+    assert.ok(e.message.includes(file), e.message);
+    assert.match(e.message, /not a psplab database or is corrupt/);
+    return true;
+  });
+  assert.equal(statSync(file).size, 8192, "the file is left as it was");
+
+  const data = freshData();
+  const first = await serve(data);
+  try {
+    await assert.rejects(serve(data), (e) => {
+      assert.ok(e.message.includes(join(data, "psplab.db")), e.message);
+      assert.match(e.message, /locked by another process/);
+      return true;
+    });
+    assert.equal((await api(first, "GET", "/api/v1/healthz")).status, 200, "the first server goes on");
+  } finally {
+    assert.equal(await first.stop(), 0);
+  }
+});

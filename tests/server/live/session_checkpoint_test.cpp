@@ -1,0 +1,97 @@
+#include "server/live/session_checkpoint.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "server/io/json_input.hpp"
+#include "tests/server/live/live_testing.hpp"
+
+namespace psplab::live {
+namespace {
+
+using nlohmann::json;
+using testing::ok;
+
+std::shared_ptr<const RobotModel> model_of(const LiveConfig& c) {
+  return parse_live_scenario(c.scenario, {c.base_dir, c.loop_timing, nullptr}).robot;
+}
+
+/// The checkpoint of `s` now, through text as the store keeps it.
+json checkpoint_text(LiveSession& s) {
+  auto forked = std::make_shared<ScenarioStart>();
+  const Reply r = ok(s, Fork{forked});
+  SessionState state = s.state();
+  state.step = r.step;
+  return json::parse(session_checkpoint(*forked, state).dump());
+}
+
+TEST(SessionCheckpoint, ARestoredSessionStepsOnBitForBitWithItsGhostAndGains) {
+  LiveSession original(testing::paused_config());
+  original.start();
+  ok(original, StepN{1500});
+  ok(original, testing::command(original,
+                                R"({"op": "apply", "payload": 1.2, "controller_param": {"name": "k1", "value": 31}})"));
+  ok(original, testing::command(original, R"({"op": "add_ghost", "controller": {"kind": "pid"}})"));
+  ok(original, StepN{300});
+  const json j = checkpoint_text(original);
+  EXPECT_EQ(j["version"], kSessionCheckpointVersion);
+  EXPECT_EQ(j["step"], 1800);
+  EXPECT_EQ(j["paused"], true);
+  EXPECT_EQ(j["speed"], "max");
+  ASSERT_EQ(j["robots"].size(), 2u);
+
+  const LiveConfig config = testing::paused_config();
+  RestoredStart back = restore_session(j, model_of(config));
+  EXPECT_EQ(back.step, 1800);
+  EXPECT_TRUE(back.paused);
+  LiveSession restored(config, std::move(back.start));
+  restored.start();
+  EXPECT_EQ(restored.state().step, 1800);
+  ok(original, StepN{400});
+  ok(restored, StepN{400});
+  for (const RobotId robot : {kMainRobot, RobotId{1}}) {
+    std::vector<StampedSample> a, b;
+    original.copy_since(robot, 1800, a);
+    restored.copy_since(robot, 1800, b);
+    ASSERT_EQ(a.size(), 400u) << "robot " << robot;
+    ASSERT_EQ(b.size(), 400u) << "robot " << robot;
+    for (std::size_t k = 0; k < a.size(); ++k) testing::expect_same_sample(a[k].sample, b[k].sample);
+  }
+  EXPECT_EQ(restored.view()->robots[0].controller.params, original.view()->robots[0].controller.params);
+}
+
+TEST(SessionCheckpoint, ABadDocumentIsAnInputErrorNamingTheField) {
+  LiveSession s(testing::paused_config());
+  s.start();
+  ok(s, StepN{10});
+  const json good = checkpoint_text(s);
+  const auto model = model_of(testing::paused_config());
+  const auto field_of = [&](json j) {
+    try {
+      restore_session(j, model);
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("(accepted)");
+  };
+  const std::vector<std::pair<std::function<void(json&)>, std::string>> cases = {
+      {[](json& j) { j["version"] = 2; }, "version"},
+      {[](json& j) { j["step"] = 11; }, "step"},
+      {[](json& j) { j["robots"][0]["slot"] = 1; }, "robots[0].slot"},
+      {[](json& j) { j["robots"] = json::array(); }, "robots"},
+      {[](json& j) { j["speed"] = 99; }, "speed"},
+      {[](json& j) { j["extra"] = 1; }, ""},
+      {[](json& j) { j["robots"][0]["simulation"]["state"] = "x"; }, "robots[0].simulation.state"},
+  };
+  for (const auto& [mutate, field] : cases) {
+    json j = good;
+    mutate(j);
+    const std::string named = field_of(j);
+    EXPECT_NE(named, "(accepted)") << j.dump().substr(0, 80);
+    EXPECT_EQ(named.rfind(field, 0), 0u) << named << " for " << field;
+  }
+}
+
+}  // namespace
+}  // namespace psplab::live
