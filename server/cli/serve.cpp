@@ -11,6 +11,7 @@
 
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
+#include "server/live/history_recorder.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/loop_clock.hpp"
 #include "server/live/loop_group.hpp"
@@ -195,7 +196,11 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
       [&log](const std::filesystem::path& file, const std::string& reason) {
         log("demo " + file.string() + " left out: " + reason);
       });
-  net::ApiRoutes api({session, access, limiter, metrics, std::chrono::steady_clock::now(), &demos});
+  // One thread records the history of every session (the main one, each student's) off their loops.
+  live::HistoryRecorder recorder(log_line);
+  const live::HistoryRecorder::Registration main_history = recorder.add(std::string(net::kMainSessionId), session);
+  net::ApiRoutes api(
+      {session, main_history.history(), recorder, access, limiter, metrics, std::chrono::steady_clock::now(), &demos});
   const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
                                                     : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
   net::Site site(api, net::StaticFiles(web), origins, log_line);
@@ -204,7 +209,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   student.spin_ns = 0;
   student.sample_capacity = 1u << 14;
   student.auto_reset = 0;
-  net::SessionDirectory sessions({session, api, hub, student, access, origins, limiter, metrics,
+  net::SessionDirectory sessions({session, api, hub, recorder, student, access, origins, limiter, metrics,
                                   std::chrono::steady_clock::now(), log_line,
                                   max_sessions,
                                   net::generate_token().substr(0, 6)});
@@ -227,6 +232,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   if (!no_mlock) log(live::lock_memory());
   session.start();
   if (config.loop_cpu >= 0) live::pin_thread(live::cpus_except(config.loop_cpu));  // the io threads inherit it
+  recorder.start();  // after the pinning: off the loop's CPU too
   std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" +
                     std::to_string(server->port()) + "/";
   if (access.token() && access.generated()) url += "?token=" + *access.token();

@@ -11,9 +11,13 @@ SampleRing::SampleRing(std::size_t capacity) : slots_(new Slot[capacity]), mask_
 
 void SampleRing::begin_run(RobotId robot, std::int64_t first_step) {
   const std::uint64_t published = published_.load(std::memory_order_relaxed);
+  const std::uint64_t seq = run_seq_.load(std::memory_order_relaxed);
+  run_seq_.store(seq + 1, std::memory_order_relaxed);  // odd: the run is changing
+  std::atomic_thread_fence(std::memory_order_release);
   robot_.store(robot, std::memory_order_release);
   run_start_.store(published, std::memory_order_release);
   run_base_.store(published - static_cast<std::uint64_t>(first_step), std::memory_order_release);
+  run_seq_.store(seq + 2, std::memory_order_release);
 }
 
 void SampleRing::push(const Sample& sample, std::int64_t wall_ns) {
@@ -49,9 +53,16 @@ std::optional<StampedSample> SampleRing::latest() const {
 RingRead SampleRing::copy_since(std::int64_t since, std::vector<StampedSample>& out, std::size_t max) const {
   RingRead r;
   r.next_step = since;
-  const std::uint64_t published = published_.load(std::memory_order_acquire);
-  const std::uint64_t start = run_start_.load(std::memory_order_acquire);
-  const std::uint64_t base = run_base_.load(std::memory_order_acquire);
+  // One run's bounds: publications in [start, published) all belong to the run numbered seq / 2.
+  std::uint64_t seq = 0, published = 0, start = 0, base = 0;
+  do {
+    seq = run_seq_.load(std::memory_order_acquire);
+    published = published_.load(std::memory_order_acquire);
+    start = run_start_.load(std::memory_order_relaxed);
+    base = run_base_.load(std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_acquire);
+  } while ((seq & 1) != 0 || run_seq_.load(std::memory_order_relaxed) != seq);
+  r.run = seq / 2;
   if (published == start) return r;
   // Publication index of step `since`: not before the run's first step, not before what the ring holds.
   std::uint64_t index = base + static_cast<std::uint64_t>(since);

@@ -27,6 +27,10 @@ struct RingRead {
   std::size_t copied = 0;       ///< samples appended to `out`
   std::int64_t next_step = 0;   ///< the step to ask for next time (one past the last copied, or `since`)
   std::size_t missed = 0;       ///< samples asked for that were already overwritten (reader fell behind)
+  /// The run the copied samples belong to: 1, 2, … with every begin_run(); 0 when there is no run
+  /// (a ring before its first run, or an unknown robot). A reader that sees it change knows the
+  /// steps restarted (a reset, a loaded scenario, another ghost in the slot).
+  std::uint64_t run = 0;
 };
 
 class SampleRing {
@@ -68,6 +72,8 @@ class SampleRing {
   std::atomic<std::uint64_t> run_base_{0};
   std::atomic<std::uint64_t> run_start_{0};  ///< first publication index of the current run
   std::atomic<RobotId> robot_{kMainRobot};
+  /// Seqlock over run_base_, run_start_ and robot_: 2·run when settled, odd while begin_run() changes them.
+  std::atomic<std::uint64_t> run_seq_{0};
 };
 
 }  // namespace psplab::live

@@ -8,6 +8,7 @@
 #include "server/live/command_json.hpp"
 #include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
+#include "server/net/history_window.hpp"
 #include "server/net/openapi.hpp"
 #include "server/io/params_json.hpp"
 #include "server/io/samples_csv.hpp"
@@ -18,7 +19,6 @@ namespace {
 using nlohmann::json;
 
 constexpr std::size_t kHistoryDefaultLimit = 10000;  // samples per GET /history unless ?limit=
-constexpr std::size_t kHistoryMaxLimit = 1u << 16;   // = the ring's default capacity
 constexpr std::size_t kEventsMaxLimit = 10000;
 
 /// Who may call a route.
@@ -84,6 +84,51 @@ void write_histogram(PrometheusText& out, std::string_view name, std::string_vie
   std::array<double, live::kTimingBucketsNs.size()> upper{};
   for (std::size_t i = 0; i < upper.size(); ++i) upper[i] = static_cast<double>(live::kTimingBucketsNs[i]) * 1e-9;
   out.histogram(name, help, upper, h.counts, h.sum_s);
+}
+
+/// The history recorder's figures: every session's, whichever session's /metrics asks.
+void write_history_metrics(const live::HistoryRecorder& recorder, PrometheusText& out) {
+  std::vector<std::pair<std::string, double>> bytes, missed;
+  for (const live::HistoryFigures& f : recorder.figures()) {
+    bytes.emplace_back(f.name, static_cast<double>(f.bytes));
+    missed.emplace_back(f.name, static_cast<double>(f.missed));
+  }
+  out.labelled("psplab_history_bytes", "gauge",
+               "Bytes of history rows a session holds (its robots' tiers; at most psplab_history_budget_bytes).",
+               "session", bytes);
+  out.scalar("psplab_history_budget_bytes", "gauge", "Most bytes of history rows one session may hold.",
+             static_cast<double>(live::kHistoryBudgetBytes));
+  out.labelled("psplab_history_missed_samples_total", "counter",
+               "Samples a session's rings overwrote before the history recorder read them (gaps in its history).",
+               "session", missed);
+  out.scalar("psplab_history_polls_total", "counter", "Passes of the history recorder over every session.",
+             static_cast<double>(recorder.polls()));
+}
+
+/// ?fields=a,b as names of the sample field table (`kept`: of these only, else of the whole table).
+std::vector<std::string> query_fields(const std::string& list_text, std::span<const std::string_view> kept) {
+  std::vector<std::string> fields;
+  std::string_view list = list_text;
+  while (!list.empty()) {
+    const std::string_view name = list.substr(0, list.find(','));
+    list.remove_prefix(std::min(list.size(), name.size() + 1));
+    if (sample_field_index(name) == kSampleFieldCount)
+      throw ApiError(400, "invalid_field",
+                     "unknown field \"" + std::string(name) + "\" (one of: " + sample_fields_csv_header() + ")",
+                     "query.fields");
+    if (!kept.empty() && std::find(kept.begin(), kept.end(), name) == kept.end()) {
+      std::string names;
+      for (std::string_view k : kept) {
+        if (!names.empty()) names += ',';
+        names += k;
+      }
+      throw ApiError(400, "invalid_field",
+                     "the history does not keep \"" + std::string(name) + "\" (a window has: " + names + ")",
+                     "query.fields");
+    }
+    fields.emplace_back(name);
+  }
+  return fields;
 }
 
 }  // namespace
@@ -286,26 +331,36 @@ void ApiRoutes::get_history(Call& call) {
   if (std::none_of(state.robots.begin(), state.robots.end(),
                    [&](const live::RobotStatus& s) { return s.robot == robot; }))
     throw ApiError(404, "not_found", "no robot " + std::to_string(robot), "query.robot");
-  const std::int64_t since = query_integer(r, "since", 0, INT64_MAX / 2, 0);
-  const auto limit = static_cast<std::size_t>(query_integer(r, "limit", 1, kHistoryMaxLimit, kHistoryDefaultLimit));
+  const auto limit = static_cast<std::size_t>(query_integer(r, "limit", 1, kMaxHistoryLimit, kHistoryDefaultLimit));
   const std::int64_t decimation = query_integer(r, "decimation", 1, 100000, 1);
   const std::string format = r.query.contains("format") ? r.query.at("format") : "json";
   if (format != "json" && format != "csv")
     throw ApiError(400, "invalid_field", "must be json or csv, got \"" + format + "\"", "query.format");
+  const auto fields_it = r.query.find("fields");
+  if (const auto window = r.query.find("window"); window != r.query.end()) {
+    if (r.query.contains("since"))
+      throw ApiError(400, "invalid_field", "give since (the ring's samples from a step) or window, not both",
+                     "query.since");
+    if (format == "csv")
+      throw ApiError(400, "invalid_field", "a window's reply is JSON only: its parts name their decimation",
+                     "query.format");
+    HistoryWindowRequest w;
+    w.robot = robot;
+    w.window = parse_number_argument(window->second, "query.window", kMinHistoryWindow, kMaxHistoryWindow);
+    w.decimation = decimation;
+    w.limit = limit;
+    if (fields_it != r.query.end()) w.fields = query_fields(fields_it->second, live::kHistoryFields);
+    const json body = history_window(context_.session, context_.history, w);
+    HttpResponse response = json_response(200, body);
+    response.headers = {{"X-Next-Step", std::to_string(body.at("next_step").get<std::int64_t>())}};
+    return call.done(std::move(response));
+  }
+  const std::int64_t since = query_integer(r, "since", 0, INT64_MAX / 2, 0);
   std::vector<std::string> fields;
-  if (const auto it = r.query.find("fields"); it != r.query.end()) {
+  if (fields_it != r.query.end()) {
     if (format == "csv")
       throw ApiError(400, "invalid_field", "fields selects JSON members; CSV has every column", "query.fields");
-    std::string_view list = it->second;
-    while (!list.empty()) {
-      const std::string_view name = list.substr(0, list.find(','));
-      list.remove_prefix(std::min(list.size(), name.size() + 1));
-      if (sample_field_index(name) == kSampleFieldCount)
-        throw ApiError(400, "invalid_field",
-                       "unknown field \"" + std::string(name) + "\" (one of: " + sample_fields_csv_header() + ")",
-                       "query.fields");
-      fields.emplace_back(name);
-    }
+    fields = query_fields(fields_it->second, {});
   }
 
   std::vector<live::StampedSample> samples;
@@ -453,6 +508,7 @@ void ApiRoutes::get_metrics(Call& call) {
   out.scalar("psplab_sim_speed", "gauge", "Real-time factor (+Inf: as fast as possible).", s.speed);
   out.scalar("psplab_sim_robots", "gauge", "Robots stepped: the main one and the ghosts.",
              static_cast<double>(s.robots.size()));
+  write_history_metrics(context_.recorder, out);
   write_net_metrics(context_.metrics, out);
   HttpResponse r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";

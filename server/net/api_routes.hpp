@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "server/live/history_recorder.hpp"
 #include "server/live/live_session.hpp"
 #include "server/net/access.hpp"
 #include "server/net/demo_library.hpp"
@@ -23,6 +24,8 @@ inline constexpr std::string_view kApiPrefix = "/api/v1";
 /// What the routes work on; everything outlives the router.
 struct ApiContext {
   live::LiveSession& session;
+  const live::SessionHistory& history;     ///< the session's, for GET /history?window=
+  const live::HistoryRecorder& recorder;   ///< every session's history figures, for /metrics
   const AccessPolicy& access;
   RateLimiter& limiter;
   NetMetrics& metrics;

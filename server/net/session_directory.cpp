@@ -64,6 +64,7 @@ struct SessionDirectory::Entry {
   std::uint64_t serial = 0;  ///< order of creation: the list's order
   AccessPolicy access;
   std::unique_ptr<live::LiveSession> session;
+  live::HistoryRecorder::Registration history;  ///< ends (waiting for a poll of it) before the session is freed
   std::unique_ptr<ApiRoutes> api;
   std::unique_ptr<SessionCommands> commands;
   std::unique_ptr<StreamHub> hub;
@@ -303,8 +304,10 @@ void SessionDirectory::start_entry(std::string name, live::LiveConfig config,
     entry = std::make_shared<Entry>(id, std::move(name), context_.access);
     entry->session = start ? std::make_unique<live::LiveSession>(std::move(config), std::move(*start))
                            : std::make_unique<live::LiveSession>(std::move(config));
-    entry->api = std::make_unique<ApiRoutes>(ApiContext{*entry->session, entry->access, context_.limiter,
-                                                        context_.metrics, context_.started, nullptr});
+    entry->history = context_.recorder.add(id, *entry->session);
+    entry->api = std::make_unique<ApiRoutes>(ApiContext{*entry->session, entry->history.history(), context_.recorder,
+                                                        entry->access, context_.limiter, context_.metrics,
+                                                        context_.started, nullptr});
     entry->commands = std::make_unique<SessionCommands>(site_, id);
     entry->hub = std::make_unique<StreamHub>(*entry->session, entry->access, context_.origins, *entry->commands,
                                              context_.metrics, context_.log);

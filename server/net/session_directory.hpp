@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "server/live/history_recorder.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/net/access.hpp"
@@ -36,6 +37,7 @@ struct DirectoryContext {
   live::LiveSession& main;        ///< the teacher's session
   ApiRoutes& main_api;
   StreamHub& main_hub;
+  live::HistoryRecorder& recorder;  ///< records every student session's history beside the main one's
   live::LiveConfig config;        ///< how a student session runs (scenario: the main one's start)
   const AccessPolicy& access;     ///< the server's rule: its token is the teacher's
   const OriginPolicy& origins;

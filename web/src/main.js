@@ -4,6 +4,7 @@
 // (frame) that interpolates, redraws the plots at a few Hz and renders the 3D view when dirty.
 import { Connection } from "./net/connection.js";
 import { ApiClient } from "./net/api_client.js";
+import { fillFromHistory } from "./net/history_fill.js";
 import { pageSession, showOwner } from "./net/page_session.js";
 import { toCommands, MARKED_EVENTS } from "./model/commands.js";
 import { SampleStore } from "./model/sample_store.js";
@@ -23,6 +24,7 @@ import { download } from "./panel/dom.js";
 const SUBSCRIPTION = { rate: 60, decimation: 10, format: "binary" };  // 100 samples/s per robot
 const KEPT_SECONDS = 65;    // rows kept per robot: the widest plot window and a margin
 const PLOT_PERIOD_MS = 100; // plots redraw at 10 Hz
+const FILL_WAIT_MS = 500;   // a paused session sends no frame: fill from the history without one
 const $ = (id) => document.getElementById(id);
 
 const { session, token } = pageSession(new URLSearchParams(location.search), window.localStorage);
@@ -47,6 +49,9 @@ const app = {
   storeVersion: 0,   // bumped by every batch of rows
   fps: 0,            // frames rendered in the last second
   firstPoseAt: null, // performance.now() when the robot was first drawn from the stream [ms]
+  // The plots' fill from GET /history: pending until the first live frame; `run` counts the runs
+  // (sessions, resets, scenarios), so that a fill that answers after a new run began is dropped.
+  fill: { pending: false, run: 0, liveFrom: null, rows: 0 },
 };
 
 function labelOf(id) {
@@ -76,11 +81,41 @@ async function refreshRuleLimits() {
 
 /** A new run from t = 0 (reset, a scenario loaded): the recorded rows, markers and faults go. */
 function restart() {
+  app.fill.run += 1;  // nothing older than the run: a fill on its way is dropped
+  app.fill.pending = false;
   app.store?.clear();
   playback.reset();
   plots.clearEvents();
   view.clearMarkers();
   faults.clear();
+}
+
+/**
+ * Fills every robot's rows of the last `seconds` from the server's history, older than the rows
+ * the stream brought (docs/protocol.md, "GET /history"; net/history_fill.js).
+ */
+async function fillHistory(seconds) {
+  app.fill.pending = false;
+  const run = app.fill.run;
+  app.fill.rows = await fillFromHistory(api, [...app.kinds.keys()], seconds, SUBSCRIPTION.decimation, app.layout,
+    (id, rows, count) => {
+      if (run !== app.fill.run || !app.kinds.has(id)) return;
+      app.store.prepend(id, rows, count);
+      app.storeVersion += 1;
+      if (id === 0 && !Number.isFinite(playback.latestTime))
+        playback.arrived(rows[(count - 1) * app.layout.size + app.layout.time], performance.now());
+    });
+}
+
+/** [s] of rows the page shows: the plots' window or the 3D view's trace, the longer. */
+const shownSeconds = () => Math.max(plots.window, view.traceSeconds);
+
+/** The plots' window or the trace widened: the rows it now needs from the history, if the store lacks them. */
+function widen() {
+  const main = app.store?.robots.get(0);
+  if (!main?.length || app.fill.pending) return;
+  const have = main.value(main.length - 1, app.layout.time) - main.value(0, app.layout.time);
+  if (have < shownSeconds() - 0.5) fillHistory(shownSeconds());
 }
 
 function showLegend() {
@@ -127,6 +162,11 @@ function configure(c) {
     plots.clearEvents();
     panel.configure(h);
     loadEvents(h.last_event_seq);
+    app.fill.run += 1;  // a fill of the session before is dropped
+    app.fill.pending = true;  // on the first live frame, or after FILL_WAIT_MS without one (paused)
+    app.fill.liveFrom = null;
+    const run = app.fill.run;
+    setTimeout(() => app.fill.pending && run === app.fill.run && fillHistory(shownSeconds()), FILL_WAIT_MS);
   }
   setKinds(h.config.robots);
   faults.fromConfig(h.config);
@@ -224,6 +264,10 @@ function apply(c) {
       app.store.add(c.robot, c.rows, c.count);
       app.storeVersion += 1;
       if (c.robot === 0) playback.arrived(c.rows[(c.count - 1) * app.layout.size + app.layout.time], performance.now());
+      if (c.robot === 0 && app.fill.pending) {
+        app.fill.liveFrom = c.rows[app.layout.step];  // the stream's first step: the history goes up to it
+        fillHistory(shownSeconds());
+      }
       return;
     case "event":
       return onEvent(c.event);
@@ -283,8 +327,14 @@ $("exaggeration").addEventListener("change", (e) => {
   label.textContent =
     `ERROR MAGNIFIED ×${k}: the trace and ◆ show desired + ${k}·(actual − desired); the robot is drawn true`;
 });
-$("trace-seconds").addEventListener("change", (e) => view.setTraceSeconds(Number(e.target.value)));
-$("window").addEventListener("change", (e) => plots.setWindow(Number(e.target.value)));
+$("trace-seconds").addEventListener("change", (e) => {
+  view.setTraceSeconds(Number(e.target.value));
+  widen();
+});
+$("window").addEventListener("change", (e) => {
+  plots.setWindow(Number(e.target.value));
+  widen();
+});
 $("plot-joint").addEventListener("change", (e) => plots.setJoint(Number(e.target.value)));
 $("plots-pause").addEventListener("click", (e) => {
   const paused = e.target.getAttribute("aria-pressed") !== "true";
@@ -316,6 +366,7 @@ window.psplab = {
       writable: panel.writable,
       faults: [...faults.faults.keys()],
       scenario: demo.scenario?.name ?? null,
+      history: { liveFrom: app.fill.liveFrom, rows: app.fill.rows, pending: app.fill.pending },
     };
   },
   /** Canvas-pixel position of the main platform's centre. */

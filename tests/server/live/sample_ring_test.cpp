@@ -115,6 +115,24 @@ TEST(SampleRing, ReadersSeeOnlyWholeSamplesUnderAConcurrentWriter) {
   EXPECT_GT(read.load(), 0);
 }
 
+TEST(SampleRing, EveryReadNamesItsRunSoAReaderSeesAResetEvenPastItsStep) {
+  SampleRing ring(64);
+  std::vector<StampedSample> out;
+  EXPECT_EQ(ring.copy_since(0, out, 10).run, 0u) << "no run yet";
+  ring.begin_run(kMainRobot, 0);
+  for (std::int64_t k = 0; k < 10; ++k) ring.push(sample_for(k), k);
+  const RingRead before = ring.copy_since(5, out, 100);
+  EXPECT_EQ(before.run, 1u);
+  ring.begin_run(kMainRobot, 0);  // a reset that then ran past step 10
+  for (std::int64_t k = 0; k < 20; ++k) ring.push(sample_for(k), k);
+  out.clear();
+  const RingRead after = ring.copy_since(before.next_step, out, 100);
+  EXPECT_EQ(after.run, 2u) << "the steps alone would not tell";
+  EXPECT_EQ(out.front().sample.step, 10);
+  ring.begin_run(3, 40);
+  EXPECT_EQ(ring.copy_since(0, out, 100).run, 3u);
+}
+
 TEST(SampleRing, CapacityMustBeAPowerOfTwo) {
   EXPECT_THROW(SampleRing(12), std::invalid_argument);
   EXPECT_THROW(SampleRing(1), std::invalid_argument);

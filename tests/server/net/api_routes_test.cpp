@@ -5,6 +5,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "server/io/sample_fields.hpp"
 #include "server/net/api_error.hpp"
@@ -51,7 +53,10 @@ class ApiRoutesTest : public ::testing::Test {
   AccessPolicy access_{std::string("secret-token"), false, true};
   RateLimiter limiter_{1, 3};
   NetMetrics metrics_;
-  ApiRoutes routes_{{session_, access_, limiter_, metrics_, std::chrono::steady_clock::now()}};
+  live::HistoryRecorder recorder_{[](const std::string&) {}};
+  live::HistoryRecorder::Registration history_ = recorder_.add("main", session_);
+  ApiRoutes routes_{{session_, history_.history(), recorder_, access_, limiter_, metrics_,
+                     std::chrono::steady_clock::now()}};
 };
 
 TEST_F(ApiRoutesTest, ReadsAnswer) {
@@ -174,6 +179,54 @@ TEST_F(ApiRoutesHistoryTest, JsonAndCsvHaveEveryFieldOfTheTableUnderItsName) {
   }
   const json latest = json::parse(call("GET", "/api/v1/state").body)["robots"][0]["sample"];
   EXPECT_EQ(latest, samples.back()) << "GET /state's sample is the same object";
+}
+
+TEST_F(ApiRoutesHistoryTest, AWindowIsReadFromTheHistoryInPartsThatNameTheirDecimation) {
+  ASSERT_TRUE(session_.call(live::StepN{800}).ok);
+  recorder_.poll_once();
+  const HttpResponse r = call("GET", "/api/v1/history?window=0.5&decimation=10&fields=tool_error,theta_1");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json body = json::parse(r.body);
+  EXPECT_EQ(header(r, "X-Next-Step"), "800");
+  ASSERT_EQ(body.at("parts").size(), 1u);
+  EXPECT_EQ(body.at("parts")[0].at("decimation"), 10);
+  EXPECT_EQ(body.at("parts")[0].at("from_step"), 300);
+  EXPECT_EQ(body.at("fields"), json::parse(R"(["step", "tool_error", "theta_1", "robot"])"));
+}
+
+TEST_F(ApiRoutesHistoryTest, EveryWindowParameterIsCheckedNamingItsLimit) {
+  ASSERT_TRUE(session_.call(live::StepN{100}).ok);
+  for (const auto& [query, field, words] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"window=0", "query.window", "[0.001, 600]"},
+           {"window=600.5", "query.window", "[0.001, 600]"},
+           {"window=ten", "query.window", "got 'ten'"},
+           {"window=5&since=0", "query.since", "not both"},
+           {"window=5&format=csv", "query.format", "JSON only"},
+           {"window=5&fields=edot_1", "query.fields", "does not keep \"edot_1\""},
+           {"window=5&fields=nope", "query.fields", "unknown field"},
+           {"window=5&decimation=0", "query.decimation", "[1, 100000]"},
+           {"window=5&limit=70000", "query.limit", "[1, 65536]"},
+           {"window=0.1&limit=50", "query.limit", "more than limit = 50"},
+       }) {
+    const HttpResponse r = call("GET", "/api/v1/history?" + query);
+    EXPECT_EQ(r.status, 400) << query;
+    EXPECT_EQ(error_of(r)["field"], field) << query;
+    EXPECT_NE(error_of(r)["message"].get<std::string>().find(words), std::string::npos) << query << ": " << r.body;
+  }
+  EXPECT_EQ(call("GET", "/api/v1/history?window=5&robot=3").status, 404);
+}
+
+TEST_F(ApiRoutesHistoryTest, MetricsNameTheBytesEverySessionsHistoryHolds) {
+  ASSERT_TRUE(session_.call(live::StepN{10}).ok);
+  recorder_.poll_once();
+  const std::string text = call("GET", "/api/v1/metrics").body;
+  const auto bytes = static_cast<double>(live::HistoryLayout::for_period(1e-3).robot_bytes());
+  EXPECT_NE(text.find("psplab_history_bytes{session=\"main\"} " + prometheus_number(bytes) + "\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("psplab_history_budget_bytes " + prometheus_number(16e6) + "\n"), std::string::npos);
+  EXPECT_NE(text.find("psplab_history_polls_total 1\n"), std::string::npos);
+  EXPECT_NE(text.find("psplab_history_missed_samples_total{session=\"main\"} 0\n"), std::string::npos);
 }
 
 }  // namespace

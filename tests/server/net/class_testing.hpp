@@ -15,7 +15,7 @@ struct ClassRig {
   /// `token`: the teacher's (none: writes open on loopback); at most `max_sessions` students.
   ClassRig(std::optional<std::string> token, std::size_t max_sessions)
       : access(std::move(token), false, true),
-        directory({main, api, hub, test_session_config(), access, origins, limiter, metrics,
+        directory({main, api, hub, recorder, test_session_config(), access, origins, limiter, metrics,
                    std::chrono::steady_clock::now(), quiet, max_sessions, "c0de42"}) {
     main.start();
     directory.set_site(site);
@@ -28,7 +28,9 @@ struct ClassRig {
   OriginPolicy origins{{"127.0.0.1"}, {}};
   RateLimiter limiter{0, 1};
   NetMetrics metrics;
-  ApiRoutes api{{main, access, limiter, metrics, std::chrono::steady_clock::now()}};
+  live::HistoryRecorder recorder{quiet};
+  live::HistoryRecorder::Registration main_history = recorder.add("main", main);
+  ApiRoutes api{{main, main_history.history(), recorder, access, limiter, metrics, std::chrono::steady_clock::now()}};
   Site site{api, StaticFiles({}), origins, quiet};
   StreamHub hub{main, access, origins, site, metrics, quiet};
   SessionDirectory directory;

@@ -104,6 +104,29 @@ TEST_F(SessionDirectoryTest, TheClassCodeLetsAStudentJoinWithoutTheTeachersToken
                  "").status, 400);
 }
 
+TEST_F(SessionDirectoryTest, EachStudentSessionHasAHistoryOfItsOwnUntilItIsRemoved) {
+  rig_.recorder.start();
+  const std::string id = create({{"name", "Ada"}})["id"];
+  const std::string history = "/api/v1/sessions/" + id + "/history?window=2&decimation=10";
+  json parts;
+  for (int k = 0; k < 200 && (parts.empty() || parts[0]["to_step"].get<std::int64_t>() -
+                                                   parts[0]["from_step"].get<std::int64_t>() < 500); ++k) {
+    std::this_thread::sleep_for(20ms);
+    const HttpResponse r = call("GET", history);
+    ASSERT_EQ(r.status, 200) << r.body;
+    parts = body_of(r)["parts"];
+  }
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_EQ(parts[0]["decimation"], 10);
+  std::vector<std::string> names;
+  for (const live::HistoryFigures& f : rig_.recorder.figures()) names.push_back(f.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"main", id}));
+  EXPECT_EQ(call("DELETE", "/api/v1/sessions/" + id).status, 200);  // while the recorder polls
+  call("GET", "/api/v1/sessions");  // frees the removed session, ending its registration first
+  ASSERT_EQ(rig_.recorder.figures().size(), 1u);
+  EXPECT_EQ(rig_.recorder.figures()[0].name, "main");
+}
+
 TEST_F(SessionDirectoryTest, RemovesStopsAndHoldsTheLimit) {
   std::vector<std::string> ids;
   for (const char* name : {"a", "b", "c"}) ids.push_back(create({{"name", name}})["id"]);

@@ -1,6 +1,6 @@
 // The recent samples of every robot: one ring of rows per robot (all of a row's numbers, as the
-// server sent them), long enough for the widest plot window. Written by the decode step, read by
-// the plots, the 3D view and the CSV export.
+// server sent them), long enough for the widest plot window. Written by the decode step (and,
+// older rows, by the history fill), read by the plots, the 3D view and the CSV export.
 
 export class RobotSamples {
   /** @param {number} rowSize numbers per row  @param {number} capacity rows kept */
@@ -25,6 +25,23 @@ export class RobotSamples {
       if (this.length < this.capacity) this.length += 1;
       else this.start = (this.start + 1) % this.capacity;
     }
+  }
+
+  /**
+   * Puts the rows of `rows` (count × rowSize, oldest first) whose `stepColumn` is below the first
+   * held row's before it: older rows from GET /history. When they do not all fit, the oldest go.
+   */
+  prepend(rows, count, stepColumn) {
+    const first = this.length ? this.value(0, stepColumn) : Infinity;
+    let older = 0;
+    while (older < count && rows[older * this.rowSize + stepColumn] < first) older++;
+    const kept = Math.min(older, this.capacity - this.length);
+    const data = new Float64Array(this.rowSize * this.capacity);
+    data.set(rows.subarray((older - kept) * this.rowSize, older * this.rowSize));
+    for (let i = 0; i < this.length; i++) data.set(this.row(i), (kept + i) * this.rowSize);
+    this.data = data;
+    this.start = 0;
+    this.length += kept;
   }
 
   /** Field `column` of the i-th row held (0 = oldest). */
@@ -74,6 +91,11 @@ export class SampleStore {
     const r = this.robot(id);
     if (r.length && rows[this.layout.step] <= r.value(r.length - 1, this.layout.step)) r.clear();
     r.push(rows, count);
+  }
+
+  /** Rows of one robot from GET /history: those older than the rows held go before them. */
+  prepend(id, rows, count) {
+    if (count > 0) this.robot(id).prepend(rows, count, this.layout.step);
   }
 
   clear() {

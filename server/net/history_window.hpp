@@ -1,0 +1,39 @@
+#pragma once
+// GET /history?window=S (docs/protocol.md, "GET /history"): the last S seconds of one robot,
+// older than its sample ring if need be, from the session's history (live/session_history.hpp)
+// and, for the steps the recorder has not read yet, the ring. The reply comes in parts, oldest
+// first, each at one decimation it names: the coarse tier's rows, then the fine tier's and the
+// ring's. Every part has the history's fields and precision (live/history_row.hpp).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "server/live/live_session.hpp"
+#include "server/live/session_history.hpp"
+
+namespace psplab::net {
+
+/// [s] the longest window: the coarse tier's span.
+inline constexpr double kMaxHistoryWindow = live::kCoarseSeconds;
+/// [s] the shortest window: one step at the fastest control period.
+inline constexpr double kMinHistoryWindow = 1e-3;
+/// Samples of one GET /history at most (?limit=), with or without a window.
+inline constexpr std::size_t kMaxHistoryLimit = 1u << 16;
+
+/// A window request, validated at the route (api_routes.cpp).
+struct HistoryWindowRequest {
+  live::RobotId robot = live::kMainRobot;  ///< a robot of the session now
+  double window = 10;                      ///< [s] back from the robot's newest sample, in [kMin, kMax]HistoryWindow
+  std::int64_t decimation = 1;             ///< every part keeps only steps divisible by it
+  std::size_t limit = 10000;               ///< samples at most, over all parts
+  std::vector<std::string> fields;         ///< of live::kHistoryFields (empty: all of them)
+};
+
+/// The reply {"robot", "window", "from_step", "next_step", "fields", "parts": [{"decimation",
+/// "from_step", "to_step", "samples"}]}. Throws ApiError 400 (field query.limit) when the window
+/// holds more than `limit` samples.
+nlohmann::json history_window(const live::LiveSession& session, const live::SessionHistory& history,
+                              const HistoryWindowRequest& request);
+
+}  // namespace psplab::net
