@@ -24,10 +24,11 @@ HistoryLayout HistoryLayout::for_period(double control_period) {
   HistoryLayout l;
   l.control_period = control_period;
   l.fine_stride = ceil_ratio(kFineRowPeriod / control_period);
-  l.coarse_stride = l.fine_stride * ceil_ratio(kCoarseRowPeriod / (control_period * static_cast<double>(l.fine_stride)));
-  l.fine_rows = rows_for(kFineSeconds + kTierMargin, control_period * static_cast<double>(l.fine_stride), kMaxFineRows);
-  l.coarse_rows =
-      rows_for(kCoarseSeconds + kTierMargin, control_period * static_cast<double>(l.coarse_stride), kMaxCoarseRows);
+  const double fine_row = control_period * static_cast<double>(l.fine_stride);  // [s] between fine rows
+  l.coarse_stride = l.fine_stride * ceil_ratio(kCoarseRowPeriod / fine_row);
+  const double coarse_row = control_period * static_cast<double>(l.coarse_stride);
+  l.fine_rows = rows_for(kFineSeconds + kTierMargin, fine_row, kMaxFineRows);
+  l.coarse_rows = rows_for(kCoarseSeconds + kTierMargin, coarse_row, kMaxCoarseRows);
   return l;
 }
 

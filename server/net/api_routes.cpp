@@ -349,12 +349,15 @@ void ApiRoutes::get_history(Call& call) {
     w.window = parse_number_argument(window->second, "query.window", kMinHistoryWindow, kMaxHistoryWindow);
     w.decimation = decimation;
     w.limit = limit;
+    if (r.query.contains("until")) w.until = query_integer(r, "until", 0, INT64_MAX / 2, 0);
     if (fields_it != r.query.end()) w.fields = query_fields(fields_it->second, live::kHistoryFields);
     const json body = history_window(context_.session, context_.history, w);
     HttpResponse response = json_response(200, body);
     response.headers = {{"X-Next-Step", std::to_string(body.at("next_step").get<std::int64_t>())}};
     return call.done(std::move(response));
   }
+  if (r.query.contains("until"))
+    throw ApiError(400, "invalid_field", "until ends a window: give window=S too", "query.until");
   const std::int64_t since = query_integer(r, "since", 0, INT64_MAX / 2, 0);
   std::vector<std::string> fields;
   if (fields_it != r.query.end()) {

@@ -38,18 +38,20 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
   for (const live::RobotStatus& r : session.state().robots)
     if (r.robot == request.robot && r.latest) latest = r.latest->sample.step;
 
-  live::HistoryCopy recorded = history.copy(request.robot, latest - window_steps);
+  const std::int64_t start = (request.until ? std::min(latest, *request.until) : latest) - window_steps;
+  live::HistoryCopy recorded = history.copy(request.robot, start);
   std::vector<StampedSample> ring;  // the steps after the recorded ones
-  live::RingRead read = session.copy_since(
-      request.robot, recorded.found ? recorded.next_step : std::max<std::int64_t>(0, latest - window_steps), ring);
+  live::RingRead read =
+      session.copy_since(request.robot, recorded.found ? recorded.next_step : std::max<std::int64_t>(0, start), ring);
   if (recorded.found && read.run != recorded.run) {  // a new run since the last poll: the ring has all of it
     recorded = {};
     ring.clear();
     read = session.copy_since(request.robot, 0, ring);
   }
-  const std::int64_t newest =
-      !ring.empty() ? ring.back().sample.step : recorded.found ? recorded.next_step - 1 : -1;
-  const std::int64_t from = std::max<std::int64_t>(0, newest - window_steps);
+  std::int64_t last = !ring.empty() ? ring.back().sample.step : recorded.found ? recorded.next_step - 1 : -1;
+  if (request.until) last = std::min(last, *request.until);
+  const std::int64_t from = std::max<std::int64_t>(0, last - window_steps);
+  const auto in_window = [&](std::int64_t step) { return step >= from && step <= last; };
 
   const RobotModel& model = session.robot();
   const auto decode = [&](const live::HistoryRow& row, std::int64_t step) {
@@ -57,14 +59,14 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
   };
   Part fine{std::lcm(request.decimation, layout.fine_stride), {}};
   for (const live::TierRow& r : recorded.fine)
-    if (r.step >= from && r.step % fine.decimation == 0) fine.samples.push_back(decode(r.row, r.step));
+    if (in_window(r.step) && r.step % fine.decimation == 0) fine.samples.push_back(decode(r.row, r.step));
   for (const StampedSample& s : ring)  // through the row as well: every part has the same precision
-    if (s.sample.step >= from && s.sample.step % fine.decimation == 0)
+    if (in_window(s.sample.step) && s.sample.step % fine.decimation == 0)
       fine.samples.push_back(decode(live::encode_row(s.sample), s.sample.step));
-  const std::int64_t fine_first = fine.samples.empty() ? newest + 1 : fine.samples.front().sample.step;
+  const std::int64_t fine_first = fine.samples.empty() ? last + 1 : fine.samples.front().sample.step;
   Part coarse{std::lcm(request.decimation, layout.coarse_stride), {}};
   for (const live::TierRow& r : recorded.coarse)
-    if (r.step >= from && r.step < fine_first && r.step % coarse.decimation == 0)
+    if (in_window(r.step) && r.step < fine_first && r.step % coarse.decimation == 0)
       coarse.samples.push_back(decode(r.row, r.step));
 
   const std::size_t count = coarse.samples.size() + fine.samples.size();
@@ -85,7 +87,7 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
   for (std::string_view f : live::kHistoryFields)
     if (f == "step" || f == "robot" || std::find(fields.begin(), fields.end(), f) != fields.end()) names.push_back(f);
   return {{"robot", request.robot}, {"window", request.window}, {"from_step", from},
-          {"next_step", newest + 1},  {"fields", names},           {"parts", std::move(parts)}};
+          {"next_step", last + 1},    {"fields", names},           {"parts", std::move(parts)}};
 }
 
 }  // namespace psplab::net

@@ -1,11 +1,13 @@
 #pragma once
-// GET /history?window=S (docs/protocol.md, "GET /history"): the last S seconds of one robot,
-// older than its sample ring if need be, from the session's history (live/session_history.hpp)
+// GET /history?window=S (docs/protocol.md, "History"): the last S seconds of one robot (up to its
+// newest step, or to a step given), older than its sample ring if need be, from the session's
+// history (live/session_history.hpp)
 // and, for the steps the recorder has not read yet, the ring. The reply comes in parts, oldest
 // first, each at one decimation it names: the coarse tier's rows, then the fine tier's and the
 // ring's. Every part has the history's fields and precision (live/history_row.hpp).
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +26,9 @@ inline constexpr std::size_t kMaxHistoryLimit = 1u << 16;
 /// A window request, validated at the route (api_routes.cpp).
 struct HistoryWindowRequest {
   live::RobotId robot = live::kMainRobot;  ///< a robot of the session now
-  double window = 10;                      ///< [s] back from the robot's newest sample, in [kMin, kMax]HistoryWindow
+  double window = 10;                      ///< [s] back from `until`, in [kMin, kMax]HistoryWindow
+  /// The window's last step (a page passes its first live step); none, or past the newest: the newest.
+  std::optional<std::int64_t> until;
   std::int64_t decimation = 1;             ///< every part keeps only steps divisible by it
   std::size_t limit = 10000;               ///< samples at most, over all parts
   std::vector<std::string> fields;         ///< of live::kHistoryFields (empty: all of them)

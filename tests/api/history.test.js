@@ -92,12 +92,13 @@ test("the history meets the live stream without a gap or a step twice", async ()
   try {
     const frame = await ws.waitFor((m) => m.type === "state" && frameSteps(m).length > 0, TIMEOUT, "a state frame");
     const live = frameSteps(frame);
-    const r = await api(server, "GET", "/api/v1/history?window=5&decimation=10");
+    const r = await api(server, "GET", `/api/v1/history?window=5&decimation=10&until=${live[0]}`);
     const history = r.json.parts.flatMap((p) => p.samples.map((s) => s.step));
-    assert.ok(history.at(-1) >= live[0], "the history, read after the frame, reaches the frame's first step");
+    assert.equal(history.at(-1), live[0], "the history ends at the step asked for: the frame's first");
+    assert.equal(r.json.next_step, live[0] + 1);
     const steps = [...history.filter((s) => s < live[0]), ...live];
     for (let i = 1; i < steps.length; i++) assert.equal(steps[i] - steps[i - 1], 10, `at step ${steps[i]}`);
-    assert.ok(steps[0] < live[0] - 1000 && steps.length > 100, `from ${steps[0]}, the stream from ${live[0]}`);
+    assert.equal(steps[0], live[0] - 5000, "5 s before the stream's first step");
   } finally {
     ws.close();
   }
@@ -113,6 +114,8 @@ test("every window parameter is checked, naming the field and its limit", async 
       ["window=5&format=csv", "query.format", /JSON only/],
       ["window=5&fields=wall_ns", "query.fields", /does not keep "wall_ns"/],
       ["window=5&decimation=0", "query.decimation", /\[1, 100000\]/],
+      ["window=5&until=x", "query.until", /whole number/],
+      ["until=5", "query.until", /give window=S too/],
       ["window=5&limit=0", "query.limit", /\[1, 65536\]/],
       ["window=90&decimation=1&limit=1000", "query.limit", /more than limit = 1000/],
     ]) {

@@ -8,8 +8,9 @@ import { launch, openPage, screenshot, snapshot, unexpectedProblems, until } fro
 
 let server, browser, page;
 before(async () => {
-  server = await startServer(["--speed", "10"]);
+  server = await startServer(["--speed", "10"]);  // 70 s of simulated time in 7 s, then real time
   for (let k = 0; k < 240 && (await api(server, "GET", "/api/v1/sim")).json.step < 70_000; ++k) await sleep(500);
+  assert.equal((await api(server, "PATCH", "/api/v1/sim", { speed: 1 })).status, 200);
   browser = await launch();
   page = await openPage(browser.context, server.url);
 });
@@ -52,7 +53,8 @@ test("the plots start before the page connected, and history and stream meet wit
   for (let i = 1; i < steps.length; i++) assert.ok(steps[i] > steps[i - 1], `no step twice (${steps[i]})`);
   await until(page, async () => (await snapshot(page)).points > 900, "the plot drawn from the filled rows");
   const x = await page.evaluate(() => Array.from(window.psplab.plots.charts[0].plot.data[0]));
-  assert.ok(x[0] < live * 1e-3 - 8, `the error plot starts at t = ${x[0]} s, before the connection at ${live * 1e-3} s`);
+  assert.ok(x[0] < live * 1e-3 - 1, `the error plot starts at t = ${x[0]} s, before the connection (${live * 1e-3} s)`);
+  assert.ok(x[0] <= x.at(-1) - 9.98, `and fills its 10 s window: ${x[0]} … ${x.at(-1)} s`);
   for (let i = 1; i < x.length && x[i] <= live * 1e-3; i++)
     assert.ok(x[i] - x[i - 1] < 0.0101, `no gap in the plot at t = ${x[i]} s`);
   await screenshot(page, "history-filled");

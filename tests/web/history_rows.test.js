@@ -23,7 +23,8 @@ test("history rows go before the live ones, in the hello's columns", async () =>
   const frame = await c.next((m) => m.type === "state" && frameSteps(m).length > 0);
   c.close();
   const live = frame.robots.find((r) => r.robot === 0).rows;
-  const reply = (await api(server, "GET", "/api/v1/history?window=1&decimation=10")).json;
+  const first = live[0][layout.step];
+  const reply = (await api(server, "GET", `/api/v1/history?window=3&decimation=10&until=${first}`)).json;
   const { rows, count } = historyRows(reply, layout);
   assert.equal(count, reply.parts.reduce((n, p) => n + p.samples.length, 0));
   assert.ok(Number.isNaN(rows[layout.wall_ns]), "a column the history does not keep is NaN");
@@ -37,7 +38,7 @@ test("history rows go before the live ones, in the hello's columns", async () =>
   store.prepend(0, rows, count);
   const r = store.robots.get(0);
   const steps = Array.from({ length: r.length }, (_, i) => r.value(i, layout.step));
-  assert.ok(steps[0] < live[0][layout.step] - 900, `from ${steps[0]}, live from ${live[0][layout.step]}`);
+  assert.equal(steps[0], first - 3000, "3 s before the first live row");
   for (let i = 1; i < steps.length; i++) assert.equal(steps[i] - steps[i - 1], 10, `at step ${steps[i]}`);
   assert.equal(r.value(r.length - 1, layout.wall_ns), live.at(-1)[layout.wall_ns], "the live rows as they came");
 

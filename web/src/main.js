@@ -92,18 +92,25 @@ function restart() {
 
 /**
  * Fills every robot's rows of the last `seconds` from the server's history, older than the rows
- * the stream brought (docs/protocol.md, "GET /history"; net/history_fill.js).
+ * the stream brought (docs/protocol.md, "History"; net/history_fill.js).
  */
 async function fillHistory(seconds) {
   app.fill.pending = false;
   const run = app.fill.run;
-  app.fill.rows = await fillFromHistory(api, [...app.kinds.keys()], seconds, SUBSCRIPTION.decimation, app.layout,
+  const L = app.layout;
+  const lacking = (id) => {  // the seconds before the robot's first row, up to `seconds` in all
+    const r = app.store.robots.get(id);
+    if (!r?.length) return { seconds, until: null };
+    const rest = seconds - (r.value(r.length - 1, L.time) - r.value(0, L.time));
+    return rest > 0.05 ? { seconds: Math.round(rest * 1000) / 1000, until: r.value(0, L.step) } : null;
+  };
+  app.fill.rows = await fillFromHistory(api, [...app.kinds.keys()], SUBSCRIPTION.decimation, L, lacking,
     (id, rows, count) => {
       if (run !== app.fill.run || !app.kinds.has(id)) return;
       app.store.prepend(id, rows, count);
       app.storeVersion += 1;
       if (id === 0 && !Number.isFinite(playback.latestTime))
-        playback.arrived(rows[(count - 1) * app.layout.size + app.layout.time], performance.now());
+        playback.arrived(rows[(count - 1) * L.size + L.time], performance.now());
     });
 }
 

@@ -205,6 +205,8 @@ TEST_F(ApiRoutesHistoryTest, EveryWindowParameterIsCheckedNamingItsLimit) {
            {"window=5&fields=edot_1", "query.fields", "does not keep \"edot_1\""},
            {"window=5&fields=nope", "query.fields", "unknown field"},
            {"window=5&decimation=0", "query.decimation", "[1, 100000]"},
+           {"window=5&until=-1", "query.until", "whole number in [0, "},
+           {"since=0&until=5", "query.until", "give window=S too"},
            {"window=5&limit=70000", "query.limit", "[1, 65536]"},
            {"window=0.1&limit=50", "query.limit", "more than limit = 50"},
        }) {

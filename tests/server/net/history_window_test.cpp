@@ -30,8 +30,8 @@ class HistoryWindowTest : public ::testing::Test {
     }
   }
   json window(double seconds, std::int64_t decimation, std::size_t limit = kMaxHistoryLimit,
-              live::RobotId robot = live::kMainRobot) {
-    return history_window(session_, history_.history(), {robot, seconds, decimation, limit, {}});
+              live::RobotId robot = live::kMainRobot, std::optional<std::int64_t> until = {}) {
+    return history_window(session_, history_.history(), {robot, seconds, until, decimation, limit, {}});
   }
 
   static void expect_contiguous(const json& part) {
@@ -91,6 +91,21 @@ TEST_F(HistoryWindowTest, OlderThanTheFineTierComesDecimatedAndJoinsWithoutAGap)
   EXPECT_EQ(window(600, 1000).at("parts")[0].at("from_step"), 0) << "a window older than the run: from its start";
 }
 
+TEST_F(HistoryWindowTest, UntilEndsTheWindowAtAStep) {
+  run(5000);
+  run(300, false);
+  const json reply = window(1, 10, kMaxHistoryLimit, live::kMainRobot, 3000);
+  EXPECT_EQ(reply.at("from_step"), 2000);
+  EXPECT_EQ(reply.at("next_step"), 3001);
+  ASSERT_EQ(reply.at("parts").size(), 1u);
+  EXPECT_EQ(reply.at("parts")[0].at("to_step"), 3000) << "up to the step given, not the newest";
+  expect_contiguous(reply.at("parts")[0]);
+  const json ring = window(0.1, 10, kMaxHistoryLimit, live::kMainRobot, 5200);
+  EXPECT_EQ(ring.at("parts")[0].at("to_step"), 5200) << "a step the recorder has not read: from the ring";
+  EXPECT_EQ(window(1, 10, kMaxHistoryLimit, live::kMainRobot, 1'000'000).at("next_step"), 5300)
+      << "a step past the newest: up to the newest";
+}
+
 TEST_F(HistoryWindowTest, MoreSamplesThanTheLimitIsRefusedNamingIt) {
   run(5000);
   try {
@@ -106,7 +121,8 @@ TEST_F(HistoryWindowTest, MoreSamplesThanTheLimitIsRefusedNamingIt) {
 
 TEST_F(HistoryWindowTest, NamedFieldsAreTheOnlyOnesWrittenBesideStepAndRobot) {
   run(100);
-  const json reply = history_window(session_, history_.history(), {live::kMainRobot, 1, 1, 1000, {"tool_error"}});
+  const json reply =
+      history_window(session_, history_.history(), {live::kMainRobot, 1, std::nullopt, 1, 1000, {"tool_error"}});
   EXPECT_EQ(reply.at("fields"), json::parse(R"(["step", "tool_error", "robot"])"));
   EXPECT_EQ(reply.at("parts")[0].at("samples")[0].size(), 3u);
 }
