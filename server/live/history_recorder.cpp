@@ -1,5 +1,7 @@
 #include "server/live/history_recorder.hpp"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -102,6 +104,7 @@ HistoryRecorder::Registration HistoryRecorder::add(std::string name, const LiveS
 void HistoryRecorder::start() {
   if (thread_.joinable()) throw std::logic_error("the history recorder runs already");
   thread_ = std::thread([this] { run(); });
+  pthread_setname_np(thread_.native_handle(), "psplab-history");  // for top -H and /proc/PID/task/*/comm
 }
 
 void HistoryRecorder::run() {

@@ -70,7 +70,7 @@ class HistoryRecorder {
   /// Registers a live session (it must stay alive until the registration ends).
   Registration add(std::string name, const LiveSession& session);
 
-  /// Starts the thread: a poll every period until destruction. Call once.
+  /// Starts the thread ("psplab-history"): a poll every period until destruction. Call once.
   void start();
   /// Polls every registered session once, now (the thread's pass; also for tests and tools).
   void poll_once();

@@ -1,10 +1,22 @@
 // A class from outside: N student sessions forked from the teacher's, a socket at 60 Hz on each and on
 // the main one, for S seconds; prints per session the loop's overruns and steps (real-time factor),
 // the frames each socket got against 60 per second, and the server's memory per session; the
-// students' overruns per quarter of the run show whether they grow.
+// students' overruns per quarter of the run show whether they grow; the bytes each session's
+// history holds and the CPU time of the one thread that records them all.
 //   [PSPLAB_BINARY=…/psplab] node tests/api/tools/class-load.mjs [sessions=30] [seconds=60]
 // Starts its own `psplab serve` (build/release unless PSPLAB_BINARY names another) on a free loopback port.
+import { readdirSync, readFileSync } from "node:fs";
 import { startServer, api, connect, metric, rss, sleep } from "../lib/server.js";
+
+/** [s] of CPU time of the server's thread named `name` (utime + stime of /proc/PID/task/TID/stat). */
+function threadCpu(pid, name) {
+  for (const tid of readdirSync(`/proc/${pid}/task`))
+    if (readFileSync(`/proc/${pid}/task/${tid}/comm`, "utf8").trim() === name) {
+      const fields = readFileSync(`/proc/${pid}/task/${tid}/stat`, "utf8").split(") ")[1].split(" ");
+      return (Number(fields[11]) + Number(fields[12])) / 100;  // clock ticks, 100 a second
+    }
+  return NaN;
+}
 
 const n = Number(process.argv[2] ?? 30);
 const seconds = Number(process.argv[3] ?? 60);
@@ -26,6 +38,7 @@ const sockets = [];
 for (const id of ids) sockets.push(await connect(server, id === "main" ? "?rate=60" : `?session=${id}&rate=60`));
 await sleep(2000);  // settled
 const before = await figures();
+const recorderBefore = threadCpu(server.proc.pid, "psplab-history");
 const framesBefore = sockets.map((c) => c.frames.length);
 const t0 = performance.now();
 const quarters = [];
@@ -50,5 +63,11 @@ console.log(`  students' overruns per quarter: ${quarters.join(", ")}`);
 console.log(`  real-time factor: min ${Math.min(...rtf).toFixed(3)}, mean ${(sum(rtf) / rtf.length).toFixed(3)}`);
 console.log(`  frames delivered (of 60/s): min ${(100 * Math.min(...frames)).toFixed(1)} %, mean ${
   (100 * sum(frames) / frames.length).toFixed(1)} %`);
+const recorder = threadCpu(server.proc.pid, "psplab-history") - recorderBefore;
+const metricsText = (await api(server, "GET", "/api/v1/metrics")).text;
+const bytes = ids.map((id) => metric(metricsText, `psplab_history_bytes{session="${id}"}`));
+console.log(`  history: ${bytes[0]} bytes for the main session, ${Math.max(...bytes.slice(1))} for a student's ` +
+  `(budget ${metric(metricsText, "psplab_history_budget_bytes")}); the recorder thread used ${
+  (100 * recorder / wall).toFixed(2)} % of a CPU`);
 for (const c of sockets) await c.close();
 await server.stop();
