@@ -123,8 +123,9 @@ TEST(HistoryRecorder, ItsThreadRecordsALiveSessionAndARegistrationMayOutliveIt) 
     ok(session, StepN{1200});
     ok(session, AddGhost{"pid", {}});
     ok(session, StepN{300});
-    for (int k = 0; k < 500 && registration.history().copy(1, 0).fine.size() < 300; ++k)
-      std::this_thread::sleep_for(10ms);
+    const auto recorded = [&](RobotId robot) { return registration.history().copy(robot, 0).fine.size(); };
+    for (int k = 0; k < 500 && (recorded(kMainRobot) < 1500 || recorded(1) < 300); ++k)
+      std::this_thread::sleep_for(10ms);  // a poll may read the main robot before the ghost's last steps
     EXPECT_GT(recorder.polls(), 0u);
   }  // the recorder stops; the registration ends later
   const HistoryCopy main = registration.history().copy(kMainRobot, 0);
