@@ -42,7 +42,7 @@ test("responses of read endpoints carry the documented required members", async 
   const required = (name) => doc.components.schemas[name].required;
   for (const [path, schema] of [
          ["/state", "State"], ["/sim", "Sim"], ["/healthz", "Health"], ["/events?since=0", "Events"],
-         ["/history?limit=2", "History"]]) {
+         ["/history?limit=2", "History"], ["/history?window=1", "HistoryWindow"]]) {
     const r = await api(server, "GET", `/api/v1${path}`);
     assert.equal(r.status, 200, path);
     for (const key of required(schema)) assert.ok(key in r.json, `${path} has ${key}`);
