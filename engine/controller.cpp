@@ -142,7 +142,7 @@ void JointController::restore(const ControllerState& state) {
       throw ParamError(parent + "." + e.field(), e.reason());
     }
   };
-  for (const auto& [name, value] : state.params) within("params", [&] { set_param(name, value); });
+  for (const auto& param : state.params) within("params", [&] { set_param(param.first, param.second); });
   within("learned", [&] { check_rule_set(state.learned); });
   within("initial", [&] { check_rule_set(state.initial); });
   if (state.last_clip < -1 || state.last_clip > 1)

@@ -105,13 +105,26 @@ Simulation every_change_pending() {
 }
 
 /// A robot torn out of its workspace by a motor torque far beyond τ_max: a faulted simulation.
-Simulation faulted() {
+Simulation faulted_out_of_workspace() {
   Simulation sim(model(), {}, ramped_circle(), "pid");
   sim.apply(
       AddDisturbance{disturbance(DisturbanceChannel::motor_torque, DisturbanceProfile::step, 0.05, {5.0, -5.0, 0.0})});
   for (int k = 0; k < 5000 && sim.step(); ++k) {
   }
   EXPECT_EQ(sim.fault(), Fault::out_of_workspace);
+  return sim;
+}
+
+/// DGFNC stopped by an output that overflowed (h at the edge of its range): the last good sample and
+/// state stay, and so does what the controllers learned on the way.
+Simulation faulted_non_finite() {
+  Simulation sim(model(), {}, ramped_circle(), "dgfnc");
+  run(sim, 100);
+  sim.apply(SetControllerParam{"h", 1e-308, -1});
+  sim.apply(SetControllerParam{"D1", 10.0, -1});
+  for (int k = 0; k < 1000 && sim.step(); ++k) {
+  }
+  EXPECT_EQ(sim.fault(), Fault::non_finite);
   return sim;
 }
 
@@ -128,7 +141,8 @@ const Case kCases[] = {
     {"sofnn_pruning", sofnn_pruning, 1000},
     {"dgfnc_learned", dgfnc_learned, 1000},
     {"every_change_pending", every_change_pending, 600},
-    {"faulted", faulted, 400},
+    {"faulted_out_of_workspace", faulted_out_of_workspace, 400},
+    {"faulted_non_finite", faulted_non_finite, 200},
 };
 
 /// checkpoint → JSON → text → JSON → checkpoint → a simulation on a model of the checkpoint's robot.
