@@ -541,6 +541,11 @@ void Simulation::record(const JointReference& ref) {
   sample_.disturbances = disturbance_flags(state_.time);
 }
 
+void Simulation::set_last_compute_time(double seconds) {
+  require(std::isfinite(seconds) && seconds >= 0, "last_compute_time", "must be a time >= 0 s");
+  last_compute_time_ = seconds;
+}
+
 bool Simulation::step() {
   if (fault_) return false;
   changes_.clear();

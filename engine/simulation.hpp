@@ -236,6 +236,13 @@ class Simulation {
   /// Advances one control period. Returns false (and does nothing) once a fault has stopped it.
   bool step();
 
+  /// Sets the wall-clock time [s] of the last step's reference + control stages, which
+  /// LoopTiming::measured feeds to the next step's C_t as Δt (and the next sample reports as
+  /// loop_time). A replay of a recorded live run sets after each step the time that run measured,
+  /// so that it steps on bit for bit. Throws SimulationError (field "last_compute_time") unless
+  /// finite and ≥ 0.
+  void set_last_compute_time(double seconds);
+
   /// Stops the run as a fault would (Fault::internal_error), keeping the last good state: for the
   /// code around the step when something it did not foresee went wrong. reset() clears it.
   void stop_on_internal_error() {

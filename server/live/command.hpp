@@ -73,9 +73,12 @@ struct LoadScenario { std::shared_ptr<ScenarioStart> start; };
 /// and the scenario info. The start of a new session forked from this one (LiveSession's second
 /// constructor). Reply body: null.
 struct Fork { std::shared_ptr<ScenarioStart> into; };
+/// Copies every robot into an anchor of the session's past (session_past.hpp), as every command that
+/// changes a robot does; the worker asks for one every kAnchorSteps steps. Reply body: null.
+struct TakeAnchor {};
 
 using Command = std::variant<ApplyActions, Pause, Resume, StepN, Reset, SetSpeed, AddGhost, RemoveGhost,
-                             GetController, GetRules, ExportSnapshot, ExportScenario, LoadScenario, Fork>;
+                             GetController, GetRules, ExportSnapshot, ExportScenario, LoadScenario, Fork, TakeAnchor>;
 
 /// Why a command was refused; the API maps these to HTTP statuses.
 enum class ErrorCode {

@@ -7,6 +7,7 @@
 
 #include "server/io/json_input.hpp"
 #include "server/io/scenario.hpp"
+#include "server/live/branch_replay.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/live/loop_clock.hpp"
 #include "server/live/session_impl.hpp"
@@ -56,6 +57,7 @@ LiveSession::Impl::Impl(LiveConfig c, std::optional<ScenarioStart> start)
   status().speed.store(config.speed);
   status().paused.store(config.start_paused);
   view = parts->book->view();
+  past = std::make_unique<SessionPast>(scenario.simulation.control_period);
 }
 
 LiveSession::LiveSession(LiveConfig config) : impl_(std::make_unique<Impl>(std::move(config), std::nullopt)) {}
@@ -185,6 +187,43 @@ EventBatch LiveSession::events_since(std::uint64_t seq, std::size_t max) const {
 std::uint64_t LiveSession::last_event_seq() const { return impl_->events.last_seq(); }
 
 LoopMetrics LiveSession::metrics() const { return impl_->counters().snapshot(); }
+
+PastRange LiveSession::past() const { return impl_->past->range(); }
+
+SubmitStatus LiveSession::branch(std::int64_t at_step, std::shared_ptr<ScenarioStart> into, ReplyHandler done) {
+  Impl& m = *impl_;
+  constexpr std::size_t kMaxWaitingBranches = 4;  // each replays up to kAnchorSteps steps of every robot
+  m.submitting.fetch_add(1);
+  if (!m.accepting.load()) {
+    m.submitting.fetch_sub(1);
+    return SubmitStatus::stopped;
+  }
+  {
+    const std::lock_guard lock(m.jobs_mutex);
+    if (m.jobs.size() >= kMaxWaitingBranches) {
+      m.submitting.fetch_sub(1);
+      return SubmitStatus::busy;
+    }
+    const double period = m.scenario.simulation.control_period;
+    m.jobs.push_back([&m, at_step, period, into = std::move(into), done = std::move(done)] {
+      Reply r;
+      try {
+        replay_branch(m.past->plan(at_step), *into);
+        r.step = at_step;
+        r.time = static_cast<double>(at_step) * period;
+      } catch (const BranchError& e) {
+        r = refusal(e.code(), "at_step", e.what());
+      } catch (const std::exception& e) {
+        r = refusal(ErrorCode::internal, "at_step", std::string("the replay failed: ") + e.what());
+      }
+      done(r);
+    });
+    m.has_jobs.store(true, std::memory_order_release);
+  }
+  m.submitting.fetch_sub(1);
+  m.outbox().doorbell().ring();
+  return SubmitStatus::accepted;
+}
 const std::string& LiveSession::id() const { return impl_->id; }
 const RobotModel& LiveSession::robot() const { return *impl_->scenario.robot; }
 double LiveSession::auto_reset() const { return impl_->config.auto_reset; }

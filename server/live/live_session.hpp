@@ -37,6 +37,8 @@
 namespace psplab::live {
 
 class LoopGroup;
+struct PastRange;     // session_past.hpp
+struct ScenarioStart;  // scenario_start.hpp
 
 /// How a session starts and runs.
 struct LiveConfig {
@@ -191,6 +193,14 @@ class LiveSession {
   /// Seq of the newest event, 0 if none yet.
   std::uint64_t last_event_seq() const;
   LoopMetrics metrics() const;
+  /// The steps a branch may start from now, and what the past holds (session_past.hpp).
+  PastRange past() const;
+
+  /// Rebuilds this session's robots as they were at step `at_step` of its current run into `into`
+  /// (session_past.hpp, branch_replay.hpp: the state there bit for bit), on the worker thread, where
+  /// `done` then runs with Reply{ok, step, time} or a refusal of field "at_step" (not_found: not in
+  /// the past; conflict: it cannot be replayed exactly). Never blocks; answers like submit().
+  SubmitStatus branch(std::int64_t at_step, std::shared_ptr<ScenarioStart> into, ReplyHandler done);
 
   // --- immutable after construction ---
   const std::string& id() const;                 ///< random hex id of this session

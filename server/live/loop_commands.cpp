@@ -8,6 +8,7 @@
 #include "server/io/json_input.hpp"
 #include "server/live/loop_core.hpp"
 #include "server/live/scenario_start.hpp"
+#include "server/live/session_past.hpp"
 
 namespace psplab::live {
 namespace {
@@ -230,10 +231,15 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                    },
                    [&](const ExportScenario&) {},  // the worker writes the body from its record
                    [&](const Fork& f) {
-                     for (std::size_t k = 0; k < robots_.size(); ++k) {  // copies: a rare allocation
-                       std::optional<Simulation>& slot = k == 0 ? f.into->main : f.into->ghosts[k - 1];
-                       if (robots_[k]->sim && (k == 0 || !robots_[k]->sim->fault())) slot.emplace(*robots_[k]->sim);
-                     }
+                     copy_robots(f.into->main, f.into->ghosts, f.into->ghost_ids);
+                     f.into->next_ghost = next_ghost_;
+                   },
+                   [&](const TakeAnchor&) {
+                     auto a = std::make_shared<PastAnchor>();
+                     a->step = steps();
+                     copy_robots(a->main, a->ghosts, a->ghost_ids);
+                     a->next_ghost = next_ghost_;
+                     p.anchor = std::move(a);
                    },
                    [&](const LoadScenario& load) {
                      install(*load.start);  // what it replaces goes back to the worker with the command

@@ -24,8 +24,9 @@ void LoopCore::install(ScenarioStart& start) {
   std::swap(robots_[0]->sim, start.main);
   for (std::size_t k = 1; k < robots_.size(); ++k) {
     std::swap(robots_[k]->sim, start.ghosts[k - 1]);
-    if (robots_[k]->sim) robots_[k]->id = next_ghost_++;
+    if (robots_[k]->sim) robots_[k]->id = start.ghost_ids[k - 1] > 0 ? start.ghost_ids[k - 1] : next_ghost_++;
   }
+  next_ghost_ = std::max(next_ghost_, start.next_ghost);
   for (auto& r : robots_) {  // a forked start runs on from its robots' step
     r->ring->begin_run(r->sim ? r->id : -1, r->sim ? r->sim->steps() : 0);
     r->at_stop = {};
@@ -56,6 +57,21 @@ const Simulation* LoopCore::robot(RobotId id) const {
 }
 
 bool LoopCore::take_timing_change() { return std::exchange(timing_changed_, false); }
+
+void LoopCore::copy_robots(std::optional<Simulation>& main, std::array<std::optional<Simulation>, kMaxGhosts>& ghosts,
+                           std::array<RobotId, kMaxGhosts>& ghost_ids) const {
+  for (std::size_t k = 0; k < robots_.size(); ++k) {  // copies: a rare allocation
+    const Robot& r = *robots_[k];
+    if (!r.sim || (k > 0 && r.sim->fault())) continue;
+    (k == 0 ? main : ghosts[k - 1]).emplace(*r.sim);
+    if (k > 0) ghost_ids[k - 1] = r.id;
+  }
+}
+
+void LoopCore::set_compute_times(const std::function<double(RobotId)>& measured) {
+  for (auto& r : robots_)
+    if (r->sim && !r->sim->fault()) r->sim->set_last_compute_time(measured(r->id));
+}
 
 void LoopCore::snapshot(LoopSnapshot& out) const {
   for (std::size_t k = 0; k < robots_.size(); ++k) {

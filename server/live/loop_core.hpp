@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,6 +76,14 @@ class LoopCore {
 
   /// Every robot slot as it is now (allocates nothing).
   void snapshot(LoopSnapshot& out) const;
+  /// Copies of the main robot and of every ghost not stopped by a fault, with the ghosts' ids (Fork,
+  /// TakeAnchor).
+  void copy_robots(std::optional<Simulation>& main, std::array<std::optional<Simulation>, kMaxGhosts>& ghosts,
+                   std::array<RobotId, kMaxGhosts>& ghost_ids) const;
+  /// Replays only (branch_replay.hpp): sets each running robot's last compute time, which
+  /// LoopTiming::measured feeds to its next step, to `measured(id)` [s] (the recorded run's).
+  void set_compute_times(const std::function<double(RobotId)>& measured);
+  RobotId next_ghost() const { return next_ghost_; }
   const Simulation& main() const;
   /// The robot with this id, or null.
   const Simulation* robot(RobotId id) const;

@@ -18,6 +18,8 @@
 
 namespace psplab::live {
 
+struct PastAnchor;  // session_past.hpp
+
 /// A command on its way through the simulation thread and back to the worker. The simulation
 /// thread fills only fixed storage (the snapshot, ids, numbers) and moves what it replaces in; the
 /// worker writes the view, the descriptions and the reply body from them (session_book.hpp).
@@ -42,6 +44,9 @@ struct PendingCommand {
   Fault fault = Fault::none;                    ///< Reset: the main robot's fault before it (none if it ran)
   Reach limit = Reach::ok;                      ///< … and its workspace limit
   bool from_timeline = false;                   ///< a scenario timeline entry (its event says so)
+  /// The robots after a command that changes one, or a TakeAnchor (the worker adds the scenario
+  /// info and trajectory and keeps it in the session's past, session_past.hpp).
+  std::shared_ptr<PastAnchor> anchor;
 };
 
 /// One item the simulation thread sends to the worker: an event (seq ≠ 0), a command's reply

@@ -43,6 +43,9 @@ struct ScenarioStart {
   nlohmann::json trajectory;                                 ///< the trajectory object as given
   std::optional<Simulation> main;                            ///< at t = 0, warm start applied
   std::array<std::optional<Simulation>, kMaxGhosts> ghosts;  ///< the scenario's ghosts, in order
+  /// The ghosts' ids as another session numbered them (a Fork's copy keeps them); 0: numbered afresh.
+  std::array<RobotId, kMaxGhosts> ghost_ids{};
+  RobotId next_ghost = 1;  ///< with ghost_ids: the id that session's next ghost would get
   std::vector<std::unique_ptr<PendingCommand>> timeline;     ///< entries as ApplyActions, by time (stable)
   std::vector<double> timeline_times;                        ///< their times [s]
 };

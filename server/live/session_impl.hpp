@@ -4,17 +4,20 @@
 // session_worker.cpp (the worker thread: events, export record, replies, auto reset).
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "server/live/bounded_queue.hpp"
 #include "server/live/event_log.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/loop_group.hpp"
 #include "server/live/loop_parts.hpp"
+#include "server/live/session_past.hpp"
 
 namespace psplab::live {
 
@@ -50,6 +53,10 @@ struct LiveSession::Impl final : LoopMember {
   /// Submits the automatic reset once it is due (through the queue like any client: the loop never
   /// waits for it; refused if someone reset first). A full queue is retried on the next pass.
   void auto_reset_if_due();
+  /// Asks the loop for an anchor of the past when the newest is kAnchorSteps behind (or none).
+  void anchor_if_due();
+  /// Runs the jobs posted by LiveSession::branch().
+  void run_jobs();
   /// LiveSession::submit() (any thread).
   SubmitStatus enqueue(Command command, ReplyHandler on_reply);
   /// Drains the outbox until the loop has ended, then refuses the commands it never took.
@@ -73,6 +80,11 @@ struct LiveSession::Impl final : LoopMember {
   EventLog events;
   EventHandler event_handler;
   std::optional<Clock::time_point> auto_reset_due;  ///< worker only: when to reset after a main-robot fault
+  std::unique_ptr<SessionPast> past;                ///< written by the worker, read by any thread
+  bool anchor_asked = false;                        ///< worker only: a TakeAnchor is on its way
+  std::mutex jobs_mutex;
+  std::vector<std::function<void()>> jobs;          ///< posted by branch(), run by the worker
+  std::atomic<bool> has_jobs{false};
 
   std::atomic<bool> accepting{false};
   std::atomic<int> submitting{0};

@@ -27,6 +27,7 @@ void LiveSession::Impl::handle(OutItem& item) {
     std::lock_guard lock(view_mutex);
     view = parts->book->view();
   }
+  if (p) past->take(*p, *parts->book->view());
   if (item.seq != 0) {
     Event e = describe_event(item);
     if (p) p->reply.event_seq = e.seq;
@@ -67,6 +68,26 @@ void LiveSession::Impl::auto_reset_if_due() {
   if (enqueue(Reset{true}, {}) != SubmitStatus::busy) auto_reset_due.reset();
 }
 
+void LiveSession::Impl::anchor_if_due() {
+  if (anchor_asked) return;
+  const std::int64_t step = status().step.load(std::memory_order_acquire);
+  const auto newest = past->newest_anchor_step();
+  if (newest && step >= *newest && step < *newest + kAnchorSteps) return;
+  if (enqueue(TakeAnchor{}, [this](const Reply&) { anchor_asked = false; }) == SubmitStatus::accepted)
+    anchor_asked = true;
+}
+
+void LiveSession::Impl::run_jobs() {
+  if (!has_jobs.load(std::memory_order_acquire)) return;
+  std::vector<std::function<void()>> now;
+  {
+    const std::lock_guard lock(jobs_mutex);
+    now.swap(jobs);
+    has_jobs.store(false, std::memory_order_release);
+  }
+  for (auto& job : now) job();
+}
+
 SubmitStatus LiveSession::Impl::enqueue(Command command, ReplyHandler on_reply) {
   submitting.fetch_add(1);
   if (!accepting.load()) {
@@ -96,6 +117,9 @@ void LiveSession::Impl::run_worker() {
       item = OutItem{};
     }
     auto_reset_if_due();
+    past->follow(rings());
+    anchor_if_due();
+    run_jobs();
     if (!any) {
       if (loop_done.load(std::memory_order_acquire)) {
         if (outbox().queue().try_pop(item)) {  // the last items after the loop ended
@@ -109,9 +133,11 @@ void LiveSession::Impl::run_worker() {
       if (auto_reset_due)
         idle = std::clamp(std::chrono::duration_cast<std::chrono::nanoseconds>(*auto_reset_due - Clock::now()),
                           std::chrono::nanoseconds(0), idle);
-      outbox().doorbell().wait(idle, [&] { return outbox().queue().has_item() || loop_done.load(); });
+      outbox().doorbell().wait(idle,
+                               [&] { return outbox().queue().has_item() || has_jobs.load() || loop_done.load(); });
     }
   }
+  run_jobs();  // posted before the loop ended: they answer from the past as it is
   // commands the loop never took
   std::unique_ptr<PendingCommand> p;
   while (inbox.try_pop(p))

@@ -7,6 +7,7 @@
 #include "server/io/json_input.hpp"
 #include "server/live/command_json.hpp"
 #include "server/live/live_json.hpp"
+#include "server/live/session_past.hpp"
 #include "server/net/api_error.hpp"
 #include "server/net/history_window.hpp"
 #include "server/net/openapi.hpp"
@@ -433,8 +434,15 @@ void ApiRoutes::get_ghosts(Call& call) {
 void ApiRoutes::get_sim(Call& call) {
   const live::SessionState s = context_.session.state();
   json speed = std::isinf(s.speed) ? json("max") : json(s.speed);
-  call.done(json_response(
-      200, {{"step", s.step}, {"time", s.time}, {"paused", s.paused}, {"speed", speed}, {"faulted", s.faulted}}));
+  const live::PastRange past = context_.session.past();
+  json past_json = past.any ? json{{"first_step", past.first_step}, {"last_step", past.last_step}} : json(nullptr);
+  call.done(json_response(200, {{"step", s.step},
+                                {"time", s.time},
+                                {"paused", s.paused},
+                                {"speed", speed},
+                                {"faulted", s.faulted},
+                                {"past", std::move(past_json)},
+                                {"past_bytes", past.bytes}}));
 }
 
 void ApiRoutes::get_events(Call& call) {

@@ -150,8 +150,8 @@ void SessionDirectory::handle(const HttpRequest& request, Done done) {
         if (body.contains("from"))
           throw ApiError(400, "invalid_field", "a student's session starts from the teacher's", "from");
         body.erase("class");
-      } else if (auto refusal = check_rights(request, "", true)) {
-        return done(std::move(*refusal));
+      } else if (!branches_own_session(request, body)) {
+        if (auto refusal = check_rights(request, "", true)) return done(std::move(*refusal));
       }
       return create(body, done);
     }
@@ -223,6 +223,18 @@ std::optional<HttpResponse> SessionDirectory::check_rights(const HttpRequest& re
   return std::nullopt;
 }
 
+bool SessionDirectory::branches_own_session(const HttpRequest& request, const json& body) const {
+  const auto from = body.find("from");
+  if (from == body.end() || !from->is_object() || !from->contains("at_step") || !from->contains("session") ||
+      !from->at("session").is_string())
+    return false;
+  const auto bearer = bearer_token(request.authorization);
+  if (!bearer) return false;
+  const std::lock_guard lock(mutex_);
+  const auto it = student_hashes_.find(store::token_hash(*bearer));
+  return it != student_hashes_.end() && it->second == from->at("session").get<std::string>();
+}
+
 std::optional<HttpResponse> SessionDirectory::check_main_write(const HttpRequest& request) const {
   if (request.method == "GET" || request.method == "HEAD" || request.method == "OPTIONS") return std::nullopt;
   return check_rights(request, std::string(kMainSessionId), false);
@@ -244,8 +256,17 @@ void SessionDirectory::create(const json& body, Done& done) {
   if (std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
     throw ApiError(400, "invalid_field", "must not hold control characters (it goes to the log)", "name");
   json from = body.value("from", json{{"session", kMainSessionId}});
-  if (!from.is_object() || from.size() != 1 || !(from.contains("session") || from.contains("scenario")))
-    throw ApiError(400, "invalid_field", "must be {\"session\": ID} or {\"scenario\": {…}}", "from");
+  const bool past = from.is_object() && from.size() == 2 && from.contains("session") && from.contains("at_step");
+  if (!from.is_object() || !(past || (from.size() == 1 && (from.contains("session") || from.contains("scenario")))))
+    throw ApiError(400, "invalid_field",
+                   "must be {\"session\": ID}, {\"session\": ID, \"at_step\": N} or {\"scenario\": {…}}", "from");
+  std::int64_t at_step = 0;
+  if (past) {
+    const json& n = from["at_step"];
+    if (!n.is_number_integer() || n.get<std::int64_t>() < 0)
+      throw ApiError(400, "invalid_field", "must be a step number ≥ 0 of the session's current run", "from.at_step");
+    at_step = n.get<std::int64_t>();
+  }
   {
     const std::lock_guard lock(mutex_);
     if (entries_.size() + creating_ >= context_.max_sessions)
@@ -280,17 +301,22 @@ void SessionDirectory::create(const json& body, Done& done) {
     }
     if (!source) throw ApiError(404, "not_found", "no session with id '" + source_id + "'", "from.session");
     auto into = std::make_shared<live::ScenarioStart>();
+    if (past) config.start_paused = true;  // a branch waits at its step for the student's change
     auto on_fork = [this, keep, into, name, config, done](const live::Reply& reply) mutable {
       if (!reply.ok) {
         {
           const std::lock_guard lock(mutex_);
           --creating_;
         }
-        return done(command_error_response(reply.error));
+        live::CommandError error = reply.error;
+        if (error.field == "at_step") error.field = "from.at_step";
+        return done(command_error_response(error));
       }
       start_entry(std::move(name), std::move(config), into, std::move(done));
     };
-    if (source->submit(live::Fork{into}, std::move(on_fork)) != live::SubmitStatus::accepted)
+    const live::SubmitStatus submitted = past ? source->branch(at_step, into, std::move(on_fork))
+                                              : source->submit(live::Fork{into}, std::move(on_fork));
+    if (submitted != live::SubmitStatus::accepted)
       throw ApiError(503, "busy", "the session to fork from is busy or stopped; retry shortly", "from.session");
   } catch (...) {
     const std::lock_guard lock(mutex_);

@@ -142,6 +142,9 @@ class SessionDirectory {
   /// writes to its gains.
   std::optional<HttpResponse> check_rights(const HttpRequest& request, const std::string& target,
                                            bool teacher_only, std::string_view inner = {}) const;
+  /// True when a student's token asks to branch its own session (from {"session": its id, "at_step"}):
+  /// a student may branch the session it writes without the teacher's token.
+  bool branches_own_session(const HttpRequest& request, const nlohmann::json& body) const;
   /// Frees removed sessions nobody uses any more (never on a session's own threads).
   void collect();
 

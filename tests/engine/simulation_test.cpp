@@ -272,6 +272,42 @@ TEST(Simulation, MeasuredLoopTimeFeedsTheController) {
   EXPECT_LT(sim.last_sample().loop_time, 0.1);
 }
 
+TEST(Simulation, ACopyFedTheMeasuredComputeTimesOfARunStepsAsThatRunBitForBit) {
+  SimulationConfig config;
+  config.loop_timing = LoopTiming::measured;
+  Simulation original(default_model(), config, circle());
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(original.step());
+  Simulation replay(original);
+  std::vector<Sample> recorded;
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_TRUE(original.step());
+    recorded.push_back(original.last_sample());
+  }
+  for (const Sample& s : recorded) {
+    ASSERT_TRUE(replay.step());
+    replay.set_last_compute_time(s.compute_time);
+    expect_same_sample(replay.last_sample(), s);
+    if (::testing::Test::HasFailure()) FAIL() << "the replay departs at step " << s.step;
+  }
+  EXPECT_GT(original.controller(0).rules().size(), 0u);
+}
+
+TEST(Simulation, TheComputeTimeSetIsTheNextStepsDeltaTInCt) {
+  SimulationConfig config;
+  config.loop_timing = LoopTiming::measured;
+  Simulation learning(default_model(), config, circle()), slow(default_model(), config, circle());
+  for (int k = 0; k < 300; ++k) {
+    slow.set_last_compute_time(1e-3);  // beyond t_max = 0.9 ms: C_t < 0, no rule may be added
+    ASSERT_TRUE(learning.step());
+    slow.step();  // without rules the robot may sag out of reach: what matters is that none is added
+  }
+  EXPECT_EQ(slow.last_sample().loop_time, 1e-3);
+  EXPECT_EQ(slow.controller(0).rules().size(), 0u);
+  EXPECT_GT(learning.controller(0).rules().size(), 0u);
+  for (const double bad : {-1e-6, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(slow.set_last_compute_time(bad), SimulationError) << bad;
+}
+
 TEST(Simulation, ARestoredCheckpointStepsOnAsTheOriginalAndItsCopyDo) {
   Simulation original = busy_simulation();
   ASSERT_NE(dynamic_cast<const Transition*>(&original.trajectory()), nullptr) << "a blend in progress";

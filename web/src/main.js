@@ -20,6 +20,9 @@ import { DemoBanner } from "./status/demo_banner.js";
 import { showLeaderboard } from "./status/leaderboard.js";
 import { samplesCsv } from "./export/samples_csv.js";
 import { download } from "./panel/dom.js";
+import { Timeline } from "./past/timeline.js";
+import { pastMoment } from "./past/past_moment.js";
+import { branchAt } from "./past/branch.js";
 
 const SUBSCRIPTION = { rate: 60, decimation: 10, format: "binary" };  // 100 samples/s per robot
 const KEPT_SECONDS = 65;    // rows kept per robot: the widest plot window and a margin
@@ -29,6 +32,7 @@ const $ = (id) => document.getElementById(id);
 
 const { session, token } = pageSession(new URLSearchParams(location.search), window.localStorage);
 const api = new ApiClient(location.origin, token, session);
+const rootApi = new ApiClient(location.origin, token);  // /api/v1/sessions: a branch is made there
 showOwner(api, session, $("st-session"));
 showLeaderboard($("leaderboard"), $("leaderboard-title"), $("leaderboard-rows"), session ?? "main");
 const view = new SceneView($("scene"));
@@ -38,6 +42,9 @@ const status = new StatusBar(document, api);
 const faults = new FaultBanner($("fault-banner"), api, nameOf);
 const demo = new DemoBanner($("demo-banner"));
 const playback = new Playback();
+const timeline = new Timeline(
+  { root: $("timeline"), range: $("tl-range"), label: $("tl-label"), live: $("tl-live"), branch: $("tl-branch") },
+  api, { onMoment: showMoment, onLive: showLive, onBranch: branchHere });
 
 const app = {
   hello: null,
@@ -52,6 +59,8 @@ const app = {
   // The plots' fill from GET /history: pending until the first live frame; `run` counts the runs
   // (sessions, resets, scenarios), so that a fill that answers after a new run began is dropped.
   fill: { pending: false, run: 0, liveFrom: null, rows: 0 },
+  // The moment the timeline shows instead of the stream: {step, time, store}, null while live.
+  past: null,
 };
 
 function labelOf(id) {
@@ -67,10 +76,36 @@ function nameOf(id) {
   return id === 0 ? `main robot (${name})` : `ghost ${id} (${name})`;
 }
 
-/** Write access for the panel and the fault banner's reset. */
+/** Write access for the panel, the fault banner's reset and the timeline's branch. */
 function setAccess(writable, reason) {
   panel.setAccess(writable, reason);
   faults.setAccess(writable, reason);
+  timeline.setWritable(writable, reason);
+}
+
+/** The timeline rests on `step`: its rows go in a store of their own that the view and plots draw. */
+async function showMoment(step) {
+  const L = app.layout, period = app.hello.config.simulation.control_period;
+  const store = await pastMoment(api, [...app.kinds.keys()], step, shownSeconds(), SUBSCRIPTION.decimation, L, period);
+  if (timeline.step !== step) return;  // dragged on, or back to live, meanwhile
+  app.past = { step, time: step * period, store };
+  app.storeVersion += 1;
+  $("view").dataset.mode = "past";
+}
+
+function showLive() {
+  app.past = null;
+  app.storeVersion += 1;
+  $("view").dataset.mode = "live";
+}
+
+/** A new session from the step shown, opened in a second dashboard. */
+async function branchHere(step) {
+  const tab = window.open("about:blank", "_blank");
+  const t = (step * app.hello.config.simulation.control_period).toFixed(3);
+  const name = `${session ? "branch" : "teacher's branch"} at t = ${t} s`;
+  const r = await branchAt(rootApi, session ?? "main", step, name, tab);
+  panel.log(r.text, r.ok);
 }
 
 /** The main controller's r_max per joint, for the rules readout's "R_max reached". */
@@ -81,6 +116,7 @@ async function refreshRuleLimits() {
 
 /** A new run from t = 0 (reset, a scenario loaded): the recorded rows, markers and faults go. */
 function restart() {
+  timeline.goLive();
   app.fill.run += 1;  // nothing older than the run: a fill on its way is dropped
   app.fill.pending = false;
   app.store?.clear();
@@ -166,6 +202,7 @@ function configure(c) {
     playback.reset();
     view.configure(h.robot, c.layout);
     plots.configure(c.layout, labelOf);
+    timeline.configure(h.config.simulation.control_period);
     plots.clearEvents();
     panel.configure(h);
     loadEvents(h.last_event_seq);
@@ -298,15 +335,16 @@ const connection = new Connection({
 let lastPlot = 0, shownVersion = -1, shownTime = NaN, fpsFrames = 0, fpsSince = performance.now();
 function frame(now) {
   if (app.store) {
-    const t = playback.timeAt(now);
+    const shown = app.past?.store ?? app.store;  // a moment of the past, or the stream
+    const t = app.past ? app.past.time : playback.timeAt(now);
     if (t !== shownTime || app.storeVersion !== shownVersion) {
-      view.update(app.store, t);
+      view.update(shown, t);
       shownTime = t;
       shownVersion = app.storeVersion;
     }
     if (now - lastPlot >= PLOT_PERIOD_MS) {
       lastPlot = now;
-      plots.refresh(app.store);
+      plots.refresh(shown);
       const row = app.store.latest(0);
       if (row) status.sample(app.layout, row, playback.rate, app.paused);
     }
@@ -356,7 +394,7 @@ $("export-png").addEventListener("click", () => plots.toCanvas().toBlob((blob) =
 
 /** What the browser tests and the measurement script read. */
 window.psplab = {
-  app, view, plots, playback, connection, api,
+  app, view, plots, playback, connection, api, timeline,
   snapshot() {
     const row = app.store?.latest(0);
     return {
@@ -374,6 +412,7 @@ window.psplab = {
       faults: [...faults.faults.keys()],
       scenario: demo.scenario?.name ?? null,
       history: { liveFrom: app.fill.liveFrom, rows: app.fill.rows, pending: app.fill.pending },
+      past: app.past ? { step: app.past.step, rows: app.past.store.robots.get(0)?.length ?? 0 } : null,
     };
   },
   /** Canvas-pixel position of the main platform's centre. */
@@ -385,4 +424,5 @@ window.psplab = {
 
 connection.start();
 status.startPolling();
+timeline.start();
 requestAnimationFrame(frame);
