@@ -1,5 +1,6 @@
 #include "server/live/session_checkpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "server/io/checkpoint_json.hpp"
@@ -9,12 +10,18 @@ namespace psplab::live {
 
 using nlohmann::json;
 
+namespace {
+constexpr std::int64_t kMaxRobotId = 1'000'000'000;  ///< ghost ids count up from 1 for the session's life
+}  // namespace
+
 json session_checkpoint(const ScenarioStart& forked, const SessionState& state) {
   json robots = json::array();
   if (forked.main) robots.push_back({{"slot", 0}, {"simulation", checkpoint_to_json(forked.main->checkpoint())}});
   for (std::size_t k = 0; k < forked.ghosts.size(); ++k)
     if (forked.ghosts[k])
-      robots.push_back({{"slot", k + 1}, {"simulation", checkpoint_to_json(forked.ghosts[k]->checkpoint())}});
+      robots.push_back({{"slot", k + 1},
+                        {"robot", forked.ghost_ids[k]},
+                        {"simulation", checkpoint_to_json(forked.ghosts[k]->checkpoint())}});
   return {{"version", kSessionCheckpointVersion},
           {"step", state.step},
           {"time", state.time},
@@ -23,12 +30,14 @@ json session_checkpoint(const ScenarioStart& forked, const SessionState& state) 
           {"scenario",
            {{"name", forked.info.name}, {"title", forked.info.title}, {"description", forked.info.description}}},
           {"trajectory", forked.trajectory},
-          {"robots", std::move(robots)}};
+          {"robots", std::move(robots)},
+          {"next_ghost", forked.next_ghost}};
 }
 
 RestoredStart restore_session(const json& j, const std::shared_ptr<const RobotModel>& model) {
   if (!j.is_object()) throw InputError("", "must be a session checkpoint object");
-  require_keys(j, "", {"version", "step", "time", "paused", "speed", "scenario", "trajectory", "robots"});
+  // "robot" of a ghost and "next_ghost" are optional: the files of psplab before they were kept renumber the ghosts
+  require_keys(j, "", {"version", "step", "time", "paused", "speed", "scenario", "trajectory", "robots", "next_ghost"});
   if (read_integer(required_field(j, "version", ""), "version", kSessionCheckpointVersion,
                    kSessionCheckpointVersion) != kSessionCheckpointVersion)
     throw InputError("version", "must be " + std::to_string(kSessionCheckpointVersion));
@@ -49,13 +58,21 @@ RestoredStart restore_session(const json& j, const std::shared_ptr<const RobotMo
     throw InputError("robots", "must be an array of 1 to " + std::to_string(1 + kMaxGhosts) + " robots");
   for (std::size_t k = 0; k < robots.size(); ++k) {
     const std::string path = "robots[" + std::to_string(k) + "]";
-    require_keys(robots[k], path, {"slot", "simulation"});
+    require_keys(robots[k], path, {"slot", "robot", "simulation"});
     const auto slot = read_integer(required_field(robots[k], "slot", path), path + ".slot", 0, kMaxGhosts);
     if ((k == 0) != (slot == 0)) throw InputError(path + ".slot", "the main robot (slot 0) comes first, once");
+    if (slot > 0 && robots[k].contains("robot"))
+      out.start.ghost_ids[static_cast<std::size_t>(slot - 1)] =
+          static_cast<RobotId>(read_integer(robots[k]["robot"], path + ".robot", 1, kMaxRobotId));
     std::optional<Simulation>& into = slot == 0 ? out.start.main : out.start.ghosts[static_cast<std::size_t>(slot - 1)];
     if (into) throw InputError(path + ".slot", "slot " + std::to_string(slot) + " is given twice");
     into.emplace(model, checkpoint_from_json(required_field(robots[k], "simulation", path), path + ".simulation"));
   }
+  RobotId above = 1;  // the next ghost's id is above every ghost's
+  for (const RobotId id : out.start.ghost_ids) above = std::max(above, id + 1);
+  out.start.next_ghost =
+      j.contains("next_ghost") ? static_cast<RobotId>(read_integer(j["next_ghost"], "next_ghost", above, kMaxRobotId))
+                               : above;
   if (out.start.main->steps() != out.step)
     throw InputError("step", "must be the main robot's step count (" + std::to_string(out.start.main->steps()) + ")");
   return out;

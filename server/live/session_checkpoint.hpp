@@ -4,9 +4,11 @@
 // (server/io/checkpoint_json.hpp), the trajectory object, the scenario's name, paused and speed.
 //   {"version": 1, "step", "time", "paused", "speed": number or "max",
 //    "scenario": {"name", "title", "description"}, "trajectory": {…},
-//    "robots": [{"slot": 0 (main) | 1…3 (ghosts), "simulation": {…}}]}
-// A restored session continues from that step bit for bit; its ghosts are numbered again from 1,
-// in slot order, and its scenario export starts at that step (as a fork's does).
+//    "robots": [{"slot": 0 (main) | 1…3 (ghosts), "robot": the ghost's id, "simulation": {…}}],
+//    "next_ghost": the id the next ghost gets}
+// A restored session continues from that step bit for bit with its ghosts' ids (a file without
+// "robot" and "next_ghost" numbers them again from 1, in slot order); its scenario export starts at
+// that step (as a fork's does).
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>

@@ -61,6 +61,30 @@ TEST(SessionCheckpoint, ARestoredSessionStepsOnBitForBitWithItsGhostAndGains) {
   EXPECT_EQ(restored.view()->robots[0].controller.params, original.view()->robots[0].controller.params);
 }
 
+TEST(SessionCheckpoint, GhostsKeepTheirIdsAndTheNextGhostItsNumber) {
+  LiveSession original(testing::paused_config());
+  original.start();
+  ok(original, testing::command(original, R"({"op": "add_ghost", "controller": {"kind": "pid"}})"));
+  ok(original, testing::command(original, R"({"op": "add_ghost", "controller": {"kind": "smc"}})"));
+  ok(original, RemoveGhost{1});
+  ok(original, StepN{20});
+  const json j = checkpoint_text(original);
+  EXPECT_EQ(j["next_ghost"], 3);
+  const LiveConfig config = testing::paused_config();
+  LiveSession restored(config, std::move(restore_session(j, model_of(config)).start));
+  restored.start();
+  ASSERT_EQ(restored.view()->robots.size(), 2u);
+  EXPECT_EQ(restored.view()->robots[1].robot, 2) << "the ghost keeps its id";
+  const Reply added = ok(restored, testing::command(restored, R"({"op": "add_ghost", "controller": {"kind": "pid"}})"));
+  EXPECT_EQ(added.body["robot"], 3) << "and the next ghost is not numbered 1 or 2 again";
+  json old = j;  // a file of the version before ids were kept
+  old.erase("next_ghost");
+  for (json& r : old["robots"]) r.erase("robot");
+  LiveSession renumbered(config, std::move(restore_session(old, model_of(config)).start));
+  renumbered.start();
+  EXPECT_EQ(renumbered.view()->robots[1].robot, 1);
+}
+
 TEST(SessionCheckpoint, ABadDocumentIsAnInputErrorNamingTheField) {
   LiveSession s(testing::paused_config());
   s.start();
@@ -82,6 +106,7 @@ TEST(SessionCheckpoint, ABadDocumentIsAnInputErrorNamingTheField) {
       {[](json& j) { j["robots"] = json::array(); }, "robots"},
       {[](json& j) { j["speed"] = 99; }, "speed"},
       {[](json& j) { j["extra"] = 1; }, ""},
+      {[](json& j) { j["next_ghost"] = 0; }, "next_ghost"},
       {[](json& j) { j["robots"][0]["simulation"]["state"] = "x"; }, "robots[0].simulation.state"},
   };
   for (const auto& [mutate, field] : cases) {
