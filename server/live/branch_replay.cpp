@@ -20,6 +20,7 @@ ScenarioStart start_of(const PastAnchor& a) {
     if (a.ghosts[k]) s.ghosts[k].emplace(*a.ghosts[k]);
   s.ghost_ids = a.ghost_ids;
   s.next_ghost = a.next_ghost;
+  set_timeline(s, a.timeline);
   return s;
 }
 

@@ -11,9 +11,9 @@
 namespace psplab::live {
 
 /// Fills `out` with the robots of `plan.anchor` driven to `plan.at_step` (changes applied at their
-/// steps, the ones at plan.at_step included; the ghosts keep their ids), the scenario info and the
-/// trajectory object then; no timeline (the pending entries of a loaded scenario stay with the
-/// original). A ghost stopped by a fault is left out, as a Fork leaves it out. Throws BranchError
+/// steps, the ones at plan.at_step included; the ghosts keep their ids), the scenario info, the
+/// trajectory object and the scenario timeline's entries still pending then. A ghost stopped by a
+/// fault is left out, as a Fork leaves it out. Throws BranchError
 /// (conflict) if the main robot stopped on a fault before the step or a compute time is missing.
 void replay_branch(const BranchPlan& plan, ScenarioStart& out);
 

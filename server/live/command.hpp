@@ -69,7 +69,8 @@ struct ScenarioStart;  // scenario_start.hpp
 /// "robots": [{"robot", "controller"}], "trajectory"}.
 struct LoadScenario { std::shared_ptr<ScenarioStart> start; };
 /// Copies every robot as it is now (state, controllers with their rules, trajectory, disturbances,
-/// conditions) into `into`, which the caller made beforehand; the worker adds the trajectory object
+/// conditions) and the scenario timeline's entries still to come into `into`, which the caller made
+/// beforehand; the worker adds the trajectory object
 /// and the scenario info. The start of a new session forked from this one (LiveSession's second
 /// constructor). Reply body: null.
 struct Fork { std::shared_ptr<ScenarioStart> into; };

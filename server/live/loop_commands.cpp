@@ -233,12 +233,14 @@ void LoopCore::apply(std::unique_ptr<PendingCommand> command) {
                    [&](const Fork& f) {
                      copy_robots(f.into->main, f.into->ghosts, f.into->ghost_ids);
                      f.into->next_ghost = next_ghost_;
+                     set_timeline(*f.into, pending_timeline());
                    },
                    [&](const TakeAnchor&) {
                      auto a = std::make_shared<PastAnchor>();
                      a->step = steps();
                      copy_robots(a->main, a->ghosts, a->ghost_ids);
                      a->next_ghost = next_ghost_;
+                     a->timeline = pending_timeline();
                      p.anchor = std::move(a);
                    },
                    [&](const LoadScenario& load) {

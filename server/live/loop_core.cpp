@@ -68,6 +68,13 @@ void LoopCore::copy_robots(std::optional<Simulation>& main, std::array<std::opti
   }
 }
 
+std::vector<std::pair<double, Command>> LoopCore::pending_timeline() const {
+  std::vector<std::pair<double, Command>> out;
+  for (std::size_t k = timeline_next_; k < timeline_.size(); ++k)
+    out.emplace_back(timeline_times_[k], timeline_[k]->command);
+  return out;
+}
+
 void LoopCore::set_compute_times(const std::function<double(RobotId)>& measured) {
   for (auto& r : robots_)
     if (r->sim && !r->sim->fault()) r->sim->set_last_compute_time(measured(r->id));

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "server/io/scenario.hpp"
@@ -80,6 +81,8 @@ class LoopCore {
   /// TakeAnchor).
   void copy_robots(std::optional<Simulation>& main, std::array<std::optional<Simulation>, kMaxGhosts>& ghosts,
                    std::array<RobotId, kMaxGhosts>& ghost_ids) const;
+  /// The scenario timeline's entries not yet applied: (time [s], command), by time (Fork, TakeAnchor).
+  std::vector<std::pair<double, Command>> pending_timeline() const;
   /// Replays only (branch_replay.hpp): sets each running robot's last compute time, which
   /// LoopTiming::measured feeds to its next step, to `measured(id)` [s] (the recorded run's).
   void set_compute_times(const std::function<double(RobotId)>& measured);

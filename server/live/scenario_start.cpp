@@ -87,14 +87,22 @@ ScenarioStart prepare_start(const Scenario& scenario, json trajectory) {
   std::vector<const TimedChange*> entries;
   for (const TimedChange& tc : scenario.timeline) entries.push_back(&tc);
   std::stable_sort(entries.begin(), entries.end(), [](const auto* a, const auto* b) { return a->time < b->time; });
-  for (const TimedChange* tc : entries) {
+  std::vector<std::pair<double, Command>> timeline;
+  for (const TimedChange* tc : entries) timeline.emplace_back(tc->time, ApplyActions{{tc->action}, kMainRobot});
+  set_timeline(start, timeline);
+  return start;
+}
+
+void set_timeline(ScenarioStart& start, const std::vector<std::pair<double, Command>>& entries) {
+  start.timeline.clear();
+  start.timeline_times.clear();
+  for (const auto& [time, command] : entries) {
     auto p = std::make_unique<PendingCommand>();
-    p->command = ApplyActions{{tc->action}, kMainRobot};
+    p->command = command;
     p->from_timeline = true;
     start.timeline.push_back(std::move(p));
-    start.timeline_times.push_back(tc->time);
+    start.timeline_times.push_back(time);
   }
-  return start;
 }
 
 }  // namespace psplab::live

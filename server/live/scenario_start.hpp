@@ -55,6 +55,9 @@ struct ScenarioStart {
 /// Throws InputError if a ghost cannot be built.
 ScenarioStart prepare_start(const Scenario& scenario, nlohmann::json trajectory);
 
+/// Puts `entries` (time [s], command; by time) in `start`'s timeline as scenario timeline entries.
+void set_timeline(ScenarioStart& start, const std::vector<std::pair<double, Command>>& entries);
+
 /// A ghost of `main`: an independent copy as it is now (state, trajectory, disturbances, conditions)
 /// with fresh controllers of `kind` and `params` on all joints. Throws std::invalid_argument
 /// (SimulationError, ParamError) for a kind or parameter the engine refuses.

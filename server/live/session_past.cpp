@@ -76,7 +76,7 @@ void SessionPast::take(PendingCommand& p, const SessionView& view) {
     p.anchor->trajectory = view.trajectory;
     return add_anchor(std::move(p.anchor));
   }
-  if (!p.reply.ok) return;
+  if (!p.reply.ok || p.from_timeline) return;  // a timeline entry: the anchors carry the ones pending
   if (std::holds_alternative<Reset>(p.command) || std::holds_alternative<LoadScenario>(p.command))
     start_run();
   else

@@ -3,8 +3,8 @@
 // (docs/protocol.md, "Branching"):
 //   * anchors: copies of every robot at a step boundary, which the worker asks the simulation
 //     thread for (a TakeAnchor command, a rare allocation like a Fork) every kAnchorSteps steps;
-//   * the changes applied since (every ApplyActions, AddGhost and RemoveGhost that succeeded, the
-//     scenario timeline's entries included), with the step they were applied at;
+//   * the changes applied since (every ApplyActions, AddGhost and RemoveGhost that succeeded; the
+//     scenario timeline's entries come with the anchor), with the step they were applied at;
 //   * per robot, the compute time each step measured (Sample::compute_time, the Δt the next step's
 //     C_t sees under LoopTiming::measured), read from the session's sample rings.
 // The engine is deterministic but for that Δt, so copies of the robots at an anchor, driven through
@@ -24,6 +24,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "engine/simulation.hpp"
@@ -47,6 +48,9 @@ struct PastAnchor {
   std::array<std::optional<Simulation>, kMaxGhosts> ghosts;
   std::array<RobotId, kMaxGhosts> ghost_ids{};  ///< each copied ghost's id
   RobotId next_ghost = 1;                       ///< the id the next ghost gets
+  /// The scenario timeline's entries not yet applied: (time [s], command), by time. A replay plays
+  /// them as the loop did, so the changes below leave them out.
+  std::vector<std::pair<double, Command>> timeline;
   // Filled by the worker from the session's view after the command:
   ScenarioInfo info;
   std::shared_ptr<const nlohmann::json> trajectory;  ///< the trajectory object as given
@@ -56,7 +60,7 @@ struct PastAnchor {
 struct PastChange {
   std::uint64_t seq = 0;         ///< its place among the anchors and changes
   std::int64_t step = 0;         ///< the step boundary it was applied at (Reply::step)
-  Command command;               ///< ApplyActions, AddGhost or RemoveGhost
+  Command command;               ///< ApplyActions (not a timeline entry's), AddGhost or RemoveGhost
   RobotId robot = kMainRobot;    ///< AddGhost: the ghost it made
 };
 

@@ -11,6 +11,7 @@
 namespace psplab::live {
 namespace {
 
+using nlohmann::json;
 using testing::RecordedRun;
 
 /// The branch at `at_step`: its state there, then one more step, against the recording.
@@ -62,6 +63,34 @@ TEST(BranchReplay, EveryStepOfTheRecordedRunIsReachedBitForBitThroughItsChanges)
   replay_branch(run.past.plan(2000), late);
   EXPECT_EQ(late.trajectory["kind"], "helix") << "the trajectory object then";
   EXPECT_EQ(late.next_ghost, 2) << "the branch's next ghost is not numbered 1 again";
+}
+
+TEST(BranchReplay, TheTimelinesPendingEntriesGoWithTheBranchAndPlayAsInTheOriginal) {
+  json scenario = testing::measured_circle();
+  scenario["timeline"] = json::parse(R"([{"time": 0.6, "payload": 1.3},
+    {"time": 1.5, "disturbance": {"channel": "tool_force", "profile": "impulse", "force": [5, 0, 0],
+                                  "duration": 0.05}}])");
+  RecordedRun run(scenario);
+  run.apply(TakeAnchor{});
+  run.steps(1000);
+  run.apply(TakeAnchor{});  // at 1000: the payload applied, the push still to come
+  run.steps(1000);
+  for (const std::int64_t at : {500, 800, 1200}) {
+    SCOPED_TRACE("branch at step " + std::to_string(at));
+    ScenarioStart start;
+    replay_branch(run.past.plan(at), start);
+    ASSERT_EQ(start.timeline.size(), at < 600 ? 2u : 1u);
+    EXPECT_EQ(start.timeline_times.back(), 1.5);
+    LoopParts branch(std::move(start), 1u << 12, 1u << 12);
+    for (std::int64_t step = at; step < 2000; ++step) {  // on as the original, fed its compute times
+      ASSERT_TRUE(branch.core->step(0));
+      branch.core->set_compute_times([&](RobotId robot) { return run.sample(robot, step).compute_time; });
+      testing::expect_same_sample(branch.core->main().last_sample(), run.sample(kMainRobot, step));
+      if (::testing::Test::HasFailure()) FAIL() << "the branch departs at step " << step;
+      if (step % 500 == 0) branch.drain();
+    }
+    EXPECT_NE(run.sample(kMainRobot, 1510).disturbances, 0u) << "the push played in both";
+  }
 }
 
 }  // namespace
