@@ -61,7 +61,7 @@ Simulation make_simulation(const Scenario& s, std::vector<ChangeRecord>* changes
 }
 
 json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>& out_dir, const StepObserver& observe,
-                  int robot) {
+                  int robot, std::array<RuleSet, 3>* final_rules_out) {
   std::vector<ChangeRecord> change_log;  // the run's recorder of changes, beside the step
   Simulation sim = make_simulation(s, &change_log);
   std::ofstream csv;
@@ -178,6 +178,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       {"changes", changes},
       {"score", score.score_json()},
   };
+  if (final_rules_out) *final_rules_out = final_rules;
   if (out_dir) {
     std::ofstream(*out_dir / "summary.json") << summary.dump(2) << "\n";
     std::ofstream(*out_dir / "rules.json") << rule_sets_to_json(final_rules).dump(2) << "\n";

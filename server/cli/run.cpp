@@ -1,6 +1,7 @@
 #include "server/cli/run.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
 
@@ -9,18 +10,43 @@
 #include "server/cli/exit_code.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
+#include "server/io/rules_json.hpp"
+#include "server/net/library_routes.hpp"
+#include "server/store/store.hpp"
 
 namespace psplab {
 
 using nlohmann::json;
 
+namespace {
+
+/// The store of --data (default ./psplab-data), opened before the run: a folder a server holds (its
+/// lock), a corrupt or newer file stops the run before it runs, naming the file.
+std::unique_ptr<store::Store> open_library(const CliOptions& opts) {
+  try {
+    return std::make_unique<store::Store>(opts.get("data").value_or("psplab-data"));
+  } catch (const store::StoreError& e) {
+    throw InputError("--data", std::string(e.what()) +
+                                   " (a running psplab serve holds its store: stop it, or save through its library, "
+                                   "POST /api/v1/library/runs)");
+  }
+}
+
+}  // namespace
+
 int cmd_run(std::span<const std::string> args, std::ostream& out) {
-  const CliOptions opts(args, {"out", "preset"});
+  const CliOptions opts(args, {"out", "preset", "save", "data"});
   if (opts.positional().size() != 1) throw InputError("SCENARIO.json", "run takes exactly one scenario file");
-  const Scenario scenario = load_scenario(opts.positional()[0], opts.get("preset"));
+  const std::optional<std::string> save = opts.get("save");
+  if (opts.get("data") && !save) throw InputError("--data", "is the store of --save NAME: give --save too");
+  const std::string name = save ? net::library_entry_name(*save, "--save") : "";
+  const std::unique_ptr<store::Store> library = save ? open_library(opts) : nullptr;
+  const std::string& file = opts.positional()[0];
+  const Scenario scenario = load_scenario(file, opts.get("preset"));
   const auto dir = opts.get("out");
   const auto out_dir = dir ? std::optional<std::filesystem::path>(*dir) : std::nullopt;
-  json summary = run_scenario(scenario, out_dir);
+  std::array<RuleSet, 3> final_rules;
+  json summary = run_scenario(scenario, out_dir, {}, 0, &final_rules);
   const auto trim = [](json& s) {
     s.erase("changes");
     s["rules"].erase("over_time");
@@ -29,6 +55,18 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
   if (!scenario.ghosts.empty()) {
     summary["ghosts"] = run_ghosts(scenario, out_dir);
     for (json& ghost : summary["ghosts"]) trim(ghost["summary"]);
+  }
+  if (library) {  // the scenario as run (with --preset's controller) and its score; the rules it learned
+    json file_json = read_json_file(file, "scenario");
+    if (const auto preset = opts.get("preset"); preset && file_json["controller"].is_object())
+      file_json["controller"]["preset"] = *preset;
+    const std::string source = "psplab run " + file + (opts.get("preset") ? " --preset " + *opts.get("preset") : "");
+    const json kept = {{"score", summary["score"]},  {"completed", summary["completed"]},
+                       {"steps", summary["steps"]},  {"fault", summary["fault"]},
+                       {"rules", summary["rules"]["final"]}};
+    const auto [run_id, rules_id] = library->put_run_with_rules(
+        {name, source, file_json.dump(), kept.dump()}, {name, source, rule_sets_to_json(final_rules).dump(), {}});
+    summary["saved"] = {{"data", library->file().string()}, {"name", name}, {"run", run_id}, {"rules", rules_id}};
   }
   out << summary.dump(2) << "\n";
   return summary["completed"].get<bool>() ? 0 : exit_code::unreachable;

@@ -20,6 +20,7 @@
 #include "server/net/api_routes.hpp"
 #include "server/net/demo_library.hpp"
 #include "server/net/http_server.hpp"
+#include "server/net/library_routes.hpp"
 #include "server/net/session_directory.hpp"
 #include "server/net/session_keeper.hpp"
 #include "server/net/site.hpp"
@@ -250,6 +251,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   } stop_keeper{keeper};
   site.attach(sessions);
   sessions.set_site(site);
+  net::LibraryRoutes library({writer, sessions, session, start_scenario.robot, log_line});
+  site.attach(library);
+  sessions.set_saved_sessions([&library](std::int64_t id) { return library.restore(id); });
   net::StreamRouter streams(sessions);
   for (StoredSession& s : stored.students) {
     live::LiveConfig restored = student;

@@ -191,15 +191,16 @@ void SessionDirectory::handle(const HttpRequest& request, Done done) {
 }
 
 std::optional<HttpResponse> SessionDirectory::check_rights(const HttpRequest& request, const std::string& target,
-                                                           bool teacher_only, std::string_view inner) const {
+                                                           bool teacher_only, std::string_view inner,
+                                                           std::string_view needs) const {
   if (const auto bearer = bearer_token(request.authorization)) {
     const std::lock_guard lock(mutex_);
     if (const auto it = student_hashes_.find(store::token_hash(*bearer)); it != student_hashes_.end()) {
       const std::string& owner = it->second;
       if (teacher_only)
         return error_response(403, "forbidden",
-                              "this is the token of the student session '" + owner +
-                                  "': creating and removing sessions needs the teacher's (the server's) token",
+                              "this is the token of the student session '" + owner + "': " + std::string(needs) +
+                                  " needs the teacher's (the server's) token",
                               "authorization");
       if (owner != target)
         return error_response(403, "forbidden",
@@ -223,6 +224,10 @@ std::optional<HttpResponse> SessionDirectory::check_rights(const HttpRequest& re
   return std::nullopt;
 }
 
+std::optional<HttpResponse> SessionDirectory::check_teacher(const HttpRequest& request, std::string_view what) const {
+  return check_rights(request, "", true, {}, what);
+}
+
 std::optional<HttpResponse> SessionDirectory::check_main_write(const HttpRequest& request) const {
   if (request.method == "GET" || request.method == "HEAD" || request.method == "OPTIONS") return std::nullopt;
   return check_rights(request, std::string(kMainSessionId), false);
@@ -244,8 +249,9 @@ void SessionDirectory::create(const json& body, Done& done) {
   if (std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
     throw ApiError(400, "invalid_field", "must not hold control characters (it goes to the log)", "name");
   json from = body.value("from", json{{"session", kMainSessionId}});
-  if (!from.is_object() || from.size() != 1 || !(from.contains("session") || from.contains("scenario")))
-    throw ApiError(400, "invalid_field", "must be {\"session\": ID} or {\"scenario\": {…}}", "from");
+  if (!from.is_object() || from.size() != 1 ||
+      !(from.contains("session") || from.contains("scenario") || from.contains("saved")))
+    throw ApiError(400, "invalid_field", "must be {\"session\": ID}, {\"scenario\": {…}} or {\"saved\": ID}", "from");
   {
     const std::lock_guard lock(mutex_);
     if (entries_.size() + creating_ >= context_.max_sessions)
@@ -257,6 +263,7 @@ void SessionDirectory::create(const json& body, Done& done) {
   }
   live::LiveConfig config = context_.config;
   try {
+    if (from.contains("saved")) return start_from_saved(std::move(name), std::move(config), from["saved"], done);
     if (from.contains("scenario")) {  // held to what the main session may load (robot, period, no files)
       std::shared_ptr<live::ScenarioStart> start;
       try {
@@ -297,6 +304,17 @@ void SessionDirectory::create(const json& body, Done& done) {
     --creating_;
     throw;
   }
+}
+
+void SessionDirectory::start_from_saved(std::string name, live::LiveConfig config, const json& id, Done& done) {
+  if (!id.is_number_integer() || id.get<std::int64_t>() < 1)
+    throw ApiError(400, "invalid_field", "must be a saved session's id (GET /api/v1/library/sessions)", "from.saved");
+  if (!saved_) throw ApiError(404, "not_found", "this server has no library", "from.saved");
+  live::RestoredStart restored = saved_(id.get<std::int64_t>());
+  config.start_paused = restored.paused;
+  config.speed = restored.speed;
+  start_entry(std::move(name), std::move(config), std::make_shared<live::ScenarioStart>(std::move(restored.start)),
+              std::move(done));
 }
 
 std::shared_ptr<SessionDirectory::Entry> SessionDirectory::build_entry(const std::string& id, std::string name,
@@ -513,6 +531,14 @@ SessionDirectory::StreamTarget SessionDirectory::stream(const std::string& id) {
   const auto it = entries_.find(id);
   if (it == entries_.end()) return {};
   return {it->second->hub.get(), it->second};
+}
+
+SessionDirectory::SessionTarget SessionDirectory::find(const std::string& id) {
+  if (id == kMainSessionId) return {&context_.main, nullptr};
+  const std::lock_guard lock(mutex_);
+  const auto it = entries_.find(id);
+  if (it == entries_.end()) return {};
+  return {it->second->session.get(), it->second};
 }
 
 std::vector<SessionDirectory::StreamTarget> SessionDirectory::hubs() {

@@ -19,6 +19,7 @@
 #include "server/live/history_recorder.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/scenario_start.hpp"
+#include "server/live/session_checkpoint.hpp"
 #include "server/net/access.hpp"
 #include "server/net/api_routes.hpp"
 #include "server/net/class_challenge.hpp"
@@ -63,6 +64,11 @@ class SessionDirectory {
 
   /// Socket commands of a student's socket come back through `site` (set once, before serving).
   void set_site(HttpHandler& site) { site_ = &site; }
+  /// Restores saved session `id` of the library (library_routes.hpp) for `from: {"saved": ID}`;
+  /// throws ApiError (404 naming from.saved, …).
+  using SavedSessions = std::function<live::RestoredStart(std::int64_t id)>;
+  /// Where `from: {"saved": ID}` finds saved sessions (set once, before serving; unset: refused).
+  void set_saved_sessions(SavedSessions saved) { saved_ = std::move(saved); }
 
   /// True when `path` is /api/v1/sessions or below, or /api/v1/challenge: handle() answers it.
   static bool owns(std::string_view path);
@@ -81,6 +87,16 @@ class SessionDirectory {
     std::shared_ptr<const void> keep;
   };
   StreamTarget stream(const std::string& id);
+  /// The live session `id` ("main" or a student session) and what keeps it alive while it is used;
+  /// a null session if there is no such session.
+  struct SessionTarget {
+    live::LiveSession* session = nullptr;
+    std::shared_ptr<const void> keep;
+  };
+  SessionTarget find(const std::string& id);
+  /// 401/403 unless `request` may do what needs the teacher's token: `what` ("changing the library")
+  /// is named in the refusal of a student's token. Nothing when it may.
+  std::optional<HttpResponse> check_teacher(const HttpRequest& request, std::string_view what) const;
   /// Every hub (main first), for the transport's timer.
   std::vector<StreamTarget> hubs();
   /// Student sessions now.
@@ -123,6 +139,9 @@ class SessionDirectory {
  private:
   /// Answers through `done` or throws ApiError before it used it.
   void create(const nlohmann::json& body, Done& done);
+  /// `from: {"saved": ID}`: a session restored from the library's saved session, at its step, paused
+  /// and speed as saved (answers through `done` or throws ApiError before it used it).
+  void start_from_saved(std::string name, live::LiveConfig config, const nlohmann::json& id, Done& done);
   /// Builds, starts and registers a session of `config` (from `start` when given: a fork), then
   /// answers 201 {"id", "name", "token", "url"}.
   void start_entry(std::string name, live::LiveConfig config, std::shared_ptr<live::ScenarioStart> start, Done done);
@@ -140,13 +159,16 @@ class SessionDirectory {
   /// Refuses a write of another session's student, or a teacher's action by a student.
   /// `inner` is the route below the session ("/controller"): a locked class refuses a student's
   /// writes to its gains.
+  /// `needs` names what a teacher-only refusal is for.
   std::optional<HttpResponse> check_rights(const HttpRequest& request, const std::string& target,
-                                           bool teacher_only, std::string_view inner = {}) const;
+                                           bool teacher_only, std::string_view inner = {},
+                                           std::string_view needs = "creating and removing sessions") const;
   /// Frees removed sessions nobody uses any more (never on a session's own threads).
   void collect();
 
   DirectoryContext context_;
   HttpHandler* site_ = nullptr;
+  SavedSessions saved_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Entry>> entries_;  ///< by id
   std::map<std::string, std::string> student_hashes_;      ///< store::token_hash() of a token → session id

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "server/live/session_checkpoint.hpp"
+#include "server/net/session_capture.hpp"
 #include "server/store/store.hpp"
 
 namespace psplab::net {
@@ -49,20 +49,20 @@ void SessionKeeper::run() {
 }
 
 bool SessionKeeper::checkpoint(const Target& t, bool force, std::function<void()> done) {
-  const auto state = std::make_shared<live::SessionState>(t.session->state());
+  const std::int64_t now = t.session->state().step;
   const std::uint64_t seq = t.session->last_event_seq();
   {
     const std::lock_guard lock(mutex_);
     Followed& f = followed_[t.id];
     if (forgotten_.contains(t.id) || (f.in_flight && !force)) return false;
     const bool due =
-        f.step < 0 || seq != f.event_seq || state->step < f.step || state->step - f.step >= due_steps_;
+        f.step < 0 || seq != f.event_seq || now < f.step || now - f.step >= due_steps_;
     if (!force && !due) return false;
     f.in_flight = true;
     ++in_flight_;
   }
-  // The handlers hold no reference to the session (the last one must never be dropped on its own
-  // worker): a session that stops first refuses the export, and the checkpoint is dropped.
+  // capture_session's handlers hold no reference to the session (the last one must never be dropped
+  // on its own worker): a session that stops first refuses the export, and the checkpoint is dropped.
   store::SessionRecord record{t.id, static_cast<std::int64_t>(t.serial), t.name, t.token_hash, 0, 0, "", ""};
   auto finish = [this, id = t.id, seq, done = std::move(done)](std::optional<std::int64_t> step) {
     const std::lock_guard lock(mutex_);
@@ -76,43 +76,30 @@ bool SessionKeeper::checkpoint(const Target& t, bool force, std::function<void()
     changed_.notify_all();
     if (done) done();
   };
-  auto forked = std::make_shared<live::ScenarioStart>();
-  auto on_export = [this, record, forked, state, finish](const live::Reply& exported) {
-    if (!exported.ok) return finish(std::nullopt);
+  auto on_capture = [this, record, finish](std::shared_ptr<SessionCapture> capture, const std::string&) {
+    if (!capture) return finish(std::nullopt);
     std::unique_lock lock(mutex_);
     if (forgotten_.contains(record.id)) {
       lock.unlock();
       return finish(std::nullopt);
     }
     // posted under the lock, so that forget()'s removal is written after it, never before
-    context_.writer.post([this, record, forked, state, body = exported.body, finish](store::Store& s) mutable {
+    context_.writer.post([this, record, capture, finish](store::Store& s) mutable {
       try {
-        record.step = state->step;
-        record.time = state->time;
-        record.checkpoint = live::session_checkpoint(*forked, *state).dump();
-        record.export_scenario = body.dump();
+        record.step = capture->state.step;
+        record.time = capture->state.time;
+        record.checkpoint = capture->checkpoint().dump();
+        record.export_scenario = capture->export_scenario.dump();
         s.put_session(record);
         ++written_;
-        finish(state->step);
+        finish(capture->state.step);
       } catch (...) {
         finish(std::nullopt);
         throw;  // the writer logs it
       }
     });
   };
-  live::LiveSession* session = t.session;
-  auto on_fork = [session, state, on_export = std::move(on_export), finish](const live::Reply& r) mutable {
-    if (!r.ok) return finish(std::nullopt);
-    state->step = r.step;  // the step the robots were copied at
-    state->time = r.time;
-    if (session->submit(live::ExportScenario{}, std::move(on_export)) != live::SubmitStatus::accepted)
-      finish(std::nullopt);
-  };
-  if (t.session->submit(live::Fork{forked}, std::move(on_fork)) != live::SubmitStatus::accepted) {
-    finish(std::nullopt);
-    return false;
-  }
-  return true;
+  return capture_session(*t.session, std::move(on_capture));
 }
 
 std::size_t SessionKeeper::checkpoint_all() {

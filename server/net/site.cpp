@@ -20,12 +20,14 @@ void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
   const std::string_view path = request.path;
   const bool api = path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/");
   if (request.method == "OPTIONS") {
-    const std::string allow = !api ? "GET, HEAD" : sessions_ && SessionDirectory::owns(path)
-                                                       ? SessionDirectory::allowed_methods(path, api_)
-                                                       : api_.allowed_methods(path.substr(kApiPrefix.size()));
+    std::string allow = "GET, HEAD";
+    if (api && library_ && LibraryRoutes::owns(path)) allow = LibraryRoutes::allowed_methods(path);
+    else if (api && sessions_ && SessionDirectory::owns(path)) allow = SessionDirectory::allowed_methods(path, api_);
+    else if (api) allow = api_.allowed_methods(path.substr(kApiPrefix.size()));
     if (allow.empty()) return logged(error_response(404, "not_found", "no such endpoint: " + request.path, "path"));
     return logged(origins_.options(request, allow));
   }
+  if (api && library_ && LibraryRoutes::owns(path)) return library_->handle(request, std::move(logged));
   if (api && sessions_ && SessionDirectory::owns(path)) return sessions_->handle(request, std::move(logged));
   if (api && sessions_)
     if (auto refusal = sessions_->check_main_write(request)) return logged(std::move(*refusal));

@@ -23,6 +23,29 @@ const std::vector<std::string_view>& migrations() {
            scenario TEXT NOT NULL,
            results TEXT NOT NULL,
            saved_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));)",
+      R"(CREATE TABLE library_runs (
+           id INTEGER PRIMARY KEY AUTOINCREMENT,
+           name TEXT NOT NULL UNIQUE,
+           source TEXT NOT NULL,
+           scenario TEXT NOT NULL,
+           summary TEXT NOT NULL,
+           created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));
+         CREATE TABLE library_rules (
+           id INTEGER PRIMARY KEY AUTOINCREMENT,
+           name TEXT NOT NULL UNIQUE,
+           source TEXT NOT NULL,
+           rules TEXT NOT NULL,
+           run_id INTEGER,
+           created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));
+         CREATE TABLE library_sessions (
+           id INTEGER PRIMARY KEY AUTOINCREMENT,
+           name TEXT NOT NULL UNIQUE,
+           source TEXT NOT NULL,
+           step INTEGER NOT NULL,
+           time REAL NOT NULL,
+           checkpoint TEXT NOT NULL,
+           export TEXT NOT NULL,
+           created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));)",
   };
   return all;
 }

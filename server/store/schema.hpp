@@ -4,6 +4,9 @@
 //   1  meta (key → value: the class code, …) and sessions (one row per live session: name, token
 //      hash, the last checkpoint of its full state, its scenario export so far)
 //   2  challenges (each challenge's scenario, state and ranked results)
+//   3  the library (library.hpp): library_runs (saved runs: a scenario and its summary),
+//      library_rules (saved rule sets, with the run they came from) and library_sessions (saved
+//      sessions: a checkpoint and its scenario export), their ids never reused (AUTOINCREMENT)
 #include <string_view>
 #include <vector>
 
@@ -12,7 +15,7 @@
 namespace psplab::store {
 
 /// The version this build writes.
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 /// The SQL of migration k (k = 1 … kSchemaVersion) at index k − 1.
 const std::vector<std::string_view>& migrations();

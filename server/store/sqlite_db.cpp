@@ -42,6 +42,8 @@ std::optional<std::string> SqliteDb::scalar(std::string_view sql) {
   return s.text(0);
 }
 
+int SqliteDb::changes() { return sqlite3_changes(db_); }
+
 Statement::Statement(SqliteDb& db, std::string_view sql) : db_(db) {
   db_.check(sqlite3_prepare_v2(db.handle(), sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr),
             "preparing " + std::string(sql.substr(0, sql.find_first_of("(\n"))));

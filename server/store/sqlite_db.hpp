@@ -66,6 +66,8 @@ class SqliteDb {
   void exec(std::string_view sql);
   /// The first column of the first row of `sql` as text (none when it returns no row).
   std::optional<std::string> scalar(std::string_view sql);
+  /// Rows the last INSERT, UPDATE or DELETE of this connection changed.
+  int changes();
   /// Throws StoreError with SQLite's message for result code `rc` (saying "locked" for SQLITE_BUSY,
   /// "not a database" for a corrupt or foreign file) when `rc` is not one of `ok...`.
   void check(int rc, std::string_view doing) const;

@@ -2,15 +2,18 @@
 // psplab serve's embedded store: one SQLite file, DIR/psplab.db (`--data DIR`), in WAL mode, held
 // by one server at a time, its schema versioned and migrated at open (schema.hpp). It keeps what a
 // restart brings back: every live session's last checkpoint and scenario export, the class code,
-// the challenges. Nothing here runs on a real-time thread: StoreWriter (store_writer.hpp) does the
-// writes of a running server on a thread of its own.
+// the challenges; and the library (library.hpp): saved runs, rule sets and sessions. Nothing here
+// runs on a real-time thread: StoreWriter (store_writer.hpp) does the writes of a running server on
+// a thread of its own.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "server/store/library.hpp"
 #include "server/store/sqlite_db.hpp"
 
 namespace psplab::store {
@@ -62,6 +65,29 @@ class Store {
   void put_challenge(const ChallengeRecord& record);
   /// The challenge with the highest id, if any.
   std::optional<ChallengeRecord> latest_challenge();
+
+  // The library (defined in library.cpp). Ids are per kind; a name is unique within its kind.
+  /// Every entry of `kind`, oldest first.
+  std::vector<LibraryItem> library(LibraryKind kind);
+  /// The entry `id` of `kind`, if any.
+  std::optional<LibraryItem> library_item(LibraryKind kind, std::int64_t id);
+  /// The id of the entry of `kind` called `name`, if any.
+  std::optional<std::int64_t> library_find(LibraryKind kind, std::string_view name);
+  /// Adds an entry and returns its id; throws StoreError when the name is taken (check library_find()).
+  std::int64_t add_run(const SavedRun& run);
+  std::int64_t add_rules(const SavedRules& rules);
+  std::int64_t add_saved_session(const SavedSession& session);
+  /// The JSON of entry `id`, if there is one.
+  std::optional<SavedRun> run(std::int64_t id);
+  std::optional<SavedRules> rules(std::int64_t id);
+  std::optional<SavedSession> saved_session(std::int64_t id);
+  /// `psplab run --save`: the run and its rule set (its run_id set to the run's id), replacing the
+  /// entries of the same names, in one transaction. Returns their ids {run, rules}.
+  std::pair<std::int64_t, std::int64_t> put_run_with_rules(const SavedRun& run, SavedRules rules);
+  /// Renames entry `id`; false when there is none. Throws StoreError when the name is taken.
+  bool rename_library_item(LibraryKind kind, std::int64_t id, std::string_view name);
+  /// Removes entry `id`; false when there is none. A removed run's rule sets stay, without their run.
+  bool remove_library_item(LibraryKind kind, std::int64_t id);
 
  private:
   SqliteDb db_;

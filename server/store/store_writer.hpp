@@ -1,14 +1,19 @@
 #pragma once
 // The store's writes of a running server, on a thread of their own: checkpoints, sessions created
-// and removed, challenges. Whoever posts a job never waits on the disk (the real-time thread never
-// posts: the live sessions' workers and the server's threads do).
+// and removed, challenges, the library. Whoever posts a job never waits on the disk (the real-time
+// thread never posts: the live sessions' workers and the server's threads do); call() is for an
+// HTTP handler that needs the answer (the library's routes), and waits for the jobs before it.
+// Every use of the Store of a running server goes through here, so one thread alone uses it.
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <future>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 #include "server/store/store.hpp"
 
@@ -26,6 +31,16 @@ class StoreWriter {
 
   /// Queues `job`; jobs run in the order they were posted.
   void post(Job job);
+  /// Runs `f(store)` on the writer's thread after the jobs posted before, and returns its result or
+  /// rethrows what it threw (not counted as a failure). Never call it from a job (the writer's thread).
+  template <class F>
+  std::invoke_result_t<F&, Store&> call(F f) {
+    using Result = std::invoke_result_t<F&, Store&>;
+    auto task = std::make_shared<std::packaged_task<Result(Store&)>>(std::move(f));
+    std::future<Result> result = task->get_future();
+    post([task](Store& s) { (*task)(s); });
+    return result.get();
+  }
   /// Returns once every job posted before the call has run.
   void flush();
   /// Jobs that threw so far.

@@ -79,7 +79,7 @@ TEST(Store, MigratesAVersionOneFileKeepingItsSessions) {
     EXPECT_THROW(old.latest_challenge(), StoreError) << "version 1 has no challenges table";
   }
   Store s(dir.path());
-  EXPECT_EQ(s.schema_version(), 2);
+  EXPECT_EQ(s.schema_version(), kSchemaVersion);
   ASSERT_EQ(s.sessions().size(), 1u);
   EXPECT_EQ(s.sessions()[0].checkpoint, R"({"robots": []})");
   EXPECT_EQ(s.meta("class_code"), "OLD111");

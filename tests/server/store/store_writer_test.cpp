@@ -44,5 +44,19 @@ TEST(StoreWriter, StoppingRunsWhatIsStillQueued) {
   EXPECT_EQ(store.meta("k"), "49");
 }
 
+TEST(StoreWriter, CallRunsAfterThePostedJobsAndReturnsOrRethrows) {
+  testing::TempFolder dir;
+  Store store(dir.path());
+  std::vector<std::string> lines;
+  StoreWriter writer(store, [&](const std::string& line) { lines.push_back(line); });
+  for (int k = 0; k < 20; ++k) writer.post([k](Store& s) { s.set_meta("k", std::to_string(k)); });
+  EXPECT_EQ(writer.call([](Store& s) { return s.meta("k"); }), "19");
+  EXPECT_THROW(writer.call([](Store&) -> int { throw StoreError("/x/psplab.db", "disk full"); }), StoreError);
+  EXPECT_EQ(writer.failures(), 0u) << "the caller has the error, not the log";
+  EXPECT_TRUE(lines.empty());
+  writer.call([](Store& s) { s.set_meta("void", "yes"); });
+  EXPECT_EQ(store.meta("void"), "yes");
+}
+
 }  // namespace
 }  // namespace psplab::store

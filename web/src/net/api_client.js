@@ -1,6 +1,6 @@
 // REST calls to /api/v1 (a student session's: /api/v1/sessions/{id}) with the bearer token when the
-// page has one (?token=…). Every answer is { ok, status, body } where a refusal's body is the
-// server's {"error": {code, message, field}}.
+// page has one (?token=…); the server-wide routes (the library) through server(). Every answer is
+// { ok, status, body } where a refusal's body is the server's {"error": {code, message, field}}.
 
 export class ApiClient {
   /**
@@ -8,11 +8,16 @@ export class ApiClient {
    * @param {string} [session] a student session's id: its routes instead of the main session's
    */
   constructor(origin, token, session) {
-    this.base = session ? `${origin}/api/v1/sessions/${encodeURIComponent(session)}` : `${origin}/api/v1`;
+    this.root = `${origin}/api/v1`;
+    this.base = session ? `${this.root}/sessions/${encodeURIComponent(session)}` : this.root;
+    this.session = session ?? "main";  // the page's session id, as the server's routes name it
     this.token = token;
   }
 
-  async call(method, path, body) {
+  /** A call of a route below /api/v1 that is not the session's (the library). */
+  server(method, path, body) { return this.call(method, path, body, this.root); }
+
+  async call(method, path, body, base = this.base) {
     // Every write says application/json, with or without a body: the server refuses writes without it.
     const headers = method === "GET" ? {} : { "content-type": "application/json" };
     if (this.token) headers.authorization = `Bearer ${this.token}`;
@@ -20,7 +25,7 @@ export class ApiClient {
     if (body !== undefined) init.body = JSON.stringify(body);
     let res;
     try {
-      res = await fetch(this.base + path, init);
+      res = await fetch(base + path, init);
     } catch (e) {
       return {
         ok: false,

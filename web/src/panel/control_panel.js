@@ -1,5 +1,6 @@
 // The control panel, generated from the schema in the hello (GET /api/v1/schema): the demos,
-// simulation, trajectory, controller and gains, disturbances, ghosts, rules and the session export. Each change
+// simulation, trajectory, controller and gains, disturbances, ghosts, rules and the session export,
+// the library. Each change
 // shows the step the server applied it at, or its error verbatim. Without write access every
 // changing control is disabled and the reason shown (?token=… in the page's URL enables them).
 import { h, showResult } from "./dom.js";
@@ -11,6 +12,7 @@ import { disturbanceSection } from "./disturbance_section.js";
 import { ghostSection } from "./ghost_section.js";
 import { rulesSection } from "./rules_section.js";
 import { demosSection } from "./demos_section.js";
+import { librarySection } from "./library_section.js";
 
 const LOG_LINES = 60;
 const OWN_REPLY_WAIT_MS = 1500;  // how long a change event waits for this page's reply that claims it
@@ -41,9 +43,11 @@ export class ControlPanel {
     this.ghosts = ghostSection(ctx, hello.schema);
     this.rules = rulesSection(ctx);
     this.demos = demosSection(ctx);
+    this.library = librarySection(ctx);
     this.els.body.replaceChildren(this.demos.el, this.sim.el, this.trajectory.el, this.controller.el,
-      this.disturbances.el, this.ghosts.el, this.rules.el);
+      this.disturbances.el, this.ghosts.el, this.rules.el, this.library.el);
     this.demos.refresh();
+    this.library.refresh();
     this.sim.setSpeed(hello.config.speed);
     this.trajectory.set(hello.config.trajectory);
     this.controller.refresh();

@@ -40,3 +40,24 @@ export function download(name, text, type = "application/json") {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 5000);
 }
+
+/**
+ * Calls `use(json, file)` with the JSON of the file chosen in `input`, or shows on `line` why the
+ * file is not JSON. The input is cleared, so that choosing the same file again reads it again.
+ */
+export function onJsonFile(input, line, use) {
+  input.addEventListener("change", async () => {
+    const f = input.files[0];
+    if (!f) return;
+    input.value = "";
+    let body;
+    try {
+      body = JSON.parse(await f.text());
+    } catch (e) {
+      line.className = "result error";
+      line.textContent = `${f.name} is not JSON: ${e.message}`;
+      return;
+    }
+    use(body, f);
+  });
+}

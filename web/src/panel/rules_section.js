@@ -1,7 +1,7 @@
 // Learned rules and the session: save the main robot's rules (GET /controller/snapshot, kept in
 // the page and downloaded), warm-start from them or from a rules file (PUT /controller/snapshot),
 // and download the whole session as a scenario file (GET /session/scenario) for `psplab run`.
-import { h, resultLine, download } from "./dom.js";
+import { h, resultLine, download, onJsonFile } from "./dom.js";
 
 export function rulesSection(ctx) {
   const line = resultLine("rules");
@@ -24,17 +24,7 @@ export function rulesSection(ctx) {
   };
   warm.addEventListener(
     "click", () => saved && ctx.act(line, ctx.api.put("/controller/snapshot", { rules: saved }), "warm start"));
-  file.addEventListener("change", async () => {
-    const f = file.files[0];
-    if (!f) return;
-    let body;
-    try {
-      body = JSON.parse(await f.text());
-    } catch (e) {
-      line.className = "result error";
-      line.textContent = `${f.name} is not JSON: ${e.message}`;
-      return;
-    }
+  onJsonFile(file, line, (body, f) => {
     saved = body;
     ctx.act(line, ctx.api.put("/controller/snapshot", { rules: body }), `warm start from ${f.name}`);
   });
