@@ -2,8 +2,8 @@
 
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "server/batch/ghost_runs.hpp"
 #include "server/batch/scenario_run.hpp"
@@ -32,6 +32,24 @@ std::unique_ptr<store::Store> open_library(const CliOptions& opts) {
   }
 }
 
+/// The scenario file as this run ran it, in a form a live session loads (POST /session/scenario
+/// reads no server file): --preset's controller, and a warm start from a rules file as the rules
+/// themselves in a timeline entry at t = 0 (their integral reset when the warm start says so).
+json saved_scenario(const std::string& file, const Scenario& scenario, const std::optional<std::string>& preset) {
+  json j = read_json_file(file, "scenario");
+  if (preset && j["controller"].is_object()) j["controller"]["preset"] = *preset;
+  if (j.contains("warm_start") && j["warm_start"].contains("rules_file") && scenario.warm_start.rules) {
+    std::array<RuleSet, 3> rules = *scenario.warm_start.rules;
+    if (scenario.warm_start.reset_integral)
+      for (RuleSet& r : rules) r.integral = 0.0;
+    j.erase("warm_start");
+    json& timeline = j["timeline"];
+    if (!timeline.is_array()) timeline = json::array();
+    timeline.insert(timeline.begin(), json{{"time", 0}, {"rules", rule_sets_to_json(rules)}});
+  }
+  return j;
+}
+
 }  // namespace
 
 int cmd_run(std::span<const std::string> args, std::ostream& out) {
@@ -57,12 +75,12 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
     for (json& ghost : summary["ghosts"]) trim(ghost["summary"]);
   }
   if (library) {  // the scenario as run (with --preset's controller) and its score; the rules it learned
-    json file_json = read_json_file(file, "scenario");
-    if (const auto preset = opts.get("preset"); preset && file_json["controller"].is_object())
-      file_json["controller"]["preset"] = *preset;
+    const json file_json = saved_scenario(file, scenario, opts.get("preset"));
     const std::string source = "psplab run " + file + (opts.get("preset") ? " --preset " + *opts.get("preset") : "");
-    const json kept = {{"score", summary["score"]},  {"completed", summary["completed"]},
-                       {"steps", summary["steps"]},  {"fault", summary["fault"]},
+    const json kept = {{"score", summary["score"]},
+                       {"completed", summary["completed"]},
+                       {"steps", summary["steps"]},
+                       {"fault", summary["fault"]},
                        {"rules", summary["rules"]["final"]}};
     const auto [run_id, rules_id] = library->put_run_with_rules(
         {name, source, file_json.dump(), kept.dump()}, {name, source, rule_sets_to_json(final_rules).dump(), {}});

@@ -34,12 +34,9 @@ std::vector<std::string_view> segments(std::string_view path) {
 }
 
 json item_json(const store::LibraryItem& item, LibraryKind kind) {
-  json j = {{"id", item.id},
-            {"kind", store::library_kind_name(kind)},
-            {"name", item.name},
-            {"created", item.created},
-            {"size", item.size},
-            {"source", item.source}};
+  json j = {{"id", item.id},     {"kind", store::library_kind_name(kind)},
+            {"name", item.name}, {"created", item.created},
+            {"size", item.size}, {"source", item.source}};
   if (kind == LibraryKind::rules) j["run_id"] = item.run_id ? json(*item.run_id) : json(nullptr);
   return j;
 }
@@ -92,11 +89,13 @@ json add_entry(store::Store& s, LibraryKind kind, const std::string& name,
                const std::function<std::int64_t(store::Store&)>& add) {
   const std::string kind_name(store::library_kind_name(kind));
   if (s.library_find(kind, name))
-    throw ApiError(409, "conflict", "the library has " + kind_name + " called '" + name + "' already: pick another name",
-                   "name");
+    throw ApiError(409, "conflict",
+                   "the library has " + kind_name + " called '" + name + "' already: pick another name", "name");
   if (s.library(kind).size() >= kMaxLibraryEntries)
-    throw ApiError(409, "conflict", "the library holds at most " + std::to_string(kMaxLibraryEntries) + " " +
-                                        kind_name + "; delete one first", kind_name);
+    throw ApiError(
+        409, "conflict",
+        "the library holds at most " + std::to_string(kMaxLibraryEntries) + " " + kind_name + "; delete one first",
+        kind_name);
   const std::int64_t id = add(s);
   return item_json(*s.library_item(kind, id), kind);
 }
@@ -104,8 +103,10 @@ json add_entry(store::Store& s, LibraryKind kind, const std::string& name,
 /// 413 naming `field` when `bytes` exceed kMaxLibraryEntryBytes.
 void check_size(std::size_t bytes, const std::string& field) {
   if (bytes > kMaxLibraryEntryBytes)
-    throw ApiError(413, "too_large", "this entry's JSON is " + std::to_string(bytes) + " bytes, more than the " +
-                                         std::to_string(kMaxLibraryEntryBytes) + " an entry may hold", field);
+    throw ApiError(413, "too_large",
+                   "this entry's JSON is " + std::to_string(bytes) + " bytes, more than the " +
+                       std::to_string(kMaxLibraryEntryBytes) + " an entry may hold",
+                   field);
 }
 
 /// A download's file name: the entry's name in [A-Za-z0-9._-] (others as '-') and `suffix`.
@@ -141,9 +142,9 @@ std::string library_entry_name(const json& value, const std::string& field) {
 struct LibraryRoutes::Target {
   std::optional<LibraryKind> kind;  ///< none: /api/v1/library itself
   std::string kind_name;
-  std::optional<std::int64_t> id;   ///< /{kind}/{id}…
-  std::string tail;                 ///< "", "file" or "load"
-  std::string allow;                ///< its methods
+  std::optional<std::int64_t> id;  ///< /{kind}/{id}…
+  std::string tail;                ///< "", "file" or "load"
+  std::string allow;               ///< its methods
 };
 
 namespace {
@@ -156,8 +157,10 @@ LibraryRoutes::Target target(std::string_view path, bool parse_id) {
   if (parts.empty()) return t;
   t.kind = store::library_kind(parts[0]);
   if (!t.kind || parts.size() > 3 || (parts.size() == 3 && parts[2] != "file" && parts[2] != "load"))
-    throw ApiError(404, "not_found", "no such endpoint: " + std::string(path) +
-                                         " (/api/v1/library/{runs|rules|sessions}[/{id}[/file|/load]])", "path");
+    throw ApiError(
+        404, "not_found",
+        "no such endpoint: " + std::string(path) + " (/api/v1/library/{runs|rules|sessions}[/{id}[/file|/load]])",
+        "path");
   t.kind_name = std::string(parts[0]);
   if (parts.size() == 1) {
     t.allow = "GET, HEAD, POST";
@@ -226,7 +229,8 @@ void LibraryRoutes::get(const Target& t, const HttpRequest&, Done& done) {
         j[std::string(store::library_kind_name(k))] = list_json(s, k);
       return j;
     });
-    all["limits"] = {{"entries", kMaxLibraryEntries}, {"name", kMaxLibraryName}, {"entry_bytes", kMaxLibraryEntryBytes}};
+    all["limits"] = {
+        {"entries", kMaxLibraryEntries}, {"name", kMaxLibraryName}, {"entry_bytes", kMaxLibraryEntryBytes}};
     return done(json_response(200, all));
   }
   const LibraryKind kind = *t.kind;
@@ -269,13 +273,15 @@ void LibraryRoutes::get(const Target& t, const HttpRequest&, Done& done) {
 }
 
 void LibraryRoutes::post(const Target& t, const HttpRequest& request, Done& done) {
-  if (t.id) throw ApiError(404, "not_found", "POST a new entry to /api/v1/library/" + t.kind_name, "path");
   const json body = object_body(request);
   const LibraryKind kind = *t.kind;
   const std::string_view upload = kind == LibraryKind::run ? "scenario" : kind == LibraryKind::rules ? "rules" : "";
-  if (kind == LibraryKind::rules) allow_members(body, {"name", "session", "robot", "rules"});
-  else if (kind == LibraryKind::run) allow_members(body, {"name", "session", "scenario"});
-  else allow_members(body, {"name", "session"});
+  if (kind == LibraryKind::rules)
+    allow_members(body, {"name", "session", "robot", "rules"});
+  else if (kind == LibraryKind::run)
+    allow_members(body, {"name", "session", "scenario"});
+  else
+    allow_members(body, {"name", "session"});
   const std::string name = entry_name(body);
   const bool uploaded = !upload.empty() && body.contains(upload);
   if (uploaded && (body.contains("session") || body.contains("robot")))
@@ -323,12 +329,15 @@ void LibraryRoutes::save_from_session(const Target& t, const HttpRequest& reques
       writer.post([done, name, id, saved, capture](store::Store& s) {
         answer(done, [&] {
           const std::string source = "session " + id + " at step " + std::to_string(capture->state.step);
-          store::SavedSession entry{name, source, capture->state.step, capture->state.time,
-                                    capture->checkpoint().dump(), capture->export_scenario.dump()};
+          store::SavedSession entry{name,
+                                    source,
+                                    capture->state.step,
+                                    capture->state.time,
+                                    capture->checkpoint().dump(),
+                                    capture->export_scenario.dump()};
           check_size(entry.checkpoint.size() + entry.export_scenario.size(), "session");
-          json item = add_entry(s, LibraryKind::session, name, [&](store::Store& st) {
-            return st.add_saved_session(entry);
-          });
+          json item =
+              add_entry(s, LibraryKind::session, name, [&](store::Store& st) { return st.add_saved_session(entry); });
           saved(item, source);
           return json_response(201, item);
         });
@@ -395,7 +404,6 @@ void LibraryRoutes::save_from_session(const Target& t, const HttpRequest& reques
 }
 
 void LibraryRoutes::patch(const Target& t, const HttpRequest& request, Done& done) {
-  if (!t.id) throw ApiError(405, "method_not_allowed", "PATCH an entry: /api/v1/library/" + t.kind_name + "/{id}");
   const json body = object_body(request);
   allow_members(body, {"name"});
   const std::string name = entry_name(body);
@@ -469,9 +477,10 @@ live::RestoredStart LibraryRoutes::restore(std::int64_t id) {
   try {
     return live::restore_session(json::parse(saved->checkpoint), context_.model);
   } catch (const FieldError& e) {
-    throw ApiError(409, "conflict", "saved session " + std::to_string(id) + " does not read back on this server: " +
-                                        (e.field().empty() ? std::string("its checkpoint") : e.field()) + " " +
-                                        e.reason(), "from.saved");
+    throw ApiError(409, "conflict",
+                   "saved session " + std::to_string(id) + " does not read back on this server: " +
+                       (e.field().empty() ? std::string("its checkpoint") : e.field()) + " " + e.reason(),
+                   "from.saved");
   } catch (const std::invalid_argument& e) {  // the engine's own checks of a restored robot
     throw ApiError(409, "conflict", "saved session " + std::to_string(id) + " does not fit this server: " + e.what(),
                    "from.saved");

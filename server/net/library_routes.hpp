@@ -39,9 +39,9 @@ std::string library_entry_name(const nlohmann::json& value, const std::string& f
 
 /// What the routes need; everything outlives them.
 struct LibraryContext {
-  store::StoreWriter& writer;     ///< every read and write of the library runs on its thread
-  SessionDirectory& directory;    ///< the rights, the sessions to save from, and their routes to load into
-  live::LiveSession& main;        ///< checks uploaded scenarios and rules as the main session's routes do
+  store::StoreWriter& writer;               ///< every read and write of the library runs on its thread
+  SessionDirectory& directory;              ///< the rights, the sessions to save from, and their routes to load into
+  live::LiveSession& main;                  ///< checks uploaded scenarios and rules as the main session's routes do
   std::shared_ptr<const RobotModel> model;  ///< the server's robot, that saved sessions are restored onto
   std::function<void(const std::string&)> log;
 };
@@ -75,8 +75,7 @@ class LibraryRoutes {
                          const nlohmann::json& body, Done& done);
   /// Forwards a request to a session's route (as its own client would send it), with `request`'s
   /// credentials and client.
-  void forward(const HttpRequest& request, std::string method, std::string path, const nlohmann::json& body,
-               Done done);
+  void forward(const HttpRequest& request, std::string method, std::string path, const nlohmann::json& body, Done done);
 
   LibraryContext context_;
 };

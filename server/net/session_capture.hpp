@@ -16,8 +16,8 @@ namespace psplab::net {
 /// What capture_session() took.
 struct SessionCapture {
   std::shared_ptr<live::ScenarioStart> forked;  ///< the robots the Fork copied (main first)
-  live::SessionState state;                      ///< the session's state, step and time those of the Fork
-  nlohmann::json export_scenario;                ///< its scenario export up to that step
+  live::SessionState state;                     ///< the session's state, step and time those of the Fork
+  nlohmann::json export_scenario;               ///< its scenario export up to that step
   /// live::session_checkpoint() of it: serialise off the session's threads (the store's writer does).
   /// Throws CheckpointError for a robot JSON cannot hold.
   nlohmann::json checkpoint() const;

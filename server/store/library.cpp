@@ -14,8 +14,8 @@ struct Shelf {
 };
 
 constexpr std::array<Shelf, 3> kShelves = {{
-    {LibraryKind::run, "runs", "library_runs",
-     "length(CAST(scenario AS BLOB)) + length(CAST(summary AS BLOB))", "NULL"},
+    {LibraryKind::run, "runs", "library_runs", "length(CAST(scenario AS BLOB)) + length(CAST(summary AS BLOB))",
+     "NULL"},
     {LibraryKind::rules, "rules", "library_rules", "length(CAST(rules AS BLOB))", "run_id"},
     {LibraryKind::session, "sessions", "library_sessions",
      "length(CAST(checkpoint AS BLOB)) + length(CAST(export AS BLOB))", "NULL"},
@@ -83,8 +83,10 @@ std::int64_t Store::add_run(const SavedRun& r) {
 std::int64_t Store::add_rules(const SavedRules& r) {
   Statement s(db_, "INSERT INTO library_rules (name, source, rules, run_id) VALUES (?, ?, ?, ?) RETURNING id");
   s.bind(1, r.name).bind(2, r.source).bind(3, r.rules);
-  if (r.run_id) s.bind(4, *r.run_id);
-  else s.bind_null(4);
+  if (r.run_id)
+    s.bind(4, *r.run_id);
+  else
+    s.bind_null(4);
   return inserted_id(s);
 }
 
@@ -131,7 +133,10 @@ std::pair<std::int64_t, std::int64_t> Store::put_run_with_rules(const SavedRun& 
 }
 
 bool Store::rename_library_item(LibraryKind kind, std::int64_t id, std::string_view name) {
-  Statement(db_, "UPDATE " + std::string(shelf(kind).table) + " SET name = ? WHERE id = ?").bind(1, name).bind(2, id).run();
+  Statement(db_, "UPDATE " + std::string(shelf(kind).table) + " SET name = ? WHERE id = ?")
+      .bind(1, name)
+      .bind(2, id)
+      .run();
   return db_.changes() > 0;
 }
 

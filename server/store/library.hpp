@@ -20,11 +20,11 @@ std::optional<LibraryKind> library_kind(std::string_view name);
 
 /// One entry as listed (without its JSON).
 struct LibraryItem {
-  std::int64_t id = 0;       ///< 1, 2, … within its kind, never reused
-  std::string name;          ///< unique within its kind
-  std::string source;        ///< where it came from: "upload", "session main at step N", "psplab run FILE"
-  std::string created;       ///< ISO 8601 UTC with milliseconds, "2026-12-18T02:07:22.123Z"
-  std::int64_t size = 0;     ///< bytes of its JSON texts
+  std::int64_t id = 0;                 ///< 1, 2, … within its kind, never reused
+  std::string name;                    ///< unique within its kind
+  std::string source;                  ///< where it came from: "upload", "session main at step N", "psplab run FILE"
+  std::string created;                 ///< ISO 8601 UTC with milliseconds, "2026-12-18T02:07:22.123Z"
+  std::int64_t size = 0;               ///< bytes of its JSON texts
   std::optional<std::int64_t> run_id;  ///< a rule set's run (the saved run it came from), if any
 };
 

@@ -239,6 +239,27 @@ test("psplab run --save: refused while the server holds the store; kept in its l
     assert.equal(typeof saved.summary.score.tool_error_rms_mm, "number");
     const learned = (await get(`/api/v1/library/rules/${rules.id}`)).rules;
     assert.deepEqual(ruleCounts(learned), saved.summary.rules);
+
+    // a warm start from a rules file is kept as its rules, so that a live session replays it
+    const out = join(mkdtempSync(join(tmpdir(), "psplab-run-")), "out");
+    assert.equal(spawnSync(binary, ["run", file, "--out", out]).status, 0);
+    const warm = { ...short, name: "warm", warm_start: { rules_file: join(out, "rules.json"), reset_integral: true } };
+    const warmFile = scenarioFile(warm).file;
+    await server.stop();
+    server = null;
+    const r = spawnSync(binary, ["run", warmFile, "--save", "warm run", "--data", data], { encoding: "utf8" });
+    assert.equal(r.status, 0, r.stderr);
+    server = await startServer(["--token", teacher, "--data", data, "--rate-limit", "0"]);
+    const warmRun = (await get("/api/v1/library/runs")).entries.find((e) => e.name === "warm run");
+    const stored = (await get(`/api/v1/library/runs/${warmRun.id}`)).scenario;
+    assert.equal(stored.warm_start, undefined);
+    assert.equal(stored.timeline[0].time, 0);
+    assert.deepEqual(ruleCounts(stored.timeline[0].rules), saved.summary.rules, "the rules the first run learned");
+    assert.ok(stored.timeline[0].rules.every((set) => set.integral === 0), "reset_integral");
+    const replay = await write("POST", `/api/v1/library/runs/${warmRun.id}/load`, {});
+    assert.equal(replay.status, 200, replay.text);
+    assert.equal((await get("/api/v1/config")).scenario.name, "warm");
+
     const bad = spawnSync(binary, ["run", file, "--save", ""], { encoding: "utf8" });
     assert.equal(bad.status, 2);
     assert.match(bad.stderr, /--save/);

@@ -30,8 +30,8 @@ TEST(Library, EntriesSurviveAReopenWithTheirJsonSizeAndTime) {
     run_id = s.add_run(run("first"));
     EXPECT_EQ(s.add_run(run("second")), run_id + 1);
     rules_id = s.add_rules({"learned", "session main at step 10", "[{}, {}, {}]", run_id});
-    session_id = s.add_saved_session({"class at 5 s", "session main at step 5000", 5000, 5.0, R"({"step": 5000})",
-                                      R"({"name": "x"})"});
+    session_id = s.add_saved_session(
+        {"class at 5 s", "session main at step 5000", 5000, 5.0, R"({"step": 5000})", R"({"name": "x"})"});
   }
   Store s(dir.path());
   const auto runs = s.library(LibraryKind::run);
@@ -122,8 +122,7 @@ TEST(Library, AVersionTwoFileMigratesKeepingItsClassAndGetsAnEmptyLibrary) {
   EXPECT_EQ(s.schema_version(), kSchemaVersion);
   EXPECT_EQ(s.meta("class"), R"({"class_code": "ABC123"})");
   EXPECT_TRUE(s.latest_challenge());
-  for (LibraryKind k : {LibraryKind::run, LibraryKind::rules, LibraryKind::session})
-    EXPECT_TRUE(s.library(k).empty());
+  for (LibraryKind k : {LibraryKind::run, LibraryKind::rules, LibraryKind::session}) EXPECT_TRUE(s.library(k).empty());
   EXPECT_EQ(s.add_run(run("new")), 1);
 }
 

@@ -9,8 +9,10 @@
 import { h, resultLine, onJsonFile } from "./dom.js";
 
 const KINDS = [
-  { kind: "runs", title: "Runs", load: "replay", hint: "reset this session into the run's scenario (t = 0)" },
-  { kind: "rules", title: "Rule sets", load: "warm-start", hint: "load these rules into this session's controller" },
+  { kind: "runs", title: "Runs", load: "replay", hint: "reset this session into the run's scenario (t = 0)",
+    done: (name) => `replaying '${name}' from t = 0` },
+  { kind: "rules", title: "Rule sets", load: "warm-start", hint: "load these rules into this session's controller",
+    done: (name, b) => `warm start from '${name}' at step ${b.step}` },
   { kind: "sessions", title: "Sessions", load: "fork", hint: "a new student session from it, at its step" },
 ];
 
@@ -38,7 +40,7 @@ export function librarySection(ctx) {
     const path = `/library/${k.kind}/${entry.id}/load`;
     if (k.kind !== "sessions") {
       return act(api.server("POST", path, { session: api.session }), `${k.load} ${entry.name}`,
-        (b) => `${k.load} from '${entry.name}' at step ${b.step}`);
+        (b) => k.done(entry.name, b));
     }
     return act(api.server("POST", path, { name: typed(entry.name) }), `fork ${entry.name}`,
       (b) => `forked '${entry.name}' into session ${b.id} `).then((reply) => {
