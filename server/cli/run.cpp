@@ -32,6 +32,17 @@ std::unique_ptr<store::Store> open_library(const CliOptions& opts) {
   }
 }
 
+/// Refuses a save that would take the library's runs or rule sets past kMaxLibraryEntries (a save
+/// of a name it holds replaces that entry).
+void check_room(store::Store& library, const std::string& name) {
+  for (const store::LibraryKind kind : {store::LibraryKind::run, store::LibraryKind::rules})
+    if (!library.library_find(kind, name) && library.library(kind).size() >= net::kMaxLibraryEntries)
+      throw InputError("--save", library.file().string() + " holds " + std::to_string(net::kMaxLibraryEntries) + " " +
+                                     std::string(store::library_kind_name(kind)) +
+                                     " already, the most it keeps: delete one first (DELETE /api/v1/library/" +
+                                     std::string(store::library_kind_name(kind)) + "/{id})");
+}
+
 /// The scenario file as this run ran it, in a form a live session loads (POST /session/scenario
 /// reads no server file): --preset's controller, and a warm start from a rules file as the rules
 /// themselves in a timeline entry at t = 0 (their integral reset when the warm start says so).
@@ -59,6 +70,7 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
   if (opts.get("data") && !save) throw InputError("--data", "is the store of --save NAME: give --save too");
   const std::string name = save ? net::library_entry_name(*save, "--save") : "";
   const std::unique_ptr<store::Store> library = save ? open_library(opts) : nullptr;
+  if (library) check_room(*library, name);
   const std::string& file = opts.positional()[0];
   const Scenario scenario = load_scenario(file, opts.get("preset"));
   const auto dir = opts.get("out");

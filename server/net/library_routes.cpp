@@ -377,7 +377,8 @@ void LibraryRoutes::save_from_session(const Target& t, const HttpRequest& reques
   describe.path = prefix;
   describe.query.clear();
   describe.body.clear();
-  context_.directory.handle(describe, [this, request, prefix, &writer, done, name, id, saved](HttpResponse d) {
+  SessionDirectory& directory = context_.directory;
+  directory.handle(describe, [&directory, request, prefix, &writer, done, name, id, saved](HttpResponse d) {
     if (d.status != 200) return done(std::move(d));
     json summary = json::parse(d.body, nullptr, false);
     summary.erase("clients");
@@ -386,7 +387,7 @@ void LibraryRoutes::save_from_session(const Target& t, const HttpRequest& reques
     exported.path = prefix + "/session/scenario";
     exported.query.clear();
     exported.body.clear();
-    context_.directory.handle(exported, [&writer, done, name, id, saved, summary](HttpResponse r) {
+    directory.handle(exported, [&writer, done, name, id, saved, summary](HttpResponse r) {
       if (r.status != 200) return done(std::move(r));
       writer.post([done, name, id, saved, summary, text = std::move(r.body)](store::Store& s) {
         answer(done, [&] {

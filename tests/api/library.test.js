@@ -132,6 +132,11 @@ test("uploads are checked as POST /session/scenario and PUT /controller/snapshot
   assert.equal(put.status, 405);
   assert.equal(put.headers.get("allow"), "GET, HEAD, POST");
 
+  const huge = await write("POST", "/api/v1/library/runs", { name: "huge", scenario: { ...short,
+    description: "x".repeat(1100000) } });
+  assert.equal(huge.status, 413, "the server's body limit (1 MiB)");
+  assert.equal(errorOf(huge).code, "body_too_large");
+
   const good = await write("POST", "/api/v1/library/runs", { name: "uploaded circle", scenario: short });
   assert.equal(good.status, 201, good.text);
   assert.equal(good.json.source, "upload");
@@ -263,4 +268,28 @@ test("psplab run --save: refused while the server holds the store; kept in its l
     const bad = spawnSync(binary, ["run", file, "--save", ""], { encoding: "utf8" });
     assert.equal(bad.status, 2);
     assert.match(bad.stderr, /--save/);
+  });
+
+test("at most 100 entries of a kind: the next save is 409 naming the kind, psplab run --save is refused too",
+  async () => {
+    const have = (await get("/api/v1/library/runs")).entries.length;
+    for (let k = have; k < 100; ++k) {
+      const r = await write("POST", "/api/v1/library/runs", { name: `filler ${k}`, scenario: short });
+      assert.equal(r.status, 201, r.text);
+    }
+    const e = refused(await write("POST", "/api/v1/library/runs", { name: "one too many", scenario: short }), 409,
+      "runs");
+    assert.match(e.message, /at most 100 runs/);
+    refused(await write("POST", "/api/v1/library/runs", { name: "one too many" }), 409, "runs");
+    assert.equal((await write("POST", "/api/v1/library/rules", { name: "rules still fit" })).status, 201);
+    await server.stop();
+    server = null;
+    const { file } = scenarioFile(short);
+    const full = spawnSync(binary, ["run", file, "--save", "one too many", "--data", data], { encoding: "utf8" });
+    assert.equal(full.status, 2, full.stderr);
+    assert.match(full.stderr, /--save: .*psplab\.db holds 100 runs already/);
+    const replace = spawnSync(binary, ["run", file, "--save", "cli run", "--data", data], { encoding: "utf8" });
+    assert.equal(replace.status, 0, "a name it holds is replaced: " + replace.stderr);
+    server = await startServer(["--token", teacher, "--data", data, "--rate-limit", "0"]);
+    assert.equal((await get("/api/v1/library/runs")).entries.length, 100);
   });
