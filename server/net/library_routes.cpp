@@ -100,6 +100,11 @@ json add_entry(store::Store& s, LibraryKind kind, const std::string& name,
   return item_json(*s.library_item(kind, id), kind);
 }
 
+/// 404 naming path.id: no entry `id` of `kind_name`.
+ApiError missing_entry(const std::string& kind_name, std::int64_t id) {
+  return ApiError(404, "not_found", "the library has no " + kind_name + " entry " + std::to_string(id), "path.id");
+}
+
 /// 413 naming `field` when `bytes` exceed kMaxLibraryEntryBytes.
 void check_size(std::size_t bytes, const std::string& field) {
   if (bytes > kMaxLibraryEntryBytes)
@@ -240,7 +245,7 @@ void LibraryRoutes::get(const Target& t, const HttpRequest&, Done& done) {
   }
   const std::int64_t id = *t.id;
   const bool file = t.tail == "file";
-  // {item…, the entry's JSON}, or for /file {"name", "file"}; null when there is no such entry
+  // {item…, the entry's JSON} (for /file without a session's checkpoint); null when there is no such entry
   json found = context_.writer.call([kind, id, file](store::Store& s) -> json {
     const auto item = s.library_item(kind, id);
     if (!item) return nullptr;
@@ -260,8 +265,7 @@ void LibraryRoutes::get(const Target& t, const HttpRequest&, Done& done) {
     }
     return j;
   });
-  if (found.is_null())
-    throw ApiError(404, "not_found", "the library has no " + t.kind_name + " entry " + std::to_string(id), "path.id");
+  if (found.is_null()) throw missing_entry(t.kind_name, id);
   if (!file) return done(json_response(200, found));
   // the file: a run's scenario, a rule set's rules.json, a saved session's export (a scenario file)
   const char* part = kind == LibraryKind::run ? "scenario" : kind == LibraryKind::rules ? "rules" : "export";
@@ -417,8 +421,7 @@ void LibraryRoutes::patch(const Target& t, const HttpRequest& request, Done& don
     s.rename_library_item(kind, id, name);
     return item_json(*s.library_item(kind, id), kind);
   });
-  if (item.is_null())
-    throw ApiError(404, "not_found", "the library has no " + t.kind_name + " entry " + std::to_string(id), "path.id");
+  if (item.is_null()) throw missing_entry(t.kind_name, id);
   if (context_.log) context_.log("library: " + t.kind_name + " " + std::to_string(id) + " renamed '" + name + "'");
   done(json_response(200, item));
 }
@@ -427,7 +430,7 @@ void LibraryRoutes::remove(const Target& t, const HttpRequest&, Done& done) {
   const LibraryKind kind = *t.kind;
   const std::int64_t id = *t.id;
   if (!context_.writer.call([kind, id](store::Store& s) { return s.remove_library_item(kind, id); }))
-    throw ApiError(404, "not_found", "the library has no " + t.kind_name + " entry " + std::to_string(id), "path.id");
+    throw missing_entry(t.kind_name, id);
   if (context_.log) context_.log("library: " + t.kind_name + " " + std::to_string(id) + " deleted");
   done(json_response(200, {{"kind", t.kind_name}, {"id", id}, {"removed", true}}));
 }
@@ -436,9 +439,6 @@ void LibraryRoutes::load(const Target& t, const HttpRequest& request, Done& done
   const json body = object_body(request);
   const LibraryKind kind = *t.kind;
   const std::int64_t id = *t.id;
-  const auto missing = [&] {
-    return ApiError(404, "not_found", "the library has no " + t.kind_name + " entry " + std::to_string(id), "path.id");
-  };
   if (kind == LibraryKind::session) {  // a new student session from it: the teacher's right, as any new session
     allow_members(body, {"name"});
     const std::string name = entry_name(body);
@@ -450,14 +450,14 @@ void LibraryRoutes::load(const Target& t, const HttpRequest& request, Done& done
   if (kind == LibraryKind::rules) {
     allow_members(body, {"session", "robot"});
     const auto rules = context_.writer.call([id](store::Store& s) { return s.rules(id); });
-    if (!rules) throw missing();
+    if (!rules) throw missing_entry(t.kind_name, id);
     json put = {{"rules", json::parse(rules->rules)}};
     if (body.contains("robot")) put["robot"] = body["robot"];
     return forward(request, "PUT", prefix + "/controller/snapshot", put, std::move(done));
   }
   allow_members(body, {"session"});
   const auto run = context_.writer.call([id](store::Store& s) { return s.run(id); });
-  if (!run) throw missing();
+  if (!run) throw missing_entry(t.kind_name, id);
   forward(request, "POST", prefix + "/session/scenario", json::parse(run->scenario), std::move(done));
 }
 
