@@ -6,7 +6,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
 import { api } from "../api/lib/server.js";
-import { startDashboard, screenshot, snapshot, until } from "./lib/browser.js";
+import { startDashboard, openPage, screenshot, snapshot, until, unexpectedProblems } from "./lib/browser.js";
 
 let session, server, page;
 before(async () => {
@@ -110,6 +110,37 @@ test("warm-start from a rule set, replay a run, fork a saved session", async () 
   assert.ok(listed.some((s) => s.id === forked && s.name === "forked in the browser"), JSON.stringify(listed));
   assert.match(await page.getAttribute("[data-forked]", "href"), new RegExp(`^/\\?session=${forked}&token=`));
   assert.equal((await api(server, "POST", "/api/v1/sim/resume")).status, 200);
+});
+
+test("a student's page loads into its own session; saving is refused, the panel says why", async () => {
+  const made = await api(server, "POST", "/api/v1/sessions", { name: "Ada" });
+  assert.equal(made.status, 201, made.text);
+  const { id, url, token } = made.json;
+  const pause = await api(server, "POST", `/api/v1/sessions/${id}/sim/pause`, undefined, { token });
+  assert.equal(pause.status, 200, "paused: its rules hold still once loaded");
+  const mine = await openPage(session.browser.context, `${server.origin}${url}`);
+  try {
+    await until(mine, async () => (await snapshot(mine)).writable && (await mine.$(entry("rules", "browser rules"))),
+      "the student's panel with the library");
+    const rulesId = (await mine.getAttribute(entry("rules", "browser rules"), "data-entry")).split("/")[1];
+    const saved = (await api(server, "GET", `/api/v1/library/rules/${rulesId}`)).json.rules;
+    await mine.click(`${entry("rules", "browser rules")} [data-action="load"]`);
+    await until(mine, async () => /^warm start from/.test(await mine.textContent('[data-result="library"]')),
+      "the warm start's result line");
+    const rules = (await api(server, "GET", `/api/v1/sessions/${id}/controller/rules`)).json;
+    assert.deepEqual(shapes(rules), shapes(saved), "the student's own session has the rules");
+
+    await mine.fill('[data-library="name"]', "mine");
+    await mine.click('[data-action="save-run"]');
+    await until(mine, async () => (await mine.textContent('[data-result="library"]')).startsWith("403"),
+      "the refusal on the result line");
+    assert.match(await mine.textContent('[data-result="library"]'),
+      new RegExp(`^403 forbidden: .*student session '${id}': changing the library needs the teacher's`));
+    assert.ok(!(await library()).runs.some((e) => e.name === "mine"));
+    assert.deepEqual(unexpectedProblems(mine), []);
+  } finally {
+    await mine.close();
+  }
 });
 
 test("delete an entry", async () => {
