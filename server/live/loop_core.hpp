@@ -86,7 +86,6 @@ class LoopCore {
   /// Replays only (branch_replay.hpp): sets each running robot's last compute time, which
   /// LoopTiming::measured feeds to its next step, to `measured(id)` [s] (the recorded run's).
   void set_compute_times(const std::function<double(RobotId)>& measured);
-  RobotId next_ghost() const { return next_ghost_; }
   const Simulation& main() const;
   /// The robot with this id, or null.
   const Simulation* robot(RobotId id) const;
