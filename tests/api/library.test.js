@@ -36,7 +36,9 @@ const short = {
 };
 
 before(async () => {
-  server = await startServer(["--token", teacher, "--data", data, "--rate-limit", "0", "--loop-timing", "modelled"]);
+  // a body limit the socket buffers hold past: the server answers 413 before the client has sent it all
+  server = await startServer(["--token", teacher, "--data", data, "--rate-limit", "0", "--loop-timing", "modelled",
+    "--max-body", "65536"]);
   await sleep(1500);  // the main robot learns some rules
   // the student's robot on another circle, paused at once: its rules are not the main robot's
   const own = { ...short, trajectory: { ...short.trajectory, radius: 0.02, period: 3 } };
@@ -133,8 +135,8 @@ test("uploads are checked as POST /session/scenario and PUT /controller/snapshot
   assert.equal(put.headers.get("allow"), "GET, HEAD, POST");
 
   const huge = await write("POST", "/api/v1/library/runs", { name: "huge", scenario: { ...short,
-    description: "x".repeat(1100000) } });
-  assert.equal(huge.status, 413, "the server's body limit (1 MiB)");
+    description: "x".repeat(100000) } });
+  assert.equal(huge.status, 413, "the server's body limit (--max-body 65536)");
   assert.equal(errorOf(huge).code, "body_too_large");
 
   const good = await write("POST", "/api/v1/library/runs", { name: "uploaded circle", scenario: short });
