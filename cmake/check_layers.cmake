@@ -8,12 +8,13 @@ set(allowed_server/crosscheck "engine")
 set(allowed_server/report "engine;server/io;server/batch;server/crosscheck")
 set(allowed_server/live "engine;server/io;server/batch")
 set(allowed_server/store "engine;server/io")
-set(allowed_server/net "engine;server/io;server/batch;server/live;server/store")
-set(allowed_tools/bench_ws "engine;server/io;server/batch;server/live;server/net")
+set(allowed_server/classroom "engine;server/io;server/batch;server/live;server/store")
+set(allowed_server/net "engine;server/io;server/batch;server/live;server/store;server/classroom")
+set(allowed_tools/bench_ws "engine;server/io;server/batch;server/live;server/classroom;server/net")
 set(allowed_server/cli
-    "engine;server/io;server/batch;server/crosscheck;server/report;server/live;server/store;server/net;tools/bench_ws")
+    "engine;server/io;server/batch;server/crosscheck;server/report;server/live;server/store;server/classroom;server/net;tools/bench_ws")
 set(allowed_server "server/cli")  # main.cpp
-set(layers engine server/io server/batch server/crosscheck server/report server/live server/store server/net
+set(layers engine server/io server/batch server/crosscheck server/report server/live server/store server/classroom server/net
     tools/bench_ws server/cli)
 
 set(violations "")
@@ -23,6 +24,12 @@ foreach(source ${sources})
   if(NOT DEFINED allowed_${folder})
     string(APPEND violations "\n  ${source}: ${folder}/ is no layer (add it to cmake/check_layers.cmake)")
     continue()
+  endif()
+  if(NOT folder MATCHES "^server/(net|cli)$|^tools/")  # only the transport and what runs it speak Beast/Asio
+    file(STRINGS ${ROOT}/${source} transport REGEX "^#include <(boost/beast|boost/asio)")
+    if(transport)
+      string(APPEND violations "\n  ${source} includes Beast/Asio: only server/net/ (and cli, tools) may")
+    endif()
   endif()
   file(STRINGS ${ROOT}/${source} includes REGEX "^#include \"")
   foreach(line ${includes})

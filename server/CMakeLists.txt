@@ -3,8 +3,8 @@
 # of a layer above its own (or a crosscheck header outside report/ and cli/), so the layering is
 # what the build enforces, not a convention:
 #
-#   io → batch → live → net → cli       (and tools/bench_ws between net and cli)
-#   io → store → net                    (the SQLite store of psplab serve --data)
+#   io → batch → live → classroom → net → cli   (and tools/bench_ws between net and cli)
+#   io → store → classroom                      (the SQLite store of psplab serve --data)
 #   crosscheck → report → cli           (report also uses io and batch)
 #
 # Boost.Beast is header-only and compiled only in net/http_server.cpp and net/ws_session.cpp.
@@ -58,12 +58,16 @@ psplab_layer(live LINK psplab_batch Threads::Threads)
 find_package(SQLite3 REQUIRED)
 psplab_layer(store LINK psplab_io SQLite::SQLite3 Threads::Threads)
 
+# classroom: the class's domain (the roster, tokens and rights, forks and branches, the gains lock,
+# the challenge, the keeper, the library service); no HTTP, no Beast.
+psplab_layer(classroom LINK psplab_live psplab_store)
+
 # net: HTTP + WebSocket. The OpenAPI document (net/openapi.json) is compiled in as a string;
 # editing the JSON re-runs CMake.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/net/openapi.json PSPLAB_OPENAPI_JSON)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/openapi.json)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/net/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
-psplab_layer(net SOURCES ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp LINK psplab_live psplab_store Boost::headers)
+psplab_layer(net SOURCES ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp LINK psplab_classroom Boost::headers)
 
 # cli: the subcommands. The repository's web/ and assets/demos folders are the defaults of
 # `psplab serve` when the binary is not in a build tree.

@@ -44,7 +44,7 @@ function(psplab_layer_tests name dir library)
   add_dependencies(${name} psplab)  # tests that run the binary or read its assets
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
-foreach(layer io batch crosscheck report live store net cli)
+foreach(layer io batch crosscheck report live store classroom net cli)
   psplab_layer_tests(${layer}_tests ${CMAKE_CURRENT_SOURCE_DIR}/server/${layer} psplab_${layer})
 endforeach()
 psplab_layer_tests(bench_ws_tests ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_ws psplab_bench_ws)

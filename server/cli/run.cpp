@@ -11,7 +11,7 @@
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
 #include "server/io/rules_json.hpp"
-#include "server/net/library_routes.hpp"
+#include "server/classroom/library.hpp"
 #include "server/store/store.hpp"
 
 namespace psplab {
@@ -36,8 +36,8 @@ std::unique_ptr<store::Store> open_library(const CliOptions& opts) {
 /// of a name it holds replaces that entry).
 void check_room(store::Store& library, const std::string& name) {
   for (const store::LibraryKind kind : {store::LibraryKind::run, store::LibraryKind::rules})
-    if (!library.library_find(kind, name) && library.library(kind).size() >= net::kMaxLibraryEntries)
-      throw InputError("--save", library.file().string() + " holds " + std::to_string(net::kMaxLibraryEntries) + " " +
+    if (!library.library_find(kind, name) && library.library(kind).size() >= classroom::kMaxLibraryEntries)
+      throw InputError("--save", library.file().string() + " holds " + std::to_string(classroom::kMaxLibraryEntries) + " " +
                                      std::string(store::library_kind_name(kind)) +
                                      " already, the most it keeps: delete one first (DELETE /api/v1/library/" +
                                      std::string(store::library_kind_name(kind)) + "/{id})");
@@ -68,7 +68,7 @@ int cmd_run(std::span<const std::string> args, std::ostream& out) {
   if (opts.positional().size() != 1) throw InputError("SCENARIO.json", "run takes exactly one scenario file");
   const std::optional<std::string> save = opts.get("save");
   if (opts.get("data") && !save) throw InputError("--data", "is the store of --save NAME: give --save too");
-  const std::string name = save ? net::library_entry_name(*save, "--save") : "";
+  const std::string name = save ? classroom::library_entry_name(*save, "--save") : "";
   const std::unique_ptr<store::Store> library = save ? open_library(opts) : nullptr;
   if (library) check_room(*library, name);
   const std::string& file = opts.positional()[0];

@@ -17,15 +17,17 @@
 #include "server/live/loop_clock.hpp"
 #include "server/live/loop_group.hpp"
 #include "server/live/scenario_start.hpp"
-#include "server/net/api_routes.hpp"
-#include "server/net/demo_library.hpp"
+#include "server/classroom/classroom.hpp"
+#include "server/classroom/demo_library.hpp"
+#include "server/classroom/library.hpp"
+#include "server/classroom/session_keeper.hpp"
+#include "server/net/class_routes.hpp"
 #include "server/net/http_server.hpp"
 #include "server/net/library_routes.hpp"
-#include "server/net/session_directory.hpp"
-#include "server/net/session_keeper.hpp"
+#include "server/net/session_endpoint.hpp"
+#include "server/net/session_routes.hpp"
 #include "server/net/site.hpp"
 #include "server/net/stream_router.hpp"
-#include "server/net/stream_hub.hpp"
 #include "server/store/store_writer.hpp"
 
 namespace psplab {
@@ -184,7 +186,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const double rate = opts.number("rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
   const int threads = static_cast<int>(opts.integer("threads", 1, 1, 16));
 
-  const net::AccessPolicy access(token, open_writes, net::is_loopback_host(host));
+  const classroom::AccessPolicy access(token, open_writes, classroom::is_loopback_host(host));
   const net::OriginPolicy origins({host, list_option(opts, "allow-host"), list_option(opts, "allow-origin")});
   const double checkpoint_interval = opts.number("checkpoint-interval", 1.0, 0.1, 60);
   const auto max_sessions = static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200));
@@ -218,60 +220,66 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   net::RateLimiter limiter(rate, std::max(1.0, 2 * rate));
   const std::filesystem::path demos_dir = opts.get("demos")
                                               ? std::filesystem::path(*opts.get("demos"))
-                                              : net::default_demos_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
+                                              : classroom::default_demos_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
   if (opts.get("demos") && !std::filesystem::is_directory(demos_dir))
     throw InputError("--demos", "'" + demos_dir.string() + "' is not a folder");
-  const net::DemoLibrary demos(
+  const classroom::DemoLibrary demos(
       demos_dir, [&session](const json& scenario) { session.prepare_scenario(scenario); },
       [&log](const std::filesystem::path& file, const std::string& reason) {
         log("demo " + file.string() + " left out: " + reason);
       });
   // One thread records the history of every session (the main one, each student's) off their loops.
   live::HistoryRecorder recorder(log_line);
-  const live::HistoryRecorder::Registration main_history = recorder.add(std::string(net::kMainSessionId), session);
-  net::ApiRoutes api(
-      {session, main_history.history(), recorder, access, limiter, metrics, std::chrono::steady_clock::now(), &demos});
-  const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
-                                                    : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
-  net::Site site(api, net::StaticFiles(web), origins, log_line);
-  net::StreamHub hub(session, access, origins, site, metrics, log_line);
+  const live::HistoryRecorder::Registration main_history =
+      recorder.add(std::string(classroom::kMainSessionId), session);
   live::LiveConfig student = config;  // a student session: on the same thread, 16 s of samples, no auto reset
   student.sample_capacity = 1u << 14;
   student.auto_reset = 0;
-  std::unique_ptr<net::SessionKeeper> keeper;  // from when the class is restored; stopped before the directory
-  net::SessionDirectory sessions({session, api, hub, recorder, student, access, origins, limiter, metrics,
-                                  std::chrono::steady_clock::now(), log_line,
-                                  max_sessions, stored.class_code.value_or(net::generate_token().substr(0, 6)),
+  std::unique_ptr<classroom::SessionKeeper> keeper;  // from when the class is restored; stopped before the class
+  classroom::Classroom room({session, main_history.history(), recorder, student, access, max_sessions,
+                                  stored.class_code.value_or(classroom::generate_token().substr(0, 6)), log_line,
                                   [&keeper](const std::string& id) {
                                     if (keeper) keeper->forget(id);
                                   }});
   const struct StopKeeper {
-    std::unique_ptr<net::SessionKeeper>& keeper;
+    std::unique_ptr<classroom::SessionKeeper>& keeper;
     ~StopKeeper() { keeper.reset(); }
   } stop_keeper{keeper};
-  site.attach(sessions);
-  sessions.set_site(site);
-  net::LibraryRoutes library({writer, sessions, session, start_scenario.robot, log_line});
-  site.attach(library);
-  sessions.set_saved_sessions([&library](std::int64_t id) { return library.restore(id); });
-  net::StreamRouter streams(sessions);
+  classroom::Library library({writer, room, start_scenario.robot, log_line});
+  room.set_saved_sessions([&library](std::int64_t id) { return library.restore(id); });
+
+  // The REST API: one router for the sessions' routes, the class's and the library's.
+  net::Router router(room, limiter);
+  const net::SessionRoutesContext session_routes{room, recorder, metrics, std::chrono::steady_clock::now(),
+                                                 &demos};
+  net::add_session_routes(router, session_routes);
+  net::add_class_routes(router, room);
+  net::add_library_routes(router, library);
+  const std::filesystem::path web = opts.get("web") ? std::filesystem::path(*opts.get("web"))
+                                                    : net::default_web_dir("/proc/self/exe", PSPLAB_SOURCE_DIR);
+  net::Site site(router, net::StaticFiles(web), origins, log_line);
+  // Each session's socket hub; its commands come back through the site.
+  const net::EndpointContext endpoints{room, access, origins, site, metrics, log_line};
+  const auto main_endpoint = std::make_shared<net::SessionEndpoint>(endpoints, std::string(classroom::kMainSessionId), session);
+  room.set_attach(net::attach_endpoints(endpoints), main_endpoint);
+  net::StreamRouter streams(room);
   for (StoredSession& s : stored.students) {
     live::LiveConfig restored = student;
     restored.start_paused = s.start.paused;
     restored.speed = s.start.speed;
-    sessions.restore({s.record.id, s.record.name, s.record.token_hash, static_cast<std::uint64_t>(s.record.serial),
-                      restored, std::make_shared<live::ScenarioStart>(std::move(s.start.start))});
+    room.restore({s.record.id, s.record.name, s.record.token_hash, static_cast<std::uint64_t>(s.record.serial),
+                       restored, std::make_shared<live::ScenarioStart>(std::move(s.start.start))});
   }
-  sessions.lock_gains(stored.gains_locked);
-  if (stored.challenge) sessions.challenge().restore(*stored.challenge);
-  keeper = std::make_unique<net::SessionKeeper>(
-      net::KeeperContext{session, sessions, writer, checkpoint_interval, log_line});
+  room.restore_lock(stored.gains_locked);
+  if (stored.challenge) room.challenge().restore(*stored.challenge);
+  keeper = std::make_unique<classroom::SessionKeeper>(
+      classroom::KeeperContext{room, writer, checkpoint_interval, log_line});
   log("store " + store->file().string() + " (schema " + std::to_string(store->schema_version()) + "): " +
       (stored.main ? "restored the main session at step " + std::to_string(stored.main->record.step) + " and " +
                          std::to_string(stored.students.size()) + " student sessions"
                    : std::string("a new class")) +
       "; a checkpoint every " + json(checkpoint_interval).dump() + " s of simulated time");
-  session.set_event_handler([&hub, &log](const live::Event& e) {
+  session.set_event_handler([&hub = main_endpoint->hub(), &log](const live::Event& e) {
     hub.publish(e);
     if (logged(e.kind))
       log("event " + std::to_string(e.seq) + " at step " + std::to_string(e.step) + ": " + e.description);
@@ -292,7 +300,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                     std::to_string(server->port()) + "/";
   if (access.token() && access.generated()) url += "?token=" + *access.token();
   out << url << std::endl;
-  out << "class link: " << url.substr(0, url.find('/', 7)) << "/join?class=" << sessions.class_code() << std::endl;
+  out << "class link: " << url.substr(0, url.find('/', 7)) << "/join?class=" << room.class_code() << std::endl;
   std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
   log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes +
       ", web " + web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() +
@@ -302,7 +310,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   for (const std::string& n : origins.host_names()) names += (names.empty() ? "" : ", ") + n;
   log("answers to the host names " + names +
       (opts.get("allow-host") ? " (and --allow-host " + *opts.get("allow-host") + ")" : ""));
-  if (open_writes && !net::is_loopback_host(host))
+  if (open_writes && !classroom::is_loopback_host(host))
     log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
 
   server->run(threads,

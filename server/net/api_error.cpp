@@ -28,11 +28,39 @@ HttpResponse error_response(const ApiError& e) {
   return error_response(e.status(), e.code(), e.what(), e.field());
 }
 
+int http_status(classroom::Reason reason) {
+  using classroom::Reason;
+  switch (reason) {
+    case Reason::invalid: return 400;
+    case Reason::unauthorized: return 401;
+    case Reason::forbidden: return 403;
+    case Reason::gains_locked: return 403;
+    case Reason::not_found: return 404;
+    case Reason::conflict: return 409;
+    case Reason::too_large: return 413;
+    case Reason::queue_full: return 429;
+    case Reason::internal: return 500;
+    case Reason::busy: return 503;
+    case Reason::stopped: return 503;
+  }
+  return 500;
+}
+
+HttpResponse error_response(const classroom::Refusal& refusal) {
+  HttpResponse r = error_response(http_status(refusal.reason), std::string(classroom::code_name(refusal.reason)),
+                                  refusal.message, refusal.field);
+  if (refusal.reason == classroom::Reason::unauthorized) r.headers.emplace_back("WWW-Authenticate", "Bearer");
+  if (refusal.reason == classroom::Reason::queue_full) r.headers.emplace_back("Retry-After", "1");
+  return r;
+}
+
 HttpResponse current_error_response() {
   try {
     throw;
   } catch (const ApiError& e) {
     return error_response(e);
+  } catch (const classroom::Refused& e) {
+    return error_response(e.refusal());
   } catch (const InputError& e) {
     return error_response(400, "invalid_field", e.message(), e.field());
   } catch (const std::exception& e) {

@@ -7,12 +7,14 @@
 // ring's. Every part has the history's fields and precision (live/history_row.hpp).
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "server/live/live_session.hpp"
 #include "server/live/session_history.hpp"
+#include "server/net/http_message.hpp"
 
 namespace psplab::net {
 
@@ -23,7 +25,7 @@ inline constexpr double kMinHistoryWindow = 1e-3;
 /// Samples of one GET /history at most (?limit=), with or without a window.
 inline constexpr std::size_t kMaxHistoryLimit = 1u << 16;
 
-/// A window request, validated at the route (api_routes.cpp).
+/// A window request, validated by history_response().
 struct HistoryWindowRequest {
   live::RobotId robot = live::kMainRobot;  ///< a robot of the session now
   double window = 10;                      ///< [s] back from `until`, in [kMin, kMax]HistoryWindow
@@ -39,5 +41,11 @@ struct HistoryWindowRequest {
 /// holds more than `limit` samples.
 nlohmann::json history_window(const live::LiveSession& session, const live::SessionHistory& history,
                               const HistoryWindowRequest& request);
+
+/// GET /history of one session with its query: ?robot=, ?limit=, ?decimation=, ?fields=, and either
+/// ?window=S[&until=STEP] (history_window(), JSON) or ?since=STEP (the ring's samples, JSON or
+/// ?format=csv). Throws ApiError 400/404 naming the query parameter.
+HttpResponse history_response(const live::LiveSession& session, const live::SessionHistory& history,
+                              const std::map<std::string, std::string>& query);
 
 }  // namespace psplab::net

@@ -53,4 +53,11 @@ bool parse_target(std::string_view target, std::string& path, std::map<std::stri
   return true;
 }
 
+HttpResponse json_response(int status, const nlohmann::json& body) {
+  HttpResponse r;
+  r.status = status;
+  r.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return r;
+}
+
 }  // namespace psplab::net

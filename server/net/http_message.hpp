@@ -3,6 +3,7 @@
 // files, access control): plain strings, so they compile fast and are unit-tested without sockets.
 // server/net/http_server.cpp converts Beast messages to and from these.
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,5 +43,8 @@ bool percent_decode(std::string_view in, std::string& out, bool plus_is_space);
 /// Splits a request target "/p/a?x=1&y" into a decoded path and query map. Returns false when
 /// the target is not origin-form (must start with '/') or an escape is malformed.
 bool parse_target(std::string_view target, std::string& path, std::map<std::string, std::string>& query);
+
+/// A JSON response with `status` (invalid UTF-8 replaced).
+HttpResponse json_response(int status, const nlohmann::json& body);
 
 }  // namespace psplab::net

@@ -91,4 +91,75 @@ void write_net_metrics(const NetMetrics& m, PrometheusText& out) {
   out.labelled("psplab_http_requests_total", "counter", "HTTP responses by status code.", "status", by_status);
 }
 
+namespace {
+
+void write_histogram(PrometheusText& out, std::string_view name, std::string_view help,
+                     const live::TimingHistogram& h) {
+  std::array<double, live::kTimingBucketsNs.size()> upper{};
+  for (std::size_t i = 0; i < upper.size(); ++i) upper[i] = static_cast<double>(live::kTimingBucketsNs[i]) * 1e-9;
+  out.histogram(name, help, upper, h.counts, h.sum_s);
+}
+
+/// The history recorder's figures: every session's, whichever session's /metrics asks.
+void write_history_metrics(const live::HistoryRecorder& recorder, PrometheusText& out) {
+  std::vector<std::pair<std::string, double>> bytes, missed;
+  for (const live::HistoryFigures& f : recorder.figures()) {
+    bytes.emplace_back(f.name, static_cast<double>(f.bytes));
+    missed.emplace_back(f.name, static_cast<double>(f.missed));
+  }
+  out.labelled("psplab_history_bytes", "gauge",
+               "Bytes of history rows a session holds (its robots' tiers; at most psplab_history_budget_bytes).",
+               "session", bytes);
+  out.scalar("psplab_history_budget_bytes", "gauge", "Most bytes of history rows one session may hold.",
+             static_cast<double>(live::kHistoryBudgetBytes));
+  out.labelled("psplab_history_missed_samples_total", "counter",
+               "Samples a session's rings overwrote before the history recorder read them (gaps in its history).",
+               "session", missed);
+  out.scalar("psplab_history_polls_total", "counter", "Passes of the history recorder over every session.",
+             static_cast<double>(recorder.polls()));
+}
+
+}  // namespace
+
+std::string session_metrics_text(const live::LiveSession& session, const live::HistoryRecorder& recorder,
+                                 const NetMetrics& metrics) {
+  PrometheusText out;
+  const live::LoopMetrics m = session.metrics();
+  write_histogram(out, "psplab_loop_period_jitter_seconds", "Wake-up minus deadline of real-time steps.", m.jitter);
+  write_histogram(out, "psplab_loop_step_compute_seconds",
+                  "Wall time of one loop iteration (commands, every robot's step).", m.compute);
+  out.scalar("psplab_loop_period_jitter_p50_seconds", "gauge",
+             "Median period jitter since the start (1 us resolution).", m.jitter_quantiles.p50_s);
+  out.scalar("psplab_loop_period_jitter_p99_seconds", "gauge",
+             "99th percentile of the period jitter since the start (1 us resolution).", m.jitter_quantiles.p99_s);
+  out.scalar("psplab_loop_period_jitter_p999_seconds", "gauge",
+             "99.9th percentile of the period jitter since the start (1 us resolution).", m.jitter_quantiles.p999_s);
+  out.scalar("psplab_loop_period_jitter_max_seconds", "gauge", "Largest period jitter since the start.",
+             m.jitter.max_s);
+  out.scalar("psplab_loop_spin_seconds_total", "counter",
+             "Time the simulation thread polled the clock before deadlines (the spin window's CPU cost).", m.spin_s);
+  out.scalar("psplab_loop_cpu_seconds_total", "counter", "CPU time of the simulation thread.", m.cpu_s);
+  out.scalar("psplab_loop_steps_total", "counter", "Loop iterations that stepped the robots.",
+             static_cast<double>(m.steps));
+  out.scalar("psplab_loop_overruns_total", "counter", "Real-time steps that finished after the next deadline.",
+             static_cast<double>(m.overruns));
+  out.scalar("psplab_loop_commands_total", "counter", "Commands the simulation thread applied or answered.",
+             static_cast<double>(m.commands));
+  out.scalar("psplab_loop_commands_busy_total", "counter", "Commands refused because the queue was full.",
+             static_cast<double>(m.refused_busy));
+  out.scalar("psplab_loop_events_lost_total", "counter", "Events the simulation thread could not queue.",
+             static_cast<double>(m.events_lost));
+  out.scalar("psplab_loop_realtime_priority", "gauge", "1 when SCHED_FIFO was granted to the simulation thread.",
+             m.realtime_priority ? 1 : 0);
+  const live::SessionState s = session.state();
+  out.scalar("psplab_sim_step", "gauge", "Steps since the start or the last reset.", static_cast<double>(s.step));
+  out.scalar("psplab_sim_paused", "gauge", "1 while paused.", s.paused ? 1 : 0);
+  out.scalar("psplab_sim_speed", "gauge", "Real-time factor (+Inf: as fast as possible).", s.speed);
+  out.scalar("psplab_sim_robots", "gauge", "Robots stepped: the main one and the ghosts.",
+             static_cast<double>(s.robots.size()));
+  write_history_metrics(recorder, out);
+  write_net_metrics(metrics, out);
+  return out.text();
+}
+
 }  // namespace psplab::net

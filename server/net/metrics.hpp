@@ -8,6 +8,9 @@
 #include <string>
 #include <string_view>
 
+#include "server/live/history_recorder.hpp"
+#include "server/live/live_session.hpp"
+
 namespace psplab::net {
 
 /// Network counters, updated lock-free from any thread.
@@ -53,6 +56,10 @@ class PrometheusText {
 /// Adds the network counters of `m` to `out`.
 void write_net_metrics(const NetMetrics& m, PrometheusText& out);
 
+/// GET /metrics of one session: its loop's timing and state, every session's history figures and the
+/// network counters, as Prometheus text.
+std::string session_metrics_text(const live::LiveSession& session, const live::HistoryRecorder& recorder,
+                                 const NetMetrics& metrics);
 /// A number as Prometheus writes it (shortest round-trip form, +Inf/-Inf/NaN spelled out).
 std::string prometheus_number(double v);
 

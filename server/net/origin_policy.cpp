@@ -9,10 +9,12 @@
 #include <netinet/in.h>
 #include <unistd.h>
 
-#include "server/net/access.hpp"
+#include "server/classroom/access.hpp"
 #include "server/net/api_error.hpp"
 
 namespace psplab::net {
+
+using classroom::is_loopback_host;
 namespace {
 
 std::string lower(std::string_view s) {

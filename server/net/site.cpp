@@ -15,22 +15,18 @@ void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
     done(std::move(r));
   };
   if (auto refusal = origins_.check(request)) return logged(std::move(*refusal));
+  // The REST paths are normalised once, before any matching (the static files refuse '..' themselves).
+  std::string normal = normalise_path(request.path);
   // The probes' and Prometheus' default paths answer at the root too, as their /api/v1 twins.
-  if (request.path == "/healthz" || request.path == "/metrics") request.path = std::string(kApiPrefix) + request.path;
+  if (normal == "/healthz" || normal == "/metrics") normal = std::string(kApiPrefix) + normal;
+  const bool api = normal == kApiPrefix || normal.starts_with(std::string(kApiPrefix) + "/");
+  if (api) request.path = std::move(normal);
   const std::string_view path = request.path;
-  const bool api = path == kApiPrefix || path.starts_with(std::string(kApiPrefix) + "/");
   if (request.method == "OPTIONS") {
-    std::string allow = "GET, HEAD";
-    if (api && library_ && LibraryRoutes::owns(path)) allow = LibraryRoutes::allowed_methods(path);
-    else if (api && sessions_ && SessionDirectory::owns(path)) allow = SessionDirectory::allowed_methods(path, api_);
-    else if (api) allow = api_.allowed_methods(path.substr(kApiPrefix.size()));
+    const std::string allow = api ? api_.allowed(path) : "GET, HEAD";
     if (allow.empty()) return logged(error_response(404, "not_found", "no such endpoint: " + request.path, "path"));
     return logged(origins_.options(request, allow));
   }
-  if (api && library_ && LibraryRoutes::owns(path)) return library_->handle(request, std::move(logged));
-  if (api && sessions_ && SessionDirectory::owns(path)) return sessions_->handle(request, std::move(logged));
-  if (api && sessions_)
-    if (auto refusal = sessions_->check_main_write(request)) return logged(std::move(*refusal));
   if (api) return api_.handle(request, std::move(logged));
   if (path == "/ws") return logged(error_response(426, "upgrade_required", "/ws is a WebSocket endpoint", "path"));
   logged(serve_file(request));

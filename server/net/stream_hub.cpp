@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 
+#include "server/classroom/access.hpp"
 #include "server/io/json_input.hpp"
 #include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
@@ -67,10 +68,10 @@ json to_json(const Subscription& s) {
       {"rate", s.rate}, {"decimation", s.decimation}, {"format", s.format == FrameFormat::binary ? "binary" : "json"}};
 }
 
-StreamHub::StreamHub(live::LiveSession& session, const AccessPolicy& access, const OriginPolicy& origins,
+StreamHub::StreamHub(live::LiveSession& session, HubAccess access, const OriginPolicy& origins,
                      HttpHandler& commands, NetMetrics& metrics, std::function<void(const std::string&)> log)
     : session_(session),
-      access_(access),
+      access_(std::move(access)),
       origins_(origins),
       commands_(commands),
       metrics_(metrics),
@@ -92,7 +93,7 @@ std::optional<HttpResponse> StreamHub::check_upgrade(const HttpRequest& request)
     if (const auto since = request.query.find("since"); since != request.query.end())
       parse_integer_argument(since->second, "query.since", 0, INT32_MAX);
     if (const auto token = request.query.find("token");
-        token != request.query.end() && access_.check_token(token->second) == "invalid")
+        token != request.query.end() && access_.check(token->second) == "invalid")
       throw ApiError(403, "forbidden", "the token is not valid for this server", "query.token");
   } catch (const ApiError& e) {
     return error_response(e);
@@ -108,7 +109,7 @@ std::uint64_t StreamHub::join(std::shared_ptr<StreamSink> sink, const HttpReques
   c.subscription = parse_subscription(upgrade.query);
   c.address = upgrade.client;
   if (const auto token = upgrade.query.find("token"); token != upgrade.query.end()) c.token = token->second;
-  else if (const auto bearer = bearer_token(upgrade.authorization)) c.token = std::string(*bearer);
+  else if (const auto bearer = classroom::bearer_token(upgrade.authorization)) c.token = std::string(*bearer);
   std::uint64_t since = 0;
   bool resume = false;
   if (const auto s = upgrade.query.find("since"); s != upgrade.query.end()) {
@@ -146,7 +147,7 @@ std::string StreamHub::hello(const Client& c, std::uint64_t id, std::uint64_t si
   h["config"] = live::config_json(session_);
   h["subscription"] = to_json(c.subscription);
   h["last_event_seq"] = session_.last_event_seq();
-  h["writes"] = {{"token_required", access_.token().has_value()}, {"authorized", access_.check_token(c.token).empty()}};
+  h["writes"] = {{"token_required", access_.token_required}, {"authorized", access_.check(c.token).empty()}};
   h["resume"] = {
       {"since", since}, {"replayed", replay.events.size()}, {"missed", replay.missed}, {"reset", replay.reset}};
   return h.dump();
@@ -291,13 +292,13 @@ void StreamHub::receive(std::uint64_t id, std::string text) {
     }
     if (type == "auth") {
       const std::string token = token_of(message);
-      if (access_.check_token(token) == "invalid")
+      if (access_.check(token) == "invalid")
         throw ApiError(403, "forbidden", "the token is not valid for this server", "token");
       {
         const std::lock_guard lock(mutex_);
         if (const auto it = clients_.find(id); it != clients_.end()) it->second.token = token;
       }
-      return reply(id, {{"type", "auth"}, {"id", request_id}, {"authorized", access_.check_token(token).empty()}});
+      return reply(id, {{"type", "auth"}, {"id", request_id}, {"authorized", access_.check(token).empty()}});
     }
     if (type == "ping") return reply(id, {{"type", "pong"}, {"id", request_id}});
     if (type.empty() && message.contains("method") && message.contains("path")) return command(id, message);
@@ -336,7 +337,7 @@ void StreamHub::command(std::uint64_t id, const json& message) {
     const auto it = clients_.find(id);
     if (it == clients_.end()) return;
     if (token.empty()) token = it->second.token;
-    else if (access_.check_token(token).empty()) it->second.token = token;  // a valid token sticks to the socket
+    else if (access_.check(token).empty()) it->second.token = token;  // a valid token sticks to the socket
     request.client = it->second.address;
   }
   if (!token.empty()) request.authorization = "Bearer " + token;

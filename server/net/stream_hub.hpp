@@ -4,6 +4,7 @@
 // format) form a group: each group's frame is built once and the same immutable buffer goes to
 // every member. Beast-free; the transport calls it through StreamService.
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -15,7 +16,6 @@
 #include <vector>
 
 #include "server/live/live_session.hpp"
-#include "server/net/access.hpp"
 #include "server/net/origin_policy.hpp"
 #include "server/net/frame_codec.hpp"
 #include "server/net/services.hpp"
@@ -43,11 +43,18 @@ Subscription parse_subscription(const std::map<std::string, std::string>& query,
 Subscription parse_subscription(const nlohmann::json& message, Subscription base);
 nlohmann::json to_json(const Subscription& s);
 
+/// Which tokens write a hub's session (the hello's "writes", auth messages, a command's token).
+struct HubAccess {
+  bool token_required = false;  ///< writes need a token
+  /// "" when `token` writes the session, "missing" (none given) or "invalid".
+  std::function<std::string_view(std::string_view token)> check;
+};
+
 class StreamHub final : public StreamService {
  public:
   /// `commands` answers socket commands as HTTP requests (the site handler); `origins` decides
   /// which pages may open the socket.
-  StreamHub(live::LiveSession& session, const AccessPolicy& access, const OriginPolicy& origins,
+  StreamHub(live::LiveSession& session, HubAccess access, const OriginPolicy& origins,
             HttpHandler& commands, NetMetrics& metrics, std::function<void(const std::string&)> log);
 
   std::optional<HttpResponse> check_upgrade(const HttpRequest& request) override;
@@ -89,7 +96,7 @@ class StreamHub final : public StreamService {
   std::string hello(const Client& client, std::uint64_t id, std::uint64_t since, const live::EventBatch& replay) const;
 
   live::LiveSession& session_;
-  const AccessPolicy& access_;
+  HubAccess access_;
   const OriginPolicy& origins_;
   HttpHandler& commands_;
   NetMetrics& metrics_;

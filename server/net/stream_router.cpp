@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "server/net/api_error.hpp"
+#include "server/net/session_endpoint.hpp"
 
 namespace psplab::net {
 namespace {
@@ -16,20 +17,26 @@ std::string session_of(const HttpRequest& request) {
 
 }  // namespace
 
+StreamRouter::Target StreamRouter::target(const std::string& id) const {
+  const auto member = classroom_.find(id.empty() ? classroom::kMainSessionId : std::string_view(id));
+  if (!member || !member->attachment) return {};
+  return {&static_cast<SessionEndpoint*>(member->attachment)->hub(), member->keep};
+}
+
 std::optional<HttpResponse> StreamRouter::check_upgrade(const HttpRequest& request) {
   if (wants_class(request)) {
     if (request.query.at("class") != "1")
       return error_response(400, "invalid_field", "must be 1 (the class's state)", "query.class");
-    return directory_.stream("").hub->check_upgrade(request);  // the main session's host, origin, token rules
+    return target("").hub->check_upgrade(request);  // the main session's host, origin, token rules
   }
-  const SessionDirectory::StreamTarget target = directory_.stream(session_of(request));
-  if (!target.hub) return error_response(404, "not_found", "no session with id '" + session_of(request) + "'",
+  const Target found = target(session_of(request));
+  if (!found.hub) return error_response(404, "not_found", "no session with id '" + session_of(request) + "'",
                                          "query.session");
-  return target.hub->check_upgrade(request);
+  return found.hub->check_upgrade(request);
 }
 
 std::uint64_t StreamRouter::join(std::shared_ptr<StreamSink> sink, const HttpRequest& upgrade) {
-  SessionDirectory::StreamTarget target = directory_.stream(session_of(upgrade));
+  Target found = target(session_of(upgrade));
   std::uint64_t id = 0;
   {
     const std::lock_guard lock(mutex_);
@@ -40,13 +47,13 @@ std::uint64_t StreamRouter::join(std::shared_ptr<StreamSink> sink, const HttpReq
       return id;
     }
   }
-  if (!target.hub) {  // removed since the upgrade was checked
+  if (!found.hub) {  // removed since the upgrade was checked
     sink->close(1001, "the session was removed");
     return id;
   }
-  const std::uint64_t hub_id = target.hub->join(std::move(sink), upgrade);
+  const std::uint64_t hub_id = found.hub->join(std::move(sink), upgrade);
   const std::lock_guard lock(mutex_);
-  sockets_[id] = {std::move(target), hub_id};
+  sockets_[id] = {std::move(found), hub_id};
   return id;
 }
 
@@ -85,14 +92,15 @@ void StreamRouter::send_class() {
       if (auto s = sink.lock()) sinks.push_back(std::move(s));
   }
   if (sinks.empty()) return;
-  const auto text = std::make_shared<const std::string>(directory_.class_message());  // one buffer for all
+  const auto text = std::make_shared<const std::string>(classroom_.class_message());  // one buffer for all
   for (const auto& sink : sinks) sink->send({text, OutboundMessage::Kind::state, false});
 }
 
 std::chrono::steady_clock::duration StreamRouter::tick() {
   send_class();
   std::chrono::steady_clock::duration next = kClassPeriod;
-  for (const SessionDirectory::StreamTarget& t : directory_.hubs()) next = std::min(next, t.hub->tick());
+  for (const classroom::Member& m : classroom_.all())
+    if (m.attachment) next = std::min(next, static_cast<SessionEndpoint*>(m.attachment)->hub().tick());
   return next;
 }
 

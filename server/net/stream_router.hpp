@@ -1,8 +1,8 @@
 #pragma once
 // The one StreamService the transport sees: /ws goes to the main session's hub, /ws?session={id}
-// to that student session's (SessionDirectory); the router keeps which hub each socket is on.
+// to that student session's (its SessionEndpoint); the router keeps which hub each socket is on.
 // /ws?class=1 is the teacher's view: one socket for the whole class, a "class" message (the list of
-// sessions with their tool paths, SessionDirectory::class_message) every kClassPeriod.
+// sessions with their tool paths, Classroom::class_message) every kClassPeriod.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -11,7 +11,8 @@
 #include <unordered_map>
 
 #include "server/net/services.hpp"
-#include "server/net/session_directory.hpp"
+#include "server/classroom/classroom.hpp"
+#include "server/net/stream_hub.hpp"
 
 namespace psplab::net {
 
@@ -20,7 +21,7 @@ inline constexpr std::chrono::milliseconds kClassPeriod{500};
 
 class StreamRouter final : public StreamService {
  public:
-  explicit StreamRouter(SessionDirectory& directory) : directory_(directory) {}
+  explicit StreamRouter(classroom::Classroom& classroom) : classroom_(classroom) {}
 
   /// 404 for an unknown ?session=, else the hub's own checks.
   std::optional<HttpResponse> check_upgrade(const HttpRequest& request) override;
@@ -31,14 +32,21 @@ class StreamRouter final : public StreamService {
   std::chrono::steady_clock::duration tick() override;
 
  private:
+  /// A session's hub and what keeps it alive while a socket uses it.
+  struct Target {
+    StreamHub* hub = nullptr;
+    std::shared_ptr<const void> keep;
+  };
+  /// The hub of session `id` ("" or "main": the main session's); a null hub when there is none.
+  Target target(const std::string& id) const;
   struct Socket {
-    SessionDirectory::StreamTarget target;
+    Target target;
     std::uint64_t hub_id = 0;
   };
   std::optional<Socket> find(std::uint64_t id);
   void send_class();
 
-  SessionDirectory& directory_;
+  classroom::Classroom& classroom_;
   std::mutex mutex_;
   std::unordered_map<std::uint64_t, Socket> sockets_;
   std::unordered_map<std::uint64_t, std::weak_ptr<StreamSink>> class_sockets_;

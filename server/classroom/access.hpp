@@ -1,5 +1,6 @@
 #pragma once
-// Who may change the simulation (docs/protocol.md, "Access"). Reads are open to everyone. Writes (REST methods
+// The server's write rule (docs/protocol.md, "Access"); a class's students' tokens are the classroom's
+// (classroom.hpp), and who may do what is rights.hpp's. Reads are open to everyone. Writes (REST methods
 // other than GET/HEAD, socket commands that change something) need the bearer token whenever one
 // is set; a token is set when given with --token, or generated when the server listens on a
 // non-loopback address without --token. On loopback without a token writes are open, and
@@ -8,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 /// The write rule in force for the whole server; fixed at start.
 class AccessPolicy {
@@ -16,10 +17,6 @@ class AccessPolicy {
   /// `token`: the --token value or nothing; `open_writes`: --open-writes; `loopback_listener`:
   /// whether the listening address is a loopback one. Generates a token when the rule needs one.
   AccessPolicy(std::optional<std::string> token, bool open_writes, bool loopback_listener);
-  /// A student session's rule: the server's (teacher's) token, or the student's token whose
-  /// store::token_hash() is `student_token_hash`, writes it; open when the server's rule is open.
-  /// Only the hash is kept, so that a session restored from the store checks the same token.
-  AccessPolicy(const AccessPolicy& server, std::string student_token_hash);
 
   /// The token writes need, if any.
   const std::optional<std::string>& token() const { return token_; }
@@ -36,7 +33,6 @@ class AccessPolicy {
 
  private:
   std::optional<std::string> token_;
-  std::optional<std::string> student_token_hash_;  ///< a student session's own token, hashed
   bool generated_ = false;
 };
 
@@ -53,4 +49,4 @@ std::string generate_token();
 /// Compares equal-length strings without an early exit, so timing does not reveal a matching prefix.
 bool constant_time_equal(std::string_view a, std::string_view b);
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

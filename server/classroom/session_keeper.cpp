@@ -1,16 +1,16 @@
-#include "server/net/session_keeper.hpp"
+#include "server/classroom/session_keeper.hpp"
 
 #include <cmath>
 
-#include "server/net/session_capture.hpp"
+#include "server/classroom/session_capture.hpp"
 #include "server/store/store.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 using nlohmann::json;
 
 SessionKeeper::SessionKeeper(KeeperContext context) : context_(std::move(context)) {
-  const double period = context_.main.view()->simulation.control_period;
+  const double period = context_.classroom.get(kMainSessionId).session->view()->simulation.control_period;
   // due a little before the interval, so that what a crash loses (the steps since the last write,
   // plus a scan period and the write) stays within it
   const double due_s = std::max(context_.interval_s - 2 * std::chrono::duration<double>(kScanPeriod).count(),
@@ -29,26 +29,22 @@ SessionKeeper::~SessionKeeper() {
   changed_.wait(lock, [&] { return in_flight_ == 0; });  // their handlers use this keeper
 }
 
-std::vector<SessionKeeper::Target> SessionKeeper::targets() const {
-  std::vector<Target> out{{std::string(kMainSessionId), "teacher", "", 0, &context_.main, nullptr}};
-  for (SessionDirectory::Member& m : context_.directory.members())
-    out.push_back(
-        {std::move(m.id), std::move(m.name), std::move(m.token_hash), m.serial, m.session, std::move(m.keep)});
-  return out;
+std::vector<Member> SessionKeeper::targets() const {
+  return context_.classroom.all();
 }
 
 void SessionKeeper::run() {
   std::unique_lock lock(mutex_);
   while (!stopping_) {
     lock.unlock();
-    for (const Target& t : targets()) checkpoint(t, false);
+    for (const Member& t : targets()) checkpoint(t, false);
     keep_class();
     lock.lock();
     changed_.wait_for(lock, kScanPeriod, [&] { return stopping_; });
   }
 }
 
-bool SessionKeeper::checkpoint(const Target& t, bool force, std::function<void()> done) {
+bool SessionKeeper::checkpoint(const Member& t, bool force, std::function<void()> done) {
   const std::int64_t now = t.session->state().step;
   const std::uint64_t seq = t.session->last_event_seq();
   {
@@ -104,7 +100,7 @@ bool SessionKeeper::checkpoint(const Target& t, bool force, std::function<void()
 
 std::size_t SessionKeeper::checkpoint_all() {
   std::size_t started = 0;
-  for (const Target& t : targets()) {
+  for (const Member& t : targets()) {
     {  // one under way may hold an older step: wait for it, then take a fresh one
       std::unique_lock lock(mutex_);
       changed_.wait_for(lock, std::chrono::seconds(2), [&] { return !followed_[t.id].in_flight; });
@@ -127,8 +123,8 @@ void SessionKeeper::forget(const std::string& id) {
 }
 
 void SessionKeeper::keep_class() {
-  const json meta = {{"class_code", context_.directory.class_code()}, {"gains_locked", context_.directory.locked()}};
-  const json challenge = context_.directory.challenge().results();
+  const json meta = {{"class_code", context_.classroom.class_code()}, {"gains_locked", context_.classroom.locked()}};
+  const json challenge = context_.classroom.challenge().results();
   std::string class_text = meta.dump(), challenge_text = challenge.dump();
   {
     const std::lock_guard lock(mutex_);
@@ -145,4 +141,4 @@ void SessionKeeper::keep_class() {
   }
 }
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 /// One demo: a scenario file with a title.
 struct Demo {
@@ -52,4 +52,4 @@ std::string first_sentence(const std::string& text);
 std::filesystem::path default_demos_dir(const std::filesystem::path& executable,
                                         const std::filesystem::path& source_dir);
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

@@ -11,7 +11,7 @@
 #include "server/live/live_session.hpp"
 #include "server/live/scenario_start.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 /// What capture_session() took.
 struct SessionCapture {
@@ -32,4 +32,4 @@ using CaptureDone = std::function<void(std::shared_ptr<SessionCapture> capture, 
 /// no reference to the session: one that stops meanwhile refuses the export, and `done` gets null.
 bool capture_session(live::LiveSession& session, CaptureDone done);
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

@@ -14,7 +14,7 @@
 
 #include "server/live/live_session.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 /// One session taking part: who, and its controller as it is when the challenge starts.
 struct Contestant {
@@ -57,4 +57,4 @@ class ClassChallenge {
   std::vector<nlohmann::json> results_;  ///< ranked
 };
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

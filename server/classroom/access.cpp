@@ -1,12 +1,10 @@
-#include "server/net/access.hpp"
-
-#include "server/store/token_hash.hpp"
+#include "server/classroom/access.hpp"
 
 #include <cctype>
 #include <random>
 #include <stdexcept>
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 AccessPolicy::AccessPolicy(std::optional<std::string> token, bool open_writes, bool loopback_listener)
     : token_(std::move(token)) {
@@ -16,9 +14,6 @@ AccessPolicy::AccessPolicy(std::optional<std::string> token, bool open_writes, b
     generated_ = true;
   }
 }
-
-AccessPolicy::AccessPolicy(const AccessPolicy& server, std::string student_token_hash)
-    : token_(server.token_), student_token_hash_(std::move(student_token_hash)) {}
 
 std::optional<std::string_view> bearer_token(std::string_view authorization) {
   constexpr std::string_view kBearer = "Bearer ";
@@ -39,8 +34,7 @@ std::string_view AccessPolicy::check_header(std::string_view authorization) cons
 std::string_view AccessPolicy::check_token(std::string_view token) const {
   if (!token_) return {};
   if (token.empty()) return "missing";
-  const bool student = student_token_hash_ && constant_time_equal(store::token_hash(token), *student_token_hash_);
-  return constant_time_equal(token, *token_) || student ? std::string_view{} : std::string_view{"invalid"};
+  return constant_time_equal(token, *token_) ? std::string_view{} : std::string_view{"invalid"};
 }
 
 bool is_loopback_host(std::string_view host) {
@@ -68,4 +62,4 @@ bool constant_time_equal(std::string_view a, std::string_view b) {
   return diff == 0;
 }
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

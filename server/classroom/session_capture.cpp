@@ -1,8 +1,8 @@
-#include "server/net/session_capture.hpp"
+#include "server/classroom/session_capture.hpp"
 
 #include "server/live/session_checkpoint.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 nlohmann::json SessionCapture::checkpoint() const { return live::session_checkpoint(*forked, state); }
 
@@ -31,4 +31,4 @@ bool capture_session(live::LiveSession& session, CaptureDone done) {
   return true;
 }
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

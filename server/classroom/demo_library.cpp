@@ -1,11 +1,11 @@
-#include "server/net/demo_library.hpp"
+#include "server/classroom/demo_library.hpp"
 
 #include <algorithm>
 #include <fstream>
 
 #include "server/io/json_input.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -69,4 +69,4 @@ fs::path default_demos_dir(const fs::path& executable, const fs::path& source_di
   return source_dir / "assets" / "scenarios";
 }
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

@@ -1,4 +1,4 @@
-#include "server/net/class_challenge.hpp"
+#include "server/classroom/class_challenge.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -6,9 +6,9 @@
 #include "server/batch/run_score.hpp"
 #include "server/batch/scenario_run.hpp"
 #include "server/io/json_input.hpp"
-#include "server/net/api_error.hpp"
+#include "server/classroom/refusal.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 using nlohmann::json;
 
@@ -36,7 +36,7 @@ ClassChallenge::~ClassChallenge() {
 
 void ClassChallenge::start(json challenge, std::vector<Contestant> contestants) {
   const std::lock_guard lock(mutex_);
-  if (running_) throw ApiError(409, "conflict", "a challenge is being scored; wait for its results", "scenario");
+  if (running_) throw Refused(Reason::conflict, "scenario", "a challenge is being scored; wait for its results");
   if (worker_.joinable()) worker_.join();  // the last one's thread, done
   running_ = true;
   info_ = {{"name", challenge.value("name", "")},
@@ -126,4 +126,4 @@ std::string ClassChallenge::results_csv() const {
   return csv.str();
 }
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

@@ -19,18 +19,17 @@
 #include <thread>
 
 #include "server/live/live_session.hpp"
-#include "server/net/session_directory.hpp"
+#include "server/classroom/classroom.hpp"
 #include "server/store/store_writer.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 
 /// How often the keeper looks at the sessions.
 inline constexpr auto kScanPeriod = std::chrono::milliseconds(50);
 
 /// What the keeper needs; everything outlives it.
 struct KeeperContext {
-  live::LiveSession& main;
-  SessionDirectory& directory;
+  Classroom& classroom;  ///< the sessions (the main one first) and the class's meta
   store::StoreWriter& writer;
   /// Simulated time between a running session's checkpoints [s] (--checkpoint-interval): a crash
   /// loses at most this much.
@@ -62,18 +61,11 @@ class SessionKeeper {
     std::uint64_t event_seq = 0;   ///< its last event then
     bool in_flight = false;        ///< a checkpoint of it is under way
   };
-  /// A session to look at: the main one (serial 0, no token) or a student's.
-  struct Target {
-    std::string id, name, token_hash;
-    std::uint64_t serial = 0;
-    live::LiveSession* session = nullptr;
-    std::shared_ptr<const void> keep;
-  };
   void run();
-  std::vector<Target> targets() const;
+  std::vector<Member> targets() const;
   /// Starts a checkpoint of `t` when it is due (or always, with `force`); `done` runs once it is
   /// written or dropped. Returns whether one was started.
-  bool checkpoint(const Target& t, bool force, std::function<void()> done = {});
+  bool checkpoint(const Member& t, bool force, std::function<void()> done = {});
   void keep_class();
 
   KeeperContext context_;
@@ -90,4 +82,4 @@ class SessionKeeper {
   std::thread thread_;
 };
 
-}  // namespace psplab::net
+}  // namespace psplab::classroom

@@ -1,0 +1,35 @@
+#include "server/classroom/refusal.hpp"
+
+namespace psplab::classroom {
+
+std::string_view code_name(Reason reason) {
+  switch (reason) {
+    case Reason::invalid: return "invalid_field";
+    case Reason::unauthorized: return "unauthorized";
+    case Reason::forbidden: return "forbidden";
+    case Reason::gains_locked: return "gains_locked";
+    case Reason::not_found: return "not_found";
+    case Reason::conflict: return "conflict";
+    case Reason::busy: return "busy";
+    case Reason::queue_full: return "busy";
+    case Reason::stopped: return "stopped";
+    case Reason::too_large: return "too_large";
+    case Reason::internal: return "internal_error";
+  }
+  return "internal_error";
+}
+
+Refusal from_command(const live::CommandError& error) {
+  Reason reason = Reason::internal;
+  switch (error.code) {
+    case live::ErrorCode::invalid: reason = Reason::invalid; break;
+    case live::ErrorCode::not_found: reason = Reason::not_found; break;
+    case live::ErrorCode::conflict: reason = Reason::conflict; break;
+    case live::ErrorCode::busy: reason = Reason::queue_full; break;
+    case live::ErrorCode::stopped: reason = Reason::stopped; break;
+    case live::ErrorCode::internal: reason = Reason::internal; break;
+  }
+  return {reason, error.field, error.message};
+}
+
+}  // namespace psplab::classroom
