@@ -64,10 +64,13 @@ void post(classroom::Library& library, LibraryKind kind, RouteCall& call) {
                   "give " + std::string(upload) + " (an upload) or session, not both");
   if (uploaded)
     return call.done(json_response(201, library.upload(call.caller, kind, name, body.at(std::string(upload)))));
-  const json robot = body.contains("robot") ? body["robot"] : json(0);
-  if (!robot.is_number_unsigned())
-    throw Refused(Reason::invalid, "robot", "must be a robot id (0: the main robot, 1…3: a ghost)");
-  library.save(call.caller, kind, name, session_member(body), robot.get<live::RobotId>(), item_done(call.done, 201));
+  live::RobotId robot = live::kMainRobot;
+  if (const auto it = body.find("robot"); it != body.end()) {
+    if (!it->is_number_unsigned() || it->get<std::uint64_t>() > 1'000'000'000)
+      throw Refused(Reason::invalid, "robot", "must be a robot id (0: the main robot, 1…3: a ghost)");
+    robot = it->get<live::RobotId>();
+  }
+  library.save(call.caller, kind, name, session_member(body), robot, item_done(call.done, 201));
 }
 
 /// POST /library/{kind}/{id}/load: a run replayed or a rule set warm-started in a session, or a
