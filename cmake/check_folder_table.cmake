@@ -1,11 +1,12 @@
-# Fails when README.md's folder table does not match the tree: every source folder (engine/,
-# server/<layer>/, tools/bench_ws/) has a row, every .cpp/.hpp of it is named in that row (as
-# `stem`), and server/ itself holds only main.cpp and the build file.
+# Fails when the folder table of docs/architecture.md does not match the tree: every source folder
+# (engine/, server/<layer>/, tools/bench_ws/) has a row, every .cpp/.hpp of it is named in that row
+# (as `stem`), and server/ itself holds only main.cpp and the build file. A row may come before its
+# folder's first file.
 # Run by ctest (docs.folder_table); by hand: `cmake -DROOT=<repo> -P cmake/check_folder_table.cmake`.
 # Semicolons would split CMake lists: read the file with them replaced, one list item per line.
-file(READ ${ROOT}/README.md readme)
-string(REPLACE ";" "," readme "${readme}")
-string(REPLACE "\n" ";" lines "${readme}")
+file(READ ${ROOT}/docs/architecture.md map)
+string(REPLACE ";" "," map "${map}")
+string(REPLACE "\n" ";" lines "${map}")
 set(rows "")
 foreach(line IN LISTS lines)
   if(line MATCHES "^\\| `[a-z_/]+/` \\|")
@@ -40,5 +41,5 @@ foreach(source ${sources})
 endforeach()
 list(REMOVE_DUPLICATES problems)
 if(NOT problems STREQUAL "")
-  message(FATAL_ERROR "README.md's folder table does not match the tree:${problems}")
+  message(FATAL_ERROR "docs/architecture.md's folder table does not match the tree:${problems}")
 endif()

@@ -66,7 +66,8 @@ gtest_discover_tests(deploy_tests DISCOVERY_TIMEOUT 60)
 # tests/api/*.test.js. scripts/test.sh installs their npm packages (scripts/npm-ci.sh).
 psplab_node_tests(api ${CMAKE_CURRENT_SOURCE_DIR}/api)
 
-# README.md's folder table names every source file in its folder's row (cmake/check_folder_table.cmake).
+# docs/architecture.md's folder table names every source file in its folder's row
+# (cmake/check_folder_table.cmake).
 add_test(NAME docs.folder_table
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_folder_table.cmake)
 
