@@ -47,7 +47,6 @@ json default_scenario() {
           {"controller", {{"kind", "dgfnc"}}}};
 }
 
-/// Flags take no value; CliOptions handles the `--name value` rest.
 /// The comma-separated values of `--name`, none when absent.
 std::vector<std::string> list_option(const CliOptions& opts, const std::string& name) {
   std::vector<std::string> values;
@@ -60,6 +59,8 @@ std::vector<std::string> list_option(const CliOptions& opts, const std::string& 
   return values;
 }
 
+/// Whether the value-less switch `flag` (`--paused`) is among args, and takes it out of them: serve
+/// removes its switches before CliOptions parses the `--name value` rest.
 bool take_flag(std::vector<std::string>& args, const std::string& flag) {
   const auto it = std::find(args.begin(), args.end(), flag);
   if (it == args.end()) return false;
@@ -87,7 +88,6 @@ class ServerLog {
   std::mutex mutex_;
 };
 
-/// Events worth a log line (the frequent controller events are left to the stream).
 /// The simulation thread's sleep-then-spin window [µs]: measured in docs/load.md ("On time").
 constexpr std::int64_t kDefaultSpinUs = 100;
 
@@ -103,6 +103,7 @@ int loop_cpu(const std::string& text) {
   return cpu;
 }
 
+/// Events worth a log line (the frequent controller events are left to the stream).
 bool logged(live::EventKind kind) {
   return kind != live::EventKind::rule_added && kind != live::EventKind::rule_pruned &&
          kind != live::EventKind::hard_stop;

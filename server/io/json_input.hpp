@@ -1,6 +1,6 @@
 #pragma once
-// Validation helpers for JSON read at the boundary (CLI arguments, scenario files, later the
-// REST API). Every failure throws InputError naming the field path, the value and the limit.
+// Validation helpers for JSON read at the boundary (CLI arguments, scenario and sweep files, REST
+// bodies, socket commands). Every failure throws InputError naming the field path, the value and the limit.
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
