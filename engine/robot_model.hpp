@@ -38,7 +38,7 @@ struct RobotParams {
   double carriage_mass = 0.4;                ///< m_s [kg], each carriage, moves with d_i.
   double gravity = 9.81;                     ///< g [m/s²], acting along −z of {B}.
 
-  // --- stroke hard stops (choice: spec silent on numbers) ---
+  // --- stroke hard stops (psplab's choice of numbers; docs/model.md §3) ---
   double stop_stiffness = 1e6;  ///< [N/m] spring beyond the stroke ends.
   double stop_damping = 2e3;    ///< [N·s/m] damper beyond the stroke ends (pushes only).
 

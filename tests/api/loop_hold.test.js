@@ -1,6 +1,6 @@
 // No request holds the simulation loop: a long step request runs in slices between other commands,
-// and the disturbances a session holds are capped (docs/protocol.md, "Limits"). Replays issue 14's
-// findings 6 and 7 from outside, against a real server.
+// and the disturbances a session holds are capped (docs/protocol.md, "Limits"). Both are
+// checked from outside, against a real server.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { startServer, api, errorOf } from "./lib/server.js";

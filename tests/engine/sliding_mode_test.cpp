@@ -1,5 +1,5 @@
-// SMC alone: surface, boundary layer and sign, and the spec's point: with D1 = 0.01 N·m below
-// the 0.017 N·m gravity load it cannot hold the motor, while D1 above the load can.
+// SMC alone: surface, boundary layer and sign, and its shortfall (docs/model.md §5, Baselines):
+// with D1 = 0.01 N·m below the 0.017 N·m gravity load it cannot hold the motor, while D1 above the load can.
 #include "engine/sliding_mode.hpp"
 
 #include <gtest/gtest.h>
