@@ -25,6 +25,7 @@
 
 #include "server/classroom/access.hpp"
 #include "server/classroom/class_challenge.hpp"
+#include "server/classroom/code_guard.hpp"
 #include "server/classroom/refusal.hpp"
 #include "server/classroom/rights.hpp"
 #include "server/live/history_recorder.hpp"
@@ -82,6 +83,7 @@ struct NewSession {
   std::string name;
   Origin from = FromSession{std::string(kMainSessionId)};
   std::optional<std::string> class_code;
+  std::string address;  ///< the caller's address, that wrong class codes back off (CodeGuard)
 };
 /// A session made: its token is only here (the store keeps its hash).
 struct Created {
@@ -106,6 +108,9 @@ struct ClassroomContext {
   live::LiveConfig config;          ///< how a student session runs (scenario: the main one's start)
   const AccessPolicy& access;       ///< the server's rule: its token is the teacher's
   std::size_t max_sessions = 40;    ///< student sessions at most (--max-sessions)
+  /// Sessions a student may branch from its own (and from those branches) at once
+  /// (--max-branches-per-student), so that one student cannot fill the class.
+  std::size_t max_branches_per_student = 3;
   std::string class_code;           ///< the class link's code (/join?class=CODE)
   std::function<void(const std::string&)> log;
   /// Called with a student session's id after remove() removed it (may be empty).
@@ -144,6 +149,8 @@ class Classroom {
   std::vector<Member> members() const;
   std::size_t size() const;  ///< student sessions now
   const std::string& class_code() const { return context_.class_code; }
+  /// Wrong class codes and backed-off attempts since the start (for /metrics).
+  CodeFigures code_figures() const { return code_guard_.figures(); }
   bool locked() const;
   /// The teacher locks or unlocks the students' controllers.
   void lock_gains(const Caller& caller, bool locked);
@@ -198,14 +205,18 @@ class Classroom {
   /// Lists `entry` as the session with this serial (under mutex_).
   void register_entry(const std::shared_ptr<Entry>& entry, std::uint64_t serial);
   /// Builds, starts and lists a session of `config` (from `start` when given), then tells `done`.
+  /// `owner`: the student session whose branch this is ("" for none; the new session owns itself
+  /// when it is a student's joining).
   void start_entry(std::string name, live::LiveConfig config, std::shared_ptr<live::ScenarioStart> start,
-                   CreateDone done);
+                   std::string owner, bool own, CreateDone done);
   /// The rights of `caller` to make `request`.
-  void check_create(const Caller& caller, const NewSession& request) const;
+  void check_create(const Caller& caller, const NewSession& request);
+  /// The student session a session's branches count against ("" for the main session's, the teacher's).
+  std::string owner_of(std::string_view session) const;
   /// Frees removed sessions nobody uses any more (never on a session's own threads).
   void collect();
-  /// One less session under way.
-  void created_one();
+  /// One less session under way (a branch counted against `owner`'s quota while under way).
+  void created_one(const std::string& owner);
 
   ClassroomContext context_;
   Attach attach_;
@@ -216,9 +227,11 @@ class Classroom {
   std::map<std::string, std::string> student_hashes_;  ///< token_hash() of a token → session id
   std::vector<std::shared_ptr<Entry>> retired_;        ///< removed, freed by collect()
   std::size_t creating_ = 0;                           ///< sessions under way (count toward the limit)
+  std::map<std::string, std::size_t> pending_branches_;  ///< students' branches under way, by owner
   std::uint64_t serial_ = 0;                           ///< sessions made so far
   bool gains_locked_ = false;
   ClassChallenge challenge_;
+  CodeGuard code_guard_;
 };
 
 }  // namespace psplab::classroom

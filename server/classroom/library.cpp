@@ -269,7 +269,7 @@ void Library::load(const Caller& caller, LibraryKind kind, std::int64_t id, cons
 }
 
 void Library::load_session(const Caller& caller, std::int64_t id, std::string name, CreateDone done) {
-  context_.classroom.create(caller, NewSession{std::move(name), FromSaved{id}, std::nullopt}, std::move(done));
+  context_.classroom.create(caller, NewSession{std::move(name), FromSaved{id}, std::nullopt, {}}, std::move(done));
 }
 
 live::RestoredStart Library::restore(std::int64_t id) const {

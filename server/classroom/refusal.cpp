@@ -14,6 +14,7 @@ std::string_view code_name(Reason reason) {
     case Reason::queue_full: return "busy";
     case Reason::stopped: return "stopped";
     case Reason::too_large: return "too_large";
+    case Reason::rate_limited: return "rate_limited";
     case Reason::internal: return "internal_error";
   }
   return "internal_error";
@@ -29,7 +30,7 @@ Refusal from_command(const live::CommandError& error) {
     case live::ErrorCode::stopped: reason = Reason::stopped; break;
     case live::ErrorCode::internal: reason = Reason::internal; break;
   }
-  return {reason, error.field, error.message};
+  return {reason, error.field, error.message, 0};
 }
 
 }  // namespace psplab::classroom

@@ -22,6 +22,7 @@ enum class Reason {
   queue_full,       ///< the session's command queue is full; retry shortly
   stopped,          ///< the session is not running
   too_large,        ///< more bytes than an entry may hold
+  rate_limited,     ///< too many tries from one address: retry after `retry_after_s`
   internal,         ///< a defect or an unforeseen failure
 };
 
@@ -30,13 +31,14 @@ struct Refusal {
   Reason reason = Reason::invalid;
   std::string field;
   std::string message;
+  double retry_after_s = 0;  ///< rate_limited: [s] until the next try may succeed
 };
 
 /// A refusal thrown through the classroom's calls; the caller turns it into its own error shape.
 class Refused : public std::runtime_error {
  public:
-  Refused(Reason reason, std::string field, const std::string& message)
-      : std::runtime_error(message), refusal_{reason, std::move(field), message} {}
+  Refused(Reason reason, std::string field, const std::string& message, double retry_after_s = 0)
+      : std::runtime_error(message), refusal_{reason, std::move(field), message, retry_after_s} {}
   explicit Refused(Refusal refusal) : std::runtime_error(refusal.message), refusal_(std::move(refusal)) {}
   const Refusal& refusal() const { return refusal_; }
 

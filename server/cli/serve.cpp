@@ -147,7 +147,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
                                "auto-reset", "rate-limit", "max-clients", "max-clients-per-address", "header-timeout",
                                "max-body", "threads", "ws-idle-timeout", "allow-host", "allow-origin",
-                               "spin-us", "loop-cpu", "max-sessions", "data", "checkpoint-interval"});
+                               "spin-us", "loop-cpu", "max-sessions", "max-branches-per-student", "data",
+                               "checkpoint-interval"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
@@ -191,6 +192,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const net::OriginPolicy origins({host, list_option(opts, "allow-host"), list_option(opts, "allow-origin")});
   const double checkpoint_interval = opts.number("checkpoint-interval", 1.0, 0.1, 60);
   const auto max_sessions = static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200));
+  const auto max_branches = static_cast<std::size_t>(opts.integer("max-branches-per-student", 3, 0, 50));
 
   // The store first: a file that cannot be opened or read back stops the start, naming it.
   std::unique_ptr<store::Store> store;
@@ -238,7 +240,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   student.auto_reset = 0;
   std::unique_ptr<classroom::SessionKeeper> keeper;  // from when the class is restored; stopped before the class
   classroom::Classroom room({session, main_history.history(), recorder, student, access, max_sessions,
-                                  stored.class_code.value_or(classroom::generate_token().substr(0, 6)), log_line,
+                                  max_branches, stored.class_code.value_or(classroom::generate_class_code()), log_line,
                                   [&keeper](const std::string& id) {
                                     if (keeper) keeper->forget(id);
                                   }});

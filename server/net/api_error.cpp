@@ -1,5 +1,6 @@
 #include "server/net/api_error.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "server/io/json_input.hpp"
@@ -38,6 +39,7 @@ int http_status(classroom::Reason reason) {
     case Reason::not_found: return 404;
     case Reason::conflict: return 409;
     case Reason::too_large: return 413;
+    case Reason::rate_limited: return 429;
     case Reason::queue_full: return 429;
     case Reason::internal: return 500;
     case Reason::busy: return 503;
@@ -51,6 +53,8 @@ HttpResponse error_response(const classroom::Refusal& refusal) {
                                   refusal.message, refusal.field);
   if (refusal.reason == classroom::Reason::unauthorized) r.headers.emplace_back("WWW-Authenticate", "Bearer");
   if (refusal.reason == classroom::Reason::queue_full) r.headers.emplace_back("Retry-After", "1");
+  if (refusal.reason == classroom::Reason::rate_limited)
+    r.headers.emplace_back("Retry-After", std::to_string(static_cast<long long>(std::ceil(refusal.retry_after_s))));
   return r;
 }
 

@@ -49,9 +49,17 @@ classroom::Origin origin_of(const json& from) {
 
 }  // namespace
 
-classroom::NewSession new_session_request(const json& body) {
+std::string client_address(std::string_view client) {
+  if (client.starts_with('[')) return std::string(client.substr(1, client.find(']') - 1));
+  const std::size_t colon = client.rfind(':');
+  if (colon == std::string_view::npos || client.find(':') != colon) return std::string(client);  // bare v4 or v6
+  return std::string(client.substr(0, colon));
+}
+
+classroom::NewSession new_session_request(const json& body, std::string address) {
   allow_members(body, "name, from, class");
   classroom::NewSession request;
+  request.address = std::move(address);
   if (const auto code = body.find("class"); code != body.end()) {
     if (!code->is_string()) throw Refused(Reason::forbidden, "class", "not this class's code (the class link gives it)");
     if (body.contains("from")) throw Refused(Reason::invalid, "from", "a student's session starts from the teacher's");
@@ -77,7 +85,7 @@ void add_class_routes(Router& router, classroom::Classroom& cls) {
               }});
   router.add({"POST", sessions, Who::anyone, true, [&cls](RouteCall& call) {
                 // the rights depend on the request (a class code, a branch of one's own session)
-                cls.create(call.caller, new_session_request(call.body),
+                cls.create(call.caller, new_session_request(call.body, client_address(call.request.client)),
                            [done = call.done](const auto& result) { done(created_response(result)); });
               }});
   router.add({"PATCH", sessions, Who::teacher, true,

@@ -11,9 +11,11 @@ namespace psplab::net {
 /// Adds the class's routes on `classroom` (which outlives the router).
 void add_class_routes(Router& router, classroom::Classroom& classroom);
 
-/// The body of POST /api/v1/sessions as a typed request: {"name", "from"?, "class"?}. Throws
-/// Refused (invalid) naming the member.
-classroom::NewSession new_session_request(const nlohmann::json& body);
+/// The body of POST /api/v1/sessions as a typed request: {"name", "from"?, "class"?}, from a
+/// client at `address`. Throws Refused (invalid) naming the member.
+classroom::NewSession new_session_request(const nlohmann::json& body, std::string address);
+/// The address of `client` ("127.0.0.1:5123", "[::1]:80") without its port.
+std::string client_address(std::string_view client);
 
 /// A created session's 201 reply {"id", "name", "token", "url"}, or the refusal's response.
 HttpResponse created_response(const std::variant<classroom::Created, classroom::Refusal>& result);

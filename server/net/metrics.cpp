@@ -122,7 +122,7 @@ void write_history_metrics(const live::HistoryRecorder& recorder, PrometheusText
 }  // namespace
 
 std::string session_metrics_text(const live::LiveSession& session, const live::HistoryRecorder& recorder,
-                                 const NetMetrics& metrics) {
+                                 const NetMetrics& metrics, const classroom::CodeFigures& codes) {
   PrometheusText out;
   const live::LoopMetrics m = session.metrics();
   write_histogram(out, "psplab_loop_period_jitter_seconds", "Wake-up minus deadline of real-time steps.", m.jitter);
@@ -159,6 +159,11 @@ std::string session_metrics_text(const live::LiveSession& session, const live::H
              static_cast<double>(s.robots.size()));
   write_history_metrics(recorder, out);
   write_net_metrics(metrics, out);
+  out.scalar("psplab_class_code_wrong_total", "counter", "Wrong class codes typed to join the class.",
+             static_cast<double>(codes.wrong));
+  out.scalar("psplab_class_code_backoff_total", "counter",
+             "Attempts to join refused (429) while their address was backing off after wrong class codes.",
+             static_cast<double>(codes.backed_off));
   return out.text();
 }
 

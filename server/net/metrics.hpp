@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "server/classroom/code_guard.hpp"
 #include "server/live/history_recorder.hpp"
 #include "server/live/live_session.hpp"
 
@@ -59,7 +60,7 @@ void write_net_metrics(const NetMetrics& m, PrometheusText& out);
 /// GET /metrics of one session: its loop's timing and state, every session's history figures and the
 /// network counters, as Prometheus text.
 std::string session_metrics_text(const live::LiveSession& session, const live::HistoryRecorder& recorder,
-                                 const NetMetrics& metrics);
+                                 const NetMetrics& metrics, const classroom::CodeFigures& codes);
 /// A number as Prometheus writes it (shortest round-trip form, +Inf/-Inf/NaN spelled out).
 std::string prometheus_number(double v);
 

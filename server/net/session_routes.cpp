@@ -179,7 +179,7 @@ void get_healthz(const SessionRoutesContext& c, const Member& m, RouteCall& call
 void get_metrics(const SessionRoutesContext& c, const Member& m, RouteCall& call) {
   HttpResponse r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";
-  r.body = session_metrics_text(*m.session, c.recorder, c.metrics);
+  r.body = session_metrics_text(*m.session, c.recorder, c.metrics, c.classroom.code_figures());
   call.done(std::move(r));
 }
 

@@ -1,6 +1,7 @@
 #include "server/net/site.hpp"
 
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "server/net/api_error.hpp"
 
@@ -9,8 +10,7 @@ namespace psplab::net {
 void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
   auto logged = [this, done = std::move(done), what = request.method + " " + request.path, client = request.client,
                  cors = origins_.cors_headers(request)](HttpResponse r) {
-    if (r.status >= 400)
-      log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + r.error_message);
+    if (r.status >= 400) log_refusal(what, client, r);
     r.headers.insert(r.headers.end(), cors.begin(), cors.end());
     done(std::move(r));
   };
@@ -30,6 +30,25 @@ void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
   if (api) return api_.handle(request, std::move(logged));
   if (path == "/ws") return logged(error_response(426, "upgrade_required", "/ws is a WebSocket endpoint", "path"));
   logged(serve_file(request));
+}
+
+void Site::log_refusal(const std::string& what, const std::string& client, const HttpResponse& r) {
+  const auto now = std::chrono::steady_clock::now();
+  std::size_t left_out = 0;
+  {
+    const std::lock_guard lock(log_mutex_);
+    if (logged_.size() > 1000)  // many paths: forget the quiet ones
+      std::erase_if(logged_, [&](const auto& e) { return now - e.second.last > std::chrono::seconds(1); });
+    Logged& l = logged_[std::to_string(r.status) + " " + what];
+    if (now - l.last < std::chrono::seconds(1)) {
+      ++l.left_out;
+      return;
+    }
+    left_out = std::exchange(l.left_out, 0);
+    l.last = now;
+  }
+  log_("refused " + what + " from " + client + ": " + std::to_string(r.status) + " " + r.error_message +
+       (left_out > 0 ? " (and " + std::to_string(left_out) + " more like it in the last second)" : ""));
 }
 
 HttpResponse Site::serve_file(const HttpRequest& request) const {

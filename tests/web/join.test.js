@@ -12,7 +12,7 @@ test("a student joins from a phone, gets an own robot, and a reload returns to i
   const browser = await launch({ width: 390, height: 844, isMobile: true, hasTouch: true });
   try {
     const link = new URL(await server.classLink());
-    assert.match(link.search, /^\?class=[0-9a-f]{6}$/);
+    assert.match(link.search, /^\?class=[0-9A-HJKMNP-TV-Z]{10}$/);  // Crockford base 32, 50 bits
     const page = await openPage(browser.context, `${server.origin}/join${link.search}`);
     assert.ok(await page.evaluate(() => document.documentElement.scrollWidth <= innerWidth), "no horizontal scroll");
     const button = await page.locator("#join-button").boundingBox();
