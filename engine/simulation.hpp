@@ -1,10 +1,18 @@
 #pragma once
 // The closed loop (docs/model.md §5–6): robot state, trajectory, three joint controllers, disturbances
-// and time in one object. step() advances one control period in named stages:
-//   apply_due_changes → sense → reference → control (the one point where the controllers write
-//   the motor command) → integrate (RK4 substeps, command held: zero-order hold) → record.
-// Given the same configuration, seed and change timeline, two runs are bit-identical (with the
-// default modelled loop time; only Sample::compute_time is wall-clock).
+// and time in one object; the model is shared and never changes, everything else is the object's.
+// step() advances one control period in named stages, in two halves:
+//   step_control(): apply_due_changes → sense → reference → control (the one point where the
+//                   controllers write the motor command);
+//   step_plant():   record → disturbances → integrate (RK4 substeps, command held: zero-order hold).
+// The engine reads no clock: the caller measures the controller's compute time (the run time of
+// step_control(), which the live loop times) or takes it from a recording, and hands it to the step;
+// LoopTiming::measured gives it to the next step's C_t as Δt. Given the same configuration, seed,
+// change timeline and compute times, two runs are bit-identical (with the default modelled loop
+// time, whatever the compute times).
+// The changes a simulation takes between steps are in simulation_changes.hpp. The code:
+// simulation.cpp (the step and its stages), simulation_changes.cpp (check, apply, describe,
+// schedule), simulation_checkpoint.cpp (checkpoint and restore, validated).
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -15,93 +23,29 @@
 #include <vector>
 
 #include "engine/cloning_ptr.hpp"
-#include "engine/field_error.hpp"
 #include "engine/controller.hpp"
 #include "engine/disturbance.hpp"
 #include "engine/integrator.hpp"
 #include "engine/joint_reference.hpp"
+#include "engine/simulation_changes.hpp"
 
 namespace psplab {
 
 /// How Δt, the control-loop run time in DGFNC's C_t, is obtained.
 enum class LoopTiming {
   modelled,  ///< base + per_rule·(rules of all joints): deterministic (default, headless runs)
-  measured,  ///< steady-clock time of the previous step's reference + control stages (live server)
+  measured,  ///< the compute time the caller gave the previous step (the live server: step_control()'s run time)
 };
 
 /// Timing and numerics of a run (docs/model.md §6 defaults).
 struct SimulationConfig {
-  double control_period = 1e-3;      ///< [s], controller rate 1 kHz.
-  int substeps = 4;                  ///< RK4 substeps per control period.
+  double control_period = 1e-3;  ///< [s], controller rate 1 kHz.
+  int substeps = 4;              ///< RK4 substeps per control period.
   Integrator integrator = Integrator::rk4;
   LoopTiming loop_timing = LoopTiming::modelled;
-  double loop_time_base = 2e-6;      ///< modelled Δt at R = 0 [s].
-  double loop_time_per_rule = 0.1e-6;///< modelled Δt per rule of all joints [s].
-  std::uint64_t noise_seed = 1;      ///< seed of the sensor noise.
-};
-
-/// Peak speed [m/s] of the displacement part of a blend onto a distant new trajectory: a join across
-/// Δ metres takes at least 1.875·Δ/kMaxJoinSpeed seconds (a minimum-jerk move of Δ in time T peaks
-/// at 1.875·Δ/T); the two paths' own speeds add to it, weighted by the blend.
-inline constexpr double kMaxJoinSpeed = 0.05;
-
-/// Whether a change scheduled at `time` [s] is due at a step starting at `now` [s]: at the first step
-/// whose time is ≥ `time`, within a billionth of the control period (step times are sums of periods,
-/// so 0.3 s is reached at step 300 although 300·0.001 is 0.30000000000000004). The one rule of every
-/// timeline: Simulation::schedule and the live session's scenario timeline.
-inline bool is_due(double time, double now, double control_period) { return time <= now + 1e-9 * control_period; }
-
-/// Thrown when a change or configuration cannot be applied; the simulation is unchanged.
-class SimulationError : public FieldError {
- public:
-  using FieldError::FieldError;
-};
-
-/// A change refused because the simulation holds as much of something as it may (e.g.
-/// kMaxHeldDisturbances); the input itself is fine and would be accepted later.
-class SimulationLimitError : public SimulationError {
- public:
-  using SimulationError::SimulationError;
-};
-
-/// Most disturbances a Simulation holds at once (pending or active; finished ones are dropped at
-/// the step they end, removed ones at once). Keeps the step's cost bounded.
-inline constexpr std::size_t kMaxHeldDisturbances = 256;
-
-// --- changes between steps -----------------------------------------------------------------
-/// Follow a new trajectory from now on (its t = 0 is now). With transition > 0 the reference is
-/// blended from the current one onto it (Transition) over max(transition, 1.875·distance/kMaxJoinSpeed)
-/// seconds, so that it never steps; transition = 0 jumps to the new trajectory's start at once.
-struct SetTrajectory {
-  std::shared_ptr<const Trajectory> trajectory;
-  double transition = kDefaultRampIn;  ///< [s], in [0, 3600]
-};
-struct SetController { std::string kind; };                 ///< fresh controllers of this kind on all joints
-struct SetControllerParam { std::string name; double value; int joint = -1; };  ///< joint −1: all three
-/// Every parameter of the current kind (torque_max aside) to its value under a preset of that kind.
-struct SetControllerPreset { std::string name; int joint = -1; };  ///< joint −1: all three
-struct LoadRules { std::array<RuleSet, 3> rules; };          ///< warm start of each joint
-struct AddDisturbance { Disturbance disturbance; };          ///< start < now means: from now
-struct RemoveDisturbance { std::uint64_t id; };              ///< ends the disturbance with this id now
-struct ClearDisturbances {};
-struct SetPayload { double mass; };                          ///< m_t [kg], in [0, 20]
-struct SetFriction { double viscous; double coulomb; };      ///< b_m [N·m·s/rad], τ_c [N·m]
-struct SetFault { Vec3 factor; };                            ///< each in [0, 1]
-struct SetSensorNoise { SensorNoise noise; };
-using Change =
-    std::variant<SetTrajectory, SetController, SetControllerParam, SetControllerPreset, LoadRules, AddDisturbance,
-                 RemoveDisturbance, ClearDisturbances, SetPayload, SetFriction, SetFault, SetSensorNoise>;
-
-/// A human-readable line for `change` ("param k1 = 40 on joint 0", "disturbance tool_force impulse
-/// …"); a trajectory change names the blend it was joined over when `joined_over` > 0 [s].
-std::string describe_change(const Change& change, double joined_over = 0);
-
-/// A change and when it took effect (a recorder beside the step keeps these; the step keeps none).
-struct ChangeRecord {
-  std::int64_t step;  ///< index of the first step that ran with the change
-  double time;        ///< simulated time of that step [s]
-  std::string what;   ///< human-readable description
-  bool operator==(const ChangeRecord&) const = default;
+  double loop_time_base = 2e-6;        ///< modelled Δt at R = 0 [s].
+  double loop_time_per_rule = 0.1e-6;  ///< modelled Δt per rule of all joints [s].
+  std::uint64_t noise_seed = 1;        ///< seed of the sensor noise.
 };
 
 /// Bits of Sample::disturbances.
@@ -118,24 +62,24 @@ enum DisturbanceFlag : std::uint32_t {
 /// What one step recorded, at the step's start time t (state at t, command issued at t).
 struct Sample {
   std::int64_t step = 0;
-  double time = 0;                      ///< t [s]
-  Vec3 tool_desired = Vec3::Zero();     ///< [m], {B}
-  Vec3 tool_actual = Vec3::Zero();      ///< [m], {B} (true state, no noise)
-  double tool_error = 0;                ///< |desired − actual| [m]
-  Vec3 angle_desired = Vec3::Zero();    ///< Θ_ref [rad]
-  Vec3 angle_actual = Vec3::Zero();     ///< Θ [rad], true
-  Vec3 angle_error = Vec3::Zero();      ///< Θ_ref − Θ [rad], true
-  Vec3 rate_error = Vec3::Zero();       ///< Θ̇_ref − Θ̇ [rad/s], true
-  Vec3 torque = Vec3::Zero();           ///< commanded, saturated [N·m]
-  Vec3 u_fnn = Vec3::Zero();            ///< FNN part [N·m]
-  Vec3 u_smc = Vec3::Zero();            ///< supervisory / linear part [N·m]
-  Vec3 surface = Vec3::Zero();          ///< s [rad/s]
-  std::array<int, 3> rules{};           ///< R per joint
-  std::array<bool, 3> saturated{};      ///< command clipped at ±τ_max
-  std::array<bool, 3> at_stop{};        ///< actuator on a stroke hard stop during the step
-  std::uint32_t disturbances = 0;       ///< DisturbanceFlag bits active at t
-  double loop_time = 0;                 ///< Δt given to C_t this step [s]
-  double compute_time = 0;              ///< wall-clock of reference + control this step [s]
+  double time = 0;                    ///< t [s]
+  Vec3 tool_desired = Vec3::Zero();   ///< [m], {B}
+  Vec3 tool_actual = Vec3::Zero();    ///< [m], {B} (true state, no noise)
+  double tool_error = 0;              ///< |desired − actual| [m]
+  Vec3 angle_desired = Vec3::Zero();  ///< Θ_ref [rad]
+  Vec3 angle_actual = Vec3::Zero();   ///< Θ [rad], true
+  Vec3 angle_error = Vec3::Zero();    ///< Θ_ref − Θ [rad], true
+  Vec3 rate_error = Vec3::Zero();     ///< Θ̇_ref − Θ̇ [rad/s], true
+  Vec3 torque = Vec3::Zero();         ///< commanded, saturated [N·m]
+  Vec3 u_fnn = Vec3::Zero();          ///< FNN part [N·m]
+  Vec3 u_smc = Vec3::Zero();          ///< supervisory / linear part [N·m]
+  Vec3 surface = Vec3::Zero();        ///< s [rad/s]
+  std::array<int, 3> rules{};         ///< R per joint
+  std::array<bool, 3> saturated{};    ///< command clipped at ±τ_max
+  std::array<bool, 3> at_stop{};      ///< actuator on a stroke hard stop during the step
+  std::uint32_t disturbances = 0;     ///< DisturbanceFlag bits active at t
+  double loop_time = 0;               ///< Δt given to C_t this step [s]
+  double compute_time = 0;            ///< the compute time the caller gave this step [s] (0: not timed)
 };
 
 /// A disturbance of the simulation starting (first step it is active) or ending (first step after
@@ -190,8 +134,8 @@ struct SimulationCheckpoint {
   std::optional<Fault> fault;                        ///< what stopped the run; none while it runs
   Reach fault_limit = Reach::ok;                     ///< the workspace limit, with Fault::out_of_workspace only
   std::int64_t steps = 0;                            ///< steps taken since the start or the last reset
-  /// Wall-clock time [s] of the last step's reference + control stages: with LoopTiming::measured the
-  /// next step's Δt in C_t.
+  /// The compute time [s] the caller gave the last step (step_plant(), set_last_compute_time()): with
+  /// LoopTiming::measured the next step's Δt in C_t.
   double last_compute_time = 0;
 };
 
@@ -217,7 +161,8 @@ class Simulation {
 
   /// Applies a change now: it takes effect at the next step. Validates first and throws
   /// SimulationError (SimulationLimitError at a capacity, or the controller's ParamError) leaving
-  /// everything as it was. Keeps no record: describe() gives its text.
+  /// everything as it was. Keeps no record: describe() gives its text. Between steps only: throws
+  /// std::logic_error between step_control() and step_plant().
   void apply(const Change& change);
   /// Throws what apply() would throw for `change` now, changing nothing.
   void check(const Change& change) const;
@@ -230,17 +175,35 @@ class Simulation {
   /// use apply() for immediate validation).
   void schedule(double time, Change change);
 
-  /// The complete mutable state, as complete as a copy (see SimulationCheckpoint).
+  /// The complete mutable state, as complete as a copy (see SimulationCheckpoint). Between steps
+  /// only: throws std::logic_error between step_control() and step_plant().
   SimulationCheckpoint checkpoint() const;
 
-  /// Advances one control period. Returns false (and does nothing) once a fault has stopped it.
-  bool step();
+  /// Advances one control period: step_control(), then step_plant(compute_time). `compute_time` [s]
+  /// is this step's as the caller knows it (a recorded run's; 0 when it is not timed: modelled loop
+  /// timing needs none). Returns false when the step faults, and does nothing once a fault has
+  /// stopped the run. Throws SimulationError (field "compute_time"), doing nothing, unless
+  /// compute_time is finite and ≥ 0.
+  bool step(double compute_time = 0);
+  /// The step's first half, for a caller that times the controller: applies the scheduled changes
+  /// due, senses, takes the reference and runs the controllers, which write the motor command (with
+  /// LoopTiming::measured, C_t's Δt is the compute time the last step was given). The caller times
+  /// this call and hands the time to step_plant(). Returns false, doing nothing more, once a fault
+  /// has stopped the run or when a controller's output is not finite (that faults the run: the
+  /// state and sample stay the last good ones). Throws std::logic_error if step_plant() is due.
+  bool step_control();
+  /// The step's second half: records the sample, follows the disturbances and integrates the
+  /// period under the command. `compute_time` [s] is step_control()'s run time as the caller measured
+  /// it (or a recorded run's): the sample reports it, and LoopTiming::measured gives it to the next
+  /// step's C_t as Δt. Returns false when the integration faults (the state stays the last good one)
+  /// or the run is stopped. Throws SimulationError (field "compute_time") unless finite and ≥ 0,
+  /// and std::logic_error unless step_control() ran since the last step.
+  bool step_plant(double compute_time);
 
-  /// Sets the wall-clock time [s] of the last step's reference + control stages, which
-  /// LoopTiming::measured feeds to the next step's C_t as Δt (and the next sample reports as
-  /// loop_time). A replay of a recorded live run sets after each step the time that run measured,
-  /// so that it steps on bit for bit. Throws SimulationError (field "last_compute_time") unless
-  /// finite and ≥ 0.
+  /// Replaces the compute time [s] the last step was given (its sample's, and the next step's Δt
+  /// under LoopTiming::measured). A replay of a recorded live run, which times its own steps, sets
+  /// after each step the time that run measured, so that it steps on bit for bit. Throws
+  /// SimulationError (field "last_compute_time") unless finite and ≥ 0.
   void set_last_compute_time(double seconds);
 
   /// Stops the run as a fault would (Fault::internal_error), keeping the last good state: for the
@@ -248,6 +211,7 @@ class Simulation {
   void stop_on_internal_error() {
     if (!fault_) fault_ = Fault::internal_error;
     fault_limit_ = Reach::ok;
+    mid_step_ = false;
   }
 
   /// Back to the start: robot at rest at the trajectory's start, t = 0, controllers reset to their
@@ -284,9 +248,13 @@ class Simulation {
   std::uint64_t next_disturbance_id() const { return next_disturbance_id_; }
 
  private:
-  struct Measurement { Vec3 angle, rate; };
+  struct Measurement {
+    Vec3 angle, rate;
+  };
 
   void apply_validated(const Change& change);
+  /// Throws std::logic_error naming `call` between step_control() and step_plant().
+  void require_between_steps(const char* call) const;
   void apply_due_changes();
   /// Marks disturbances that start at sample time `t`, drops the ones finished by `t`, and reports both.
   void follow_disturbances(double t);
@@ -307,17 +275,17 @@ class Simulation {
   SimulationConfig config_;
   std::shared_ptr<const Trajectory> requested_;
   std::shared_ptr<const Trajectory> trajectory_;
-  double trajectory_origin_ = 0;  ///< simulated time at which the trajectory's t = 0 is
+  double trajectory_origin_ = 0;                            ///< simulated time at which the trajectory's t = 0 is
   std::array<CloningPtr<JointController>, 3> controllers_;  ///< copied by cloning
   ReferenceGenerator references_;
   RobotState state_;
   PlatformPose pose_;
-  PlantConditions nominal_;      ///< the model's nominal conditions (flags compare against them)
+  PlantConditions nominal_;  ///< the model's nominal conditions (flags compare against them)
   PlantConditions conditions_;
-  std::vector<Disturbance> disturbances_;   ///< held: pending or active, in order of id, at most kMaxHeldDisturbances
-  std::uint64_t next_disturbance_id_ = 1;   ///< id of the next AddDisturbance
+  std::vector<Disturbance> disturbances_;  ///< held: pending or active, in order of id, at most kMaxHeldDisturbances
+  std::uint64_t next_disturbance_id_ = 1;  ///< id of the next AddDisturbance
   GaussianNoise noise_;
-  std::vector<std::pair<double, Change>> timeline_;  ///< pending, sorted by time (stable)
+  std::vector<std::pair<double, Change>> timeline_;   ///< pending, sorted by time (stable)
   std::vector<ChangeRecord> changes_;                 ///< scheduled changes of the last step
   std::vector<DisturbanceEvent> disturbance_events_;  ///< of the last step
   std::vector<SimulationEvent> events_;
@@ -326,7 +294,8 @@ class Simulation {
   std::optional<Fault> fault_;
   Reach fault_limit_ = Reach::ok;
   std::int64_t steps_ = 0;
-  double last_compute_time_ = 0;
+  double last_compute_time_ = 0;  ///< the compute time given to the last step [s]
+  bool mid_step_ = false;         ///< step_control() ran: step_plant() is due
 };
 
 }  // namespace psplab

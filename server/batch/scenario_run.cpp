@@ -24,16 +24,25 @@ struct WindowStats {
   long samples = 0;
 };
 
+/// One step, timed as the live loop times it: the engine reads no clock, so the controller's half
+/// (the changes due, sense, reference, control) is measured here on the steady clock and handed to
+/// the second half. The time is the summary's compute_time_us and, with loop_timing measured, the
+/// next step's Δt in C_t; with the default modelled timing the run does not depend on it.
+bool timed_step(Simulation& sim) {
+  using Clock = std::chrono::steady_clock;
+  const auto begin = Clock::now();
+  return sim.step_control() && sim.step_plant(std::chrono::duration<double>(Clock::now() - begin).count());
+}
+
 Simulation cold_start_learning(const Scenario& s) {
   Simulation sim(s.robot, s.simulation, s.trajectory, s.controller);
   for (const auto& [name, value] : s.controller_params) sim.apply(SetControllerParam{name, value, -1});
   for (const TimedChange& tc : s.timeline)
     for (const Change& c : tc.action.changes) sim.schedule(tc.time, c);
   const auto steps = static_cast<long>(std::llround(s.warm_start.learn_for / s.simulation.control_period));
-  for (long k = 0; k < steps && sim.step();) ++k;
+  for (long k = 0; k < steps && timed_step(sim);) ++k;
   return sim;
 }
-
 
 }  // namespace
 
@@ -88,7 +97,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
   std::array<int, 3> previous_rules{-1, -1, -1};
   long done = 0;
   for (; done < total_steps; ++done) {
-    const bool stepped = sim.step();
+    const bool stepped = timed_step(sim);
     change_log.insert(change_log.end(), sim.last_changes().begin(), sim.last_changes().end());
     if (!stepped) break;
     const Sample& x = sim.last_sample();

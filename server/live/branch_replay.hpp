@@ -2,9 +2,10 @@
 // A branch's start: the robots of a session at a past step, rebuilt from the anchor before it
 // (session_past.hpp). Copies of the anchor's robots go through a LoopCore of their own, which applies
 // the recorded changes at their steps and steps every robot exactly as the live loop did; the engine
-// is deterministic but for Δt, the loop's run time in DGFNC's C_t, so after each step every robot is
-// given the compute time the live run measured (Simulation::set_last_compute_time). The branch's
-// state at the step is the original's bit for bit.
+// is deterministic but for Δt, the loop's run time in DGFNC's C_t, which the loop measures and hands
+// to each step, so after each step every robot is given, in place of the replay's own, the compute
+// time the live run measured (Simulation::set_last_compute_time). The branch's state at the step is
+// the original's bit for bit.
 #include "server/live/scenario_start.hpp"
 #include "server/live/session_past.hpp"
 

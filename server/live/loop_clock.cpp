@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 
 namespace psplab::live {
@@ -16,6 +17,10 @@ std::int64_t now_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+double interval_seconds(std::int64_t ns) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::duration(std::chrono::nanoseconds(ns))).count();
 }
 
 void sleep_until(std::int64_t deadline_ns) {

@@ -12,6 +12,11 @@ namespace psplab::live {
 /// CLOCK_MONOTONIC now [ns].
 std::int64_t now_ns();
 
+/// An interval of now_ns() [ns] in seconds, as a steady-clock interval converts to double seconds:
+/// the compute time the loop gives each step (Simulation::step_plant), which the recorded compute
+/// times take back bit for bit (session_past.hpp, compute_ticks).
+double interval_seconds(std::int64_t ns);
+
 /// Sleeps until `deadline_ns` (CLOCK_MONOTONIC, absolute), through signals.
 void sleep_until(std::int64_t deadline_ns);
 

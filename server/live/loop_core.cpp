@@ -184,7 +184,10 @@ bool LoopCore::step_robots(std::int64_t wall_ns) {
   step_wall_ns_ = wall_ns;
   for (auto& r : robots_) {
     if (!r->sim || r->fault_sent) continue;
-    if (r->sim->step()) {
+    // The engine reads no clock: the controller's compute time is measured here, around the step's
+    // first half (changes due, sense, reference, control), and handed to its second half.
+    const std::int64_t begin = now_ns();
+    if (r->sim->step_control() && r->sim->step_plant(interval_seconds(now_ns() - begin))) {
       publish(*r, wall_ns);
       continue;
     }

@@ -50,7 +50,8 @@ class LoopCore {
   /// Applies one command at the current step boundary, fills its reply and sends it.
   void apply(std::unique_ptr<PendingCommand> command);
   /// Applies the scenario timeline entries that are due, then steps every running robot once and publishes; `wall_ns`
-  /// stamps the samples. Returns false (doing nothing) while the main robot is faulted. No allocation in steady state.
+  /// stamps the samples. Each robot's step is given the compute time of its controller's half as measured here
+  /// (CLOCK_MONOTONIC). Returns false (doing nothing) while the main robot is faulted. No allocation in steady state.
   bool step(std::int64_t wall_ns);
   /// While paused, a StepN runs in slices between commands: runs the next slice (at most
   /// kStepSliceSteps steps, or until `end_ns` of CLOCK_MONOTONIC, whichever is first; at least one
@@ -83,8 +84,9 @@ class LoopCore {
                    std::array<RobotId, kMaxGhosts>& ghost_ids) const;
   /// The scenario timeline's entries not yet applied: (time [s], command), by time (Fork, TakeAnchor).
   std::vector<std::pair<double, Command>> pending_timeline() const;
-  /// Replays only (branch_replay.hpp): sets each running robot's last compute time, which
-  /// LoopTiming::measured feeds to its next step, to `measured(id)` [s] (the recorded run's).
+  /// Replays only (branch_replay.hpp): sets each running robot's last compute time (the one step()
+  /// measured and gave it), which LoopTiming::measured feeds to its next step, to `measured(id)` [s]
+  /// (the recorded run's).
   void set_compute_times(const std::function<double(RobotId)>& measured);
   const Simulation& main() const;
   /// The robot with this id, or null.

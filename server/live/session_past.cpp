@@ -1,9 +1,10 @@
 #include "server/live/session_past.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
+
+#include "server/live/loop_clock.hpp"
 
 namespace psplab::live {
 namespace {
@@ -48,10 +49,7 @@ std::optional<std::uint32_t> compute_ticks(double seconds) {
   return ticks;
 }
 
-double compute_seconds(std::uint32_t ticks) {
-  // the engine's expression: a steady-clock interval as double seconds
-  return std::chrono::duration<double>(std::chrono::steady_clock::duration(std::chrono::nanoseconds(ticks))).count();
-}
+double compute_seconds(std::uint32_t ticks) { return interval_seconds(ticks); }  // as the loop converts its own
 
 SessionPast::SessionPast(double control_period)
     : span_steps_(static_cast<std::int64_t>(std::ceil(kPastSeconds / control_period - 1e-9))) {

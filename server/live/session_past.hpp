@@ -5,8 +5,8 @@
 //     thread for (a TakeAnchor command, a rare allocation like a Fork) every kAnchorSteps steps;
 //   * the changes applied since (every ApplyActions, AddGhost and RemoveGhost that succeeded; the
 //     scenario timeline's entries come with the anchor), with the step they were applied at;
-//   * per robot, the compute time each step measured (Sample::compute_time, the Δt the next step's
-//     C_t sees under LoopTiming::measured), read from the session's sample rings.
+//   * per robot, the compute time the loop measured of each step (Sample::compute_time, the Δt the
+//     next step's C_t sees under LoopTiming::measured), read from the session's sample rings.
 // The engine is deterministic but for that Δt, so copies of the robots at an anchor, driven through
 // the same changes at the same steps and fed the recorded compute times (branch_replay.hpp), reach
 // every later step bit for bit.
@@ -101,10 +101,10 @@ class BranchError : public std::runtime_error {
 /// "the compute times of robot R between steps A and B were not all recorded …" (a replay's refusal).
 std::string gap_text(RobotId robot, std::int64_t from, std::int64_t to);
 
-/// A compute time [s] as the engine measured it, in whole steady-clock ticks [ns]; none when `seconds`
-/// is not exactly such a value below 4.29 s (compute_seconds() gives it back bit for bit).
+/// A compute time [s] as the loop measured it, in whole clock ticks [ns]; none when `seconds` is not
+/// exactly such a value below 4.29 s (compute_seconds() gives it back bit for bit).
 std::optional<std::uint32_t> compute_ticks(double seconds);
-/// The compute time [s] of `ticks` [ns], as Simulation::step() computes it from a clock interval.
+/// The compute time [s] of `ticks` [ns], as the loop computes it from a clock interval (interval_seconds).
 double compute_seconds(std::uint32_t ticks);
 
 class SessionPast {

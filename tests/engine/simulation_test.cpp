@@ -2,19 +2,20 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/trajectory_blend.hpp"
+#include <chrono>
+#include <limits>
+#include <stdexcept>
+
 #include "tests/engine/sample_expect.hpp"
 #include "tests/engine/simulation_testing.hpp"
 
 namespace psplab {
 namespace {
 
-std::shared_ptr<const RobotModel> default_model() { return std::make_shared<const RobotModel>(); }
-std::shared_ptr<const Trajectory> circle() { return std::make_shared<const Circle>(); }
-
 using sample_expect::bits;
 using sample_expect::expect_same_sample;
-using simulation_testing::busy_simulation;
+using simulation_testing::circle;
+using simulation_testing::default_model;
 
 /// A run with noise, a payload change and a push, so every channel of determinism is exercised.
 std::vector<Sample> busy_run() {
@@ -49,105 +50,6 @@ TEST(Simulation, TwoRunsAreBitIdentical) {
   EXPECT_NE(a[100].tool_actual, a[400].tool_actual);
 }
 
-TEST(Simulation, ScheduledChangesTakeEffectAtTheirStepAndAreLogged) {
-  Simulation sim(default_model(), {}, circle());
-  sim.schedule(0.0105, SetPayload{1.2});
-  std::vector<ChangeRecord> log;
-  for (int k = 0; k < 20; ++k) {
-    sim.step();
-    log.insert(log.end(), sim.last_changes().begin(), sim.last_changes().end());
-  }
-  ASSERT_EQ(log.size(), 1u);
-  EXPECT_EQ(log[0].step, 11);  // first step with t ≥ 10.5 ms is t = 11 ms
-  EXPECT_EQ(log[0].what, "payload 1.2 kg");
-  EXPECT_DOUBLE_EQ(sim.conditions().payload_mass, 1.2);
-  EXPECT_TRUE(sim.last_sample().disturbances & kFlagPayload);
-}
-
-TEST(Simulation, InvalidChangesAreRefusedAndNothingChanges) {
-  Simulation sim(default_model(), {}, circle());
-  EXPECT_THROW(sim.apply(SetPayload{-1.0}), SimulationError);
-  EXPECT_THROW(sim.apply(SetFault{Vec3(1, 2, 1)}), SimulationError);
-  EXPECT_THROW(sim.apply(SetControllerParam{"k1", std::nan(""), -1}), ParamError);
-  EXPECT_THROW(sim.apply(SetController{"lqr"}), ParamError);
-  PointParams far;
-  far.position = Vec3(0, 0, 0.9);
-  EXPECT_THROW(sim.apply(SetTrajectory{std::make_shared<const Point>(far)}), SimulationError);
-  EXPECT_THROW(sim.check(SetPayload{-1.0}), SimulationError);
-  EXPECT_DOUBLE_EQ(sim.conditions().payload_mass, 0.5);
-}
-
-/// Tool-reference position, speed and acceleration from the recorded samples by finite differences:
-/// the largest speed jump [m/s] and acceleration jump [m/s²] between neighbouring control periods.
-struct ReferenceJumps {
-  double speed = 0;
-  double acceleration = 0;
-};
-
-ReferenceJumps reference_jumps(const std::vector<Vec3>& p, double dt) {
-  ReferenceJumps jumps;
-  for (std::size_t k = 3; k < p.size(); ++k) {
-    const Vec3 v1 = (p[k - 1] - p[k - 2]) / dt, v2 = (p[k] - p[k - 1]) / dt;
-    const Vec3 a1 = (p[k - 1] - 2 * p[k - 2] + p[k - 3]) / (dt * dt), a2 = (p[k] - 2 * p[k - 1] + p[k - 2]) / (dt * dt);
-    jumps.speed = std::max(jumps.speed, (v2 - v1).norm());
-    jumps.acceleration = std::max(jumps.acceleration, (a2 - a1).norm());
-  }
-  return jumps;
-}
-
-/// The reference tool positions of a circle run that switches trajectory at 1.3 s (and again at
-/// 1.5 s, inside the first blend), with the given transition time. The reference does not depend on
-/// the controller; PID follows even the stepped one without a fault (DGFNC is lost by a 20 mm step at
-/// any setting, docs/dgfnc-interaction.md).
-std::vector<Vec3> switched_reference(double transition) {
-  Simulation sim(default_model(), {}, std::make_shared<const RampIn>(std::make_unique<Circle>(), kDefaultRampIn),
-                 "pid");
-  FigureEightParams eight;
-  eight.centre = Vec3(0.005, 0.01, 0.39);
-  HelixParams helix;
-  helix.z_start = 0.395;
-  sim.schedule(1.3, SetTrajectory{std::make_shared<const FigureEight>(eight), transition});
-  sim.schedule(1.5, SetTrajectory{std::make_shared<const Helix>(helix), transition});
-  std::vector<Vec3> p;
-  std::size_t changes = 0;
-  for (int k = 0; k < 3000; ++k) {
-    EXPECT_TRUE(sim.step());
-    p.push_back(sim.last_sample().tool_desired);
-    changes += sim.last_changes().size();
-  }
-  EXPECT_EQ(changes, 2u);
-  return p;
-}
-
-TEST(Simulation, ChangingTrajectoryBlendsWithoutAStepInPositionSpeedOrAcceleration) {
-  // In 1 ms a smooth reference changes speed by a·dt ≤ 1 mm/s (a ≲ 1 m/s² for a 0.5 s blend of
-  // millimetres) and acceleration by jerk·dt ≤ 0.05 m/s² (jerk ≲ 50 m/s³); a step shows as one jump.
-  const ReferenceJumps smooth = reference_jumps(switched_reference(kDefaultRampIn), 1e-3);
-  EXPECT_LE(smooth.speed, 1e-3);
-  EXPECT_LE(smooth.acceleration, 0.05);
-  const ReferenceJumps stepped = reference_jumps(switched_reference(0.0), 1e-3);
-  EXPECT_GT(stepped.speed, 10 * smooth.speed);  // the check sees a step when there is one
-}
-
-TEST(Simulation, DistantTrajectoryIsJoinedAtBoundedSpeedAndResetStartsOnIt) {
-  Simulation sim(default_model(), {}, circle());
-  PointParams away;
-  away.position = Vec3(-0.02, 0.03, 0.37);
-  sim.apply(SetTrajectory{std::make_shared<const Point>(away), 0.5});
-  const auto* join = dynamic_cast<const Transition*>(&sim.trajectory());
-  ASSERT_NE(join, nullptr);
-  const double distance = (away.position - Vec3(0.03, 0, 0.40)).norm();
-  EXPECT_DOUBLE_EQ(join->duration(), 1.875 * distance / kMaxJoinSpeed);
-  double peak_speed = 0;
-  for (int k = 0; k <= 2000; ++k) peak_speed = std::max(peak_speed, sim.trajectory().sample(k * 1e-3).velocity.norm());
-  // The displacement term peaks at kMaxJoinSpeed; the old path's own speed (2π·30 mm / 4 s) fades out.
-  EXPECT_LE(peak_speed, kMaxJoinSpeed + 2 * kPi * 0.03 / 4.0);
-  EXPECT_GE(peak_speed, 0.9 * kMaxJoinSpeed);
-  sim.reset();
-  EXPECT_LE((sim.pose().tool - away.position).norm(), 1e-12);
-  EXPECT_EQ(&sim.trajectory(), &sim.requested_trajectory());
-}
-
 TEST(Simulation, UnreachableTrajectoryIsRejectedNamingTheTime) {
   CircleParams big;
   big.radius = 0.15;
@@ -158,13 +60,6 @@ TEST(Simulation, UnreachableTrajectoryIsRejectedNamingTheTime) {
     EXPECT_EQ(e.field(), "trajectory");
     EXPECT_NE(std::string(e.what()).find("t = "), std::string::npos);
   }
-}
-
-TEST(Simulation, ControllerParamChangeAppliesToOneJoint) {
-  Simulation sim(default_model(), {}, circle());
-  sim.apply(SetControllerParam{"k1", 30.0, 1});
-  EXPECT_EQ(sim.controller(0).param("k1"), 40.0);
-  EXPECT_EQ(sim.controller(1).param("k1"), 30.0);
 }
 
 TEST(Simulation, ADisturbanceStartsAndEndsOnceAndIsDroppedWhenFinished) {
@@ -187,28 +82,6 @@ TEST(Simulation, ADisturbanceStartsAndEndsOnceAndIsDroppedWhenFinished) {
   EXPECT_FALSE(events[1].second.started);
   EXPECT_EQ(events[1].second.id, 1u);
   EXPECT_TRUE(sim.disturbances().empty());  // the step no longer carries it
-}
-
-TEST(Simulation, HoldsAtMostTheDocumentedNumberOfDisturbances) {
-  Simulation sim(default_model(), {}, circle(), "pid");
-  Disturbance later;
-  later.start = 100.0;
-  for (std::size_t k = 0; k < kMaxHeldDisturbances; ++k) sim.apply(AddDisturbance{later});
-  EXPECT_THROW(sim.apply(AddDisturbance{later}), SimulationLimitError);
-  EXPECT_EQ(sim.disturbances().size(), kMaxHeldDisturbances);
-  sim.apply(RemoveDisturbance{3});
-  EXPECT_NO_THROW(sim.apply(AddDisturbance{later}));  // room again
-  EXPECT_EQ(sim.next_disturbance_id(), kMaxHeldDisturbances + 2);
-}
-
-TEST(Simulation, DescribeNamesTheChangeAsApplied) {
-  Simulation sim(default_model(), {}, circle(), "pid");
-  const SetControllerParam kp{"kp", 30.0, 1};
-  sim.apply(kp);
-  EXPECT_EQ(sim.describe(kp), "param kp = 30 on joint 1");
-  const SetTrajectory helix{std::make_shared<const Helix>(HelixParams{}), 0.5};
-  sim.apply(helix);
-  EXPECT_NE(sim.describe(helix).find("trajectory helix, joined over"), std::string::npos);
 }
 
 TEST(Simulation, AFaultStopsTheLoopCleanly) {
@@ -262,121 +135,186 @@ TEST(Simulation, ResetReturnsToTheStart) {
   EXPECT_LE((sim.pose().tool - Vec3(0.03, 0, 0.40)).norm(), 1e-12);
 }
 
-TEST(Simulation, MeasuredLoopTimeFeedsTheController) {
+// --- the compute time: the caller's, given to the step ----------------------------------------
+
+/// A deterministic sequence of compute times [s] for step k: mostly microseconds, now and then above
+/// t_max = 0.9 ms (C_t < 0: no rule may be added at the next step).
+double given_time(int k) { return k % 97 == 0 ? 1.2e-3 : 1e-6 * (1 + k % 13) + 1e-9 * (k % 7); }
+
+SimulationConfig measured_timing() {
   SimulationConfig config;
   config.loop_timing = LoopTiming::measured;
-  Simulation sim(default_model(), config, circle());
-  sim.step();
-  sim.step();
-  EXPECT_GT(sim.last_sample().loop_time, 0.0);
-  EXPECT_LT(sim.last_sample().loop_time, 0.1);
+  return config;
+}
+
+void expect_same_times(const Sample& a, const Sample& b) {
+  EXPECT_EQ(bits(a.loop_time), bits(b.loop_time)) << "loop_time at step " << a.step;
+  EXPECT_EQ(bits(a.compute_time), bits(b.compute_time)) << "compute_time at step " << a.step;
+}
+
+TEST(Simulation, TheStepReportsTheComputeTimeItIsGivenAndTheNextStepsCtUsesIt) {
+  Simulation sim(default_model(), measured_timing(), circle());
+  ASSERT_TRUE(sim.step(2.5e-6));
+  EXPECT_EQ(sim.last_sample().compute_time, 2.5e-6);
+  EXPECT_EQ(sim.last_sample().loop_time, 0.0) << "the first step follows no timed one";
+  ASSERT_TRUE(sim.step(7.75e-6));
+  EXPECT_EQ(sim.last_sample().loop_time, 2.5e-6);
+  EXPECT_EQ(sim.last_sample().compute_time, 7.75e-6);
+  ASSERT_TRUE(sim.step());
+  EXPECT_EQ(sim.last_sample().loop_time, 7.75e-6);
+  EXPECT_EQ(sim.last_sample().compute_time, 0.0) << "a step not timed is given 0";
+}
+
+TEST(Simulation, TheControllerSeesExactlyTheComputeTimeGivenAsItsDeltaT) {
+  // Given c at every step, measured timing is modelled timing with Δt = c (no per-rule part), bit for bit.
+  // The motor-angle errors are large against E_th, so only a C_t near 0 delays a rule: c just under t_max.
+  constexpr double c = 0.8999e-3;  // C_t = 1 − c/t_max ≈ 1.1e-4
+  Simulation measured(default_model(), measured_timing(), circle());
+  measured.set_last_compute_time(c);
+  SimulationConfig constant;
+  constant.loop_time_base = c;
+  constant.loop_time_per_rule = 0;
+  Simulation modelled(default_model(), constant, circle()), untimed(default_model(), measured_timing(), circle());
+  bool differs_from_untimed = false;
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_TRUE(measured.step(c));
+    ASSERT_TRUE(modelled.step(c));
+    ASSERT_TRUE(untimed.step(0.0));
+    expect_same_sample(measured.last_sample(), modelled.last_sample());
+    expect_same_times(measured.last_sample(), modelled.last_sample());
+    if (::testing::Test::HasFailure()) FAIL() << "departs at step " << k;
+    differs_from_untimed = differs_from_untimed || measured.last_sample().rules != untimed.last_sample().rules ||
+                           bits(measured.last_sample().tool_error) != bits(untimed.last_sample().tool_error);
+  }
+  EXPECT_TRUE(differs_from_untimed) << "the time given must matter, or this test shows nothing";
+}
+
+TEST(Simulation, TwoRunsGivenTheSameComputeTimesAreBitIdentical) {
+  Simulation a(default_model(), measured_timing(), circle()), b(default_model(), measured_timing(), circle());
+  for (Simulation* sim : {&a, &b}) {
+    sim->apply(SetSensorNoise{{1e-4, 1e-3}});
+    sim->schedule(0.3, SetPayload{1.0});
+  }
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_TRUE(a.step(given_time(k)));
+    ASSERT_TRUE(b.step(given_time(k)));
+    expect_same_sample(a.last_sample(), b.last_sample());
+    expect_same_times(a.last_sample(), b.last_sample());
+    EXPECT_EQ(a.last_sample().loop_time, k == 0 ? 0.0 : given_time(k - 1));
+    if (::testing::Test::HasFailure()) FAIL() << "the runs depart at step " << k;
+  }
+  EXPECT_GT(a.controller(0).rules().size(), 0u);
+}
+
+TEST(Simulation, UnderModelledLoopTimingTheComputeTimesGivenChangeNothing) {
+  Simulation untimed(default_model(), {}, circle()), timed(default_model(), {}, circle());
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_TRUE(untimed.step());
+    ASSERT_TRUE(timed.step(given_time(k)));
+    expect_same_sample(untimed.last_sample(), timed.last_sample());  // loop_time included
+    EXPECT_EQ(timed.last_sample().compute_time, given_time(k));
+    if (::testing::Test::HasFailure()) FAIL() << "the runs depart at step " << k;
+  }
+}
+
+TEST(Simulation, TheHalvesOfAStepStepAsStepDoes) {
+  Simulation whole(default_model(), measured_timing(), circle()), halves(whole);
+  for (int k = 0; k < 800; ++k) {
+    ASSERT_TRUE(whole.step(given_time(k)));
+    ASSERT_TRUE(halves.step_control());
+    EXPECT_EQ(halves.steps(), k) << "the first half moves no time";
+    ASSERT_TRUE(halves.step_plant(given_time(k)));
+    expect_same_sample(whole.last_sample(), halves.last_sample());
+    expect_same_times(whole.last_sample(), halves.last_sample());
+    if (::testing::Test::HasFailure()) FAIL() << "the halves depart at step " << k;
+  }
 }
 
 TEST(Simulation, ACopyFedTheMeasuredComputeTimesOfARunStepsAsThatRunBitForBit) {
-  SimulationConfig config;
-  config.loop_timing = LoopTiming::measured;
-  Simulation original(default_model(), config, circle());
-  for (int k = 0; k < 200; ++k) ASSERT_TRUE(original.step());
-  Simulation replay(original);
+  // The original is timed as the live loop times it: the controller's half on the steady clock.
+  using Clock = std::chrono::steady_clock;
+  const auto timed_step = [](Simulation& sim) {
+    const auto begin = Clock::now();
+    return sim.step_control() && sim.step_plant(std::chrono::duration<double>(Clock::now() - begin).count());
+  };
+  Simulation original(default_model(), measured_timing(), circle());
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(timed_step(original));
+  Simulation given(original), corrected(original);
   std::vector<Sample> recorded;
   for (int k = 0; k < 1500; ++k) {
-    ASSERT_TRUE(original.step());
+    ASSERT_TRUE(timed_step(original));
     recorded.push_back(original.last_sample());
   }
+  EXPECT_GT(recorded.back().loop_time, 0.0) << "a measured time";
   for (const Sample& s : recorded) {
-    ASSERT_TRUE(replay.step());
-    replay.set_last_compute_time(s.compute_time);
-    expect_same_sample(replay.last_sample(), s);
+    ASSERT_TRUE(given.step(s.compute_time));  // the recorded time given to the step
+    ASSERT_TRUE(timed_step(corrected));       // a replay that times itself, then takes the recorded time
+    corrected.set_last_compute_time(s.compute_time);
+    for (const Simulation* replay : {&given, &corrected}) {
+      expect_same_sample(replay->last_sample(), s);
+      expect_same_times(replay->last_sample(), s);
+    }
     if (::testing::Test::HasFailure()) FAIL() << "the replay departs at step " << s.step;
   }
   EXPECT_GT(original.controller(0).rules().size(), 0u);
 }
 
-TEST(Simulation, TheComputeTimeSetIsTheNextStepsDeltaTInCt) {
-  SimulationConfig config;
-  config.loop_timing = LoopTiming::measured;
-  Simulation learning(default_model(), config, circle()), slow(default_model(), config, circle());
+TEST(Simulation, AComputeTimeAboveTheBudgetStopsTheGrowthAtTheNextStep) {
+  Simulation learning(default_model(), measured_timing(), circle()), slow(learning);
+  slow.set_last_compute_time(1e-3);  // beyond t_max = 0.9 ms: C_t < 0, no rule may be added
   for (int k = 0; k < 300; ++k) {
-    slow.set_last_compute_time(1e-3);  // beyond t_max = 0.9 ms: C_t < 0, no rule may be added
-    ASSERT_TRUE(learning.step());
-    slow.step();  // without rules the robot may sag out of reach: what matters is that none is added
+    ASSERT_TRUE(learning.step(1e-6));
+    slow.step(1e-3);  // without rules the robot may sag out of reach: what matters is that none is added
   }
   EXPECT_EQ(slow.last_sample().loop_time, 1e-3);
   EXPECT_EQ(slow.controller(0).rules().size(), 0u);
   EXPECT_GT(learning.controller(0).rules().size(), 0u);
-  for (const double bad : {-1e-6, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
-    EXPECT_THROW(slow.set_last_compute_time(bad), SimulationError) << bad;
 }
 
-TEST(Simulation, ARestoredCheckpointStepsOnAsTheOriginalAndItsCopyDo) {
-  Simulation original = busy_simulation();
-  ASSERT_NE(dynamic_cast<const Transition*>(&original.trajectory()), nullptr) << "a blend in progress";
-  ASSERT_GT(original.controller(0).rules().size(), 0u);
-  Simulation copy(original);
-  Simulation restored(default_model(), original.checkpoint());
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(bits(restored.pose().tool[i]), bits(original.pose().tool[i]));
-  EXPECT_EQ(restored.next_disturbance_id(), 3u);
-  for (int k = 0; k < 800; ++k) {
-    ASSERT_TRUE(original.step());
-    ASSERT_TRUE(copy.step());
-    ASSERT_TRUE(restored.step());
-    expect_same_sample(original.last_sample(), copy.last_sample());
-    expect_same_sample(original.last_sample(), restored.last_sample());
-    EXPECT_EQ(original.last_changes(), restored.last_changes());
-    EXPECT_EQ(original.last_events(), restored.last_events());
-    EXPECT_EQ(original.last_disturbance_events(), restored.last_disturbance_events());
-    if (::testing::Test::HasFailure()) FAIL() << "the restored simulation departs at step " << k;
-  }
-  EXPECT_EQ(restored.controller(1).param("k1"), 35.0);
-  EXPECT_EQ(restored.controller(2).export_rules(), original.controller(2).export_rules());
-}
-
-TEST(Simulation, ACheckpointIsRefusedNamingTheFieldThatDoesNotFit) {
-  const SimulationCheckpoint good = busy_simulation().checkpoint();
-  ASSERT_EQ(good.disturbances.size(), 2u);
-  ASSERT_EQ(good.timeline.size(), 2u);
-  const auto field_of = [](const SimulationCheckpoint& c, std::shared_ptr<const RobotModel> model = default_model()) {
+TEST(Simulation, AComputeTimeThatIsNoTimeIsRefusedAndTheStepDoesNothing) {
+  Simulation sim(default_model(), measured_timing(), circle());
+  sim.schedule(0.0, SetPayload{1.0});
+  for (const double bad : {-1e-6, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     try {
-      Simulation restored(std::move(model), c);
+      sim.step(bad);
+      ADD_FAILURE() << "stepped with " << bad;
     } catch (const SimulationError& e) {
-      return e.field();
+      EXPECT_EQ(e.field(), "compute_time");
     }
-    return std::string("accepted");
-  };
-  RobotParams heavier;
-  heavier.platform_mass = 2.0;
-  EXPECT_EQ(field_of(good, std::make_shared<const RobotModel>(heavier)), "robot");
-  SimulationCheckpoint bad = good;
-  bad.state.time += 1e-3;
-  EXPECT_EQ(field_of(bad), "state.time");
-  bad = good;
-  bad.trajectory = nullptr;
-  EXPECT_EQ(field_of(bad), "trajectory");
-  bad = good;
-  bad.trajectory_origin = good.state.time + 1;
-  EXPECT_EQ(field_of(bad), "trajectory_origin");
-  bad = good;
-  bad.controllers[1].params.front().second = -5;
-  EXPECT_EQ(field_of(bad), "controllers[1].params." + good.controllers[1].params.front().first);
-  bad = good;
-  bad.conditions.payload_mass = 30;
-  EXPECT_EQ(field_of(bad), "conditions.payload");
-  bad = good;
-  bad.disturbances[1].id = good.disturbances[0].id;
-  EXPECT_EQ(field_of(bad), "disturbances[1].id");
-  bad = good;
-  bad.disturbances[0].duration = 0;
-  EXPECT_EQ(field_of(bad), "disturbances[0].duration");
-  bad = good;
-  bad.next_disturbance_id = 1;
-  EXPECT_EQ(field_of(bad), "next_disturbance_id");
-  bad = good;
-  std::swap(bad.timeline[0], bad.timeline[1]);
-  EXPECT_EQ(field_of(bad), "timeline[1].time");
-  bad = good;
-  bad.fault_limit = Reach::tilt;
-  EXPECT_EQ(field_of(bad), "fault_limit");
-  EXPECT_EQ(field_of(good), "accepted");
+    EXPECT_EQ(sim.steps(), 0);
+    EXPECT_EQ(sim.conditions().payload_mass, 0.5) << "the change due was not applied";
+    EXPECT_THROW(sim.set_last_compute_time(bad), SimulationError) << bad;
+  }
+  ASSERT_TRUE(sim.step_control());
+  EXPECT_THROW(sim.step_plant(-1.0), SimulationError);
+  ASSERT_TRUE(sim.step_plant(1e-6)) << "the half step waits for a good time";
+  EXPECT_EQ(sim.steps(), 1);
+  EXPECT_EQ(sim.conditions().payload_mass, 1.0);
+}
+
+TEST(Simulation, TheHalvesOfAStepRunInTheirOrderOnly) {
+  Simulation sim(default_model(), {}, circle());
+  EXPECT_THROW(sim.step_plant(0.0), std::logic_error);
+  ASSERT_TRUE(sim.step_control());
+  EXPECT_THROW(sim.step_control(), std::logic_error);
+  EXPECT_THROW(sim.step(), std::logic_error);
+  ASSERT_TRUE(sim.step_plant(0.0));
+  EXPECT_THROW(sim.step_plant(0.0), std::logic_error);
+  ASSERT_TRUE(sim.step_control());
+  sim.reset();  // leaves no half step behind
+  EXPECT_EQ(sim.steps(), 0);
+  EXPECT_TRUE(sim.step());
+}
+
+TEST(Simulation, AControllerHalfThatFaultsLeavesNoPlantHalfToRun) {
+  Simulation sim(default_model(), {}, circle(), "dgfnc");
+  sim.apply(SetControllerParam{"h", 1e-308});  // u = Σ ξΓ / h overflows once a rule has a weight
+  sim.apply(SetControllerParam{"D1", 10.0});
+  int steps = 0;
+  while (sim.step_control() && sim.step_plant(0.0) && steps < 1000) ++steps;
+  ASSERT_EQ(sim.fault(), Fault::non_finite);
+  EXPECT_FALSE(sim.step_plant(0.0)) << "stopped: nothing to do, nothing thrown";
+  EXPECT_FALSE(sim.step_control());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
-// A simulation in the middle of everything its state holds, shared by the tests of its checkpoint
-// (engine/simulation.hpp and server/io/checkpoint_json.hpp).
+// What the tests of the simulation share (simulation_test, simulation_changes_test,
+// simulation_checkpoint_test, and server/io/checkpoint_json's): the default model and circle, and a
+// simulation in the middle of everything its state holds.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -10,6 +11,9 @@
 #include "engine/trajectory_blend.hpp"
 
 namespace psplab::simulation_testing {
+
+inline std::shared_ptr<const RobotModel> default_model() { return std::make_shared<const RobotModel>(); }
+inline std::shared_ptr<const Trajectory> circle() { return std::make_shared<const Circle>(); }
 
 /// DGFNC at t = 0.6 s with sensor noise, a changed payload, friction and fault, an endless platform
 /// wrench and a sine torque still to come, learned rules, a blend from the ramped-in circle onto a
