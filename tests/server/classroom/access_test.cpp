@@ -1,8 +1,8 @@
-#include "server/net/access.hpp"
+#include "server/classroom/access.hpp"
 
 #include <gtest/gtest.h>
 
-namespace psplab::net {
+namespace psplab::classroom {
 namespace {
 
 TEST(Access, LoopbackWithoutTokenIsOpen) {
@@ -56,5 +56,20 @@ TEST(Access, LoopbackHosts) {
   EXPECT_FALSE(is_loopback_host("10.0.0.1"));
 }
 
+TEST(Access, TokensAreCompared) {
+  EXPECT_TRUE(constant_time_equal("secret-token", "secret-token"));
+  EXPECT_FALSE(constant_time_equal("secret-token", "secret-tokeN"));
+  EXPECT_FALSE(constant_time_equal("secret-token", "secret-toke"));
+  EXPECT_FALSE(constant_time_equal("", "x"));
+  EXPECT_TRUE(constant_time_equal("", ""));
+}
+
+TEST(Access, AGeneratedTokenIs32HexDigitsAndNeverTheSame) {
+  const std::string a = generate_token(), b = generate_token();
+  EXPECT_EQ(a.size(), 32u);
+  EXPECT_EQ(a.find_first_not_of("0123456789abcdef"), std::string::npos) << a;
+  EXPECT_NE(a, b);
+}
+
 }  // namespace
-}  // namespace psplab::net
+}  // namespace psplab::classroom

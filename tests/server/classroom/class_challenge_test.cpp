@@ -1,13 +1,13 @@
-#include "server/net/class_challenge.hpp"
+#include "server/classroom/class_challenge.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <thread>
 
-#include "server/net/api_error.hpp"
+#include "server/classroom/refusal.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 namespace {
 
 using nlohmann::json;
@@ -75,11 +75,12 @@ TEST(ClassChallenge, ASecondStartWhileScoringIsAConflict) {
   try {
     c.start(short_challenge(), {});
     ADD_FAILURE() << "accepted while scoring";
-  } catch (const ApiError& e) {
-    EXPECT_EQ(e.status(), 409);
+  } catch (const Refused& e) {
+    EXPECT_EQ(e.refusal().reason, Reason::conflict);
+    EXPECT_EQ(e.refusal().field, "scenario");
   }
   EXPECT_EQ(c.results()["state"], "running");
 }
 
 }  // namespace
-}  // namespace psplab::net
+}  // namespace psplab::classroom

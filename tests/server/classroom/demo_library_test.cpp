@@ -1,4 +1,4 @@
-#include "server/net/demo_library.hpp"
+#include "server/classroom/demo_library.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "server/io/json_input.hpp"
 
-namespace psplab::net {
+namespace psplab::classroom {
 namespace {
 
 namespace fs = std::filesystem;
@@ -88,4 +88,4 @@ TEST(DemoLibrary, TheDefaultFolderIsTheRepositorysScenarios) {
 }
 
 }  // namespace
-}  // namespace psplab::net
+}  // namespace psplab::classroom

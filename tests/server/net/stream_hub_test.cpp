@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
+#include "server/classroom/access.hpp"
 #include "server/io/json_input.hpp"
 #include "server/net/api_error.hpp"
 #include "tests/server/net/session_testing.hpp"
@@ -62,11 +64,13 @@ class StreamHubTest : public ::testing::Test {
   }
 
   live::LiveSession session_{test_session_config(true)};
-  AccessPolicy access_{std::string("secret-token"), false, true};
+  classroom::AccessPolicy access_{std::string("secret-token"), false, true};
   EchoHandler echo_;
   NetMetrics metrics_;
   OriginPolicy origins_{{"127.0.0.1", "localhost"}, {}};
-  StreamHub hub_{session_, access_, origins_, echo_, metrics_, [](const std::string&) {}};
+  StreamHub hub_{session_, {true, [this](std::string_view token) { return access_.check_token(token); }},
+                 origins_, echo_,
+                 metrics_, [](const std::string&) {}};
 };
 
 TEST(Subscription, ParsesAndRefuses) {
@@ -96,7 +100,7 @@ TEST_F(StreamHubTest, HelloFirst) {
   EXPECT_EQ(hello["version"], kProtocolVersion);
   EXPECT_EQ(hello["subscription"]["rate"], 30);
   EXPECT_EQ(hello["sample_fields"], json(kSampleFieldNames)) << "the table's names, in its order";
-  EXPECT_EQ(hello["writes"]["authorized"], false);
+  EXPECT_EQ(hello["writes"], json::parse(R"({"token_required": true, "authorized": false})"));
   const auto refused = hub_.check_upgrade(upgrade("/ws?token=bad"));
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 403);
@@ -223,6 +227,37 @@ TEST_F(StreamHubTest, SocketCommandsCarryTheSocketsToken) {
   EXPECT_EQ(ok["body"]["authorization"], "Bearer secret-token");
   EXPECT_EQ(json::parse(*replies[1].payload)["status"], 404);
   EXPECT_EQ(json::parse(*replies[2].payload)["error"]["code"], "invalid_message");
+}
+
+TEST(StreamHubAccess, TheHubAsksItsRuleWhichTokensWriteItsSession) {
+  live::LiveSession session(test_session_config(true));
+  EchoHandler echo;
+  NetMetrics metrics;
+  OriginPolicy origins({"127.0.0.1"}, {});
+  std::vector<std::string> asked;
+  StreamHub hub(session,
+                {false,
+                 [&](std::string_view token) -> std::string_view {
+                   asked.emplace_back(token);
+                   return token == "student-token" ? "" : token.empty() ? "missing" : "invalid";
+                 }},
+                origins, echo, metrics, [](const std::string&) {});
+  HttpRequest r;
+  r.method = "GET";
+  r.path = "/ws";
+  r.query = {{"token", "student-token"}};
+  r.client = "127.0.0.1:2";
+  EXPECT_FALSE(hub.check_upgrade(r));
+  auto sink = std::make_shared<FakeSink>();
+  const auto id = hub.join(sink, r);
+  EXPECT_EQ(json::parse(*sink->sent.at(0).payload)["writes"],
+            json::parse(R"({"token_required": false, "authorized": true})"));
+  r.query = {{"token", "teacher-token"}};
+  ASSERT_TRUE(hub.check_upgrade(r));
+  EXPECT_EQ(hub.check_upgrade(r)->status, 403) << "another session's token";
+  hub.receive(id, R"({"type": "auth", "id": 1, "token": "other"})");
+  EXPECT_EQ(json::parse(*sink->of(OutboundMessage::Kind::reply).at(0).payload)["error"]["code"], "forbidden");
+  EXPECT_NE(std::find(asked.begin(), asked.end(), "other"), asked.end());
 }
 
 }  // namespace

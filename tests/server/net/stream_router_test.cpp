@@ -62,8 +62,7 @@ class StreamRouterTest : public ::testing::Test {
   live::LiveSession& main_ = rig_.main;
   Site& site_ = rig_.site;
   StreamHub& hub_ = rig_.hub;
-  SessionDirectory& directory_ = rig_.directory;
-  StreamRouter router_{directory_};
+  StreamRouter router_{rig_.room};
 };
 
 TEST_F(StreamRouterTest, EachSocketJoinsItsSessionsHub) {
@@ -81,9 +80,25 @@ TEST_F(StreamRouterTest, EachSocketJoinsItsSessionsHub) {
   EXPECT_EQ(main_hello["session"], main_.id());
   EXPECT_NE(ada_hello["session"], main_.id()) << "the student's own session";
   EXPECT_EQ(hub_.client_count(), 1u);
+  EXPECT_EQ(rig_.room.get(id).attachment->clients(), 1u) << "the student's endpoint";
   router_.leave(b);
   router_.leave(a);
   EXPECT_EQ(hub_.client_count(), 0u);
+  EXPECT_EQ(rig_.room.get(id).attachment->clients(), 0u);
+}
+
+TEST_F(StreamRouterTest, ARemovedSessionsSocketsAreClosedAndItsIdRefused) {
+  const std::string id = create("Ada");
+  auto sink = std::make_shared<RecordingSink>();
+  const std::uint64_t socket = router_.join(sink, upgrade("/ws?session=" + id));
+  rig_.room.remove(classroom::Caller::teacher(), id);
+  EXPECT_EQ(sink->closed, std::optional<std::uint16_t>(1001));
+  const auto refused = router_.check_upgrade(upgrade("/ws?session=" + id));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 404);
+  router_.receive(socket, R"({"type": "ping", "id": 1})");  // a socket of a removed session: nothing breaks
+  router_.leave(socket);
+  EXPECT_LE(router_.tick(), kClassPeriod);
 }
 
 TEST_F(StreamRouterTest, AClassSocketGetsEverySessionOnTheTimer) {
@@ -99,7 +114,9 @@ TEST_F(StreamRouterTest, AClassSocketGetsEverySessionOnTheTimer) {
   const json& sessions = classes[0]["sessions"];
   ASSERT_EQ(sessions.size(), 3u);
   EXPECT_EQ(sessions[0]["id"], "main");
+  EXPECT_EQ(sessions[0]["clients"], 0) << "a class socket is no session's";
   EXPECT_TRUE(sessions[1]["path"].is_array());
+  EXPECT_EQ(classes[0]["gains_locked"], false);
   router_.tick();
   EXPECT_EQ(sink->messages("class").size(), 1u) << "not before the period";
   router_.leave(id);
