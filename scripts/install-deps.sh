@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev
   gnuplot-nox libmujoco-dev python3-yaml   # report figures, MuJoCo cross-check, Job manifest test
+  sqlite3                                  # the API tests make half-made stores with its shell
   nodejs
 )
 # npm runs the API tests' package install (tests/api, npm ci). Debian ships it as its own package;

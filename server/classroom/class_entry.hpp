@@ -20,4 +20,9 @@ struct Classroom::Entry {
   }
 };
 
+/// The member an entry lends (it keeps the entry alive).
+inline Member member_of(const std::shared_ptr<Classroom::Entry>& e) {
+  return {e->id, e->name, e->token_hash, e->serial, e->session.get(), &e->history.history(), e->attachment.get(), e};
+}
+
 }  // namespace psplab::classroom

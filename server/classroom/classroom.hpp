@@ -91,6 +91,10 @@ struct Created {
 };
 using CreateDone = std::function<void(std::variant<Created, Refusal>)>;
 
+/// Makes a new session durable before its creation is answered: runs `then` once the store holds
+/// the session (its id, name, token hash and a first checkpoint), or could not.
+using Persist = std::function<void(const Member& member, std::function<void()> then)>;
+
 /// Restores saved session `id` of the library; throws Refused (not_found, conflict).
 using SavedSessions = std::function<live::RestoredStart(std::int64_t id)>;
 
@@ -129,6 +133,8 @@ class Classroom {
   void set_attach(Attach attach, std::shared_ptr<Attachment> main_attachment);
   /// Where FromSaved finds saved sessions (once, before serving; unset: refused).
   void set_saved_sessions(SavedSessions saved) { saved_ = std::move(saved); }
+  /// How a new session is made durable before its 201 (once, before serving; unset: not kept).
+  void set_persist(Persist persist) { persist_ = std::move(persist); }
 
   // --- who ---
   /// The caller a token makes: the teacher's, a student's, none, or one the class does not know.
@@ -222,6 +228,7 @@ class Classroom {
   Attach attach_;
   std::shared_ptr<Attachment> main_attachment_;
   SavedSessions saved_;
+  Persist persist_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Entry>, std::less<>> entries_;  ///< by id
   std::map<std::string, std::string> student_hashes_;  ///< token_hash() of a token → session id

@@ -140,7 +140,9 @@ void Classroom::start_entry(std::string name, live::LiveConfig config, std::shar
     created = {entry->id, entry->name, token};
   }
   if (context_.log) context_.log("session " + created.id + " '" + created.name + "' created");  // never its token
-  done(std::move(created));
+  if (!persist_) return done(std::move(created));
+  // answered once the store holds it: a 201 is never lost to a crash right after it
+  persist_(member_of(entry), [done = std::move(done), created = std::move(created)]() mutable { done(std::move(created)); });
 }
 
 }  // namespace psplab::classroom

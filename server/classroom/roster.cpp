@@ -9,12 +9,6 @@ namespace psplab::classroom {
 using nlohmann::json;
 
 
-namespace {
-
-Member member_of(const std::shared_ptr<Classroom::Entry>& e);
-
-}  // namespace
-
 std::size_t utf8_characters(std::string_view text) {
   return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) { return (c & 0xC0) != 0x80; }));
 }
@@ -195,13 +189,5 @@ void Classroom::collect() {
     });
   }
 }  // `gone` frees them here, outside the lock
-
-namespace {
-
-Member member_of(const std::shared_ptr<Classroom::Entry>& e) {
-  return {e->id, e->name, e->token_hash, e->serial, e->session.get(), &e->history.history(), e->attachment.get(), e};
-}
-
-}  // namespace
 
 }  // namespace psplab::classroom

@@ -1,6 +1,7 @@
 #include "server/classroom/session_keeper.hpp"
 
 #include <cmath>
+#include <mutex>
 
 #include "server/classroom/session_capture.hpp"
 #include "server/store/store.hpp"
@@ -114,6 +115,12 @@ std::size_t SessionKeeper::checkpoint_all() {
   keep_class();
   context_.writer.flush();
   return started;
+}
+
+void SessionKeeper::keep_now(const Member& member, std::function<void()> then) {
+  auto once = std::make_shared<std::once_flag>();
+  auto run_then = [once, then = std::move(then)] { std::call_once(*once, then); };
+  if (!checkpoint(member, true, run_then)) run_then();  // forgotten meanwhile: nothing to wait for
 }
 
 void SessionKeeper::forget(const std::string& id) {

@@ -49,6 +49,9 @@ class SessionKeeper {
   /// Checkpoints every session now and returns once the store has them (SIGTERM). Returns how many
   /// sessions it wrote.
   std::size_t checkpoint_all();
+  /// Checkpoints `member` now (a session just made) and runs `then` once the store holds it, or
+  /// once the checkpoint could not be taken.
+  void keep_now(const Member& member, std::function<void()> then);
   /// A student session was removed: its row goes, and a checkpoint of it under way is dropped.
   void forget(const std::string& id);
   /// Checkpoints written so far (for the log and the tests).

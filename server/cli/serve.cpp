@@ -277,6 +277,10 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   if (stored.challenge) room.challenge().restore(*stored.challenge);
   keeper = std::make_unique<classroom::SessionKeeper>(
       classroom::KeeperContext{room, writer, checkpoint_interval, log_line});
+  room.set_persist([&keeper](const classroom::Member& member, std::function<void()> then) {
+    if (keeper) return keeper->keep_now(member, std::move(then));
+    then();  // stopping: the final checkpoint keeps it
+  });
   log("store " + store->file().string() + " (schema " + std::to_string(store->schema_version()) + "): " +
       (stored.main ? "restored the main session at step " + std::to_string(stored.main->record.step) + " and " +
                          std::to_string(stored.students.size()) + " student sessions"

@@ -1,5 +1,6 @@
 #include "server/store/schema.hpp"
 
+#include <set>
 #include <string>
 
 namespace psplab::store {
@@ -62,6 +63,40 @@ void migrate(SqliteDb& db, int target) {
     db.exec(migrations()[static_cast<std::size_t>(k - 1)]);
     db.exec("PRAGMA user_version = " + std::to_string(k));
     t.commit();
+  }
+}
+
+namespace {
+
+/// The columns of `table` in `db` (none when there is no such table).
+std::set<std::string> columns(SqliteDb& db, const std::string& table) {
+  std::set<std::string> out;
+  Statement s(db, "SELECT name FROM pragma_table_info(?)");
+  s.bind(1, table);
+  while (s.step()) out.insert(s.text(0));
+  return out;
+}
+
+}  // namespace
+
+void check_schema(SqliteDb& db) {
+  const int version = schema_version(db);
+  if (version > kSchemaVersion) return;  // migrate() refuses it, naming both versions
+  SqliteDb reference(":memory:");  // what the migrations make at this version
+  for (int k = 1; k <= version; ++k) reference.exec(migrations()[static_cast<std::size_t>(k - 1)]);
+  std::vector<std::string> tables;
+  Statement list(reference, "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'");
+  while (list.step()) tables.push_back(list.text(0));
+  for (const std::string& table : tables) {
+    const std::set<std::string> found = columns(db, table);
+    if (found.empty())
+      throw StoreError(db.file(), "schema version " + std::to_string(version) + " has a table '" + table +
+                                      "' that this file lacks: it is no psplab store (move it away or use another "
+                                      "--data folder)");
+    for (const std::string& column : columns(reference, table))
+      if (!found.contains(column))
+        throw StoreError(db.file(), "table '" + table + "' lacks its column '" + column + "' (schema version " +
+                                        std::to_string(version) + "): it is no psplab store");
   }
 }
 

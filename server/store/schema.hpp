@@ -26,5 +26,9 @@ int schema_version(SqliteDb& db);
 /// Applies the migrations from the database's version up to `target` (kSchemaVersion unless a test
 /// builds an older file). Throws StoreError when the file is newer than this build.
 void migrate(SqliteDb& db, int target = kSchemaVersion);
+/// Checks that `db` holds every table and column its version's migrations make (a file whose
+/// user_version says 3 but that lacks a table is no psplab store). Throws StoreError naming the
+/// file, the table and the column.
+void check_schema(SqliteDb& db);
 
 }  // namespace psplab::store

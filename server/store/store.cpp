@@ -12,7 +12,12 @@ std::filesystem::path prepare_folder(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir, ec);
   if (ec) throw StoreError(dir, "cannot create the data folder: " + ec.message());
   if (!std::filesystem::is_directory(dir)) throw StoreError(dir, "is not a folder");
-  return dir / Store::kFileName;
+  const std::filesystem::path file = dir / Store::kFileName;
+  // an empty file would be taken for a new store and rewritten: someone's file, or one cut short
+  if (std::filesystem::exists(file, ec) && std::filesystem::is_regular_file(file, ec) &&
+      std::filesystem::file_size(file, ec) == 0 && !ec)
+    throw StoreError(file, "is empty (0 bytes): no psplab store; move it away or use another --data folder");
+  return file;
 }
 
 }  // namespace
@@ -25,6 +30,7 @@ Store::Store(const std::filesystem::path& dir, int schema) : db_(prepare_folder(
   db_.exec("BEGIN IMMEDIATE; COMMIT");  // takes the exclusive lock now, not at the first write
   const std::string check = db_.scalar("PRAGMA quick_check").value_or("");
   if (check != "ok") throw StoreError(db_.file(), "the database is corrupt (integrity check: " + check + ")");
+  check_schema(db_);  // the tables of the version it says it has
   migrate(db_, schema < 0 ? kSchemaVersion : schema);
 }
 

@@ -2,12 +2,17 @@
 // Crockford's base 32 and falls to no guessing (after 5 wrong codes an address backs off with 429
 // and Retry-After, even for the right code, counted in /metrics), and one student's token cannot
 // fill the class by branching (--max-branches-per-student: the next branch is refused with 409
-// naming the quota, and the class link still admits the next student).
+// naming the quota, and the class link still admits the next student), and a student answered 201
+// is in the store before the answer (killed at once, the server comes back with the session and its
+// token).
 //
 //   PSPLAB_BINARY=build/release/server/psplab node --test tests/api/class_trust.test.js
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { randomBytes } from "node:crypto";
+import { mkdtempSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
 import { startServer, api, metric } from "./lib/server.js";
 
 const teacher = randomBytes(16).toString("hex");
@@ -83,4 +88,28 @@ test("a student's branches stop at --max-branches-per-student, and the next stud
   const removed = await api(server, "DELETE", `/api/v1/sessions/${made[2].id}`, undefined, { token: teacher });
   assert.equal(removed.status, 200, removed.text);
   assert.equal((await branch("ann 4")).status, 201);
+});
+
+test("a student answered 201 is durable: SIGKILL at once, and the restart has the session and its token", async () => {
+  const data = mkdtempSync(join(tmpdir(), "psplab-durable-"));
+  let server = await startServer(["--token", teacher, "--data", data]);
+  const code = await codeOf(server);
+  const joined = [];
+  for (const name of ["ann", "bob", "cy"]) {
+    const r = await api(server, "POST", "/api/v1/sessions", { name, class: code });
+    assert.equal(r.status, 201, r.text);
+    joined.push(r.json);
+  }
+  await server.stop("SIGKILL");  // 0 ms after the last 201
+  server = await startServer(["--token", teacher, "--data", data]);
+  try {
+    const listed = (await api(server, "GET", "/api/v1/sessions")).json.sessions.map((s) => s.id);
+    for (const s of joined) {
+      assert.ok(listed.includes(s.id), `${s.name}'s session ${s.id} is back (${listed})`);
+      const pause = await api(server, "POST", `/api/v1/sessions/${s.id}/sim/pause`, {}, { token: s.token });
+      assert.equal(pause.status, 200, pause.text);
+    }
+  } finally {
+    await server.stop();
+  }
 });

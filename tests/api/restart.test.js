@@ -6,6 +6,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { mkdtempSync, writeFileSync, statSync } from "node:fs";
+import { spawnSync } from "node:child_process";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { startServer, api, sleep } from "./lib/server.js";
@@ -106,4 +107,30 @@ test("a corrupt or locked database file stops the start with an error naming it"
   } finally {
     assert.equal(await first.stop(), 0);
   }
+});
+
+test("an empty or half-made store stops the start naming the file and what is wrong", async () => {
+  const empty = freshData();
+  const file = join(empty, "psplab.db");
+  writeFileSync(file, "");
+  await assert.rejects(serve(empty), (e) => {
+    assert.match(e.message, /exited with 2/);
+    assert.ok(e.message.includes(file), e.message);
+    assert.match(e.message, /is empty \(0 bytes\)/);
+    return true;
+  });
+  assert.equal(statSync(file).size, 0, "the file is left as it was");
+
+  // a store whose user_version says 3 but that lacks a table
+  const half = freshData();
+  const first = await serve(half);
+  await first.stop();
+  const sqlite = spawnSync("sqlite3", [join(half, "psplab.db"), "DROP TABLE library_rules;"]);
+  assert.equal(sqlite.error, undefined, "the sqlite3 shell (scripts/install-deps.sh installs it)");
+  assert.equal(sqlite.status, 0, String(sqlite.stderr));
+  await assert.rejects(serve(half), (e) => {
+    assert.match(e.message, /exited with 2/);
+    assert.match(e.message, /table 'library_rules' that this file lacks/);
+    return true;
+  });
 });
