@@ -10,9 +10,9 @@ namespace psplab::live {
 static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t), "the futex word is the atomic itself");
 
 void Doorbell::ring() {
-  // either the consumer's second look at its queue sees the item, or this load sees it asleep
-  std::atomic_thread_fence(std::memory_order_seq_cst);
-  if (!sleeping_.load()) return;
+  // either the consumer's second look at its queue sees the item, or this sees it asleep: a
+  // read-modify-write (that changes nothing), not a load, so that it is ordered with wait()'s
+  if (sleeping_.fetch_or(0) == 0) return;
   bell_.fetch_add(1);
   syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&bell_), FUTEX_WAKE_PRIVATE, 1, nullptr, nullptr, 0);
 }

@@ -1,9 +1,12 @@
 #pragma once
 // How the simulation thread wakes its session's worker without ever blocking: the worker announces
 // that it sleeps, checks its queue once more, and sleeps on a futex with a timeout; the simulation
-// thread, after handing items over, rings — one atomic load when the worker is awake, one futex
+// thread, after handing items over, rings — one atomic read-modify-write when the worker is awake, one futex
 // wake when it sleeps. A worker that polled every millisecond instead cost about 0.7 % of a CPU
-// per session (docs/load.md, "A class").
+// per session (docs/load.md, "A class"). Both sides end their part with a read-modify-write of
+// `sleeping_` (no fences, which ThreadSanitizer cannot see): one of the two comes first in its
+// order, and either the ringer's reads the worker asleep, or the worker's reads the ringer's and
+// with it (acquire after release) whatever was handed over before the ring.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -19,17 +22,16 @@ class Doorbell {
   template <class Ready>
   void wait(std::chrono::nanoseconds timeout, Ready ready) {
     const std::uint32_t seen = bell_.load();
-    sleeping_.store(true);
-    std::atomic_thread_fence(std::memory_order_seq_cst);  // the announcement before the second look
+    sleeping_.exchange(1);  // the announcement, before the second look
     if (!ready()) sleep(seen, timeout);
-    sleeping_.store(false);
+    sleeping_.store(0);
   }
 
  private:
   void sleep(std::uint32_t seen, std::chrono::nanoseconds timeout);
 
   std::atomic<std::uint32_t> bell_{0};
-  std::atomic<bool> sleeping_{false};
+  std::atomic<std::uint32_t> sleeping_{0};  ///< 1 while the consumer is in wait()
 };
 
 }  // namespace psplab::live

@@ -1,5 +1,6 @@
 #include "server/live/sample_ring.hpp"
 
+#include <cstring>
 #include <stdexcept>
 
 namespace psplab::live {
@@ -12,8 +13,7 @@ SampleRing::SampleRing(std::size_t capacity) : slots_(new Slot[capacity]), mask_
 void SampleRing::begin_run(RobotId robot, std::int64_t first_step) {
   const std::uint64_t published = published_.load(std::memory_order_relaxed);
   const std::uint64_t seq = run_seq_.load(std::memory_order_relaxed);
-  run_seq_.store(seq + 1, std::memory_order_relaxed);  // odd: the run is changing
-  std::atomic_thread_fence(std::memory_order_release);
+  run_seq_.store(seq + 1, std::memory_order_relaxed);  // odd: the run is changing (before the release stores)
   robot_.store(robot, std::memory_order_release);
   run_start_.store(published, std::memory_order_release);
   run_base_.store(published - static_cast<std::uint64_t>(first_step), std::memory_order_release);
@@ -22,12 +22,16 @@ void SampleRing::begin_run(RobotId robot, std::int64_t first_step) {
 
 void SampleRing::push(const Sample& sample, std::int64_t wall_ns) {
   const std::uint64_t index = published_.load(std::memory_order_relaxed);
+  StampedSample value;
+  value.robot = robot_.load(std::memory_order_relaxed);
+  value.wall_ns = wall_ns;
+  value.sample = sample;
+  std::uint64_t bytes[kWords];
+  std::memcpy(bytes, &value, sizeof value);
   Slot& slot = slots_[index & mask_];
   slot.seq.store(2 * index + 1, std::memory_order_relaxed);  // odd: being written
-  std::atomic_thread_fence(std::memory_order_release);
-  slot.value.robot = robot_.load(std::memory_order_relaxed);
-  slot.value.wall_ns = wall_ns;
-  slot.value.sample = sample;
+  // release: a reader whose load sees a word of this sample also sees the odd sequence number
+  for (std::size_t k = 0; k < kWords; ++k) slot.words[k].store(bytes[k], std::memory_order_release);
   slot.seq.store(2 * index + 2, std::memory_order_release);
   published_.store(index + 1, std::memory_order_release);
 }
@@ -36,9 +40,12 @@ bool SampleRing::read_slot(std::uint64_t index, StampedSample& out) const {
   const Slot& slot = slots_[index & mask_];
   const std::uint64_t before = slot.seq.load(std::memory_order_acquire);
   if (before != 2 * index + 2) return false;
-  out = slot.value;
-  std::atomic_thread_fence(std::memory_order_acquire);
-  return slot.seq.load(std::memory_order_relaxed) == before;
+  std::uint64_t bytes[kWords];
+  // acquire: a word of a later sample brings its odd sequence number with it, so the check below fails
+  for (std::size_t k = 0; k < kWords; ++k) bytes[k] = slot.words[k].load(std::memory_order_acquire);
+  if (slot.seq.load(std::memory_order_relaxed) != before) return false;
+  std::memcpy(static_cast<void*>(&out), bytes, sizeof out);
+  return true;
 }
 
 std::optional<StampedSample> SampleRing::latest() const {
@@ -58,9 +65,9 @@ RingRead SampleRing::copy_since(std::int64_t since, std::vector<StampedSample>& 
   do {
     seq = run_seq_.load(std::memory_order_acquire);
     published = published_.load(std::memory_order_acquire);
-    start = run_start_.load(std::memory_order_relaxed);
-    base = run_base_.load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    // acquire: a value of a newer begin_run() brings its odd run_seq_ with it
+    start = run_start_.load(std::memory_order_acquire);
+    base = run_base_.load(std::memory_order_acquire);
   } while ((seq & 1) != 0 || run_seq_.load(std::memory_order_relaxed) != seq);
   r.run = seq / 2;
   if (published == start) return r;

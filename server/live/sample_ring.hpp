@@ -2,8 +2,12 @@
 // A fixed-capacity ring of samples with one writer (the simulation thread) and any number of
 // readers on other threads. Each slot has a sequence number (a per-slot seqlock): a reader copies
 // the slot and keeps the copy only if the sequence number was even and unchanged around the copy,
-// so it never sees a half-written sample and never blocks the writer. Memory is allocated once,
-// in the constructor.
+// so it never sees a half-written sample and never blocks the writer. A slot holds its sample as
+// atomic words, written with release and read with acquire stores and loads (plain moves on x86):
+// a reader may copy a slot while the writer rewrites it, which with plain memory would be a data
+// race, and the orders make the sequence check sound without fences (which ThreadSanitizer cannot
+// see). Memory is allocated once, in the constructor.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -57,9 +61,13 @@ class SampleRing {
   RobotId robot() const { return robot_.load(std::memory_order_acquire); }
 
  private:
+  /// A StampedSample's bytes as words (its members are numbers and Eigen's fixed-size vectors,
+  /// whose coefficients are stored inline: the bytes are the value).
+  static constexpr std::size_t kWords = sizeof(StampedSample) / sizeof(std::uint64_t);
+  static_assert(sizeof(StampedSample) % sizeof(std::uint64_t) == 0 && std::is_standard_layout_v<StampedSample>);
   struct Slot {
     std::atomic<std::uint64_t> seq{0};  ///< 2·(index+1) when slot holds publication `index`; odd while written
-    StampedSample value;
+    std::array<std::atomic<std::uint64_t>, kWords> words{};
   };
   /// Copies slot of publication `index` if it still holds it; false if overwritten meanwhile.
   bool read_slot(std::uint64_t index, StampedSample& out) const;
