@@ -11,6 +11,15 @@
 
 namespace psplab::live::testing {
 
+/// Built with ThreadSanitizer or AddressSanitizer (presets tsan and debug): a step takes many
+/// times as long, so a test of timing (how close, how many per period) checks there only what
+/// does not depend on speed.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 /// Circle + DGFNC with modelled loop timing (bit-reproducible).
 inline nlohmann::json circle_scenario() {
   return nlohmann::json::parse(R"({"trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"},

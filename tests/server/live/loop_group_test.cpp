@@ -43,6 +43,7 @@ TEST(LoopGroup, SessionsThatStartApartStepInTheSamePasses) {
   ok(a, Pause{});
   ok(b, Pause{});
   EXPECT_EQ(group.member_count(), 2u);
+  if (testing::kSanitized) GTEST_SKIP() << "a sanitized step outlasts the merge window";
   const std::vector<std::int64_t> ta = stamps(a), tb = stamps(b);
   // Separate clocks would step b anywhere within a's period; one set of deadlines steps b in the
   // pass that steps a, a few µs after it.
@@ -80,8 +81,9 @@ TEST(LoopGroup, AnUnlimitedMemberSharesTheThreadWithARealTimeOne) {
   ok(realtime, Pause{});
   const double elapsed_periods = static_cast<double>(now_ns() - begin) / 1e6;
   const auto rt_steps = static_cast<double>(realtime.state().step);
+  EXPECT_LE(rt_steps, elapsed_periods + 1) << "the real-time member never steps faster than its deadlines";
+  if (testing::kSanitized) GTEST_SKIP() << "sanitized steps are too slow for the shares of the thread";
   EXPECT_GT(rt_steps, 0.5 * elapsed_periods) << "the real-time member keeps stepping";
-  EXPECT_LE(rt_steps, elapsed_periods + 1) << "and never faster than its deadlines";
   EXPECT_GT(static_cast<double>(unlimited.state().step), rt_steps) << "the unlimited one steps in every pass's slice";
 }
 
