@@ -33,7 +33,15 @@ gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 # that library only: a test of a lower layer cannot reach an upper one, and only the crosscheck,
 # report and cli tests link MuJoCo. The allocation test replaces the global operator new: its own
 # binary.
+#
+# The suites of the threaded layers (PSPLAB_THREADED_LAYERS) carry the ctest label `threaded` and
+# are what target `threaded_tests` builds: scripts/test.sh runs them under ThreadSanitizer (preset
+# tsan) and ASan/UBSan (preset debug) as well, building nothing else. They run no `psplab` binary
+# (they read only the source tree's assets), so they do not depend on it and a sanitizer tree does
+# not build it; a threaded test that comes to run the binary must add the dependency and so test
+# that preset's own sanitized build (cli/, report/ and crosscheck/ then build too).
 set(PSPLAB_ALLOC_TEST ${CMAKE_CURRENT_SOURCE_DIR}/server/live/loop_core_alloc_test.cpp)
+set(PSPLAB_THREADED_LAYERS live store net classroom)
 function(psplab_layer_tests name dir library)
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
   list(REMOVE_ITEM sources ${PSPLAB_ALLOC_TEST})
@@ -41,8 +49,13 @@ function(psplab_layer_tests name dir library)
   target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main psplab_warnings)
   target_compile_definitions(${name} PRIVATE
     PSPLAB_BINARY="$<TARGET_FILE:psplab>" PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} psplab)  # tests that run the binary or read its assets
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  string(REGEX REPLACE "_tests$" "" layer ${name})
+  if(layer IN_LIST PSPLAB_THREADED_LAYERS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "threaded")
+  else()
+    add_dependencies(${name} psplab)  # tests that run the binary or read its assets
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 foreach(layer io batch crosscheck report live store net cli)
   psplab_layer_tests(${layer}_tests ${CMAKE_CURRENT_SOURCE_DIR}/server/${layer} psplab_${layer})
@@ -74,3 +87,11 @@ add_test(NAME docs.folder_table
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME style.line_length COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/style/line_length_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# What the sanitizer presets build (scripts/test.sh): the threaded layers' suites that exist.
+add_custom_target(threaded_tests)
+foreach(layer ${PSPLAB_THREADED_LAYERS})
+  if(TARGET ${layer}_tests)
+    add_dependencies(threaded_tests ${layer}_tests)
+  endif()
+endforeach()
