@@ -2,7 +2,7 @@
 # Builds psplab and runs every test via ctest: the GoogleTest suites, the API tests
 # (tests/api: node --test against real `psplab serve` processes), the browser tests (tests/web:
 # headless Debian chromium driven by playwright-core) and the runtime staging test
-# (tests/docker).
+# (tests/docker), the style checks (style.*: line length, clang-format).
 # Their npm packages come from the committed package-lock.json files via npm ci. The suites of the
 # threaded layers (live/, store/, net/, classroom/: ctest label `threaded`) also run under
 # ThreadSanitizer (preset tsan) and ASan/UBSan (preset debug), each tree building only those suites

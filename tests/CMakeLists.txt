@@ -88,6 +88,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME style.line_length COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/style/line_length_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Every tracked .cpp/.hpp is as .clang-format has it (clang-format-14 --dry-run --Werror;
+# `bash scripts/format.sh` rewrites them).
+add_test(NAME style.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+
 # What the sanitizer presets build (scripts/test.sh): the threaded layers' suites that exist.
 add_custom_target(threaded_tests)
 foreach(layer ${PSPLAB_THREADED_LAYERS})
