@@ -2,7 +2,7 @@
 # Builds psplab and runs every test via ctest: the GoogleTest suites, the API tests
 # (tests/api: node --test against real `psplab serve` processes), the browser tests (tests/web:
 # headless Debian chromium driven by playwright-core) and the runtime staging test
-# (tests/docker), the style checks (style.*: line length, clang-format).
+# (tests/docker), the style checks (style.*: line length, clang-format, ESLint from tools/lint).
 # Their npm packages come from the committed package-lock.json files via npm ci. The suites of the
 # threaded layers (live/, store/, net/, classroom/: ctest label `threaded`) also run under
 # ThreadSanitizer (preset tsan) and ASan/UBSan (preset debug), each tree building only those suites
@@ -27,5 +27,5 @@ cmake --preset debug >/dev/null
 cmake --build --preset debug-threaded -j "$(nproc)"
 ctest --preset debug-threaded -j "$(nproc)"
 bash scripts/install-runtime.sh
-bash scripts/npm-ci.sh tests/api tests/web
+bash scripts/npm-ci.sh tests/api tests/web tools/lint
 ctest --preset release -j "$(nproc)"

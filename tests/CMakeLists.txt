@@ -92,6 +92,16 @@ add_test(NAME style.line_length COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SO
 # `bash scripts/format.sh` rewrites them).
 add_test(NAME style.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
 
+# ESLint (tools/lint: its pinned packages by scripts/npm-ci.sh tools/lint, its rules in
+# eslint.config.js) finds nothing in the dashboard, the node tests and their tools.
+if(PSPLAB_NODE)
+  add_test(NAME style.eslint COMMAND ${PSPLAB_NODE} ${PROJECT_SOURCE_DIR}/tools/lint/node_modules/eslint/bin/eslint.js
+    --config ${PROJECT_SOURCE_DIR}/tools/lint/eslint.config.js --max-warnings 0 .
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME style.eslint COMMAND ${CMAKE_COMMAND} -E false)
+endif()
+
 # What the sanitizer presets build (scripts/test.sh): the threaded layers' suites that exist.
 add_custom_target(threaded_tests)
 foreach(layer ${PSPLAB_THREADED_LAYERS})

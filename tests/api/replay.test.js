@@ -4,9 +4,8 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { writeFileSync } from "node:fs";
+import { readFileSync, writeFileSync } from "node:fs";
 import { startServer, api, scenarioFile, runScenario, repo } from "./lib/server.js";
-import { readFileSync } from "node:fs";
 
 const STEPS = 600;
 
