@@ -55,7 +55,8 @@ void Classroom::create(const Caller& caller, NewSession request, CreateDone done
   collect();
   check_create(caller, request);
   // a student's branch counts against the student's quota: the session it descends from
-  const std::string owner = caller.kind == Caller::Kind::student ? owner_of(caller.session) : std::string();
+  const std::string owner =
+      caller.kind == Caller::Kind::student && !request.class_code ? owner_of(caller.session) : std::string();
   const bool own = request.class_code.has_value();  // a joining student owns its session
   {
     const std::lock_guard lock(mutex_);
