@@ -35,9 +35,8 @@ const std::array<JointSignals, kInputCount>& inputs() {
 RuleSet rule_grid(int count) {
   RuleSet set;
   for (int k = 0; k < count; ++k) {
-    set.rules.push_back({.centre = {0.004 * (k % 5 - 2), 0.8 * (k / 5 - 2)},
-                         .width = {2, 2},
-                         .weight = 1e-3 * (k % 3 - 1)});
+    set.rules.push_back(
+        {.centre = {0.004 * (k % 5 - 2), 0.8 * (k / 5 - 2)}, .width = {2, 2}, .weight = 1e-3 * (k % 3 - 1)});
   }
   return set;
 }

@@ -45,8 +45,8 @@ void BM_WakeUpLatency(benchmark::State& state) {
   state.counters["p99_us"] = at(0.99);
   state.counters["p999_us"] = at(0.999);
   state.counters["max_us"] = 1e-3 * static_cast<double>(late.back());
-  state.counters["over_100us"] = static_cast<double>(std::count_if(late.begin(), late.end(),
-                                                                   [](std::int64_t ns) { return ns > 100'000; }));
+  state.counters["over_100us"] =
+      static_cast<double>(std::count_if(late.begin(), late.end(), [](std::int64_t ns) { return ns > 100'000; }));
   state.counters["cpu_pct"] = 100.0 * static_cast<double>(cpu) / static_cast<double>(late.size() * kPeriodNs);
   state.counters["spin_pct"] = 100.0 * static_cast<double>(spun) / static_cast<double>(late.size() * kPeriodNs);
   state.counters["fifo"] = realtime ? 1 : 0;

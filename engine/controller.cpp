@@ -34,8 +34,7 @@ bool in_range(const ParamSpec& spec, double value) {
 
 constexpr std::array<std::string_view, 4> kKinds{"dgfnc", "pid", "smc", "sofnn"};
 
-constexpr std::array<ControllerPreset, 1> kDefaultPresets{
-    {{"default", "every parameter at its default", {}}}};
+constexpr std::array<ControllerPreset, 1> kDefaultPresets{{{"default", "every parameter at its default", {}}}};
 constexpr std::array<ControllerPreset, 2> kDgfncPresets{
     {{"default", "psplab's defaults: the paper's controller with robust adaptation (docs/dgfnc-interaction.md)", {}},
      {"paper", "the paper's controller: its constants, the gains of the first release, every robust modification off",
@@ -66,23 +65,21 @@ void JointController::reset() {
 }
 
 std::size_t JointController::index_of(std::string_view name) const {
-  const auto found = std::find_if(specs_.begin(), specs_.end(),
-                                  [name](const ParamSpec& spec) { return spec.name == name; });
+  const auto found =
+      std::find_if(specs_.begin(), specs_.end(), [name](const ParamSpec& spec) { return spec.name == name; });
   if (found == specs_.end()) {
     throw ParamError(std::string(name), "unknown parameter for controller '" + std::string(kind()) + "'");
   }
   return static_cast<std::size_t>(found - specs_.begin());
 }
 
-double JointController::param(std::string_view name) const {
-  return params_.*members_[index_of(name)];
-}
+double JointController::param(std::string_view name) const { return params_.*members_[index_of(name)]; }
 
 void JointController::validate_param(std::string_view name, double value) const {
   const ParamSpec& spec = specs_[index_of(name)];
   if (!std::isfinite(value) || !in_range(spec, value) || (spec.integer && std::trunc(value) != value)) {
-    throw ParamError(std::string(name), std::string("must be ") + (spec.integer ? "an integer" : "a number") +
-                                            " in " + range_text(spec) + ", got " + number_text(value));
+    throw ParamError(std::string(name), std::string("must be ") + (spec.integer ? "an integer" : "a number") + " in " +
+                                            range_text(spec) + ", got " + number_text(value));
   }
   check_param(spec, value);
 }
@@ -181,13 +178,13 @@ std::span<const ControllerPreset> controller_presets(std::string_view kind) {
 
 std::vector<std::pair<std::string, double>> preset_values(std::string_view kind, std::string_view name) {
   const std::span<const ControllerPreset> presets = controller_presets(kind);
-  const auto preset = std::find_if(presets.begin(), presets.end(),
-                                   [name](const ControllerPreset& p) { return p.name == name; });
+  const auto preset =
+      std::find_if(presets.begin(), presets.end(), [name](const ControllerPreset& p) { return p.name == name; });
   if (preset == presets.end()) {
     std::string known;
     for (const ControllerPreset& p : presets) known += (known.empty() ? "" : ", ") + std::string(p.name);
-    throw ParamError("preset", "unknown preset '" + std::string(name) + "' for controller '" +
-                                   std::string(kind) + "' (known: " + known + ")");
+    throw ParamError("preset", "unknown preset '" + std::string(name) + "' for controller '" + std::string(kind) +
+                                   "' (known: " + known + ")");
   }
   std::vector<std::pair<std::string, double>> values;
   for (const ParamSpec& spec : make_controller(kind)->param_specs()) {

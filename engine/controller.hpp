@@ -36,13 +36,13 @@ struct JointSignals {
 
 /// What one joint controller commands for one control period, and the terms it was built from.
 struct ControlOutput {
-  double torque = 0;      ///< command after saturation: clamp(u_fnn + u_smc, ±torque_max) [N·m].
-  double u_fnn = 0;       ///< fuzzy-neural part Σ ξ_k Γ_k / h [N·m] (0 for PID and SMC).
-  double u_smc = 0;       ///< supervisory part u_H / h (SMC: u_H; PID: the whole linear law) [N·m].
-  double s = 0;           ///< sliding surface ė + k1·e + k2·∫e dt [rad/s] (PID: ė + (kp/kd)·e + (ki/kd)·∫e dt).
-  double error = 0;       ///< e = Θ_ref − Θ [rad].
-  double error_rate = 0;  ///< ė = Θ̇_ref − Θ̇ [rad/s].
-  bool saturated = false; ///< |u_fnn + u_smc| > torque_max, so torque was clipped.
+  double torque = 0;  ///< command after saturation: clamp(u_fnn + u_smc, ±torque_max) [N·m].
+  double u_fnn = 0;   ///< fuzzy-neural part Σ ξ_k Γ_k / h [N·m] (0 for PID and SMC).
+  double u_smc = 0;   ///< supervisory part u_H / h (SMC: u_H; PID: the whole linear law) [N·m].
+  double s = 0;       ///< sliding surface ė + k1·e + k2·∫e dt [rad/s] (PID: ė + (kp/kd)·e + (ki/kd)·∫e dt).
+  double error = 0;   ///< e = Θ_ref − Θ [rad].
+  double error_rate = 0;   ///< ė = Θ̇_ref − Θ̇ [rad/s].
+  bool saturated = false;  ///< |u_fnn + u_smc| > torque_max, so torque was clipped.
 };
 
 /// What happened to a controller's structure or output during one update.
@@ -92,15 +92,15 @@ struct ControllerState {
 
 /// One tunable parameter of a controller kind, as a UI or a configuration file sees it.
 struct ParamSpec {
-  std::string_view name;        ///< identifier used by param()/set_param(), e.g. "k1".
-  std::string_view unit;        ///< SI unit, "-" if dimensionless.
-  double min = 0;               ///< lower limit of the range.
-  double max = 0;               ///< upper limit of the range.
-  double default_value = 0;     ///< value a new controller starts with.
-  std::string_view meaning;     ///< one line: what the parameter does.
-  bool integer = false;         ///< only whole numbers are accepted.
-  bool min_exclusive = false;   ///< the range is open at min: (min, …
-  bool max_exclusive = false;   ///< the range is open at max: …, max)
+  std::string_view name;       ///< identifier used by param()/set_param(), e.g. "k1".
+  std::string_view unit;       ///< SI unit, "-" if dimensionless.
+  double min = 0;              ///< lower limit of the range.
+  double max = 0;              ///< upper limit of the range.
+  double default_value = 0;    ///< value a new controller starts with.
+  std::string_view meaning;    ///< one line: what the parameter does.
+  bool integer = false;        ///< only whole numbers are accepted.
+  bool min_exclusive = false;  ///< the range is open at min: (min, …
+  bool max_exclusive = false;  ///< the range is open at max: …, max)
 };
 
 /// A parameter or argument a controller refuses: field() is a parameter name, "kind", "preset",
@@ -115,7 +115,7 @@ class ParamError : public FieldError {
 /// only the subset listed in its parameter table; its values start at that table's defaults.
 /// Units, ranges and meanings are in the tables (the ParamSpec constants of each kind's header).
 struct ControllerParams {
-  double torque_max = 0;      ///< τ_max [N·m]: saturation of the command (all kinds).
+  double torque_max = 0;  ///< τ_max [N·m]: saturation of the command (all kinds).
   // sliding surface and supervisor (SMC, DGFNC, SOFNN)
   double k1 = 0;              ///< k1 [1/s]: weight of e in s.
   double k2 = 0;              ///< k2 [1/s²]: weight of ∫e dt in s.
@@ -123,30 +123,30 @@ struct ControllerParams {
   double phi = 0;             ///< φ [rad/s]: boundary-layer width.
   double boundary_layer = 0;  ///< 1: u_H = D1·sat(s/φ); 0: u_H = D1·sgn(s).
   // PID
-  double kp = 0;              ///< K_p [N·m/rad].
-  double ki = 0;              ///< K_i [N·m/(rad·s)].
-  double kd = 0;              ///< K_d [N·m·s/rad].
+  double kp = 0;  ///< K_p [N·m/rad].
+  double ki = 0;  ///< K_i [N·m/(rad·s)].
+  double kd = 0;  ///< K_d [N·m·s/rad].
   // fuzzy-neural part (DGFNC, SOFNN)
-  double eta_xi = 0;          ///< η_ξ: learning rate of the weights ξ_k.
-  double eta_m = 0;           ///< η_m: learning rate of the centres m_ik.
-  double sigma_c = 0;         ///< σ_c: width of a new rule, both inputs.
-  double gamma_th = 0;        ///< Γ_th [-]: growth when max Γ_k is below it.
-  double e_th = 0;            ///< E_th [rad]: error scale of growth.
-  double r_max = 0;           ///< R_max [-]: most rules (integer).
-  double h = 0;               ///< h [-]: input gain of the plant model, u = (u_fnn + u_H)/h.
+  double eta_xi = 0;    ///< η_ξ: learning rate of the weights ξ_k.
+  double eta_m = 0;     ///< η_m: learning rate of the centres m_ik.
+  double sigma_c = 0;   ///< σ_c: width of a new rule, both inputs.
+  double gamma_th = 0;  ///< Γ_th [-]: growth when max Γ_k is below it.
+  double e_th = 0;      ///< E_th [rad]: error scale of growth.
+  double r_max = 0;     ///< R_max [-]: most rules (integer).
+  double h = 0;         ///< h [-]: input gain of the plant model, u = (u_fnn + u_H)/h.
   // DGFNC growth
-  double c_th = 0;            ///< C_th [-]: growth threshold on C_add.
-  double t_max = 0;           ///< t_max [s]: control-loop time budget of C_t.
+  double c_th = 0;   ///< C_th [-]: growth threshold on C_add.
+  double t_max = 0;  ///< t_max [s]: control-loop time budget of C_t.
   // robust adaptation (DGFNC; each at 0 switches its modification off, as in the paper)
-  double xi_max = 0;          ///< ξ_max [N·m]: projection of every weight onto [−ξ_max, ξ_max].
-  double centre_max = 0;      ///< [σ]: projection of every centre onto |m_ik| ≤ centre_max·σ_ik.
-  double e_leakage = 0;       ///< ν [1/(N·m)]: e-modification, ξ̇_k = η_ξ·Γ_k·(s − ν·|s|·ξ_k).
-  double dead_zone = 0;       ///< s_0 [rad/s]: no adaptation of ξ or m while |s| ≤ s_0.
+  double xi_max = 0;       ///< ξ_max [N·m]: projection of every weight onto [−ξ_max, ξ_max].
+  double centre_max = 0;   ///< [σ]: projection of every centre onto |m_ik| ≤ centre_max·σ_ik.
+  double e_leakage = 0;    ///< ν [1/(N·m)]: e-modification, ξ̇_k = η_ξ·Γ_k·(s − ν·|s|·ξ_k).
+  double dead_zone = 0;    ///< s_0 [rad/s]: no adaptation of ξ or m while |s| ≤ s_0.
   double anti_windup = 0;  ///< 1: while the command is clipped, ∫e and the adaptation hold in the clipping direction.
   // SOFNN pruning
-  double tau_p = 0;           ///< τ_p [-]: significance decay per step of a weakly firing rule.
-  double gamma_prune = 0;     ///< Γ_prune [-]: firing below which a rule's significance decays.
-  double i_th = 0;            ///< I_th [-]: a rule is deleted when its significance falls below it.
+  double tau_p = 0;        ///< τ_p [-]: significance decay per step of a weakly firing rule.
+  double gamma_prune = 0;  ///< Γ_prune [-]: firing below which a rule's significance decays.
+  double i_th = 0;         ///< I_th [-]: a rule is deleted when its significance falls below it.
 };
 
 /// A parameter table row: the spec and where its value lives.
@@ -164,9 +164,9 @@ struct ParamSetting {
 /// A named set of parameter values of one controller kind. Applying it sets every parameter of the
 /// kind but torque_max: the listed ones to their value, the others to their default.
 struct ControllerPreset {
-  std::string_view name;                 ///< e.g. "default", "paper".
-  std::string_view meaning;              ///< one line: what the set is for.
-  std::span<const ParamSetting> settings;///< values that differ from (or pin) the defaults.
+  std::string_view name;                   ///< e.g. "default", "paper".
+  std::string_view meaning;                ///< one line: what the set is for.
+  std::span<const ParamSetting> settings;  ///< values that differ from (or pin) the defaults.
 };
 
 /// A kind's parameter table, split into the two arrays JointController needs.
@@ -183,11 +183,14 @@ constexpr ParamTable<sizeof...(Fields)> make_param_table(const Fields&... fields
 }
 
 /// τ_max, a parameter of every kind; the lead sets it from the robot model.
-inline constexpr ParamField kTorqueMaxParam{
-    {.name = "torque_max", .unit = "N·m", .min = 0, .max = 100, .default_value = 0.5,
-     .meaning = "motor torque limit: the command is clipped at ±torque_max",
-     .min_exclusive = true},
-    &ControllerParams::torque_max};
+inline constexpr ParamField kTorqueMaxParam{{.name = "torque_max",
+                                             .unit = "N·m",
+                                             .min = 0,
+                                             .max = 100,
+                                             .default_value = 0.5,
+                                             .meaning = "motor torque limit: the command is clipped at ±torque_max",
+                                             .min_exclusive = true},
+                                            &ControllerParams::torque_max};
 
 /// One joint's controller. Not thread-safe; copyable only through clone().
 class JointController {
@@ -278,7 +281,7 @@ class JointController {
   friend std::unique_ptr<JointController> make_controller(const ControllerState& state);
 
   std::span<const ParamSpec> specs_;
-  std::span<double ControllerParams::* const> members_;
+  std::span<double ControllerParams::*const> members_;
   ControllerParams params_;
   double integral_ = 0;
   double initial_integral_ = 0;

@@ -20,11 +20,25 @@ namespace psplab {
 /// The `paper` preset: the paper's constants, the gains psplab first shipped (k1, k2, D1, φ, η_ξ,
 /// which the paper does not give) and every robust modification off. Pinned here, so that it stays the
 /// paper's controller whatever the defaults become.
-inline constexpr std::array<ParamSetting, 19> kDgfncPaperSettings{{
-    {"k1", 40}, {"k2", 400}, {"D1", 0.01}, {"phi", 2.0}, {"boundary_layer", 1}, {"eta_xi", 0.5},
-    {"eta_m", 0.015}, {"sigma_c", 2}, {"gamma_th", 0.1}, {"e_th", 1e-5}, {"c_th", 0.02}, {"t_max", 0.9e-3},
-    {"r_max", 25}, {"h", 1}, {"xi_max", 0}, {"centre_max", 0}, {"e_leakage", 0},
-    {"dead_zone", 0}, {"anti_windup", 0}}};
+inline constexpr std::array<ParamSetting, 19> kDgfncPaperSettings{{{"k1", 40},
+                                                                   {"k2", 400},
+                                                                   {"D1", 0.01},
+                                                                   {"phi", 2.0},
+                                                                   {"boundary_layer", 1},
+                                                                   {"eta_xi", 0.5},
+                                                                   {"eta_m", 0.015},
+                                                                   {"sigma_c", 2},
+                                                                   {"gamma_th", 0.1},
+                                                                   {"e_th", 1e-5},
+                                                                   {"c_th", 0.02},
+                                                                   {"t_max", 0.9e-3},
+                                                                   {"r_max", 25},
+                                                                   {"h", 1},
+                                                                   {"xi_max", 0},
+                                                                   {"centre_max", 0},
+                                                                   {"e_leakage", 0},
+                                                                   {"dead_zone", 0},
+                                                                   {"anti_windup", 0}}};
 
 class Dgfnc final : public FuzzyNeuralController {
  public:

@@ -31,11 +31,11 @@ std::string_view to_string(DisturbanceProfile p);
 struct Disturbance {
   DisturbanceChannel channel = DisturbanceChannel::tool_force;
   DisturbanceProfile profile = DisturbanceProfile::impulse;
-  double start = 0;          ///< simulated time it begins [s].
-  double duration = 0.05;    ///< how long it lasts [s] (> 0; +inf allowed for step and sine).
-  Vec3 force = Vec3::Zero(); ///< force [N] (platform_wrench, tool_force) or motor torques [N·m] (motor_torque).
-  Vec3 moment = Vec3::Zero();///< moment [N·m] on the platform (platform_wrench only).
-  double frequency = 1.0;    ///< [Hz], sine only.
+  double start = 0;            ///< simulated time it begins [s].
+  double duration = 0.05;      ///< how long it lasts [s] (> 0; +inf allowed for step and sine).
+  Vec3 force = Vec3::Zero();   ///< force [N] (platform_wrench, tool_force) or motor torques [N·m] (motor_torque).
+  Vec3 moment = Vec3::Zero();  ///< moment [N·m] on the platform (platform_wrench only).
+  double frequency = 1.0;      ///< [Hz], sine only.
   /// Given by the Simulation when it is added: 1, 2, … in order of addition since the start or
   /// the last reset (so a replay of the same changes gives the same ids). 0 = not added yet.
   std::uint64_t id = 0;
@@ -55,10 +55,10 @@ struct SensorNoise {
 
 /// Persistent plant conditions the simulation applies (parameter variation, faults, sensors).
 struct PlantConditions {
-  double payload_mass = 0.5;           ///< m_t [kg]
-  MotorFriction friction;              ///< friction at each motor (the same for all three)
-  Vec3 fault_factor = Vec3::Ones();    ///< actuator health in [0, 1]
-  SensorNoise noise;                   ///< measurement noise
+  double payload_mass = 0.5;         ///< m_t [kg]
+  MotorFriction friction;            ///< friction at each motor (the same for all three)
+  Vec3 fault_factor = Vec3::Ones();  ///< actuator health in [0, 1]
+  SensorNoise noise;                 ///< measurement noise
 };
 
 /// The model's nominal conditions.
@@ -79,7 +79,10 @@ class GaussianNoise {
   /// Continues from `state` (of another generator's state()).
   explicit GaussianNoise(const GaussianNoiseState& state)
       : state_(state.counter), spare_(state.spare), has_spare_(state.has_spare) {}
-  void reseed(std::uint64_t seed) { state_ = seed; has_spare_ = false; }
+  void reseed(std::uint64_t seed) {
+    state_ = seed;
+    has_spare_ = false;
+  }
   /// One standard normal sample.
   double next();
   GaussianNoiseState state() const { return {state_, spare_, has_spare_}; }

@@ -7,8 +7,8 @@ namespace psplab {
 /// Friction coefficients at the motor; a copy lives in the mutable plant inputs so that a
 /// friction change (parameter variation) can be applied at run time.
 struct MotorFriction {
-  double viscous = 0;   ///< b_m [N·m·s/rad]
-  double coulomb = 0;   ///< τ_c [N·m]
+  double viscous = 0;      ///< b_m [N·m·s/rad]
+  double coulomb = 0;      ///< τ_c [N·m]
   double smoothing = 0.5;  ///< ω_c [rad/s] of τ_c·tanh(ω/ω_c)
 };
 

@@ -24,8 +24,7 @@ void kane_sums(const RobotParams& p, double payload_mass, const PlatformJacobian
 }
 
 /// Body-space bias forces: m_p·a_P, I·α + ω × Iω, m_t·a_t (all from J̇·ḋ, in {T}).
-Eigen::Matrix<double, 9, 1> bias_forces(const RobotParams& p, double payload_mass,
-                                        const PlatformAccelerationBias& ab) {
+Eigen::Matrix<double, 9, 1> bias_forces(const RobotParams& p, double payload_mass, const PlatformAccelerationBias& ab) {
   const Vec3& I = p.platform_inertia;
   Eigen::Matrix<double, 9, 1> f;
   f << p.platform_mass * ab.centre, I.cwiseProduct(ab.angular) + ab.omega.cross(I.cwiseProduct(ab.omega)),
@@ -89,19 +88,17 @@ PlantInputs nominal_inputs(const RobotModel& model) {
   return in;
 }
 
-DynamicsEvaluation evaluate_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd,
-                                     double payload_mass) {
+DynamicsEvaluation evaluate_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, double payload_mass) {
   const RobotParams& p = model.params();
   DynamicsEvaluation ev{forward_kinematics(model, d), {}, {}, {}};
   ev.jac = jacobians(model, ev.pose);
   ev.accel_bias = acceleration_bias(model, ev.pose, ev.jac, dd);
   DynamicsTerms& t = ev.terms;
-  kane_sums(p, payload_mass, ev.jac.local, bias_forces(p, payload_mass, ev.accel_bias.local), t.mass,
-            t.coriolis);
+  kane_sums(p, payload_mass, ev.jac.local, bias_forces(p, payload_mass, ev.accel_bias.local), t.mass, t.coriolis);
   t.mass.diagonal().array() += model.actuator_mass();
   // G = −Σ J_bᵀ m_b g with g = −g·e_z; carriages lift their own weight directly.
-  t.gravity = p.gravity * (p.platform_mass * ev.jac.centre.row(2).transpose() +
-                           payload_mass * ev.jac.tool.row(2).transpose());
+  t.gravity =
+      p.gravity * (p.platform_mass * ev.jac.centre.row(2).transpose() + payload_mass * ev.jac.tool.row(2).transpose());
   t.gravity.array() += p.gravity * p.carriage_mass;
   return ev;
 }
@@ -110,8 +107,8 @@ Vec3 actuator_forces(const RobotModel& model, const Vec3& dd, const PlantInputs&
   const double k = model.screw_ratio();
   Vec3 f;
   for (int i = 0; i < 3; ++i) {
-    const double torque = in.fault_factor[i] * in.motor_torque[i] + in.torque_disturbance[i] -
-                          friction_torque(in.friction, k * dd[i]);
+    const double torque =
+        in.fault_factor[i] * in.motor_torque[i] + in.torque_disturbance[i] - friction_torque(in.friction, k * dd[i]);
     f[i] = k * torque;
   }
   return f;
@@ -140,27 +137,22 @@ Vec3 forward_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, co
   return solve_spd(b.mass, rhs);
 }
 
-Vec3 inverse_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const Vec3& ddd,
-                      const PlantInputs& in) {
+Vec3 inverse_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const Vec3& ddd, const PlantInputs& in) {
   const Balance b = balance(model, d, dd, in);
   const Vec3 required = b.mass * ddd + b.passive - stop_forces(model, d, dd);
   const double k = model.screw_ratio();
   Vec3 tau;
   for (int i = 0; i < 3; ++i)
-    tau[i] = (required[i] / k - in.torque_disturbance[i] + friction_torque(in.friction, k * dd[i])) /
-             in.fault_factor[i];
+    tau[i] =
+        (required[i] / k - in.torque_disturbance[i] + friction_torque(in.friction, k * dd[i])) / in.fault_factor[i];
   return tau;
 }
 
-double kinetic_energy(const DynamicsEvaluation& ev, const Vec3& dd) {
-  return 0.5 * dd.dot(ev.terms.mass * dd);
-}
+double kinetic_energy(const DynamicsEvaluation& ev, const Vec3& dd) { return 0.5 * dd.dot(ev.terms.mass * dd); }
 
-double potential_energy(const RobotModel& model, const Vec3& d, const PlatformPose& pose,
-                        double payload_mass) {
+double potential_energy(const RobotModel& model, const Vec3& d, const PlatformPose& pose, double payload_mass) {
   const RobotParams& p = model.params();
-  return p.gravity * (p.platform_mass * pose.centre.z() + payload_mass * pose.tool.z() +
-                      p.carriage_mass * d.sum());
+  return p.gravity * (p.platform_mass * pose.centre.z() + payload_mass * pose.tool.z() + p.carriage_mass * d.sum());
 }
 
 }  // namespace psplab

@@ -11,14 +11,14 @@ namespace psplab {
 /// Everything outside the state that the dynamics consume at one instant. The simulation
 /// fills it from the controller output and the active disturbances (docs/model.md §3).
 struct PlantInputs {
-  Vec3 motor_torque = Vec3::Zero();       ///< commanded motor torque [N·m], already saturated.
-  Vec3 fault_factor = Vec3::Ones();       ///< actuator health in [0, 1] scaling motor_torque.
-  Vec3 torque_disturbance = Vec3::Zero(); ///< additive torque at each motor [N·m].
-  Vec3 platform_force = Vec3::Zero();     ///< external force at P [N], {B}.
-  Vec3 platform_moment = Vec3::Zero();    ///< external moment on the platform [N·m], {B}.
-  Vec3 tool_force = Vec3::Zero();         ///< external force at the tool tip [N], {B}.
-  double payload_mass = 0.5;              ///< m_t [kg] currently carried at the tool tip.
-  MotorFriction friction;                 ///< motor friction in force now.
+  Vec3 motor_torque = Vec3::Zero();        ///< commanded motor torque [N·m], already saturated.
+  Vec3 fault_factor = Vec3::Ones();        ///< actuator health in [0, 1] scaling motor_torque.
+  Vec3 torque_disturbance = Vec3::Zero();  ///< additive torque at each motor [N·m].
+  Vec3 platform_force = Vec3::Zero();      ///< external force at P [N], {B}.
+  Vec3 platform_moment = Vec3::Zero();     ///< external moment on the platform [N·m], {B}.
+  Vec3 tool_force = Vec3::Zero();          ///< external force at the tool tip [N], {B}.
+  double payload_mass = 0.5;               ///< m_t [kg] currently carried at the tool tip.
+  MotorFriction friction;                  ///< motor friction in force now.
 };
 
 /// The model's nominal inputs: zero torque, full health, nominal payload and friction.
@@ -26,9 +26,9 @@ PlantInputs nominal_inputs(const RobotModel& model);
 
 /// Actuator-space dynamic terms at one state.
 struct DynamicsTerms {
-  Mat3 mass;       ///< M(q) [kg], symmetric positive definite.
-  Vec3 coriolis;   ///< C(q, q̇)·q̇ [N]: Coriolis and centrifugal forces.
-  Vec3 gravity;    ///< G(q) [N].
+  Mat3 mass;                                        ///< M(q) [kg], symmetric positive definite.
+  Vec3 coriolis;                                    ///< C(q, q̇)·q̇ [N]: Coriolis and centrifugal forces.
+  Vec3 gravity;                                     ///< G(q) [N].
   Vec3 bias() const { return coriolis + gravity; }  ///< C·q̇ + G [N].
 };
 
@@ -41,8 +41,7 @@ struct DynamicsEvaluation {
 };
 
 /// M, C·q̇ and G at positions d [m], velocities dd [m/s], with payload m_t [kg].
-DynamicsEvaluation evaluate_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd,
-                                     double payload_mass);
+DynamicsEvaluation evaluate_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, double payload_mass);
 
 /// Generalised actuator forces [N] of the drives: κ·(fault·τ + τ_dist − friction(κ ḋ)).
 Vec3 actuator_forces(const RobotModel& model, const Vec3& dd, const PlantInputs& in);
@@ -59,13 +58,11 @@ Vec3 forward_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, co
 /// Inverse dynamics: the commanded motor torques τ [N·m] (before saturation, fault factor
 /// applied) that produce accelerations ddd [m/s²] at (d, dd) under the other inputs.
 /// Inverse of forward_dynamics where every fault factor is > 0.
-Vec3 inverse_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const Vec3& ddd,
-                      const PlantInputs& in);
+Vec3 inverse_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const Vec3& ddd, const PlantInputs& in);
 
 /// Kinetic energy ½ q̇ᵀ M q̇ [J] (platform, payload, carriages, rotors).
 double kinetic_energy(const DynamicsEvaluation& ev, const Vec3& dd);
 /// Gravitational potential energy [J] relative to the base plane.
-double potential_energy(const RobotModel& model, const Vec3& d, const PlatformPose& pose,
-                        double payload_mass);
+double potential_energy(const RobotModel& model, const Vec3& d, const PlatformPose& pose, double payload_mass);
 
 }  // namespace psplab

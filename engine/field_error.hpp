@@ -11,7 +11,8 @@ class FieldError : public std::invalid_argument {
  public:
   FieldError(std::string field, const std::string& reason)
       : std::invalid_argument(field.empty() ? reason : field + ": " + reason),
-        field_(std::move(field)), reason_(reason) {}
+        field_(std::move(field)),
+        reason_(reason) {}
   /// The offending field, as its owner spells it ("platform_mass", "circle.radius", "timeline[0].time").
   const std::string& field() const { return field_; }
   /// what() without the "field: " prefix: the limit and the value.

@@ -28,9 +28,7 @@ void project(FuzzyRule& rule, const ControllerParams& p) {
   }
 }
 
-bool all_finite(const std::array<double, 2>& values) {
-  return std::isfinite(values[0]) && std::isfinite(values[1]);
-}
+bool all_finite(const std::array<double, 2>& values) { return std::isfinite(values[0]) && std::isfinite(values[1]); }
 
 }  // namespace
 
@@ -72,17 +70,16 @@ void FuzzyNeuralController::check_param(const ParamSpec& spec, double value) con
   if (spec.name != kRMaxParam.spec.name) return;
   const std::size_t needed = std::max(rules_.size(), initial_rules_.size());
   if (value < static_cast<double>(needed)) {
-    throw ParamError(std::string(spec.name), "must be >= " +
-                                                 std::to_string(needed) +
-                                                 ", the rules held (current or warm-start set)");
+    throw ParamError(std::string(spec.name),
+                     "must be >= " + std::to_string(needed) + ", the rules held (current or warm-start set)");
   }
 }
 
 void FuzzyNeuralController::add_rule(const ControlOutput& out) {
   rules_.reserve(static_cast<std::size_t>(params().r_max));  // no-op unless r_max grew or after a clone
   const double sigma = params().sigma_c;
-  rules_.push_back({.centre = {out.error, out.error_rate}, .width = {sigma, sigma}, .weight = 0,
-                    .firing = 1, .significance = 1});
+  rules_.push_back(
+      {.centre = {out.error, out.error_rate}, .width = {sigma, sigma}, .weight = 0, .firing = 1, .significance = 1});
   emit(ControllerEventKind::rule_added, static_cast<int>(rules_.size()) - 1);
 }
 
@@ -93,9 +90,9 @@ void FuzzyNeuralController::control(const JointSignals& in, ControlOutput& out) 
   const bool clipped_deeper = p.anti_windup != 0 && out.s * last_clip() > 0;
   const bool adapts = std::abs(out.s) > p.dead_zone && !clipped_deeper;
   const double gain = adapts ? in.period : 0.0;
-  const double weight_rate = gain * p.eta_xi * out.s;            // ξ_k += weight_rate·Γ_k
+  const double weight_rate = gain * p.eta_xi * out.s;                        // ξ_k += weight_rate·Γ_k
   const double leak_rate = gain * p.eta_xi * p.e_leakage * std::abs(out.s);  // ξ_k −= leak_rate·Γ_k·ξ_k
-  const double centre_rate = gain * p.eta_m * out.s;             // m_ik += centre_rate·ξ_k·Γ_k·2(z_i−m_ik)/σ²
+  const double centre_rate = gain * p.eta_m * out.s;  // m_ik += centre_rate·ξ_k·Γ_k·2(z_i−m_ik)/σ²
   double u_fnn = 0;
   double max_firing = 0;
   for (FuzzyRule& rule : rules_) {

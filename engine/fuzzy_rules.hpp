@@ -29,35 +29,60 @@
 
 namespace psplab {
 
-inline constexpr ParamField kEtaXiParam{
-    {.name = "eta_xi", .unit = "N·m/(rad/s)/s", .min = 0, .max = 1e3, .default_value = 0.5,
-     .meaning = "learning rate of the rule weights: dξ/dt = eta_xi·s·Γ"},
-    &ControllerParams::eta_xi};
-inline constexpr ParamField kEtaMParam{
-    {.name = "eta_m", .unit = "z_i²/(N·m·rad)", .min = 0, .max = 1e3,
-     .default_value = 0.015, .meaning = "learning rate of the rule centres: dm/dt = eta_m·s·ξ·Γ·2(z−m)/σ²"},
-    &ControllerParams::eta_m};
-inline constexpr ParamField kSigmaCParam{
-    {.name = "sigma_c", .unit = "rad, rad/s", .min = 0, .max = 1e3, .default_value = 2,
-     .meaning = "width of a new rule's membership functions, both inputs", .min_exclusive = true},
-    &ControllerParams::sigma_c};
-inline constexpr ParamField kGammaThParam{
-    {.name = "gamma_th", .unit = "-", .min = 0, .max = 1, .default_value = 0.1,
-     .meaning = "a rule is added only where the strongest firing is below this"},
-    &ControllerParams::gamma_th};
+inline constexpr ParamField kEtaXiParam{{.name = "eta_xi",
+                                         .unit = "N·m/(rad/s)/s",
+                                         .min = 0,
+                                         .max = 1e3,
+                                         .default_value = 0.5,
+                                         .meaning = "learning rate of the rule weights: dξ/dt = eta_xi·s·Γ"},
+                                        &ControllerParams::eta_xi};
+inline constexpr ParamField kEtaMParam{{.name = "eta_m",
+                                        .unit = "z_i²/(N·m·rad)",
+                                        .min = 0,
+                                        .max = 1e3,
+                                        .default_value = 0.015,
+                                        .meaning = "learning rate of the rule centres: dm/dt = eta_m·s·ξ·Γ·2(z−m)/σ²"},
+                                       &ControllerParams::eta_m};
+inline constexpr ParamField kSigmaCParam{{.name = "sigma_c",
+                                          .unit = "rad, rad/s",
+                                          .min = 0,
+                                          .max = 1e3,
+                                          .default_value = 2,
+                                          .meaning = "width of a new rule's membership functions, both inputs",
+                                          .min_exclusive = true},
+                                         &ControllerParams::sigma_c};
+inline constexpr ParamField kGammaThParam{{.name = "gamma_th",
+                                           .unit = "-",
+                                           .min = 0,
+                                           .max = 1,
+                                           .default_value = 0.1,
+                                           .meaning = "a rule is added only where the strongest firing is below this"},
+                                          &ControllerParams::gamma_th};
 inline constexpr ParamField kEThParam{
-    {.name = "e_th", .unit = "rad", .min = 0, .max = 1e3, .default_value = 1e-5,
+    {.name = "e_th",
+     .unit = "rad",
+     .min = 0,
+     .max = 1e3,
+     .default_value = 1e-5,
      .meaning = "error scale of growth (DGFNC: C_e = |e|/e_th; SOFNN: no growth while |e| <= e_th)",
      .min_exclusive = true},
     &ControllerParams::e_th};
-inline constexpr ParamField kRMaxParam{
-    {.name = "r_max", .unit = "-", .min = 1, .max = 200, .default_value = 25,
-     .meaning = "most rules the controller may hold", .integer = true},
-    &ControllerParams::r_max};
-inline constexpr ParamField kHParam{
-    {.name = "h", .unit = "-", .min = 0, .max = 1e3, .default_value = 1,
-     .meaning = "input gain of the plant model: u = (u_fnn + u_H)/h", .min_exclusive = true},
-    &ControllerParams::h};
+inline constexpr ParamField kRMaxParam{{.name = "r_max",
+                                        .unit = "-",
+                                        .min = 1,
+                                        .max = 200,
+                                        .default_value = 25,
+                                        .meaning = "most rules the controller may hold",
+                                        .integer = true},
+                                       &ControllerParams::r_max};
+inline constexpr ParamField kHParam{{.name = "h",
+                                     .unit = "-",
+                                     .min = 0,
+                                     .max = 1e3,
+                                     .default_value = 1,
+                                     .meaning = "input gain of the plant model: u = (u_fnn + u_H)/h",
+                                     .min_exclusive = true},
+                                    &ControllerParams::h};
 
 // Robust adaptation (the standard modifications of adaptive control; docs/dgfnc-interaction.md). Each
 // switches off at 0, which is the paper's law; DGFNC's table lists them, SOFNN's does not (always off).
@@ -72,7 +97,11 @@ inline constexpr ParamField kXiMaxParam{
          "projection: every rule weight stays in [-xi_max, xi_max] (0: off); default twice the hold torque at 2 kg"},
     &ControllerParams::xi_max};
 inline constexpr ParamField kCentreMaxParam{
-    {.name = "centre_max", .unit = "σ", .min = 0, .max = 1e3, .default_value = 0,
+    {.name = "centre_max",
+     .unit = "σ",
+     .min = 0,
+     .max = 1e3,
+     .default_value = 0,
      .meaning = "projection: every rule centre stays in |m| <= centre_max·σ of its rule (0: off)"},
     &ControllerParams::centre_max};
 inline constexpr ParamField kELeakageParam{
@@ -85,11 +114,19 @@ inline constexpr ParamField kELeakageParam{
          "e-modification: dξ/dt = eta_xi·Γ·(s − e_leakage·|s|·ξ) pulls weights back while |s| is large (0: off)"},
     &ControllerParams::e_leakage};
 inline constexpr ParamField kDeadZoneParam{
-    {.name = "dead_zone", .unit = "rad/s", .min = 0, .max = 1e3, .default_value = 0,
+    {.name = "dead_zone",
+     .unit = "rad/s",
+     .min = 0,
+     .max = 1e3,
+     .default_value = 0,
      .meaning = "no adaptation of weights or centres while |s| <= dead_zone (0: off)"},
     &ControllerParams::dead_zone};
 inline constexpr ParamField kAntiWindupParam{
-    {.name = "anti_windup", .unit = "-", .min = 0, .max = 1, .default_value = 0,
+    {.name = "anti_windup",
+     .unit = "-",
+     .min = 0,
+     .max = 1,
+     .default_value = 0,
      .meaning = "1: while the torque is clipped, the integral and the weights stop growing in the clipping direction",
      .integer = true},
     &ControllerParams::anti_windup};

@@ -8,8 +8,8 @@ namespace {
 bool finite(const PlantInputs& in) {
   return in.motor_torque.allFinite() && in.fault_factor.allFinite() && in.torque_disturbance.allFinite() &&
          in.platform_force.allFinite() && in.platform_moment.allFinite() && in.tool_force.allFinite() &&
-         std::isfinite(in.payload_mass) && std::isfinite(in.friction.viscous) &&
-         std::isfinite(in.friction.coulomb) && std::isfinite(in.friction.smoothing);
+         std::isfinite(in.payload_mass) && std::isfinite(in.friction.viscous) && std::isfinite(in.friction.coulomb) &&
+         std::isfinite(in.friction.smoothing);
 }
 
 RobotState rk4(const RobotModel& model, const RobotState& s, const PlantInputs& in, double h) {
@@ -56,15 +56,14 @@ std::string fault_text(Fault fault, Reach limit) {
   return text;
 }
 
-StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h,
-                     Integrator method) {
+StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h, Integrator method) {
   StepReport report;
   if (!finite(in) || !state.position.allFinite() || !state.velocity.allFinite() || !std::isfinite(h)) {
     report.fault = Fault::non_finite;
     return report;
   }
-  const RobotState next = method == Integrator::rk4 ? rk4(model, state, in, h)
-                                                    : semi_implicit_euler(model, state, in, h);
+  const RobotState next =
+      method == Integrator::rk4 ? rk4(model, state, in, h) : semi_implicit_euler(model, state, in, h);
   if (!next.position.allFinite() || !next.velocity.allFinite()) {
     report.fault = Fault::non_finite;
     return report;

@@ -5,8 +5,7 @@
 
 namespace psplab {
 
-std::optional<Unreachable> find_unreachable(const RobotModel& model, const Trajectory& trajectory,
-                                            double step) {
+std::optional<Unreachable> find_unreachable(const RobotModel& model, const Trajectory& trajectory, double step) {
   const double end = trajectory.coverage_time();
   // Long trajectories (a helix of 1000 slow turns covers 2·10⁶ h) are sampled more coarsely, so
   // that one check (a scenario, a PUT /trajectory) stays bounded: kMaxReachSamples IK solves.

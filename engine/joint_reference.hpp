@@ -10,12 +10,12 @@ namespace psplab {
 
 /// References at one instant, in actuator and motor-angle space.
 struct JointReference {
-  ToolSample tool;                     ///< desired tool motion, {B}.
-  Vec3 position = Vec3::Zero();        ///< d_ref [m].
-  Vec3 velocity = Vec3::Zero();        ///< ḋ_ref [m/s].
-  Vec3 acceleration = Vec3::Zero();    ///< d̈_ref [m/s²].
-  Vec3 angle = Vec3::Zero();           ///< Θ_ref = κ·d_ref [rad].
-  Vec3 rate = Vec3::Zero();            ///< Θ̇_ref [rad/s].
+  ToolSample tool;                           ///< desired tool motion, {B}.
+  Vec3 position = Vec3::Zero();              ///< d_ref [m].
+  Vec3 velocity = Vec3::Zero();              ///< ḋ_ref [m/s].
+  Vec3 acceleration = Vec3::Zero();          ///< d̈_ref [m/s²].
+  Vec3 angle = Vec3::Zero();                 ///< Θ_ref = κ·d_ref [rad].
+  Vec3 rate = Vec3::Zero();                  ///< Θ̇_ref [rad/s].
   Vec3 angular_acceleration = Vec3::Zero();  ///< Θ̈_ref [rad/s²].
 };
 
@@ -32,8 +32,7 @@ inline constexpr long kMaxReachSamples = 200'000;
 /// Samples [0, coverage_time] every `step` seconds (and the end) and returns the first sample
 /// whose tool position is not reachable, or nothing if all are. Trajectories longer than
 /// kMaxReachSamples · step are sampled every coverage_time / kMaxReachSamples instead.
-std::optional<Unreachable> find_unreachable(const RobotModel& model, const Trajectory& trajectory,
-                                            double step = 1e-3);
+std::optional<Unreachable> find_unreachable(const RobotModel& model, const Trajectory& trajectory, double step = 1e-3);
 
 /// Stateful reference generator: remembers the last IK solution as the next Newton start.
 class ReferenceGenerator {

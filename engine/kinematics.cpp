@@ -204,8 +204,8 @@ PlatformAccelerationBias platform_acceleration_bias(const RobotModel& model, con
   return bias;
 }
 
-AccelerationBias acceleration_bias(const RobotModel& model, const PlatformPose& pose,
-                                   const Jacobians& jac, const Vec3& dd) {
+AccelerationBias acceleration_bias(const RobotModel& model, const PlatformPose& pose, const Jacobians& jac,
+                                   const Vec3& dd) {
   AccelerationBias bias;
   bias.local = platform_acceleration_bias(model, pose, jac.local, dd);
   const Mat3& R = pose.rotation;
@@ -219,8 +219,8 @@ AccelerationBias acceleration_bias(const RobotModel& model, const PlatformPose& 
 namespace {
 
 /// Plain Newton on tool(d) = target from `start`, then the workspace check.
-ToolIkResult newton_tool_ik(const RobotModel& model, const Vec3& target, const Vec3& start,
-                            int max_iterations, double tolerance) {
+ToolIkResult newton_tool_ik(const RobotModel& model, const Vec3& target, const Vec3& start, int max_iterations,
+                            double tolerance) {
   ToolIkResult result;
   result.d = start;
   PlatformPose pose = forward_kinematics(model, result.d);
@@ -250,8 +250,8 @@ ToolIkResult newton_tool_ik(const RobotModel& model, const Vec3& target, const V
 
 }  // namespace
 
-ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target, const Vec3& start,
-                                     int max_iterations, double tolerance) {
+ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target, const Vec3& start, int max_iterations,
+                                     double tolerance) {
   ToolIkResult result = newton_tool_ik(model, target, start, max_iterations, tolerance);
   if (result.status != Reach::not_converged) return result;
   // Far from the start Newton can leave its basin. Walk the tool tip there in small steps

@@ -9,21 +9,19 @@ namespace psplab {
 
 /// Platform pose and leg state that forward kinematics derives from d.
 struct PlatformPose {
-  Vec3 centre;        ///< P [m], {B}: platform centre (and its centre of mass).
-  Mat3 rotation;      ///< R: {T} → {B}. R = Rz(φ)·Ry(θ)·Rz(−φ) (zero torsion).
-  Vec3 normal;        ///< n = R·e_z, unit, n_z > 0.
-  Vec3 joint[3];      ///< S_i [m], {B}: spherical-joint centres (base point + d_i·e_z).
-  Vec3 arm[3];        ///< w_i = R·u_i, unit: arm directions in {B}.
-  Vec3 slide;         ///< s_i [m]: passive slide, S_i = P + s_i·w_i.
-  Vec3 tool;          ///< tool tip [m], {B}: P + t_tool·n.
+  Vec3 centre;    ///< P [m], {B}: platform centre (and its centre of mass).
+  Mat3 rotation;  ///< R: {T} → {B}. R = Rz(φ)·Ry(θ)·Rz(−φ) (zero torsion).
+  Vec3 normal;    ///< n = R·e_z, unit, n_z > 0.
+  Vec3 joint[3];  ///< S_i [m], {B}: spherical-joint centres (base point + d_i·e_z).
+  Vec3 arm[3];    ///< w_i = R·u_i, unit: arm directions in {B}.
+  Vec3 slide;     ///< s_i [m]: passive slide, S_i = P + s_i·w_i.
+  Vec3 tool;      ///< tool tip [m], {B}: P + t_tool·n.
 
   /// θ [rad] = acos(n_z), angle between platform normal and base z (computed from `normal`;
   /// limit checks compare n_z with cos θ_max instead).
   double tilt() const { return std::atan2(std::hypot(normal.x(), normal.y()), normal.z()); }
   /// φ [rad] = atan2(n_y, n_x), direction the platform tilts toward (0 at θ = 0).
-  double azimuth() const {
-    return (normal.x() == 0.0 && normal.y() == 0.0) ? 0.0 : std::atan2(normal.y(), normal.x());
-  }
+  double azimuth() const { return (normal.x() == 0.0 && normal.y() == 0.0) ? 0.0 : std::atan2(normal.y(), normal.x()); }
 };
 
 /// Closed-form forward kinematics d → pose (docs/model.md §1). Defined for any finite d.
@@ -68,18 +66,18 @@ ToolIkResult tool_inverse_kinematics(const RobotModel& model, const Vec3& target
 /// systems: the normal rows [1, −s_i v_iᵀ] act on (Ṗ'_z, ω'_x, ω'_y) only, the in-plane rows
 /// [v_iᵀ, s_i] on (Ṗ'_x, Ṗ'_y, ω'_z) only.
 struct PlatformJacobians {
-  Mat3 centre;   ///< RᵀJ_P [m/m]: Ṗ' = Rᵀ·Ṗ, {T}.
-  Mat3 angular;  ///< RᵀJ_ω [rad/m]: ω' = Rᵀ·ω, {T}.
-  Mat3 tool;     ///< RᵀJ_t [m/m]: tool-tip velocity in {T}.
+  Mat3 centre;           ///< RᵀJ_P [m/m]: Ṗ' = Rᵀ·Ṗ, {T}.
+  Mat3 angular;          ///< RᵀJ_ω [rad/m]: ω' = Rᵀ·ω, {T}.
+  Mat3 tool;             ///< RᵀJ_t [m/m]: tool-tip velocity in {T}.
   Mat3 normal_inverse;   ///< inverse of the normal rows (unknowns Ṗ'_z, ω'_x, ω'_y), reused for J̇·ḋ.
   Mat3 inplane_inverse;  ///< inverse of the in-plane rows (unknowns Ṗ'_x, Ṗ'_y, ω'_z), reused for J̇·ḋ.
 };
 
 /// Jacobians in {B}, with their platform-frame factors.
 struct Jacobians {
-  Mat3 centre;   ///< J_P [m/m]: Ṗ = J_P·ḋ, {B}.
-  Mat3 angular;  ///< J_ω [rad/m]: ω = J_ω·ḋ, ω in {B}.
-  Mat3 tool;     ///< J_t [m/m]: tool-tip velocity = J_t·ḋ, {B}.
+  Mat3 centre;              ///< J_P [m/m]: Ṗ = J_P·ḋ, {B}.
+  Mat3 angular;             ///< J_ω [rad/m]: ω = J_ω·ḋ, ω in {B}.
+  Mat3 tool;                ///< J_t [m/m]: tool-tip velocity = J_t·ḋ, {B}.
   PlatformJacobians local;  ///< the same in {T} (J = R·J'), and the factorised constraint blocks.
 };
 
@@ -99,10 +97,10 @@ struct PlatformAccelerationBias {
 
 /// Velocity-product accelerations J̇·ḋ: what P̈, ω̇ and the tool acceleration are when d̈ = 0.
 struct AccelerationBias {
-  Vec3 centre;   ///< J̇_P·ḋ [m/s²], {B}.
-  Vec3 angular;  ///< J̇_ω·ḋ [rad/s²], {B}.
-  Vec3 tool;     ///< J̇_t·ḋ [m/s²], {B} (includes ω × (ω × r)).
-  Vec3 omega;    ///< ω = J_ω·ḋ [rad/s], {B} (a by-product, needed by the dynamics).
+  Vec3 centre;                     ///< J̇_P·ḋ [m/s²], {B}.
+  Vec3 angular;                    ///< J̇_ω·ḋ [rad/s²], {B}.
+  Vec3 tool;                       ///< J̇_t·ḋ [m/s²], {B} (includes ω × (ω × r)).
+  Vec3 omega;                      ///< ω = J_ω·ḋ [rad/s], {B} (a by-product, needed by the dynamics).
   PlatformAccelerationBias local;  ///< the same in {T}.
 };
 
@@ -111,7 +109,7 @@ PlatformAccelerationBias platform_acceleration_bias(const RobotModel& model, con
                                                     const PlatformJacobians& jac, const Vec3& dd);
 
 /// J̇·ḋ at `pose` for actuator velocity `dd` [m/s], from the twice-differentiated constraints.
-AccelerationBias acceleration_bias(const RobotModel& model, const PlatformPose& pose,
-                                   const Jacobians& jac, const Vec3& dd);
+AccelerationBias acceleration_bias(const RobotModel& model, const PlatformPose& pose, const Jacobians& jac,
+                                   const Vec3& dd);
 
 }  // namespace psplab

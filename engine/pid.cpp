@@ -4,19 +4,28 @@ namespace psplab {
 
 namespace {
 
-constexpr ParamField kKpParam{
-    {.name = "kp", .unit = "N·m/rad", .min = 0, .max = 1e3, .default_value = 0.2,
-     .meaning = "proportional gain on the angle error e"},
-    &ControllerParams::kp};
-constexpr ParamField kKiParam{
-    {.name = "ki", .unit = "N·m/(rad·s)", .min = 0, .max = 1e4, .default_value = 2.0,
-     .meaning = "integral gain on the error integral"},
-    &ControllerParams::ki};
-constexpr ParamField kKdParam{
-    {.name = "kd", .unit = "N·m·s/rad", .min = 0, .max = 10, .default_value = 0.005,
-     .meaning = "derivative gain on the rate error (> 0: it normalises the reported s)",
-     .min_exclusive = true},
-    &ControllerParams::kd};
+constexpr ParamField kKpParam{{.name = "kp",
+                               .unit = "N·m/rad",
+                               .min = 0,
+                               .max = 1e3,
+                               .default_value = 0.2,
+                               .meaning = "proportional gain on the angle error e"},
+                              &ControllerParams::kp};
+constexpr ParamField kKiParam{{.name = "ki",
+                               .unit = "N·m/(rad·s)",
+                               .min = 0,
+                               .max = 1e4,
+                               .default_value = 2.0,
+                               .meaning = "integral gain on the error integral"},
+                              &ControllerParams::ki};
+constexpr ParamField kKdParam{{.name = "kd",
+                               .unit = "N·m·s/rad",
+                               .min = 0,
+                               .max = 10,
+                               .default_value = 0.005,
+                               .meaning = "derivative gain on the rate error (> 0: it normalises the reported s)",
+                               .min_exclusive = true},
+                              &ControllerParams::kd};
 
 constexpr auto kPidParams = make_param_table(kKpParam, kKiParam, kKdParam, kTorqueMaxParam);
 

@@ -13,30 +13,30 @@ namespace psplab {
 /// Every configurable number of the robot, SI units, defaults from docs/model.md §1–3.
 struct RobotParams {
   // --- geometry (docs/model.md §1) ---
-  double base_radius = 0.20;      ///< r_b [m]: circumradius of the base triangle of actuator axes.
-  double leg_angle_offset = 0.0;  ///< α_1 [rad]: leg i sits at α_i = α_1 + (i−1)·120° about base z.
-  double stroke_min = 0.05;       ///< lower end of actuator travel d_i [m].
-  double stroke_max = 0.45;       ///< upper end of actuator travel d_i [m].
-  double home = 0.25;             ///< home actuator position [m], all three legs.
-  double arm_length = 0.30;       ///< L_arm [m]: star arm length from P.
-  double slide_min = 0.05;        ///< smallest passive slide s_i [m] the sleeve allows.
-  double tool_offset = 0.15;      ///< t_tool [m]: tool tip at (0, 0, t_tool) in {T}.
+  double base_radius = 0.20;             ///< r_b [m]: circumradius of the base triangle of actuator axes.
+  double leg_angle_offset = 0.0;         ///< α_1 [rad]: leg i sits at α_i = α_1 + (i−1)·120° about base z.
+  double stroke_min = 0.05;              ///< lower end of actuator travel d_i [m].
+  double stroke_max = 0.45;              ///< upper end of actuator travel d_i [m].
+  double home = 0.25;                    ///< home actuator position [m], all three legs.
+  double arm_length = 0.30;              ///< L_arm [m]: star arm length from P.
+  double slide_min = 0.05;               ///< smallest passive slide s_i [m] the sleeve allows.
+  double tool_offset = 0.15;             ///< t_tool [m]: tool tip at (0, 0, t_tool) in {T}.
   double tilt_max = 30.0 * kPi / 180.0;  ///< θ_max [rad]: tilt the spherical joints allow.
 
   // --- drives (docs/model.md §2) ---
-  double screw_lead = 0.01;        ///< ball-screw lead [m/rev].
-  double rotor_inertia = 3e-5;     ///< J_m [kg·m²]: rotor + screw about the screw axis.
-  double viscous_friction = 1e-4;  ///< b_m [N·m·s/rad] at the motor.
-  double coulomb_friction = 0.005; ///< τ_c [N·m] at the motor, smoothed by tanh(ω/ω_c).
-  double coulomb_smoothing = 0.5;  ///< ω_c [rad/s]: tanh smoothing rate of Coulomb friction.
-  double torque_max = 0.5;         ///< τ_max [N·m]: motor torque saturation.
+  double screw_lead = 0.01;         ///< ball-screw lead [m/rev].
+  double rotor_inertia = 3e-5;      ///< J_m [kg·m²]: rotor + screw about the screw axis.
+  double viscous_friction = 1e-4;   ///< b_m [N·m·s/rad] at the motor.
+  double coulomb_friction = 0.005;  ///< τ_c [N·m] at the motor, smoothed by tanh(ω/ω_c).
+  double coulomb_smoothing = 0.5;   ///< ω_c [rad/s]: tanh smoothing rate of Coulomb friction.
+  double torque_max = 0.5;          ///< τ_max [N·m]: motor torque saturation.
 
   // --- rigid bodies (docs/model.md §3) ---
-  double platform_mass = 1.5;                ///< m_p [kg], centre of mass at P.
-  Vec3 platform_inertia{0.02, 0.02, 0.04};   ///< principal inertia in {T} about P [kg·m²].
-  double payload_mass = 0.5;                 ///< m_t [kg], point mass at the tool tip.
-  double carriage_mass = 0.4;                ///< m_s [kg], each carriage, moves with d_i.
-  double gravity = 9.81;                     ///< g [m/s²], acting along −z of {B}.
+  double platform_mass = 1.5;               ///< m_p [kg], centre of mass at P.
+  Vec3 platform_inertia{0.02, 0.02, 0.04};  ///< principal inertia in {T} about P [kg·m²].
+  double payload_mass = 0.5;                ///< m_t [kg], point mass at the tool tip.
+  double carriage_mass = 0.4;               ///< m_s [kg], each carriage, moves with d_i.
+  double gravity = 9.81;                    ///< g [m/s²], acting along −z of {B}.
 
   // --- stroke hard stops (psplab's choice of numbers; docs/model.md §3) ---
   double stop_stiffness = 1e6;  ///< [N/m] spring beyond the stroke ends.

@@ -11,25 +11,45 @@
 
 namespace psplab {
 
-inline constexpr ParamField kK1Param{
-    {.name = "k1", .unit = "1/s", .min = 0, .max = 1e4, .default_value = 40,
-     .meaning = "weight of the error e in the sliding surface s", .min_exclusive = true},
-    &ControllerParams::k1};
-inline constexpr ParamField kK2Param{
-    {.name = "k2", .unit = "1/s²", .min = 0, .max = 1e6, .default_value = 400,
-     .meaning = "weight of the error integral in the sliding surface s"},
-    &ControllerParams::k2};
+inline constexpr ParamField kK1Param{{.name = "k1",
+                                      .unit = "1/s",
+                                      .min = 0,
+                                      .max = 1e4,
+                                      .default_value = 40,
+                                      .meaning = "weight of the error e in the sliding surface s",
+                                      .min_exclusive = true},
+                                     &ControllerParams::k1};
+inline constexpr ParamField kK2Param{{.name = "k2",
+                                      .unit = "1/s²",
+                                      .min = 0,
+                                      .max = 1e6,
+                                      .default_value = 400,
+                                      .meaning = "weight of the error integral in the sliding surface s"},
+                                     &ControllerParams::k2};
 inline constexpr ParamField kD1Param{
-    {.name = "D1", .unit = "N·m", .min = 0, .max = 10, .default_value = 0.01,
+    {.name = "D1",
+     .unit = "N·m",
+     .min = 0,
+     .max = 10,
+     .default_value = 0.01,
      .meaning = "supervisory sliding-mode gain: bound on the approximation error it rejects"},
     &ControllerParams::d1};
-inline constexpr ParamField kPhiParam{
-    {.name = "phi", .unit = "rad/s", .min = 0, .max = 1e3, .default_value = 2.0,
-     .meaning = "boundary-layer width: u_H is linear in s for |s| < phi", .min_exclusive = true},
-    &ControllerParams::phi};
+inline constexpr ParamField kPhiParam{{.name = "phi",
+                                       .unit = "rad/s",
+                                       .min = 0,
+                                       .max = 1e3,
+                                       .default_value = 2.0,
+                                       .meaning = "boundary-layer width: u_H is linear in s for |s| < phi",
+                                       .min_exclusive = true},
+                                      &ControllerParams::phi};
 inline constexpr ParamField kBoundaryLayerParam{
-    {.name = "boundary_layer", .unit = "-", .min = 0, .max = 1, .default_value = 1,
-     .meaning = "1: u_H = D1·sat(s/phi) (smooth); 0: u_H = D1·sgn(s) (chatters)", .integer = true},
+    {.name = "boundary_layer",
+     .unit = "-",
+     .min = 0,
+     .max = 1,
+     .default_value = 1,
+     .meaning = "1: u_H = D1·sat(s/phi) (smooth); 0: u_H = D1·sgn(s) (chatters)",
+     .integer = true},
     &ControllerParams::boundary_layer};
 
 /// Supervisory term u_H [N·m] for surface value s [rad/s]: D1·sat(s/φ) with the boundary layer,

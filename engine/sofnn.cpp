@@ -9,23 +9,34 @@ namespace psplab {
 namespace {
 
 constexpr ParamField kTauPParam{
-    {.name = "tau_p", .unit = "-", .min = 0, .max = 10, .default_value = 0.005,
+    {.name = "tau_p",
+     .unit = "-",
+     .min = 0,
+     .max = 10,
+     .default_value = 0.005,
      .meaning = "significance decay per step of a rule firing below gamma_prune: I ← I·exp(−tau_p)"},
     &ControllerParams::tau_p};
 constexpr ParamField kGammaPruneParam{
-    {.name = "gamma_prune", .unit = "-", .min = 0, .max = 1, .default_value = 0.1,
+    {.name = "gamma_prune",
+     .unit = "-",
+     .min = 0,
+     .max = 1,
+     .default_value = 0.1,
      .meaning = "a rule firing below this loses significance; at or above it, significance resets to 1"},
     &ControllerParams::gamma_prune};
-constexpr ParamField kIThParam{
-    {.name = "i_th", .unit = "-", .min = 0, .max = 1, .default_value = 0.1,
-     .meaning = "a rule whose significance falls below this is deleted", .min_exclusive = true,
-     .max_exclusive = true},
-    &ControllerParams::i_th};
+constexpr ParamField kIThParam{{.name = "i_th",
+                                .unit = "-",
+                                .min = 0,
+                                .max = 1,
+                                .default_value = 0.1,
+                                .meaning = "a rule whose significance falls below this is deleted",
+                                .min_exclusive = true,
+                                .max_exclusive = true},
+                               &ControllerParams::i_th};
 
-constexpr auto kSofnnParams =
-    make_param_table(kK1Param, kK2Param, kD1Param, kPhiParam, kBoundaryLayerParam, kEtaXiParam,
-                     kEtaMParam, kSigmaCParam, kGammaThParam, kEThParam, kRMaxParam, kHParam,
-                     kTauPParam, kGammaPruneParam, kIThParam, kTorqueMaxParam);
+constexpr auto kSofnnParams = make_param_table(
+    kK1Param, kK2Param, kD1Param, kPhiParam, kBoundaryLayerParam, kEtaXiParam, kEtaMParam, kSigmaCParam, kGammaThParam,
+    kEThParam, kRMaxParam, kHParam, kTauPParam, kGammaPruneParam, kIThParam, kTorqueMaxParam);
 
 }  // namespace
 
@@ -48,8 +59,8 @@ void Sofnn::learn_structure(const JointSignals& /*in*/, const ControlOutput& out
     }
   }
   rules.resize(kept);
-  const bool grows = max_firing < p.gamma_th && static_cast<double>(rules.size()) < p.r_max &&
-                     std::abs(out.error) > p.e_th;
+  const bool grows =
+      max_firing < p.gamma_th && static_cast<double>(rules.size()) < p.r_max && std::abs(out.error) > p.e_th;
   if (grows) add_rule(out);
 }
 

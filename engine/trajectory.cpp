@@ -14,13 +14,13 @@ namespace {
 
 using namespace trajectory_checks;
 
-constexpr double kMaxRadius = 0.2;         // [m] circle radius, figure-eight amplitudes
-constexpr double kMinPeriod = 0.1;         // [s]
-constexpr double kMaxHelixRise = 0.4;      // [m], either direction
+constexpr double kMaxRadius = 0.2;     // [m] circle radius, figure-eight amplitudes
+constexpr double kMinPeriod = 0.1;     // [s]
+constexpr double kMaxHelixRise = 0.4;  // [m], either direction
 constexpr double kMaxHelixTurns = 1000.0;
 
-constexpr std::array<std::string_view, 5> kKinds{Circle::kKind, Helix::kKind, Point::kKind,
-                                                 Waypoints::kKind, FigureEight::kKind};
+constexpr std::array<std::string_view, 5> kKinds{Circle::kKind, Helix::kKind, Point::kKind, Waypoints::kKind,
+                                                 FigureEight::kKind};
 
 std::string field_name(std::string_view kind, std::string_view name) {
   return std::string(kind) + "." + std::string(name);
@@ -55,14 +55,11 @@ void validate_circle(std::string_view kind, double radius, double period, double
 }
 
 /// Time within the current repetition of a motion of the given period, in [0, period).
-double time_in_period(double t, double period) {
-  return t - period * std::floor(t / period);
-}
+double time_in_period(double t, double period) { return t - period * std::floor(t / period); }
 
 /// Uniform horizontal circular motion about `centre` (whose z is kept): the shared core of the
 /// circle and the helix.
-ToolSample circle_motion(const Vec3& centre, double radius, double period, double phase,
-                         bool clockwise, double t) {
+ToolSample circle_motion(const Vec3& centre, double radius, double period, double phase, bool clockwise, double t) {
   const double omega = (clockwise ? -2.0 : 2.0) * kPi / period;  // signed angular rate [rad/s]
   const double angle = phase + omega * time_in_period(t, period);
   const Vec3 radial(std::cos(angle), std::sin(angle), 0.0);
@@ -84,8 +81,8 @@ VerticalMotion rounded_corner(double since, double width, double height, double 
   const double x = since / width + 0.5;
   const MinJerkSample w = min_jerk(x);
   const double change = after - before;
-  return {height - 0.5 * width * before + width * (before * x + change * w.integral),
-          before + change * w.value, change * w.first_derivative / width};
+  return {height - 0.5 * width * before + width * (before * x + change * w.integral), before + change * w.value,
+          change * w.first_derivative / width};
 }
 
 /// Rise by `rise` over `rise_time` at constant speed, then hold; the stop is rounded over `turn`.
@@ -175,8 +172,7 @@ ToolSample Helix::sample(double t) const {
 double Helix::coverage_time() const {
   // The rounded corner after the cycle's end (repeat) or before the top circle (hold) is included.
   const double half_turn = 0.5 * turn_time();
-  return params_.after == HelixEnd::kRepeat ? 2.0 * rise_time() + half_turn
-                                            : rise_time() + half_turn + params_.period;
+  return params_.after == HelixEnd::kRepeat ? 2.0 * rise_time() + half_turn : rise_time() + half_turn + params_.period;
 }
 
 std::unique_ptr<Trajectory> Helix::clone() const { return std::make_unique<Helix>(*this); }
@@ -187,9 +183,7 @@ Point::Point(const PointParams& params) : params_(params) {
   require_finite(field_name(kKind, "position"), params_.position);
 }
 
-ToolSample Point::sample(double /*t*/) const {
-  return {params_.position, Vec3::Zero(), Vec3::Zero()};
-}
+ToolSample Point::sample(double /*t*/) const { return {params_.position, Vec3::Zero(), Vec3::Zero()}; }
 
 std::unique_ptr<Trajectory> Point::clone() const { return std::make_unique<Point>(*this); }
 
@@ -216,18 +210,15 @@ Waypoints::Waypoints(WaypointsParams params) : params_(std::move(params)) {
   }
 }
 
-double Waypoints::arrival_time(std::size_t k) const {
-  return segment_starts_.at(k) + params_.points[k].duration;
-}
+double Waypoints::arrival_time(std::size_t k) const { return segment_starts_.at(k) + params_.points[k].duration; }
 
 double Waypoints::coverage_time() const { return arrival_time(params_.points.size() - 1); }
 
 ToolSample Waypoints::sample(double t) const {
   // The last segment that has started by t (the first one for t before the start).
   const auto next = std::upper_bound(segment_starts_.begin(), segment_starts_.end(), t);
-  const std::size_t k = next == segment_starts_.begin()
-                            ? 0
-                            : static_cast<std::size_t>(next - segment_starts_.begin()) - 1;
+  const std::size_t k =
+      next == segment_starts_.begin() ? 0 : static_cast<std::size_t>(next - segment_starts_.begin()) - 1;
   const Waypoint& target = params_.points[k];
   const Vec3& from = k == 0 ? params_.start : params_.points[k - 1].position;
   const Vec3 delta = target.position - from;
@@ -255,13 +246,10 @@ ToolSample FigureEight::sample(double t) const {
   const double a = p.x_amplitude, b = p.y_amplitude;
   const double s1 = std::sin(angle), c1 = std::cos(angle);
   const double s2 = std::sin(2.0 * angle), c2 = std::cos(2.0 * angle);
-  return {p.centre + Vec3(a * s1, b * s2, 0.0),
-          omega * Vec3(a * c1, 2.0 * b * c2, 0.0),
+  return {p.centre + Vec3(a * s1, b * s2, 0.0), omega * Vec3(a * c1, 2.0 * b * c2, 0.0),
           -omega * omega * Vec3(a * s1, 4.0 * b * s2, 0.0)};
 }
 
-std::unique_ptr<Trajectory> FigureEight::clone() const {
-  return std::make_unique<FigureEight>(*this);
-}
+std::unique_ptr<Trajectory> FigureEight::clone() const { return std::make_unique<FigureEight>(*this); }
 
 }  // namespace psplab

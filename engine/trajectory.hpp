@@ -104,10 +104,10 @@ struct HelixParams {
   Eigen::Vector2d centre_xy{0.0, 0.0};  ///< x, y of the helix axis [m], {B}.
   double radius = 0.03;                 ///< [m], in (0, 0.2].
   double period = 4.0;                  ///< time of one revolution [s], in [0.1, 3600].
-  double phase = 0.0;      ///< start angle about the axis from base +x [rad], in [−2π, 2π].
-  bool clockwise = false;  ///< direction seen from above (+z of {B}); false = counter-clockwise.
-  double z_start = 0.38;   ///< height of the start point [m], {B}.
-  double rise = 0.04;      ///< height gained during the rise [m], in [−0.4, 0.4]; negative descends.
+  double phase = 0.0;                   ///< start angle about the axis from base +x [rad], in [−2π, 2π].
+  bool clockwise = false;               ///< direction seen from above (+z of {B}); false = counter-clockwise.
+  double z_start = 0.38;                ///< height of the start point [m], {B}.
+  double rise = 0.04;                   ///< height gained during the rise [m], in [−0.4, 0.4]; negative descends.
   /// Revolutions during the rise, in (0, 1000]. With kRepeat it must be a multiple of 0.5, so that
   /// the motion is periodic and coverage_time() covers it.
   double turns = 3.0;
@@ -174,7 +174,7 @@ struct Waypoint {
   Vec3 position{0.0, 0.0, 0.40};  ///< target [m], {B}.
   /// Time of the straight segment from the previous point (or the start) to here [s], in (0, 3600].
   double duration = 1.0;
-  double dwell = 0.0;     ///< time to rest here after arriving [s], in [0, 3600].
+  double dwell = 0.0;  ///< time to rest here after arriving [s], in [0, 3600].
 };
 
 /// Straight segments with minimum-jerk timing, at rest at every point.
@@ -219,9 +219,9 @@ class Waypoints final : public Trajectory {
 struct FigureEightParams {
   /// Crossing point of the eight [m], {B}; the figure lies in the plane z = centre.z.
   Vec3 centre{0.0, 0.0, 0.40};
-  double x_amplitude = 0.03;    ///< a [m], half the extent along base x, in (0, 0.2].
-  double y_amplitude = 0.015;   ///< b [m], half the extent along base y, in (0, 0.2].
-  double period = 6.0;          ///< time of one full eight [s], in [0.1, 3600]; ω = 2π/period.
+  double x_amplitude = 0.03;   ///< a [m], half the extent along base x, in (0, 0.2].
+  double y_amplitude = 0.015;  ///< b [m], half the extent along base y, in (0, 0.2].
+  double period = 6.0;         ///< time of one full eight [s], in [0.1, 3600]; ω = 2π/period.
 };
 
 /// x = cx + a·sin ωt, y = cy + b·sin 2ωt, z = cz. Starts at the centre at full speed.

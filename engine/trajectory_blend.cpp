@@ -13,8 +13,7 @@ using namespace trajectory_checks;
 
 // --- RampIn ---------------------------------------------------------------------------------
 
-RampIn::RampIn(std::unique_ptr<Trajectory> inner, double ramp_time)
-    : inner_(std::move(inner)), ramp_time_(ramp_time) {
+RampIn::RampIn(std::unique_ptr<Trajectory> inner, double ramp_time) : inner_(std::move(inner)), ramp_time_(ramp_time) {
   if (!inner_) throw TrajectoryError("ramp_in.inner", "must be a trajectory, got null");
   require_in("ramp_in.ramp_time", ramp_time_, left_open(0.0, kMaxDuration, "s"));
 }
@@ -22,21 +21,16 @@ RampIn::RampIn(std::unique_ptr<Trajectory> inner, double ramp_time)
 ToolSample RampIn::sample(double t) const {
   const double T = ramp_time_;
   const MinJerkSample s = min_jerk(t / T);
-  const double warped_time = T * s.integral;          // τ
-  const double warp_rate = s.value;                   // τ̇
-  const double warp_accel = s.first_derivative / T;   // τ̈
+  const double warped_time = T * s.integral;         // τ
+  const double warp_rate = s.value;                  // τ̇
+  const double warp_accel = s.first_derivative / T;  // τ̈
   const ToolSample in = inner_->sample(warped_time);
-  return {in.position, in.velocity * warp_rate,
-          in.acceleration * (warp_rate * warp_rate) + in.velocity * warp_accel};
+  return {in.position, in.velocity * warp_rate, in.acceleration * (warp_rate * warp_rate) + in.velocity * warp_accel};
 }
 
-double RampIn::coverage_time() const {
-  return std::max(ramp_time_, inner_->coverage_time() + 0.5 * ramp_time_);
-}
+double RampIn::coverage_time() const { return std::max(ramp_time_, inner_->coverage_time() + 0.5 * ramp_time_); }
 
-std::unique_ptr<Trajectory> RampIn::clone() const {
-  return std::make_unique<RampIn>(inner_->clone(), ramp_time_);
-}
+std::unique_ptr<Trajectory> RampIn::clone() const { return std::make_unique<RampIn>(inner_->clone(), ramp_time_); }
 
 // --- Transition -----------------------------------------------------------------------------
 
@@ -61,8 +55,8 @@ ToolSample Transition::sample(double t) const {
   if (t >= duration_) return b;
   const ToolSample a = from_->sample(from_time_ + t);
   const MinJerkSample w = min_jerk(t / duration_);
-  const double w1 = w.first_derivative / duration_;                    // ẇ
-  const double w2 = w.second_derivative / (duration_ * duration_);      // ẅ
+  const double w1 = w.first_derivative / duration_;                 // ẇ
+  const double w2 = w.second_derivative / (duration_ * duration_);  // ẅ
   const Vec3 dp = b.position - a.position;
   const Vec3 dv = b.velocity - a.velocity;
   return {a.position + w.value * dp, a.velocity + w.value * dv + w1 * dp,

@@ -35,12 +35,12 @@
 #include "server/io/cli_options.hpp"
 #include "server/io/disturbance_json.hpp"
 #include "server/io/json_input.hpp"
-#include "server/live/command_json.hpp"
-#include "server/net/http_message.hpp"
 #include "server/io/robot_json.hpp"
 #include "server/io/rules_json.hpp"
 #include "server/io/scenario.hpp"
 #include "server/io/trajectory_json.hpp"
+#include "server/live/command_json.hpp"
+#include "server/net/http_message.hpp"
 
 namespace psplab {
 namespace {
@@ -143,12 +143,12 @@ void run_scenario_briefly(const Scenario& s) {
   for (const TimedChange& tc : s.timeline)
     for (const Change& change : tc.action.changes)
       if (worth_applying(change)) try {
-        sim.apply(change);
-      } catch (const FieldError&) {
-        // Applied all at once, changes valid on their own may conflict: an unreachable path from
-        // where the robot is, or a parameter of the controller an earlier change replaced.
-      } catch (const ParamError&) {
-      }
+          sim.apply(change);
+        } catch (const FieldError&) {
+          // Applied all at once, changes valid on their own may conflict: an unreachable path from
+          // where the robot is, or a parameter of the controller an earlier change replaced.
+        } catch (const ParamError&) {
+        }
   run_steps(sim);
 }
 
@@ -159,10 +159,10 @@ void run_changes_briefly(const std::vector<Change>& changes) {
   for (const Change& c : changes) {
     check_change(c);
     if (worth_applying(c)) try {
-      sim.apply(c);
-    } catch (const FieldError&) {  // e.g. removing a disturbance id this fresh run never had
-    } catch (const ParamError&) {  // e.g. more warm-start rules than the default r_max
-    }
+        sim.apply(c);
+      } catch (const FieldError&) {  // e.g. removing a disturbance id this fresh run never had
+      } catch (const ParamError&) {  // e.g. more warm-start rules than the default r_max
+      }
   }
   run_steps(sim);
 }
@@ -286,8 +286,7 @@ void fuzz_members(const json& v) {
 
 /// Every JSON entry point on one value.
 void fuzz_value(const json& v, bool files_ok) {
-  if (files_ok)
-    attempt([&] { check_scenario(parse_scenario(v, PSPLAB_FUZZ_SEED_DIR)); });
+  if (files_ok) attempt([&] { check_scenario(parse_scenario(v, PSPLAB_FUZZ_SEED_DIR)); });
   attempt([&] { check_trajectory(*parse_trajectory(v, "trajectory")); });
   attempt([&] { check_change(parse_trajectory_change(v, "trajectory")); });
   attempt([&] { check_disturbance(parse_disturbance(v, "disturbance", 0.5)); });

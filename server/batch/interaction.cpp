@@ -6,9 +6,9 @@
 #include <numbers>
 
 #include "engine/controller.hpp"
+#include "server/batch/random_stream.hpp"
 #include "server/io/action_json.hpp"
 #include "server/io/json_input.hpp"
-#include "server/batch/random_stream.hpp"
 
 namespace psplab {
 namespace {
@@ -22,7 +22,9 @@ json push(RandomStream& r, double intensity) {
   const double force = intensity * r.uniform(5, 30);
   const double direction = r.uniform(-std::numbers::pi, std::numbers::pi);
   return {{"disturbance",
-           {{"channel", "tool_force"}, {"profile", "impulse"}, {"duration", 0.05},
+           {{"channel", "tool_force"},
+            {"profile", "impulse"},
+            {"duration", 0.05},
             {"force", {force * std::cos(direction), force * std::sin(direction), 0.0}}}}};
 }
 
@@ -47,13 +49,20 @@ json trajectory(RandomStream& r) {
   const double phase = r.uniform(-std::numbers::pi, std::numbers::pi);
   switch (r.index(4)) {
     case 0:
-      return {{"kind", "circle"}, {"centre", {0.0, 0.0, 0.40}}, {"radius", r.uniform(0.01, 0.04)},
-              {"period", r.uniform(3, 8)}, {"phase", phase}, {"clockwise", r.unit() < 0.5}};
+      return {{"kind", "circle"},
+              {"centre", {0.0, 0.0, 0.40}},
+              {"radius", r.uniform(0.01, 0.04)},
+              {"period", r.uniform(3, 8)},
+              {"phase", phase},
+              {"clockwise", r.unit() < 0.5}};
     case 1:
       return {{"kind", "helix"}, {"radius", r.uniform(0.01, 0.03)}, {"period", r.uniform(3, 8)}, {"phase", phase}};
     case 2:
-      return {{"kind", "figure_eight"}, {"centre", {0.0, 0.0, 0.40}}, {"x_amplitude", r.uniform(0.01, 0.04)},
-              {"y_amplitude", r.uniform(0.005, 0.02)}, {"period", r.uniform(4, 10)}};
+      return {{"kind", "figure_eight"},
+              {"centre", {0.0, 0.0, 0.40}},
+              {"x_amplitude", r.uniform(0.01, 0.04)},
+              {"y_amplitude", r.uniform(0.005, 0.02)},
+              {"period", r.uniform(4, 10)}};
     default:
       return {{"kind", "point"}, {"position", {r.uniform(-0.02, 0.02), r.uniform(-0.02, 0.02), r.uniform(0.38, 0.42)}}};
   }
@@ -107,10 +116,10 @@ std::vector<std::string> write_interaction_sequence(json& scenario, std::uint64_
   for (std::size_t i = 0; i < changes; ++i) {
     if (i > 0) time += r.uniform(1, 5);
     const std::string& change = interaction_kinds()[r.index(interaction_kinds().size())];
-    json entry = change == "push"         ? push(r, intensity)
-                 : change == "gain"       ? gain(r, kind, values)
-                 : change == "payload"    ? json{{"payload", intensity * r.uniform(0, 2)}}
-                 : change == "trajectory" ? json{{"trajectory", trajectory(r)}}
+    json entry = change == "push"          ? push(r, intensity)
+                 : change == "gain"        ? gain(r, kind, values)
+                 : change == "payload"     ? json{{"payload", intensity * r.uniform(0, 2)}}
+                 : change == "trajectory"  ? json{{"trajectory", trajectory(r)}}
                  : change == "torque_step" ? torque_step(r, intensity)
                                            : noise(r);
     entry["time"] = time;

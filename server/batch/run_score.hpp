@@ -17,8 +17,8 @@
 //                       DisturbanceResponse
 //   duration_s          the run's planned length [s]
 // Under modelled loop timing the same scenario gives a bit-identical score.
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,14 +78,14 @@ class RunScore {
   ScoreSetup setup_;
   std::vector<DisturbanceResponse> responses_;
   long samples_ = 0;
-  double sum_sq_tool_ = 0;               ///< Σ |e_tool|² [m²]
-  double max_tool_ = 0;                  ///< [m]
-  double itae_ = 0;                      ///< [mm·s²]
-  double effort_ = 0;                    ///< [N²·m²·s]
-  double saturation_any_ = 0;            ///< [s]
+  double sum_sq_tool_ = 0;                    ///< Σ |e_tool|² [m²]
+  double max_tool_ = 0;                       ///< [m]
+  double itae_ = 0;                           ///< [mm·s²]
+  double effort_ = 0;                         ///< [N²·m²·s]
+  double saturation_any_ = 0;                 ///< [s]
   Vec3 saturation_per_motor_ = Vec3::Zero();  ///< [s]
   std::optional<std::string> fault_text_;
-  double fault_time_ = 0;                ///< [s], when fault_text_ is set
+  double fault_time_ = 0;  ///< [s], when fault_text_ is set
 };
 
 /// The ranking of scores (score_json() objects), best first: a strict weak order for std::sort.

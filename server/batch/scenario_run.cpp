@@ -160,8 +160,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     final_count[j] = static_cast<int>(final_rules[j].rules.size());
   }
   json changes = json::array();
-  for (const ChangeRecord& c : change_log)
-    changes.push_back({{"step", c.step}, {"time", c.time}, {"what", c.what}});
+  for (const ChangeRecord& c : change_log) changes.push_back({{"step", c.step}, {"time", c.time}, {"what", c.what}});
   const double steps_run = static_cast<double>(std::max(1L, done));
   json summary = {
       {"scenario", s.name},

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "server/io/action_json.hpp"
 #include "server/batch/interaction.hpp"
-#include "server/io/json_input.hpp"
 #include "server/batch/random_stream.hpp"
+#include "server/io/action_json.hpp"
+#include "server/io/json_input.hpp"
 #include "server/io/scenario.hpp"
 
 namespace psplab {
@@ -16,8 +16,9 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kFixedMetrics[] = {"completed", "fault", "max_mm", "torque_max_nm", "saturation_s", "rules",
-                                         "rules_added", "rules_pruned", "last_rule_change_s", "peak_mm", "recovery_s"};
+constexpr const char* kFixedMetrics[] = {"completed",          "fault",   "max_mm",      "torque_max_nm",
+                                         "saturation_s",       "rules",   "rules_added", "rules_pruned",
+                                         "last_rule_change_s", "peak_mm", "recovery_s"};
 
 double interpolate(const SweepRange& r, double u) {
   return r.log ? r.from * std::pow(r.to / r.from, u) : r.from + (r.to - r.from) * u;
@@ -80,7 +81,6 @@ nlohmann::json::json_pointer read_pointer(const json& v, const std::string& path
     throw InputError(path, "is not a valid JSON pointer: " + std::string(e.what()));
   }
 }
-
 
 double read_scale(const json& v, const std::string& path) {
   const double s = read_number(v, path);
@@ -176,7 +176,6 @@ void check_values(const Sweep& s, const SweepParameter& p, const std::string& pa
     }
   }
 }
-
 
 }  // namespace
 

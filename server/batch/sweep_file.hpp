@@ -54,10 +54,10 @@ struct SweepRange {
 
 /// One varied parameter: its name in the rows, its targets and its values.
 struct SweepParameter {
-  std::string name;                    ///< row key; the path when not given
-  std::vector<SweepTarget> targets;    ///< one or more, or none when `generate`
-  bool generate = false;               ///< each value seeds an interaction sequence (server/batch/interaction.hpp)
-  double intensity = 1;                ///< of the generated sequences
+  std::string name;                  ///< row key; the path when not given
+  std::vector<SweepTarget> targets;  ///< one or more, or none when `generate`
+  bool generate = false;             ///< each value seeds an interaction sequence (server/batch/interaction.hpp)
+  double intensity = 1;              ///< of the generated sequences
   nlohmann::json gains_from;  ///< the controller whose gains the sequences' gain changes scale (null: the scenario's)
   std::vector<nlohmann::json> values;  ///< explicit values, or empty when `range` is given
   std::optional<SweepRange> range;
@@ -74,11 +74,11 @@ struct SweepPass {
 /// A parsed, validated sweep.
 struct Sweep {
   std::string name;
-  nlohmann::json base;               ///< the base scenario, as JSON
-  std::filesystem::path base_dir;    ///< resolves relative files in the scenario
+  nlohmann::json base;             ///< the base scenario, as JSON
+  std::filesystem::path base_dir;  ///< resolves relative files in the scenario
   SweepMode mode = SweepMode::grid;
-  std::uint64_t seed = 1;            ///< random mode
-  long samples = 0;                  ///< random mode: number of runs
+  std::uint64_t seed = 1;  ///< random mode
+  long samples = 0;        ///< random mode: number of runs
   std::vector<SweepParameter> parameters;
   std::optional<SweepPass> pass;
 

@@ -8,9 +8,9 @@
 #include <thread>
 #include <vector>
 
+#include "server/batch/scenario_run.hpp"
 #include "server/io/json_input.hpp"
 #include "server/io/scenario.hpp"
-#include "server/batch/scenario_run.hpp"
 
 namespace psplab {
 namespace {

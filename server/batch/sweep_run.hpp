@@ -41,10 +41,10 @@ SweepRow run_sweep_row(const Sweep& sweep, long run);
 
 /// Progress of a sweep, as reported while it runs.
 struct SweepProgress {
-  long done = 0;          ///< rows written
-  long total = 0;         ///< rows of the shard
-  double elapsed = 0;     ///< wall-clock since the start [s]
-  double simulated = 0;   ///< simulated time of the rows written [s]
+  long done = 0;         ///< rows written
+  long total = 0;        ///< rows of the shard
+  double elapsed = 0;    ///< wall-clock since the start [s]
+  double simulated = 0;  ///< simulated time of the rows written [s]
 };
 
 /// Runs the shard's runs on `jobs` threads (≥ 1). `write` receives each row in run order, on the

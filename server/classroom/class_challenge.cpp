@@ -5,8 +5,8 @@
 
 #include "server/batch/run_score.hpp"
 #include "server/batch/scenario_run.hpp"
-#include "server/io/json_input.hpp"
 #include "server/classroom/refusal.hpp"
+#include "server/io/json_input.hpp"
 
 namespace psplab::classroom {
 
@@ -72,7 +72,9 @@ void ClassChallenge::score_all(json challenge, std::vector<Contestant> contestan
 
 json ClassChallenge::results() const {
   const std::lock_guard lock(mutex_);
-  json out = {{"state", info_.is_null() ? "none" : running_ ? "running" : "done"},
+  json out = {{"state", info_.is_null() ? "none"
+                        : running_      ? "running"
+                                        : "done"},
               {"scenario", info_},
               {"contestants", contestants_},
               {"scored", results_.size()},

@@ -52,7 +52,7 @@ class ClassChallenge {
   mutable std::mutex mutex_;
   std::thread worker_;
   bool running_ = false;
-  nlohmann::json info_;                 ///< the challenge's name, title, description (null: none yet)
+  nlohmann::json info_;  ///< the challenge's name, title, description (null: none yet)
   std::size_t contestants_ = 0;
   std::vector<nlohmann::json> results_;  ///< ranked
 };

@@ -9,9 +9,9 @@
 namespace psplab::classroom {
 
 struct Classroom::Entry {
-  std::string id, name, token_hash;  ///< the token itself is only in the reply that created the session
-  std::uint64_t serial = 0;          ///< order of creation: the list's order
-  std::string owner;                 ///< the student session whose branch quota this counts against ("" none)
+  std::string id, name, token_hash;        ///< the token itself is only in the reply that created the session
+  std::uint64_t serial = 0;                ///< order of creation: the list's order
+  std::string owner;                       ///< the student session whose branch quota this counts against ("" none)
   std::shared_ptr<Attachment> attachment;  ///< declared before the session: freed after it
   std::unique_ptr<live::LiveSession> session;
   live::HistoryRecorder::Registration history;  ///< ends (waiting for a poll of it) before the session is freed

@@ -35,8 +35,8 @@ json Classroom::describe(const Member& member, bool with_path) const {
                 {"step", state.step},
                 {"time", state.time},
                 {"paused", state.paused},
-                {"tool_error_rms_mm", recent.empty() ? json(nullptr)
-                                                     : json(1e3 * std::sqrt(sum_sq / static_cast<double>(recent.size())))},
+                {"tool_error_rms_mm",
+                 recent.empty() ? json(nullptr) : json(1e3 * std::sqrt(sum_sq / static_cast<double>(recent.size())))},
                 {"rules", rules},
                 {"controller", live::controller_json(main.controller)},
                 {"ghosts", view->robots.size() - 1},

@@ -106,7 +106,7 @@ std::size_t utf8_characters(std::string_view text);
 
 /// What the classroom needs; everything outlives it.
 struct ClassroomContext {
-  live::LiveSession& main;                 ///< the teacher's session
+  live::LiveSession& main;  ///< the teacher's session
   const live::SessionHistory& main_history;
   live::HistoryRecorder& recorder;  ///< records every student session's history beside the main one's
   live::LiveConfig config;          ///< how a student session runs (scenario: the main one's start)
@@ -115,7 +115,7 @@ struct ClassroomContext {
   /// Sessions a student may branch from its own (and from those branches) at once
   /// (--max-branches-per-student), so that one student cannot fill the class.
   std::size_t max_branches_per_student = 3;
-  std::string class_code;           ///< the class link's code (/join?class=CODE)
+  std::string class_code;  ///< the class link's code (/join?class=CODE)
   std::function<void(const std::string&)> log;
   /// Called with a student session's id after remove() removed it (may be empty).
   std::function<void(const std::string&)> removed;
@@ -231,11 +231,11 @@ class Classroom {
   Persist persist_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Entry>, std::less<>> entries_;  ///< by id
-  std::map<std::string, std::string> student_hashes_;  ///< token_hash() of a token → session id
-  std::vector<std::shared_ptr<Entry>> retired_;        ///< removed, freed by collect()
-  std::size_t creating_ = 0;                           ///< sessions under way (count toward the limit)
-  std::map<std::string, std::size_t> pending_branches_;  ///< students' branches under way, by owner
-  std::uint64_t serial_ = 0;                           ///< sessions made so far
+  std::map<std::string, std::string> student_hashes_;                   ///< token_hash() of a token → session id
+  std::vector<std::shared_ptr<Entry>> retired_;                         ///< removed, freed by collect()
+  std::size_t creating_ = 0;                                            ///< sessions under way (count toward the limit)
+  std::map<std::string, std::size_t> pending_branches_;                 ///< students' branches under way, by owner
+  std::uint64_t serial_ = 0;                                            ///< sessions made so far
   bool gains_locked_ = false;
   ClassChallenge challenge_;
   CodeGuard code_guard_;

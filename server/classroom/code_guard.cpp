@@ -47,9 +47,8 @@ CodeGuard::Verdict CodeGuard::check(std::string_view address, std::string_view t
   ++figures_.wrong;
   if (it == records_.end()) {
     if (records_.size() >= kMaxGuardedAddresses)  // a flood of addresses: forget the quietest
-      records_.erase(std::min_element(records_.begin(), records_.end(), [](const auto& a, const auto& b) {
-        return a.second.last < b.second.last;
-      }));
+      records_.erase(std::min_element(records_.begin(), records_.end(),
+                                      [](const auto& a, const auto& b) { return a.second.last < b.second.last; }));
     it = records_.emplace(std::string(address), Record{}).first;
   }
   Record& r = it->second;

@@ -1,10 +1,10 @@
 // Classroom: new sessions — a student joining with the class link, a fork of a session now, a
 // branch from a session's past, a scenario file, a saved session of the library.
+#include <algorithm>
+#include <cmath>
 #include "server/classroom/class_entry.hpp"
 #include "server/io/json_input.hpp"
 #include "server/store/token_hash.hpp"
-#include <algorithm>
-#include <cmath>
 
 #include "engine/overloaded.hpp"
 
@@ -61,8 +61,10 @@ void Classroom::create(const Caller& caller, NewSession request, CreateDone done
   {
     const std::lock_guard lock(mutex_);
     if (!owner.empty()) {
-      const auto branches = static_cast<std::size_t>(std::count_if(
-          entries_.begin(), entries_.end(), [&](const auto& e) { return e.second->owner == owner && e.first != owner; }));
+      const auto branches =
+          static_cast<std::size_t>(std::count_if(entries_.begin(), entries_.end(), [&](const auto& e) {
+            return e.second->owner == owner && e.first != owner;
+          }));
       const auto pending = pending_branches_.find(owner);
       if (branches + (pending == pending_branches_.end() ? 0 : pending->second) >= context_.max_branches_per_student)
         throw Refused(Reason::conflict, "from.session",
@@ -70,9 +72,9 @@ void Classroom::create(const Caller& caller, NewSession request, CreateDone done
                           " branches (--max-branches-per-student); remove one first");
     }
     if (entries_.size() + creating_ >= context_.max_sessions)
-      throw Refused(Reason::conflict, "sessions",
-                    "at most " + std::to_string(context_.max_sessions) +
-                        " student sessions (--max-sessions); remove one first");
+      throw Refused(
+          Reason::conflict, "sessions",
+          "at most " + std::to_string(context_.max_sessions) + " student sessions (--max-sessions); remove one first");
     ++creating_;
     if (!owner.empty()) ++pending_branches_[owner];
   }
@@ -91,8 +93,7 @@ void Classroom::create(const Caller& caller, NewSession request, CreateDone done
       try {  // held to what the main session may load (robot, period, no files)
         start = context_.main.prepare_scenario(scenario->scenario);
       } catch (const InputError& e) {
-        throw Refused(Reason::invalid, e.field().empty() ? "from.scenario" : "from.scenario." + e.field(),
-                      e.message());
+        throw Refused(Reason::invalid, e.field().empty() ? "from.scenario" : "from.scenario." + e.field(), e.message());
       }
       return start_entry(std::move(request.name), std::move(config), std::move(start), owner, own, std::move(done));
     }
@@ -143,7 +144,8 @@ void Classroom::start_entry(std::string name, live::LiveConfig config, std::shar
   if (context_.log) context_.log("session " + created.id + " '" + created.name + "' created");  // never its token
   if (!persist_) return done(std::move(created));
   // answered once the store holds it: a 201 is never lost to a crash right after it
-  persist_(member_of(entry), [done = std::move(done), created = std::move(created)]() mutable { done(std::move(created)); });
+  persist_(member_of(entry),
+           [done = std::move(done), created = std::move(created)]() mutable { done(std::move(created)); });
 }
 
 }  // namespace psplab::classroom

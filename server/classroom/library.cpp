@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cctype>
 
+#include "server/classroom/session_capture.hpp"
 #include "server/io/json_input.hpp"
 #include "server/live/command_json.hpp"
-#include "server/classroom/session_capture.hpp"
 
 namespace psplab::classroom {
 
@@ -49,7 +49,8 @@ json add_entry(store::Store& s, LibraryKind kind, const std::string& name,
 
 /// not_found naming path.id: no entry `id` of `kind`.
 Refused missing_entry(LibraryKind kind, std::int64_t id) {
-  return Refused(Reason::not_found, "path.id", "the library has no " + kind_name(kind) + " entry " + std::to_string(id));
+  return Refused(Reason::not_found, "path.id",
+                 "the library has no " + kind_name(kind) + " entry " + std::to_string(id));
 }
 
 /// too_large naming `field` when `bytes` exceed kMaxLibraryEntryBytes.
@@ -93,7 +94,8 @@ std::string library_entry_name(const json& value, const std::string& field) {
 json Library::overview() const {
   json all = context_.writer.call([](store::Store& s) {
     json j = json::object();
-    for (LibraryKind k : {LibraryKind::run, LibraryKind::rules, LibraryKind::session}) j[kind_name(k)] = list_json(s, k);
+    for (LibraryKind k : {LibraryKind::run, LibraryKind::rules, LibraryKind::session})
+      j[kind_name(k)] = list_json(s, k);
     return j;
   });
   all["limits"] = {{"entries", kMaxLibraryEntries}, {"name", kMaxLibraryName}, {"entry_bytes", kMaxLibraryEntryBytes}};
@@ -171,7 +173,7 @@ void Library::save(const Caller& caller, LibraryKind kind, const std::string& na
   if (kind == LibraryKind::session) {
     // the handlers hold no reference to the session (as the keeper's): one removed meanwhile refuses
     capture_session(*member.session, [&writer, done, name, session, saved](std::shared_ptr<SessionCapture> capture,
-                                                                          const std::string& why_not) {
+                                                                           const std::string& why_not) {
       if (!capture) return done(Refusal{Reason::busy, "session", why_not});
       writer.post([done, name, session, saved, capture](store::Store& s) {
         answer(done, [&] {
@@ -193,20 +195,21 @@ void Library::save(const Caller& caller, LibraryKind kind, const std::string& na
     return;
   }
   if (kind == LibraryKind::rules) {
-    context_.classroom.submit(
-        caller, session, live::ExportSnapshot{robot}, [&writer, done, name, session, robot, saved](const live::Reply& r) {
-          if (!r.ok) return done(from_command(r.error));
-          writer.post([done, name, session, robot, saved, text = r.body.dump()](store::Store& s) {
-            answer(done, [&] {
-              const std::string source = "session " + session + (robot == 0 ? "" : " robot " + std::to_string(robot));
-              json item = add_entry(s, LibraryKind::rules, name, [&](store::Store& st) {
-                return st.add_rules({name, source, text, std::nullopt});
-              });
-              saved(item, source);
-              return item;
-            });
-          });
-        });
+    context_.classroom.submit(caller, session, live::ExportSnapshot{robot},
+                              [&writer, done, name, session, robot, saved](const live::Reply& r) {
+                                if (!r.ok) return done(from_command(r.error));
+                                writer.post([done, name, session, robot, saved, text = r.body.dump()](store::Store& s) {
+                                  answer(done, [&] {
+                                    const std::string source =
+                                        "session " + session + (robot == 0 ? "" : " robot " + std::to_string(robot));
+                                    json item = add_entry(s, LibraryKind::rules, name, [&](store::Store& st) {
+                                      return st.add_rules({name, source, text, std::nullopt});
+                                    });
+                                    saved(item, source);
+                                    return item;
+                                  });
+                                });
+                              });
     return;
   }
   // a run: the session's figures now (its entry in the class's list) and its scenario export
@@ -258,13 +261,14 @@ void Library::load(const Caller& caller, LibraryKind kind, std::int64_t id, cons
     if (!rules) throw missing_entry(kind, id);
     json put = {{"rules", json::parse(rules->rules)}};
     if (!robot.is_null()) put["robot"] = robot;
-    return context_.classroom.submit(
-        caller, session, live::parse_command("snapshot", put, member.session->action_context(), ""),
-        std::move(on_reply));
+    return context_.classroom.submit(caller, session,
+                                     live::parse_command("snapshot", put, member.session->action_context(), ""),
+                                     std::move(on_reply));
   }
   const auto run = context_.writer.call([id](store::Store& s) { return s.run(id); });
   if (!run) throw missing_entry(kind, id);
-  context_.classroom.submit(caller, session, live::LoadScenario{member.session->prepare_scenario(json::parse(run->scenario))},
+  context_.classroom.submit(caller, session,
+                            live::LoadScenario{member.session->prepare_scenario(json::parse(run->scenario))},
                             std::move(on_reply));
 }
 

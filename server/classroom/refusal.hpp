@@ -12,18 +12,18 @@ namespace psplab::classroom {
 
 /// Why a call was refused.
 enum class Reason {
-  invalid,          ///< bad input: `field` names it, the message the value and the limit
-  unauthorized,     ///< no credentials where a token is needed
-  forbidden,        ///< credentials that do not give this right
-  gains_locked,     ///< a student's controller change while the teacher locked the gains
-  not_found,        ///< no such session, entry or robot
-  conflict,         ///< not now: a limit reached, a name taken, a challenge being scored
-  busy,             ///< the session is busy or stopped for the moment; retry shortly
-  queue_full,       ///< the session's command queue is full; retry shortly
-  stopped,          ///< the session is not running
-  too_large,        ///< more bytes than an entry may hold
-  rate_limited,     ///< too many tries from one address: retry after `retry_after_s`
-  internal,         ///< a defect or an unforeseen failure
+  invalid,       ///< bad input: `field` names it, the message the value and the limit
+  unauthorized,  ///< no credentials where a token is needed
+  forbidden,     ///< credentials that do not give this right
+  gains_locked,  ///< a student's controller change while the teacher locked the gains
+  not_found,     ///< no such session, entry or robot
+  conflict,      ///< not now: a limit reached, a name taken, a challenge being scored
+  busy,          ///< the session is busy or stopped for the moment; retry shortly
+  queue_full,    ///< the session's command queue is full; retry shortly
+  stopped,       ///< the session is not running
+  too_large,     ///< more bytes than an entry may hold
+  rate_limited,  ///< too many tries from one address: retry after `retry_after_s`
+  internal,      ///< a defect or an unforeseen failure
 };
 
 /// A refusal: its reason, the offending field ("" for none) and a message naming the limit.

@@ -11,8 +11,9 @@ Act act_of(const live::Command& command) {
   return std::visit(
       Overloaded{
           [](const live::ApplyActions& apply) {
-            return std::any_of(apply.actions.begin(), apply.actions.end(), is_controller_action) ? Act::change_controller
-                                                                                                 : Act::write;
+            return std::any_of(apply.actions.begin(), apply.actions.end(), is_controller_action)
+                       ? Act::change_controller
+                       : Act::write;
           },
           [](const live::LoadScenario&) { return Act::change_controller; },  // a scenario carries a controller
           [](const live::GetController&) { return Act::read; },

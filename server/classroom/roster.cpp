@@ -8,13 +8,13 @@ namespace psplab::classroom {
 
 using nlohmann::json;
 
-
 std::size_t utf8_characters(std::string_view text) {
   return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) { return (c & 0xC0) != 0x80; }));
 }
 
 std::string session_name(const json& value, const std::string& field) {
-  if (!value.is_string() || value.get<std::string>().empty() || utf8_characters(value.get<std::string>()) > kMaxSessionName)
+  if (!value.is_string() || value.get<std::string>().empty() ||
+      utf8_characters(value.get<std::string>()) > kMaxSessionName)
     throw Refused(Reason::invalid, field,
                   "must be a string of 1 to " + std::to_string(kMaxSessionName) + " characters");
   std::string name = value.get<std::string>();
@@ -56,7 +56,7 @@ void Classroom::require(const Caller& caller, Act act, std::string_view session,
 
 std::optional<Member> Classroom::find(std::string_view id) const {
   if (id == kMainSessionId)
-    return Member{std::string(kMainSessionId), "teacher",          "", 0, &context_.main, &context_.main_history,
+    return Member{std::string(kMainSessionId), "teacher",       "", 0, &context_.main, &context_.main_history,
                   main_attachment_.get(),      main_attachment_};
   const std::lock_guard lock(mutex_);
   const auto it = entries_.find(id);
@@ -131,7 +131,8 @@ void Classroom::remove(const Caller& caller, std::string_view id) {
   {
     const std::lock_guard lock(mutex_);
     const auto it = entries_.find(id);
-    if (it == entries_.end()) throw Refused(Reason::not_found, "session", "no session with id '" + std::string(id) + "'");
+    if (it == entries_.end())
+      throw Refused(Reason::not_found, "session", "no session with id '" + std::string(id) + "'");
     entry = it->second;
     entries_.erase(it);
     student_hashes_.erase(entry->token_hash);

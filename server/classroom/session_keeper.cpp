@@ -14,8 +14,8 @@ SessionKeeper::SessionKeeper(KeeperContext context) : context_(std::move(context
   const double period = context_.classroom.get(kMainSessionId).session->view()->simulation.control_period;
   // due a little before the interval, so that what a crash loses (the steps since the last write,
   // plus a scan period and the write) stays within it
-  const double due_s = std::max(context_.interval_s - 2 * std::chrono::duration<double>(kScanPeriod).count(),
-                                context_.interval_s / 2);
+  const double due_s =
+      std::max(context_.interval_s - 2 * std::chrono::duration<double>(kScanPeriod).count(), context_.interval_s / 2);
   due_steps_ = std::max<std::int64_t>(1, std::llround(due_s / period));
   thread_ = std::thread([this] { run(); });
 }
@@ -30,9 +30,7 @@ SessionKeeper::~SessionKeeper() {
   changed_.wait(lock, [&] { return in_flight_ == 0; });  // their handlers use this keeper
 }
 
-std::vector<Member> SessionKeeper::targets() const {
-  return context_.classroom.all();
-}
+std::vector<Member> SessionKeeper::targets() const { return context_.classroom.all(); }
 
 void SessionKeeper::run() {
   std::unique_lock lock(mutex_);
@@ -52,8 +50,7 @@ bool SessionKeeper::checkpoint(const Member& t, bool force, std::function<void()
     const std::lock_guard lock(mutex_);
     Followed& f = followed_[t.id];
     if (forgotten_.contains(t.id) || (f.in_flight && !force)) return false;
-    const bool due =
-        f.step < 0 || seq != f.event_seq || now < f.step || now - f.step >= due_steps_;
+    const bool due = f.step < 0 || seq != f.event_seq || now < f.step || now - f.step >= due_steps_;
     if (!force && !due) return false;
     f.in_flight = true;
     ++in_flight_;

@@ -18,8 +18,8 @@
 #include <string>
 #include <thread>
 
-#include "server/live/live_session.hpp"
 #include "server/classroom/classroom.hpp"
+#include "server/live/live_session.hpp"
 #include "server/store/store_writer.hpp"
 
 namespace psplab::classroom {
@@ -60,9 +60,9 @@ class SessionKeeper {
  private:
   /// One session as the keeper follows it.
   struct Followed {
-    std::int64_t step = -1;        ///< step of its last checkpoint (−1: none yet)
-    std::uint64_t event_seq = 0;   ///< its last event then
-    bool in_flight = false;        ///< a checkpoint of it is under way
+    std::int64_t step = -1;       ///< step of its last checkpoint (−1: none yet)
+    std::uint64_t event_seq = 0;  ///< its last event then
+    bool in_flight = false;       ///< a checkpoint of it is under way
   };
   void run();
   std::vector<Member> targets() const;
@@ -72,7 +72,7 @@ class SessionKeeper {
   void keep_class();
 
   KeeperContext context_;
-  std::int64_t due_steps_ = 1;   ///< steps since the last checkpoint that make the next one due
+  std::int64_t due_steps_ = 1;  ///< steps since the last checkpoint that make the next one due
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, Followed> followed_;

@@ -52,8 +52,10 @@ std::string command_usage(const std::string& usage, const std::string& command) 
     const std::string line = usage.substr(start, end - start);
     start = end + 1;
     const bool head = line.size() > 2 && line.compare(0, 2, "  ") == 0 && line[2] != ' ';
-    if (head) in_entry = line.compare(2, command.size() + 1, command + " ") == 0 || line.substr(2) == command;
-    else if (line.compare(0, 4, "    ") != 0) in_entry = false;
+    if (head)
+      in_entry = line.compare(2, command.size() + 1, command + " ") == 0 || line.substr(2) == command;
+    else if (line.compare(0, 4, "    ") != 0)
+      in_entry = false;
     if (in_entry) text += line + "\n";
   }
   if (text.empty()) return text;

@@ -7,11 +7,11 @@
 
 #include "server/batch/ghost_runs.hpp"
 #include "server/batch/scenario_run.hpp"
+#include "server/classroom/library.hpp"
 #include "server/cli/exit_code.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
 #include "server/io/rules_json.hpp"
-#include "server/classroom/library.hpp"
 #include "server/store/store.hpp"
 
 namespace psplab {
@@ -37,8 +37,8 @@ std::unique_ptr<store::Store> open_library(const CliOptions& opts) {
 void check_room(store::Store& library, const std::string& name) {
   for (const store::LibraryKind kind : {store::LibraryKind::run, store::LibraryKind::rules})
     if (!library.library_find(kind, name) && library.library(kind).size() >= classroom::kMaxLibraryEntries)
-      throw InputError("--save", library.file().string() + " holds " + std::to_string(classroom::kMaxLibraryEntries) + " " +
-                                     std::string(store::library_kind_name(kind)) +
+      throw InputError("--save", library.file().string() + " holds " + std::to_string(classroom::kMaxLibraryEntries) +
+                                     " " + std::string(store::library_kind_name(kind)) +
                                      " already, the most it keeps: delete one first (DELETE /api/v1/library/" +
                                      std::string(store::library_kind_name(kind)) + "/{id})");
 }

@@ -9,6 +9,10 @@
 #include <mutex>
 #include <sstream>
 
+#include "server/classroom/classroom.hpp"
+#include "server/classroom/demo_library.hpp"
+#include "server/classroom/library.hpp"
+#include "server/classroom/session_keeper.hpp"
 #include "server/cli/stored_class.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
@@ -17,10 +21,6 @@
 #include "server/live/loop_clock.hpp"
 #include "server/live/loop_group.hpp"
 #include "server/live/scenario_start.hpp"
-#include "server/classroom/classroom.hpp"
-#include "server/classroom/demo_library.hpp"
-#include "server/classroom/library.hpp"
-#include "server/classroom/session_keeper.hpp"
 #include "server/net/class_routes.hpp"
 #include "server/net/http_server.hpp"
 #include "server/net/library_routes.hpp"
@@ -37,7 +37,7 @@ using nlohmann::json;
 
 const char* const kDefaultHost = "127.0.0.1";
 constexpr int kDefaultPort = 8080;
-constexpr double kMinAutoReset = 0.1;   // [s] --auto-reset range
+constexpr double kMinAutoReset = 0.1;  // [s] --auto-reset range
 constexpr double kMaxAutoReset = 3600;
 
 /// The session `psplab serve` starts without --scenario: the paper's circle, DGFNC from rest,
@@ -144,10 +144,29 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
   const bool no_mlock = take_flag(args, "--no-mlock");
-  const CliOptions opts(args, {"host", "port", "token", "scenario", "web", "demos", "loop-timing", "speed",
-                               "auto-reset", "rate-limit", "max-clients", "max-clients-per-address", "header-timeout",
-                               "max-body", "threads", "ws-idle-timeout", "allow-host", "allow-origin",
-                               "spin-us", "loop-cpu", "max-sessions", "max-branches-per-student", "data",
+  const CliOptions opts(args, {"host",
+                               "port",
+                               "token",
+                               "scenario",
+                               "web",
+                               "demos",
+                               "loop-timing",
+                               "speed",
+                               "auto-reset",
+                               "rate-limit",
+                               "max-clients",
+                               "max-clients-per-address",
+                               "header-timeout",
+                               "max-body",
+                               "threads",
+                               "ws-idle-timeout",
+                               "allow-host",
+                               "allow-origin",
+                               "spin-us",
+                               "loop-cpu",
+                               "max-sessions",
+                               "max-branches-per-student",
+                               "data",
                                "checkpoint-interval"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
@@ -168,8 +187,10 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   }
   config.loop_timing = read_enum<LoopTiming>(json(opts.get("loop-timing").value_or("measured")), "--loop-timing",
                                              {{"measured", LoopTiming::measured}, {"modelled", LoopTiming::modelled}});
-  if (const auto speed = opts.get("speed"); speed && *speed == "max") config.speed = live::kUnlimitedSpeed;
-  else config.speed = opts.number("speed", 1.0, live::kMinSpeed, live::kMaxSpeed);
+  if (const auto speed = opts.get("speed"); speed && *speed == "max")
+    config.speed = live::kUnlimitedSpeed;
+  else
+    config.speed = opts.number("speed", 1.0, live::kMinSpeed, live::kMaxSpeed);
   config.start_paused = paused;
   config.log = log_line;
   config.auto_reset = opts.number("auto-reset", 0, kMinAutoReset, kMaxAutoReset);
@@ -239,11 +260,11 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   student.sample_capacity = 1u << 14;
   student.auto_reset = 0;
   std::unique_ptr<classroom::SessionKeeper> keeper;  // from when the class is restored; stopped before the class
-  classroom::Classroom room({session, main_history.history(), recorder, student, access, max_sessions,
-                                  max_branches, stored.class_code.value_or(classroom::generate_class_code()), log_line,
-                                  [&keeper](const std::string& id) {
-                                    if (keeper) keeper->forget(id);
-                                  }});
+  classroom::Classroom room({session, main_history.history(), recorder, student, access, max_sessions, max_branches,
+                             stored.class_code.value_or(classroom::generate_class_code()), log_line,
+                             [&keeper](const std::string& id) {
+                               if (keeper) keeper->forget(id);
+                             }});
   const struct StopKeeper {
     std::unique_ptr<classroom::SessionKeeper>& keeper;
     ~StopKeeper() { keeper.reset(); }
@@ -253,8 +274,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   // The REST API: one router for the sessions' routes, the class's and the library's.
   net::Router router(room, limiter);
-  const net::SessionRoutesContext session_routes{room, recorder, metrics, std::chrono::steady_clock::now(),
-                                                 &demos};
+  const net::SessionRoutesContext session_routes{room, recorder, metrics, std::chrono::steady_clock::now(), &demos};
   net::add_session_routes(router, session_routes);
   net::add_class_routes(router, room);
   net::add_library_routes(router, library);
@@ -263,7 +283,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   net::Site site(router, net::StaticFiles(web), origins, log_line);
   // Each session's socket hub; its commands come back through the site.
   const net::EndpointContext endpoints{room, access, origins, site, metrics, log_line};
-  const auto main_endpoint = std::make_shared<net::SessionEndpoint>(endpoints, std::string(classroom::kMainSessionId), session);
+  const auto main_endpoint =
+      std::make_shared<net::SessionEndpoint>(endpoints, std::string(classroom::kMainSessionId), session);
   room.set_attach(net::attach_endpoints(endpoints), main_endpoint);
   net::StreamRouter streams(room);
   for (StoredSession& s : stored.students) {
@@ -271,12 +292,12 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
     restored.start_paused = s.start.paused;
     restored.speed = s.start.speed;
     room.restore({s.record.id, s.record.name, s.record.token_hash, static_cast<std::uint64_t>(s.record.serial),
-                       restored, std::make_shared<live::ScenarioStart>(std::move(s.start.start))});
+                  restored, std::make_shared<live::ScenarioStart>(std::move(s.start.start))});
   }
   room.restore_lock(stored.gains_locked);
   if (stored.challenge) room.challenge().restore(*stored.challenge);
-  keeper = std::make_unique<classroom::SessionKeeper>(
-      classroom::KeeperContext{room, writer, checkpoint_interval, log_line});
+  keeper =
+      std::make_unique<classroom::SessionKeeper>(classroom::KeeperContext{room, writer, checkpoint_interval, log_line});
   room.set_persist([&keeper](const classroom::Member& member, std::function<void()> then) {
     if (keeper) return keeper->keep_now(member, std::move(then));
     then();  // stopping: the final checkpoint keeps it

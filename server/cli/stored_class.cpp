@@ -30,8 +30,10 @@ StoredClass read_stored_class(store::Store& s, const std::shared_ptr<const Robot
     } catch (const std::invalid_argument& e) {  // the engine's own checks of a restored robot
       throw InputError("--data", s.file().string() + ": " + what + ": " + e.what());
     }
-    if (stored.record.id == "main") out.main = std::move(stored);
-    else out.students.push_back(std::move(stored));
+    if (stored.record.id == "main")
+      out.main = std::move(stored);
+    else
+      out.students.push_back(std::move(stored));
   }
   if (const auto text = s.meta("class")) {
     const json meta = parse_stored(s, "the class's meta", *text);

@@ -22,9 +22,9 @@ struct StoredSession {
 
 /// The class as the store holds it.
 struct StoredClass {
-  std::optional<StoredSession> main;       ///< the main session, if it was ever checkpointed
-  std::vector<StoredSession> students;     ///< by serial
-  std::optional<std::string> class_code;   ///< the class link's code
+  std::optional<StoredSession> main;      ///< the main session, if it was ever checkpointed
+  std::vector<StoredSession> students;    ///< by serial
+  std::optional<std::string> class_code;  ///< the class link's code
   bool gains_locked = false;
   std::optional<nlohmann::json> challenge;  ///< the last finished challenge's results document
 };

@@ -8,9 +8,9 @@
 #include <sstream>
 #include <thread>
 
+#include "server/batch/sweep_run.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
-#include "server/batch/sweep_run.hpp"
 
 namespace psplab {
 namespace {
@@ -57,9 +57,12 @@ SweepShard shard_option(const CliOptions& opts) {
 
 std::string format_duration(double seconds) {
   std::ostringstream os;
-  if (seconds >= 3600) os << std::fixed << std::setprecision(1) << seconds / 3600 << " h";
-  else if (seconds >= 60) os << std::fixed << std::setprecision(1) << seconds / 60 << " min";
-  else os << std::fixed << std::setprecision(0) << seconds << " s";
+  if (seconds >= 3600)
+    os << std::fixed << std::setprecision(1) << seconds / 3600 << " h";
+  else if (seconds >= 60)
+    os << std::fixed << std::setprecision(1) << seconds / 60 << " min";
+  else
+    os << std::fixed << std::setprecision(0) << seconds << " s";
   return os.str();
 }
 
@@ -67,8 +70,10 @@ void report_progress(std::ostream& err, const SweepProgress& p) {
   const double rate = p.elapsed > 0 ? static_cast<double>(p.done) / p.elapsed : 0;
   err << "sweep: " << p.done << "/" << p.total << " runs, " << std::fixed << std::setprecision(2) << rate << " runs/s, "
       << std::setprecision(1) << (p.elapsed > 0 ? p.simulated / p.elapsed : 0) << " simulated s/s";
-  if (p.done < p.total && rate > 0) err << ", ETA " << format_duration(static_cast<double>(p.total - p.done) / rate);
-  else if (p.done == p.total) err << ", done in " << format_duration(p.elapsed);
+  if (p.done < p.total && rate > 0)
+    err << ", ETA " << format_duration(static_cast<double>(p.total - p.done) / rate);
+  else if (p.done == p.total)
+    err << ", done in " << format_duration(p.elapsed);
   err << std::defaultfloat << "\n";
 }
 

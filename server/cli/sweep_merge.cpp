@@ -145,8 +145,10 @@ int cmd_sweep_merge(std::span<const std::string> args, std::ostream& out, std::o
   std::vector<std::pair<double, const Row*>> ranked;
   std::vector<const Row*> unranked;
   for (const Row& r : rows) {
-    if (const auto v = rank_value(r, *metric)) ranked.emplace_back(*v, &r);
-    else unranked.push_back(&r);
+    if (const auto v = rank_value(r, *metric))
+      ranked.emplace_back(*v, &r);
+    else
+      unranked.push_back(&r);
   }
   if (ranked.empty() && !rows.empty()) {
     std::string names;

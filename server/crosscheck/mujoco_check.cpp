@@ -1,8 +1,8 @@
 #include "server/crosscheck/mujoco_check.hpp"
 
+#include <mujoco/mujoco.h>
 #include <cmath>
 #include <memory>
-#include <mujoco/mujoco.h>
 #include <stdexcept>
 
 #include "engine/integrator.hpp"
@@ -51,8 +51,12 @@ Track run_psplab(const RobotModel& model, const CrossCheckConfig& c, const Vec3&
   return track;
 }
 
-struct ModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
-struct DataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
 
 /// Loads MJCF text through MuJoCo's virtual file system.
 std::unique_ptr<mjModel, ModelDeleter> load_mjcf(const std::string& xml) {

@@ -64,8 +64,7 @@ std::string robot_mjcf(const RobotModel& model, const Vec3& d0, const MjcfOption
     x << "    <connect body1=\"slider" << i << "\" body2=\"carriage" << i << "\" anchor=\"0 0 0\" solref=\""
       << o.constraint_time << " 1\" solimp=\"0.9999 0.9999 0.001 0.5 2\"/>\n";
   x << "  </equality>\n  <actuator>\n";
-  for (int i = 0; i < 3; ++i)
-    x << "    <motor name=\"m" << i << "\" joint=\"d" << i << "\" gear=\"" << k << "\"/>\n";
+  for (int i = 0; i < 3; ++i) x << "    <motor name=\"m" << i << "\" joint=\"d" << i << "\" gear=\"" << k << "\"/>\n";
   x << "  </actuator>\n</mujoco>\n";
   return x.str();
 }

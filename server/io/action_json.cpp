@@ -15,8 +15,8 @@ namespace {
 using nlohmann::json;
 
 constexpr std::array<std::string_view, 11> kActionKeys = {
-    "trajectory", "controller", "controller_param", "rules", "disturbance", "remove_disturbance",
-    "clear_disturbances", "payload", "friction", "fault", "noise"};
+    "trajectory",         "controller", "controller_param", "rules", "disturbance", "remove_disturbance",
+    "clear_disturbances", "payload",    "friction",         "fault", "noise"};
 
 /// A controller kind make_controller() knows; InputError under `path` otherwise.
 std::unique_ptr<JointController> probe_controller(const std::string& kind, const std::string& path) {

@@ -29,10 +29,10 @@ namespace psplab {
 
 /// One parsed action: the engine changes it stands for and the JSON it came from.
 struct Action {
-  std::string key;             ///< the action's name ("payload", "disturbance", …)
-  nlohmann::json value;        ///< its value as given (what a timeline entry or an export writes back)
-  std::string path;            ///< where `value` was in its input ("" when it is the whole REST body)
-  std::vector<Change> changes; ///< applied in order at one step (a controller kind + its params: several)
+  std::string key;              ///< the action's name ("payload", "disturbance", …)
+  nlohmann::json value;         ///< its value as given (what a timeline entry or an export writes back)
+  std::string path;             ///< where `value` was in its input ("" when it is the whole REST body)
+  std::vector<Change> changes;  ///< applied in order at one step (a controller kind + its params: several)
   bool perturbs = false;  ///< counts as a disturbance for recovery reporting (disturbance, payload, friction, fault)
 };
 
@@ -41,7 +41,7 @@ struct ActionContext {
   const RobotModel* robot = nullptr;  ///< for reachability of trajectories (required for "trajectory")
   /// Controller kind the params are checked against when an action names no kind ("" = check at apply).
   std::string controller_kind;
-  double start_time = 0;              ///< start of a disturbance [s] (scenario: the entry's time; live: 0 = now)
+  double start_time = 0;  ///< start of a disturbance [s] (scenario: the entry's time; live: 0 = now)
 };
 
 /// A trajectory object that the robot can follow throughout; an unreachable one is refused naming

@@ -14,13 +14,13 @@ Disturbance parse_disturbance(const json& j, const std::string& path, double sta
   Disturbance d;
   d.start = start;
   d.channel = read_enum<DisturbanceChannel>(required_field(j, "channel", path), join_path(path, "channel"),
-                                             {{"platform_wrench", DisturbanceChannel::platform_wrench},
-                                              {"tool_force", DisturbanceChannel::tool_force},
-                                              {"motor_torque", DisturbanceChannel::motor_torque}});
+                                            {{"platform_wrench", DisturbanceChannel::platform_wrench},
+                                             {"tool_force", DisturbanceChannel::tool_force},
+                                             {"motor_torque", DisturbanceChannel::motor_torque}});
   d.profile = read_enum<DisturbanceProfile>(required_field(j, "profile", path), join_path(path, "profile"),
-                                             {{"impulse", DisturbanceProfile::impulse},
-                                              {"step", DisturbanceProfile::step},
-                                              {"sine", DisturbanceProfile::sine}});
+                                            {{"impulse", DisturbanceProfile::impulse},
+                                             {"step", DisturbanceProfile::step},
+                                             {"sine", DisturbanceProfile::sine}});
   d.duration = d.profile == DisturbanceProfile::impulse ? 0.05 : std::numeric_limits<double>::infinity();
   optional_field(j, "duration", path,
                  [&](const json& v, const std::string& f) { d.duration = read_number(v, f, 1e-4, 1e6); });

@@ -66,8 +66,7 @@ RobotModel robot_from_json(const nlohmann::json& overrides, const std::string& p
 
 nlohmann::json robot_to_json(const RobotParams& params) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, member] : kScalars)
-    j[name] = params.*member;
+  for (const auto& [name, member] : kScalars) j[name] = params.*member;
   j[kInertia] = to_json(params.platform_inertia);
   return j;
 }

@@ -6,8 +6,8 @@
 
 #include "server/io/action_json.hpp"
 #include "server/io/json_input.hpp"
-#include "server/io/rules_json.hpp"
 #include "server/io/robot_json.hpp"
+#include "server/io/rules_json.hpp"
 #include "server/io/scenario_ghosts.hpp"
 
 namespace psplab {
@@ -59,8 +59,9 @@ std::vector<TimedChange> parse_timeline(const json& tl, const Scenario& s) {
 
 Scenario parse_scenario(const json& j, const std::filesystem::path& base_dir) {
   if (!j.is_object()) throw InputError("scenario", "must be a JSON object, got " + j.dump());
-  require_keys(j, "", {"name", "title", "description", "duration", "robot", "simulation", "trajectory", "controller",
-                       "warm_start", "timeline", "ghosts", "output"});
+  require_keys(j, "",
+               {"name", "title", "description", "duration", "robot", "simulation", "trajectory", "controller",
+                "warm_start", "timeline", "ghosts", "output"});
   Scenario s;
   optional_field(j, "name", "", [&](const json& v, const std::string& f) { s.name = read_string(v, f); });
   optional_field(j, "title", "", [&](const json& v, const std::string& f) { s.title = read_string(v, f); });

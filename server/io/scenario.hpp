@@ -29,17 +29,17 @@ struct TimedChange {
 
 /// How the controller starts (paper §V warm start).
 struct WarmStart {
-  double learn_for = 0;                        ///< > 0: learn the rules in a cold run of this length [s]
-  std::optional<std::array<RuleSet, 3>> rules; ///< or: rules read from a file
-  bool reset_integral = true;                  ///< start with ∫e = 0 (the paper §V warm start)
+  double learn_for = 0;                         ///< > 0: learn the rules in a cold run of this length [s]
+  std::optional<std::array<RuleSet, 3>> rules;  ///< or: rules read from a file
+  bool reset_integral = true;                   ///< start with ∫e = 0 (the paper §V warm start)
 };
 
 /// A parsed, validated scenario.
 struct Scenario {
   std::string name;
-  std::string title;                          ///< a short label for menus (the live server's demos)
+  std::string title;  ///< a short label for menus (the live server's demos)
   std::string description;
-  double duration = 8.0;                      ///< [s]
+  double duration = 8.0;  ///< [s]
   std::shared_ptr<const RobotModel> robot;
   SimulationConfig simulation;
   std::shared_ptr<const Trajectory> trajectory;
@@ -47,10 +47,10 @@ struct Scenario {
   std::vector<std::pair<std::string, double>> controller_params;  ///< applied to all joints, in order
   WarmStart warm_start;
   std::vector<TimedChange> timeline;
-  std::vector<ControllerChoice> ghosts;       ///< comparison robots (server/io/scenario_ghosts.hpp)
-  int decimation = 10;                        ///< write every n-th sample to samples.csv
+  std::vector<ControllerChoice> ghosts;  ///< comparison robots (server/io/scenario_ghosts.hpp)
+  int decimation = 10;                   ///< write every n-th sample to samples.csv
   std::vector<ReportWindow> windows;
-  double recovery_threshold = 2e-5;           ///< [m] tool error counted as "recovered" below it
+  double recovery_threshold = 2e-5;  ///< [m] tool error counted as "recovered" below it
 };
 
 /// The "simulation" object of a scenario: {"control_period", "substeps", "integrator", "loop_timing",

@@ -37,8 +37,9 @@ std::shared_ptr<const Trajectory> parse_shape(const json& j, const std::string& 
     return build<Circle>(p, path);
   }
   if (kind == "helix") {
-    require_keys(j, path, {"kind", "ramp_in", "centre_xy", "radius", "period", "phase", "clockwise", "z_start",
-                           "rise", "turns", "after", "turn_time"});
+    require_keys(j, path,
+                 {"kind", "ramp_in", "centre_xy", "radius", "period", "phase", "clockwise", "z_start", "rise", "turns",
+                  "after", "turn_time"});
     HelixParams p;
     optional_field(j, "centre_xy", path, [&](const json& v, const std::string& f) {
       if (!v.is_array() || v.size() != 2) throw InputError(f, "must be an array of 2 numbers");

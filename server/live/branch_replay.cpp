@@ -7,7 +7,7 @@
 namespace psplab::live {
 namespace {
 
-constexpr std::size_t kReplayRing = 2;          ///< samples per robot: the replay reads none back
+constexpr std::size_t kReplayRing = 2;           ///< samples per robot: the replay reads none back
 constexpr std::size_t kReplayOutbox = 1u << 12;  ///< replies and events, drained every step
 
 /// The start a LoopCore takes: copies of the anchor's robots.

@@ -6,9 +6,9 @@ namespace psplab::live {
 
 std::string_view command_name(const Command& command) {
   constexpr std::array<std::string_view, std::variant_size_v<Command>> kNames = {
-      "apply",      "pause",          "resume",    "step",           "reset",           "speed",         "add_ghost",
-      "remove_ghost", "get_controller", "get_rules", "export_snapshot", "export_scenario", "load_scenario", "fork",
-      "take_anchor"};
+      "apply",           "pause",           "resume",        "step",           "reset",
+      "speed",           "add_ghost",       "remove_ghost",  "get_controller", "get_rules",
+      "export_snapshot", "export_scenario", "load_scenario", "fork",           "take_anchor"};
   return kNames[command.index()];
 }
 

@@ -24,8 +24,8 @@ inline constexpr RobotId kMainRobot = 0;
 inline constexpr int kMaxGhosts = 3;
 /// Speed factor meaning "as fast as possible" (no sleeping between steps).
 inline constexpr double kUnlimitedSpeed = std::numeric_limits<double>::infinity();
-inline constexpr double kMinSpeed = 0.1;  ///< slowest real-time factor
-inline constexpr double kMaxSpeed = 10.0; ///< fastest real-time factor (besides unlimited)
+inline constexpr double kMinSpeed = 0.1;   ///< slowest real-time factor
+inline constexpr double kMaxSpeed = 10.0;  ///< fastest real-time factor (besides unlimited)
 /// Most steps one StepN may ask for.
 inline constexpr std::int64_t kMaxStepsPerCommand = 100000;
 
@@ -38,22 +38,32 @@ struct ApplyActions {
   std::vector<Action> actions;
   RobotId robot = kMainRobot;
 };
-struct Pause {};                          ///< stop stepping (commands are still applied)
-struct Resume {};                         ///< step again in real time from now (new deadlines)
-struct StepN { std::int64_t steps = 1; }; ///< only while paused: run `steps` steps at once; reply: the state after
+struct Pause {};   ///< stop stepping (commands are still applied)
+struct Resume {};  ///< step again in real time from now (new deadlines)
+struct StepN {
+  std::int64_t steps = 1;
+};  ///< only while paused: run `steps` steps at once; reply: the state after
 /// Every robot back to the start (Simulation::reset); ghosts kept. `automatic`: the session's own
 /// reset after a fault of the main robot (LiveConfig::auto_reset), refused (conflict) unless the
 /// main robot is still faulted, so that it never resets a session someone else already reset.
-struct Reset { bool automatic = false; };
-struct SetSpeed { double factor = 1.0; }; ///< in [kMinSpeed, kMaxSpeed] or kUnlimitedSpeed
+struct Reset {
+  bool automatic = false;
+};
+struct SetSpeed {
+  double factor = 1.0;
+};  ///< in [kMinSpeed, kMaxSpeed] or kUnlimitedSpeed
 /// A ghost: a copy of the main robot as it is now (state, trajectory, disturbances, conditions)
 /// with fresh controllers of `kind` and `params` on all joints. At most kMaxGhosts at a time.
 struct AddGhost {
   std::string kind;
   std::vector<std::pair<std::string, double>> params;
 };
-struct RemoveGhost { RobotId robot = 0; };
-struct GetController { RobotId robot = kMainRobot; };  ///< reply: {"kind", "params": [per joint {name: value}]}
+struct RemoveGhost {
+  RobotId robot = 0;
+};
+struct GetController {
+  RobotId robot = kMainRobot;
+};  ///< reply: {"kind", "params": [per joint {name: value}]}
 struct GetRules {
   RobotId robot = kMainRobot;
 };  ///< reply: the rules of each joint with firing (rules_json + firing)
@@ -67,19 +77,23 @@ struct ScenarioStart;  // scenario_start.hpp
 /// (LiveSession::prepare_scenario): its main robot and ghosts replace every robot, its timeline
 /// plays from t = 0. Pause and speed are kept. Reply: {"scenario": {"name", "title", "description"},
 /// "robots": [{"robot", "controller"}], "trajectory"}.
-struct LoadScenario { std::shared_ptr<ScenarioStart> start; };
+struct LoadScenario {
+  std::shared_ptr<ScenarioStart> start;
+};
 /// Copies every robot as it is now (state, controllers with their rules, trajectory, disturbances,
 /// conditions) and the scenario timeline's entries still to come into `into`, which the caller made
 /// beforehand; the worker adds the trajectory object
 /// and the scenario info. The start of a new session forked from this one (LiveSession's second
 /// constructor). Reply body: null.
-struct Fork { std::shared_ptr<ScenarioStart> into; };
+struct Fork {
+  std::shared_ptr<ScenarioStart> into;
+};
 /// Copies every robot into an anchor of the session's past (session_past.hpp), as every command that
 /// changes a robot does; the worker asks for one every kAnchorSteps steps. Reply body: null.
 struct TakeAnchor {};
 
-using Command = std::variant<ApplyActions, Pause, Resume, StepN, Reset, SetSpeed, AddGhost, RemoveGhost,
-                             GetController, GetRules, ExportSnapshot, ExportScenario, LoadScenario, Fork, TakeAnchor>;
+using Command = std::variant<ApplyActions, Pause, Resume, StepN, Reset, SetSpeed, AddGhost, RemoveGhost, GetController,
+                             GetRules, ExportSnapshot, ExportScenario, LoadScenario, Fork, TakeAnchor>;
 
 /// Why a command was refused; the API maps these to HTTP statuses.
 enum class ErrorCode {
@@ -101,7 +115,7 @@ struct CommandError {
 /// The answer to one command.
 struct Reply {
   bool ok = true;
-  CommandError error;          ///< meaningful when !ok
+  CommandError error;  ///< meaningful when !ok
   /// The step boundary at which the command took effect: the index of the first step that runs
   /// with it (for StepN: the session's step count after the steps), and its simulated time [s].
   std::int64_t step = 0;

@@ -10,10 +10,24 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 18> kOps = {
-    "apply", "trajectory", "controller", "snapshot", "disturbance", "remove_disturbance", "clear_disturbances",
-    "pause", "resume", "reset", "step", "speed", "add_ghost", "remove_ghost", "get_controller", "get_rules",
-    "export_snapshot", "export_scenario"};
+constexpr std::array<std::string_view, 18> kOps = {"apply",
+                                                   "trajectory",
+                                                   "controller",
+                                                   "snapshot",
+                                                   "disturbance",
+                                                   "remove_disturbance",
+                                                   "clear_disturbances",
+                                                   "pause",
+                                                   "resume",
+                                                   "reset",
+                                                   "step",
+                                                   "speed",
+                                                   "add_ghost",
+                                                   "remove_ghost",
+                                                   "get_controller",
+                                                   "get_rules",
+                                                   "export_snapshot",
+                                                   "export_scenario"};
 
 RobotId read_robot(const json& body, const std::string& path) {
   RobotId robot = kMainRobot;
@@ -112,9 +126,8 @@ Command parse_command(std::string_view op, const json& body, const ActionContext
   if (op == "step") {
     require_keys(body, path, {"steps"});
     StepN s;
-    optional_field(body, "steps", path, [&](const json& v, const std::string& f) {
-      s.steps = read_integer(v, f, 1, kMaxStepsPerCommand);
-    });
+    optional_field(body, "steps", path,
+                   [&](const json& v, const std::string& f) { s.steps = read_integer(v, f, 1, kMaxStepsPerCommand); });
     return s;
   }
   if (op == "speed") return parse_speed(body, path);

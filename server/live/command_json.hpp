@@ -36,7 +36,7 @@ std::span<const std::string_view> command_ops();
 /// `context` gives the robot model for trajectory reachability (start_time is ignored: live
 /// disturbances start at the step they are applied).
 Command parse_command(std::string_view op, const nlohmann::json& body, const ActionContext& context,
-                     const std::string& path = "");
+                      const std::string& path = "");
 
 /// Parses {"op": name, …}: the op and the other members as its body.
 Command parse_command(const nlohmann::json& message, const ActionContext& context);

@@ -24,8 +24,8 @@ std::string_view to_string(EventKind kind) {
 }
 
 nlohmann::json to_json(const Event& e) {
-  return {{"seq", e.seq}, {"kind", to_string(e.kind)}, {"step", e.step}, {"time", e.time},
-          {"description", e.description}, {"data", e.data}};
+  return {{"seq", e.seq},   {"kind", to_string(e.kind)},    {"step", e.step},
+          {"time", e.time}, {"description", e.description}, {"data", e.data}};
 }
 
 }  // namespace psplab::live

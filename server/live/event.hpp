@@ -31,7 +31,7 @@ enum class EventKind {
   /// data: {"scenario": {"name", "title", "description"}, "robots": [{"robot", "controller"}],
   /// "trajectory"}: the session was reset into a posted scenario (LoadScenario)
   scenario_loaded,
-  events_lost,          ///< data: {"count"}: the simulation thread's event queue overflowed (should never happen)
+  events_lost,  ///< data: {"count"}: the simulation thread's event queue overflowed (should never happen)
 };
 
 /// "change_applied", "disturbance_started", …
@@ -39,7 +39,7 @@ std::string_view to_string(EventKind kind);
 
 /// One event as clients see it.
 struct Event {
-  std::uint64_t seq = 0;    ///< 1, 2, 3, …: no gaps inside the session
+  std::uint64_t seq = 0;  ///< 1, 2, 3, …: no gaps inside the session
   EventKind kind = EventKind::change_applied;
   std::int64_t step = 0;    ///< session step at which it happened (the first step that runs with a change)
   double time = 0;          ///< simulated time of that step [s]
@@ -55,7 +55,7 @@ struct EventBatch {
   std::vector<Event> events;  ///< in order, seq increasing by one
   /// The reader asked for events older than the log keeps: it missed this many (0 = none).
   std::uint64_t missed = 0;
-  std::uint64_t next_seq = 1; ///< pass it to the next events_since() call
+  std::uint64_t next_seq = 1;  ///< pass it to the next events_since() call
   /// The reader asked for events beyond the newest one + 1 (a seq of another session, or of this
   /// server before a restart): nothing is replayed and next_seq is the next live event's.
   bool reset = false;

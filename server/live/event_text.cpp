@@ -20,7 +20,9 @@ Event describe_event(const OutItem& item) {
       for (const Action& action : a.actions) actions.push_back({{action.key, action.value}});
       bool controller_only = !a.actions.empty();
       for (const Action& action : a.actions) controller_only = controller_only && is_controller_action(action);
-      e.data = {{"robot", controller_only ? json(a.robot) : json(nullptr)}, {"actions", actions}, {"what", p->what},
+      e.data = {{"robot", controller_only ? json(a.robot) : json(nullptr)},
+                {"actions", actions},
+                {"what", p->what},
                 {"timeline", p->from_timeline}};
       std::string text;
       for (const std::string& w : p->what) text += (text.empty() ? "" : "; ") + w;
@@ -42,8 +44,10 @@ Event describe_event(const OutItem& item) {
       break;
     case EventKind::fault: {
       const std::string text = fault_text(item.fault, item.limit);
-      e.data = {{"robot", item.robot}, {"fault", to_string(item.fault)},
-                {"limit", item.limit == Reach::ok ? json(nullptr) : json(to_string(item.limit))}, {"text", text}};
+      e.data = {{"robot", item.robot},
+                {"fault", to_string(item.fault)},
+                {"limit", item.limit == Reach::ok ? json(nullptr) : json(to_string(item.limit))},
+                {"text", text}};
       e.description = "robot " + std::to_string(item.robot) + " stopped: " + text;
       break;
     }

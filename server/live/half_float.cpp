@@ -23,7 +23,7 @@ std::uint16_t to_half(double x) {
   // a = m · 2^e with m in [0.5, 1): a half keeps 11 significant bits, fewer below 2^-14 (subnormal).
   int e = 0;
   std::frexp(a, &e);
-  const int shift = e < -13 ? 24 : 11 - e;                 // the quantum is 2^-shift
+  const int shift = e < -13 ? 24 : 11 - e;                // the quantum is 2^-shift
   const double q = std::nearbyint(std::ldexp(a, shift));  // to nearest, ties to even (the default mode)
   const double rounded = std::ldexp(q, -shift);
   if (rounded > kHalfMax) return bits(sign, 0, kMaxFinite);

@@ -27,9 +27,9 @@ inline constexpr std::chrono::milliseconds kHistoryPollPeriod{250};
 
 /// One session's figures, for /metrics.
 struct HistoryFigures {
-  std::string name;         ///< the name it was registered under ("main", a student session's id)
-  std::size_t bytes = 0;    ///< SessionHistory::bytes()
-  std::uint64_t missed = 0; ///< SessionHistory::missed()
+  std::string name;          ///< the name it was registered under ("main", a student session's id)
+  std::size_t bytes = 0;     ///< SessionHistory::bytes()
+  std::uint64_t missed = 0;  ///< SessionHistory::missed()
 };
 
 class HistoryRecorder {

@@ -10,9 +10,7 @@ namespace {
 
 std::array<std::uint16_t, 3> halves(const Vec3& v) { return {to_half(v[0]), to_half(v[1]), to_half(v[2])}; }
 
-Vec3 from_halves(const std::array<std::uint16_t, 3>& h) {
-  return {from_half(h[0]), from_half(h[1]), from_half(h[2])};
-}
+Vec3 from_halves(const std::array<std::uint16_t, 3>& h) { return {from_half(h[0]), from_half(h[1]), from_half(h[2])}; }
 
 std::array<float, 3> floats(const Vec3& v) {
   return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};

@@ -42,11 +42,11 @@ static_assert(sizeof(HistoryRow) == 56, "the budget (session_history.hpp) counts
 /// The sample fields a row gives back, in the sample field table's order (server/io/sample_fields.hpp):
 /// every field but edot_*, disturbances, loop_time, compute_time and wall_ns.
 inline constexpr std::array<std::string_view, 36> kHistoryFields = {
-    "step",      "time",      "tool_des_x", "tool_des_y", "tool_des_z", "tool_x",      "tool_y",      "tool_z",
-    "tool_error", "theta_ref_1", "theta_ref_2", "theta_ref_3", "theta_1", "theta_2", "theta_3", "e_1", "e_2",
-    "e_3",       "tau_1",     "tau_2",      "tau_3",      "u_fnn_1",    "u_fnn_2",     "u_fnn_3",     "u_smc_1",
-    "u_smc_2",   "u_smc_3",   "s_1",        "s_2",        "s_3",        "rules_1",     "rules_2",     "rules_3",
-    "saturated", "at_stop",   "robot"};
+    "step",       "time",        "tool_des_x",  "tool_des_y",  "tool_des_z", "tool_x",  "tool_y",  "tool_z",
+    "tool_error", "theta_ref_1", "theta_ref_2", "theta_ref_3", "theta_1",    "theta_2", "theta_3", "e_1",
+    "e_2",        "e_3",         "tau_1",       "tau_2",       "tau_3",      "u_fnn_1", "u_fnn_2", "u_fnn_3",
+    "u_smc_1",    "u_smc_2",     "u_smc_3",     "s_1",         "s_2",        "s_3",     "rules_1", "rules_2",
+    "rules_3",    "saturated",   "at_stop",     "robot"};
 
 /// The row of a sample (held).
 HistoryRow encode_row(const Sample& s);

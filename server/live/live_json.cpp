@@ -51,8 +51,9 @@ json state_json(const SessionState& state) {
   for (const RobotStatus& r : state.robots)
     robots.push_back(
         {{"robot", r.robot}, {"faulted", r.faulted}, {"sample", r.latest ? sample_json(*r.latest) : json(nullptr)}});
-  return {{"step", state.step},     {"time", state.time},       {"paused", state.paused},
-          {"speed", speed_json(state.speed)}, {"faulted", state.faulted}, {"robots", robots}};
+  return {{"step", state.step},       {"time", state.time},
+          {"paused", state.paused},   {"speed", speed_json(state.speed)},
+          {"faulted", state.faulted}, {"robots", robots}};
 }
 
 json controller_json(const ControllerView& controller) {

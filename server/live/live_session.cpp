@@ -8,8 +8,8 @@
 #include "server/io/json_input.hpp"
 #include "server/io/scenario.hpp"
 #include "server/live/branch_replay.hpp"
-#include "server/live/scenario_start.hpp"
 #include "server/live/loop_clock.hpp"
+#include "server/live/scenario_start.hpp"
 #include "server/live/session_impl.hpp"
 
 namespace psplab::live {
@@ -49,9 +49,9 @@ LiveSession::Impl::Impl(LiveConfig c, std::optional<ScenarioStart> start)
   if (config.event_log_capacity < 1) throw InputError("event_log_capacity", "must be ≥ 1");
   if (!(config.auto_reset >= 0 && std::isfinite(config.auto_reset)))
     throw InputError("auto_reset", "must be ≥ 0 s (0 = off)");
-  parts = std::make_unique<LoopParts>(
-      start ? std::move(*start) : prepare_start(scenario, config.scenario["trajectory"]),
-      round_up_pow2(config.sample_capacity), kOutboxCapacity, "live-" + id);
+  parts =
+      std::make_unique<LoopParts>(start ? std::move(*start) : prepare_start(scenario, config.scenario["trajectory"]),
+                                  round_up_pow2(config.sample_capacity), kOutboxCapacity, "live-" + id);
   core = parts->core.get();
   core->set_timing(config.speed, config.start_paused);
   status().speed.store(config.speed);

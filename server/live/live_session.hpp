@@ -37,7 +37,7 @@
 namespace psplab::live {
 
 class LoopGroup;
-struct PastRange;     // session_past.hpp
+struct PastRange;      // session_past.hpp
 struct ScenarioStart;  // scenario_start.hpp
 
 /// How a session starts and runs.
@@ -46,19 +46,19 @@ struct LiveConfig {
   /// trajectory, controller, warm_start, timeline, ghosts; duration and output are ignored). Timeline
   /// entries are applied as commands to all robots at their time, once (not again after a reset).
   nlohmann::json scenario;
-  std::filesystem::path base_dir = ".";        ///< resolves relative files in `scenario` (rules_file)
+  std::filesystem::path base_dir = ".";  ///< resolves relative files in `scenario` (rules_file)
   /// Overrides scenario.simulation.loop_timing; the server passes `measured` unless asked for
   /// `modelled` (bit-reproducible sessions).
   std::optional<LoopTiming> loop_timing;
-  double speed = 1.0;                          ///< initial speed: [kMinSpeed, kMaxSpeed] or kUnlimitedSpeed
-  bool start_paused = false;                   ///< start() leaves the session paused at step 0
-  std::size_t sample_capacity = 1u << 16;      ///< samples kept per robot (power of two), allocated up front
-  std::size_t command_capacity = 256;          ///< queued commands before submit() answers busy
-  std::size_t event_log_capacity = 1u << 14;   ///< events kept for events_since()
+  double speed = 1.0;                         ///< initial speed: [kMinSpeed, kMaxSpeed] or kUnlimitedSpeed
+  bool start_paused = false;                  ///< start() leaves the session paused at step 0
+  std::size_t sample_capacity = 1u << 16;     ///< samples kept per robot (power of two), allocated up front
+  std::size_t command_capacity = 256;         ///< queued commands before submit() answers busy
+  std::size_t event_log_capacity = 1u << 14;  ///< events kept for events_since()
   /// The thread that steps this session, shared with other sessions (it must outlive the session;
   /// its own settings then replace realtime_priority and spin_ns). Null: a thread of its own.
   LoopGroup* group = nullptr;
-  bool realtime_priority = true;               ///< try SCHED_FIFO for the simulation thread
+  bool realtime_priority = true;  ///< try SCHED_FIFO for the simulation thread
   /// Sleep-then-spin: the simulation thread sleeps until this long before a deadline, then polls
   /// the clock [ns] (0: sleeps to the deadline). Costs up to spin_ns per period of CPU.
   std::int64_t spin_ns = 0;
@@ -92,11 +92,11 @@ struct RobotStatus {
 
 /// The session's state now (lock-free read).
 struct SessionState {
-  std::int64_t step = 0;    ///< steps since the start or the last reset (= main robot's Simulation::steps())
-  double time = 0;          ///< simulated time [s] = step · control_period
+  std::int64_t step = 0;  ///< steps since the start or the last reset (= main robot's Simulation::steps())
+  double time = 0;        ///< simulated time [s] = step · control_period
   bool paused = false;
-  double speed = 1.0;       ///< factor, or kUnlimitedSpeed
-  bool faulted = false;     ///< the main robot stopped on a fault (the loop stops until reset)
+  double speed = 1.0;               ///< factor, or kUnlimitedSpeed
+  bool faulted = false;             ///< the main robot stopped on a fault (the loop stops until reset)
   std::vector<RobotStatus> robots;  ///< main first, then the ghosts by id
 };
 
@@ -110,7 +110,7 @@ struct ControllerView {
 struct RobotView {
   RobotId robot = kMainRobot;
   ControllerView controller;
-  std::string fault;  ///< "" while running, else what stopped it ("state left the workspace: …")
+  std::string fault;            ///< "" while running, else what stopped it ("state left the workspace: …")
   std::int64_t fault_step = 0;  ///< with a fault: the robot's step count when it stopped
   double fault_time = 0;        ///< with a fault: its simulated time then [s]
 };
@@ -124,24 +124,24 @@ struct ScenarioInfo {
 
 /// One disturbance added since the start or the last reset.
 struct DisturbanceView {
-  std::uint64_t id = 0;    ///< the engine's id (1, 2, … since the start or reset)
-  nlohmann::json value;    ///< the disturbance object as given
-  double start = 0;        ///< [s] simulated time it started (the step it was applied)
-  double end = 0;          ///< [s] start + duration (+inf for endless step/sine); the removal time if removed
-  bool removed = false;    ///< removed by remove_disturbance or clear_disturbances
+  std::uint64_t id = 0;  ///< the engine's id (1, 2, … since the start or reset)
+  nlohmann::json value;  ///< the disturbance object as given
+  double start = 0;      ///< [s] simulated time it started (the step it was applied)
+  double end = 0;        ///< [s] start + duration (+inf for endless step/sine); the removal time if removed
+  bool removed = false;  ///< removed by remove_disturbance or clear_disturbances
 };
 
 /// The session's configuration as of the last command (immutable snapshot, published by the worker).
 struct SessionView {
-  std::uint64_t version = 0;           ///< increases with every published view
+  std::uint64_t version = 0;  ///< increases with every published view
   /// The current trajectory object (as given); shared with the views before it while unchanged.
   std::shared_ptr<const nlohmann::json> trajectory;
-  std::vector<RobotView> robots;       ///< main first, then the ghosts by id
+  std::vector<RobotView> robots;  ///< main first, then the ghosts by id
   /// Shared with the views before it while unchanged.
   std::shared_ptr<const std::vector<DisturbanceView>> disturbances;
-  PlantConditions conditions;          ///< payload, friction, fault factors, noise now
-  ScenarioInfo scenario;               ///< the scenario started with or loaded last
-  SimulationConfig simulation;         ///< its simulation settings (the control period never changes)
+  PlantConditions conditions;   ///< payload, friction, fault factors, noise now
+  ScenarioInfo scenario;        ///< the scenario started with or loaded last
+  SimulationConfig simulation;  ///< its simulation settings (the control period never changes)
 };
 
 class LiveSession {
@@ -203,9 +203,9 @@ class LiveSession {
   SubmitStatus branch(std::int64_t at_step, std::shared_ptr<ScenarioStart> into, ReplyHandler done);
 
   // --- immutable after construction ---
-  const std::string& id() const;                 ///< random hex id of this session
-  const RobotModel& robot() const;               ///< the robot (all robots share it)
-  double auto_reset() const;                     ///< LiveConfig::auto_reset [s], 0 = off
+  const std::string& id() const;    ///< random hex id of this session
+  const RobotModel& robot() const;  ///< the robot (all robots share it)
+  double auto_reset() const;        ///< LiveConfig::auto_reset [s], 0 = off
   /// What parse_command() needs for this session (its robot model).
   ActionContext action_context() const;
 

@@ -9,7 +9,6 @@
 
 namespace psplab::live {
 
-
 LoopCore::LoopCore(ScenarioStart& start, const std::array<SampleRing*, 1 + kMaxGhosts>& rings, Outbox& outbox,
                    SharedStatus& status, LoopCounters& counters)
     : outbox_(outbox), status_(status), counters_(counters) {

@@ -94,7 +94,7 @@ class LoopCore {
 
  private:
   /// One robot slot: the main robot (slot 0) or a ghost.
-    struct Robot {
+  struct Robot {
     RobotId id = kMainRobot;
     std::optional<Simulation> sim;  ///< empty: a free ghost slot
     SampleRing* ring = nullptr;
@@ -123,16 +123,16 @@ class LoopCore {
   Outbox& outbox_;
   SharedStatus& status_;
   LoopCounters& counters_;
-  std::unique_ptr<PendingCommand> step_request_;  ///< the StepN running in slices, if any
-  std::int64_t steps_left_ = 0;                   ///< its steps still to run
+  std::unique_ptr<PendingCommand> step_request_;           ///< the StepN running in slices, if any
+  std::int64_t steps_left_ = 0;                            ///< its steps still to run
   std::vector<std::unique_ptr<PendingCommand>> timeline_;  ///< scenario entries not yet due, by time
-  std::vector<double> timeline_times_;          ///< their times [s]
+  std::vector<double> timeline_times_;                     ///< their times [s]
   std::size_t timeline_next_ = 0;
   RobotId next_ghost_ = 1;
   bool paused_ = false;
   double speed_ = 1.0;
   bool timing_changed_ = false;
-  std::int64_t step_wall_ns_ = 0;               ///< wall stamp of the current step (StepN reuses it)
+  std::int64_t step_wall_ns_ = 0;  ///< wall stamp of the current step (StepN reuses it)
 };
 
 }  // namespace psplab::live

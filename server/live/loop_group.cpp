@@ -35,8 +35,7 @@ void LoopGroup::join(LoopMember& member) {
       wake();
       return;
     }
-  throw std::length_error("the simulation thread steps " + std::to_string(slots_.size()) +
-                          " sessions at most");
+  throw std::length_error("the simulation thread steps " + std::to_string(slots_.size()) + " sessions at most");
 }
 
 void LoopGroup::leave(LoopMember& member) {
@@ -69,9 +68,8 @@ void LoopGroup::setup() {
                              : "; not pinned to CPU " + std::to_string(config_.cpu) + " (" + refused + ")";
   }
   const std::string slack = tighten_timer_slack() ? "; timer slack 1 ns" : "; timer slack unchanged";
-  const std::string spin = config_.spin_ns > 0
-                               ? "; spins the last " + std::to_string(config_.spin_ns / 1000) + " µs before a deadline"
-                               : "";
+  const std::string spin =
+      config_.spin_ns > 0 ? "; spins the last " + std::to_string(config_.spin_ns / 1000) + " µs before a deadline" : "";
   const std::string steps =
       config_.capacity > 1 ? "; steps up to " + std::to_string(config_.capacity) + " sessions" : "";
   if (!config_.realtime_priority) {
@@ -103,9 +101,9 @@ void LoopGroup::run() {
   const std::size_t n = slots_.size();
   std::vector<LoopMember*> seen(n, nullptr);  // what each slot held at the last pass
   std::vector<NextPass> next(n);
-  std::int64_t scheduled = now_ns();          // the deadline this pass woke for
-  std::int64_t spun = 0;                      // spin before this pass, reported to every member
-  bool realtime_member = false;               // some member stepped in real time at the last pass
+  std::int64_t scheduled = now_ns();  // the deadline this pass woke for
+  std::int64_t spun = 0;              // spin before this pass, reported to every member
+  bool realtime_member = false;       // some member stepped in real time at the last pass
   std::uint64_t passes = 0;
   while (!stopping_.load()) {
     const std::uint32_t wake_seen = wake_.load();

@@ -20,9 +20,9 @@ namespace psplab::live {
 /// When a member wants its next pass.
 struct NextPass {
   enum class Kind {
-    at_deadline,   ///< at `deadline_ns` (stepping in real time)
-    soon,          ///< at the next pass, without waiting (as fast as possible, a StepN slice, a full outbox)
-    on_wake,       ///< paused or faulted: at the next pass the group makes, or when a command wakes it
+    at_deadline,  ///< at `deadline_ns` (stepping in real time)
+    soon,         ///< at the next pass, without waiting (as fast as possible, a StepN slice, a full outbox)
+    on_wake,      ///< paused or faulted: at the next pass the group makes, or when a command wakes it
   };
   Kind kind = Kind::soon;
   std::int64_t deadline_ns = 0;  ///< with at_deadline: CLOCK_MONOTONIC [ns]
@@ -49,8 +49,8 @@ struct LoopGroupConfig {
   bool realtime_priority = true;  ///< try SCHED_FIFO (kept while some member steps in real time)
   /// Sleep-then-spin before each deadline [ns] (0: sleeps to the deadline).
   std::int64_t spin_ns = 0;
-  int cpu = -1;                   ///< pins the thread to this CPU (-1: no pinning)
-  std::size_t capacity = 1;       ///< most members at once
+  int cpu = -1;              ///< pins the thread to this CPU (-1: no pinning)
+  std::size_t capacity = 1;  ///< most members at once
 };
 
 /// Most wall time [ns] a member that steps as fast as possible (or runs a StepN) gets per pass while
@@ -99,14 +99,14 @@ class LoopGroup {
 
   LoopGroupConfig config_;
   std::vector<std::atomic<LoopMember*>> slots_;
-  std::atomic<std::uint64_t> epoch_{0};     ///< odd while a pass runs (leave() waits for it to end)
+  std::atomic<std::uint64_t> epoch_{0};  ///< odd while a pass runs (leave() waits for it to end)
   std::atomic<std::uint32_t> wake_{0};
   std::atomic<bool> stopping_{false};
   std::atomic<bool> ready_{false};
-  mutable std::mutex members_mutex_;        ///< joiners and leavers among themselves (never the thread)
+  mutable std::mutex members_mutex_;  ///< joiners and leavers among themselves (never the thread)
   std::string setup_message_;
   bool realtime_granted_ = false;
-  bool fifo_now_ = false;                   ///< thread only
+  bool fifo_now_ = false;  ///< thread only
   std::thread thread_;
 };
 

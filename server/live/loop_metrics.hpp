@@ -18,10 +18,10 @@ inline constexpr std::size_t kTimingBuckets = kTimingBucketsNs.size() + 1;
 /// A fixed-bucket histogram snapshot (counts per bucket, not cumulative).
 struct TimingHistogram {
   std::array<std::uint64_t, kTimingBuckets>
-      counts{};  ///< counts[i]: values ≤ kTimingBucketsNs[i] (and > the bound before); last: above all
-  std::uint64_t count = 0;                             ///< sum of counts
-  double sum_s = 0;                                    ///< sum of the values [s]
-  double max_s = 0;                                    ///< largest value [s]
+      counts{};             ///< counts[i]: values ≤ kTimingBucketsNs[i] (and > the bound before); last: above all
+  std::uint64_t count = 0;  ///< sum of counts
+  double sum_s = 0;         ///< sum of the values [s]
+  double max_s = 0;         ///< largest value [s]
 };
 
 /// Resolution and range of the fine jitter histogram behind the quantiles: 1 µs buckets up to 10 ms
@@ -37,17 +37,17 @@ struct JitterQuantiles {
 
 /// What LiveSession::metrics() returns.
 struct LoopMetrics {
-  TimingHistogram jitter;       ///< wake-up − deadline of real-time steps [s] (never negative)
+  TimingHistogram jitter;            ///< wake-up − deadline of real-time steps [s] (never negative)
   JitterQuantiles jitter_quantiles;  ///< of the same wake-ups, at 1 µs resolution
-  TimingHistogram compute;      ///< wall time of one loop iteration: commands, every robot's step, publication [s]
-  std::uint64_t steps = 0;      ///< loop iterations that stepped the robots (all runs, all modes)
-  std::uint64_t overruns = 0;   ///< real-time steps that finished after the next deadline
-  std::uint64_t commands = 0;   ///< commands applied or answered by the simulation thread
-  std::uint64_t refused_busy = 0;  ///< submits refused because the command queue was full
-  std::uint64_t events_lost = 0;   ///< events the simulation thread could not queue (0 unless the worker stalls)
-  bool realtime_priority = false;  ///< SCHED_FIFO was granted to the simulation thread
-  double spin_s = 0;               ///< time the simulation thread polled the clock before deadlines [s]
-  double cpu_s = 0;                ///< the simulation thread's CPU time [s] (updated every 1000 iterations)
+  TimingHistogram compute;           ///< wall time of one loop iteration: commands, every robot's step, publication [s]
+  std::uint64_t steps = 0;           ///< loop iterations that stepped the robots (all runs, all modes)
+  std::uint64_t overruns = 0;        ///< real-time steps that finished after the next deadline
+  std::uint64_t commands = 0;        ///< commands applied or answered by the simulation thread
+  std::uint64_t refused_busy = 0;    ///< submits refused because the command queue was full
+  std::uint64_t events_lost = 0;     ///< events the simulation thread could not queue (0 unless the worker stalls)
+  bool realtime_priority = false;    ///< SCHED_FIFO was granted to the simulation thread
+  double spin_s = 0;                 ///< time the simulation thread polled the clock before deadlines [s]
+  double cpu_s = 0;                  ///< the simulation thread's CPU time [s] (updated every 1000 iterations)
 };
 
 /// The simulation thread's counters (single writer, any readers).

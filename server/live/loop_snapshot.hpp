@@ -19,24 +19,24 @@ inline constexpr std::size_t kMaxControllerParams = 32;
 
 /// One robot slot as the simulation thread saw it.
 struct RobotSnapshot {
-  bool present = false;                ///< false: a free ghost slot (nothing else is set)
+  bool present = false;  ///< false: a free ghost slot (nothing else is set)
   RobotId robot = kMainRobot;
-  std::string_view kind;               ///< its controller's kind (static storage)
+  std::string_view kind;  ///< its controller's kind (static storage)
   /// Per joint: the kind's parameter specs (static tables) and their values, in the specs' order.
   std::array<std::span<const ParamSpec>, 3> specs;
   std::array<std::array<double, kMaxControllerParams>, 3> values{};
-  Fault fault = Fault::none;           ///< why it stopped (none while it runs)
-  Reach limit = Reach::ok;             ///< which workspace limit, if that was why
-  std::int64_t steps = 0;              ///< its step count
-  double time = 0;                     ///< its simulated time [s]
+  Fault fault = Fault::none;  ///< why it stopped (none while it runs)
+  Reach limit = Reach::ok;    ///< which workspace limit, if that was why
+  std::int64_t steps = 0;     ///< its step count
+  double time = 0;            ///< its simulated time [s]
 };
 
 /// Every robot slot (main first, then the ghost slots) and the main robot's conditions.
 struct LoopSnapshot {
   std::array<RobotSnapshot, 1 + kMaxGhosts> robots;
-  PlantConditions conditions;          ///< payload, friction, fault factors, noise now
-  SimulationConfig simulation;         ///< the main robot's simulation settings
-  RobotParams robot;                   ///< the main robot's model parameters
+  PlantConditions conditions;   ///< payload, friction, fault factors, noise now
+  SimulationConfig simulation;  ///< the main robot's simulation settings
+  RobotParams robot;            ///< the main robot's model parameters
 };
 
 /// Fills `out` with robot `id` as `sim` is now (allocates nothing; throws std::length_error for a

@@ -1,20 +1,20 @@
 #pragma once
 // What the simulation thread sends to the worker thread: command replies and events, queued without
 // ever blocking or allocating on the simulation thread (LoopCore sends, LiveSession's worker drains).
+#include <array>
 #include <cstdint>
 #include <memory>
-#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "server/live/bounded_queue.hpp"
-#include "server/live/doorbell.hpp"
 #include "server/live/command.hpp"
+#include "server/live/doorbell.hpp"
 #include "server/live/event.hpp"
 #include "server/live/live_session.hpp"
-#include "server/live/loop_snapshot.hpp"
 #include "server/live/loop_metrics.hpp"
+#include "server/live/loop_snapshot.hpp"
 
 namespace psplab::live {
 
@@ -25,10 +25,10 @@ struct PastAnchor;  // session_past.hpp
 /// worker writes the view, the descriptions and the reply body from them (session_book.hpp).
 struct PendingCommand {
   Command command;
-  ReplyHandler handler;                         ///< may be empty (scenario timeline entries)
-  Reply reply;                                  ///< filled by the simulation thread, its body by the worker
-  std::vector<std::string> what;                ///< worker: descriptions of the applied changes
-  std::shared_ptr<const SessionView> view;      ///< worker: the view after the command, null if unchanged
+  ReplyHandler handler;                     ///< may be empty (scenario timeline entries)
+  Reply reply;                              ///< filled by the simulation thread, its body by the worker
+  std::vector<std::string> what;            ///< worker: descriptions of the applied changes
+  std::shared_ptr<const SessionView> view;  ///< worker: the view after the command, null if unchanged
   /// The robots after the command: for a view when `view_changed`, for GetController's reply.
   LoopSnapshot snapshot;
   bool view_changed = false;
@@ -36,14 +36,14 @@ struct PendingCommand {
   /// robot's warm-start sets, for the export baseline. Copied on the simulation thread (reads and
   /// resets only: no change copies a rule).
   std::optional<std::array<RuleSet, 3>> rules;
-  std::optional<SessionState> state;            ///< StepN: the state after its steps (the worker writes the body)
-  std::uint64_t first_disturbance_id = 0;       ///< ApplyActions: id of the first disturbance it added
-  std::size_t disturbances_added = 0;           ///< ApplyActions: how many (consecutive ids)
-  double joined_over = 0;                       ///< ApplyActions with a trajectory: the blend's duration [s]
-  RobotId robot = kMainRobot;                   ///< AddGhost: the new ghost's id
-  Fault fault = Fault::none;                    ///< Reset: the main robot's fault before it (none if it ran)
-  Reach limit = Reach::ok;                      ///< … and its workspace limit
-  bool from_timeline = false;                   ///< a scenario timeline entry (its event says so)
+  std::optional<SessionState> state;       ///< StepN: the state after its steps (the worker writes the body)
+  std::uint64_t first_disturbance_id = 0;  ///< ApplyActions: id of the first disturbance it added
+  std::size_t disturbances_added = 0;      ///< ApplyActions: how many (consecutive ids)
+  double joined_over = 0;                  ///< ApplyActions with a trajectory: the blend's duration [s]
+  RobotId robot = kMainRobot;              ///< AddGhost: the new ghost's id
+  Fault fault = Fault::none;               ///< Reset: the main robot's fault before it (none if it ran)
+  Reach limit = Reach::ok;                 ///< … and its workspace limit
+  bool from_timeline = false;              ///< a scenario timeline entry (its event says so)
   /// The robots after a command that changes one, or a TakeAnchor (the worker adds the scenario
   /// info and trajectory and keeps it in the session's past, session_past.hpp).
   std::shared_ptr<PastAnchor> anchor;
@@ -52,19 +52,19 @@ struct PendingCommand {
 /// One item the simulation thread sends to the worker: an event (seq ≠ 0), a command's reply
 /// (command ≠ null), or both (a command that produced an event). Moving it never allocates.
 struct OutItem {
-  std::uint64_t seq = 0;                   ///< event sequence number, 0 = no event
+  std::uint64_t seq = 0;  ///< event sequence number, 0 = no event
   EventKind kind = EventKind::change_applied;
-  std::int64_t step = 0;                   ///< session step of the event
-  double time = 0;                         ///< its simulated time [s]
-  RobotId robot = kMainRobot;              ///< rule_added/pruned, fault, hard_stop
-  int joint = -1;                          ///< rule_added/pruned, hard_stop
-  int rules = 0;                           ///< rule_added/pruned: R after
-  std::uint64_t id = 0;                    ///< disturbance id; events_lost: the count
-  Fault fault = Fault::none;               ///< fault
-  Reach limit = Reach::ok;                 ///< fault
-  std::unique_ptr<PendingCommand> command; ///< the reply, if this is one
-  std::shared_ptr<const SessionView> view; ///< worker, fault: the view with the robot's fault in it
-  std::string message;                     ///< fault from an internal error: what went wrong (for the log)
+  std::int64_t step = 0;                    ///< session step of the event
+  double time = 0;                          ///< its simulated time [s]
+  RobotId robot = kMainRobot;               ///< rule_added/pruned, fault, hard_stop
+  int joint = -1;                           ///< rule_added/pruned, hard_stop
+  int rules = 0;                            ///< rule_added/pruned: R after
+  std::uint64_t id = 0;                     ///< disturbance id; events_lost: the count
+  Fault fault = Fault::none;                ///< fault
+  Reach limit = Reach::ok;                  ///< fault
+  std::unique_ptr<PendingCommand> command;  ///< the reply, if this is one
+  std::shared_ptr<const SessionView> view;  ///< worker, fault: the view with the robot's fault in it
+  std::string message;                      ///< fault from an internal error: what went wrong (for the log)
 };
 
 /// Queues OutItems for the worker without ever blocking or allocating: if the queue is full, items
@@ -98,7 +98,7 @@ class Outbox {
   std::size_t overflow_head_ = 0;
   LoopCounters& counters_;
   std::uint64_t seq_ = 0;
-  std::uint64_t lost_ = 0;         ///< events lost since the last events_lost event
+  std::uint64_t lost_ = 0;  ///< events lost since the last events_lost event
 };
 
 }  // namespace psplab::live

@@ -28,9 +28,9 @@ static_assert(std::is_same_v<decltype(StampedSample::robot), RobotId>);
 
 /// What copy_since() found.
 struct RingRead {
-  std::size_t copied = 0;       ///< samples appended to `out`
-  std::int64_t next_step = 0;   ///< the step to ask for next time (one past the last copied, or `since`)
-  std::size_t missed = 0;       ///< samples asked for that were already overwritten (reader fell behind)
+  std::size_t copied = 0;      ///< samples appended to `out`
+  std::int64_t next_step = 0;  ///< the step to ask for next time (one past the last copied, or `since`)
+  std::size_t missed = 0;      ///< samples asked for that were already overwritten (reader fell behind)
   /// The run the copied samples belong to: 1, 2, … with every begin_run(); 0 when there is no run
   /// (a ring before its first run, or an unknown robot). A reader that sees it change knows the
   /// steps restarted (a reset, a loaded scenario, another ghost in the slot).

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <sstream>
 
+#include "server/batch/scenario_run.hpp"
 #include "server/io/json_input.hpp"
 #include "server/io/robot_json.hpp"
 #include "server/io/scenario_ghosts.hpp"
-#include "server/batch/scenario_run.hpp"
 
 namespace psplab::live {
 namespace {

@@ -12,8 +12,8 @@
 #include <optional>
 #include <vector>
 
-#include "server/live/outbox.hpp"
 #include "server/io/scenario.hpp"
+#include "server/live/outbox.hpp"
 
 namespace psplab::live {
 
@@ -46,8 +46,8 @@ struct ScenarioStart {
   /// The ghosts' ids as another session numbered them (a Fork's copy keeps them); 0: numbered afresh.
   std::array<RobotId, kMaxGhosts> ghost_ids{};
   RobotId next_ghost = 1;  ///< with ghost_ids: the id that session's next ghost would get
-  std::vector<std::unique_ptr<PendingCommand>> timeline;     ///< entries as ApplyActions, by time (stable)
-  std::vector<double> timeline_times;                        ///< their times [s]
+  std::vector<std::unique_ptr<PendingCommand>> timeline;  ///< entries as ApplyActions, by time (stable)
+  std::vector<double> timeline_times;                     ///< their times [s]
 };
 
 /// Builds the start of `scenario` (make_simulation without the timeline, which becomes commands so

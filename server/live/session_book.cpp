@@ -51,39 +51,40 @@ void SessionBook::take(OutItem& item) {
 void SessionBook::take_command(PendingCommand& p) {
   if (!p.reply.ok) return;
   Reply& r = p.reply;
-  std::visit(Overloaded{
-                 [&](const ApplyActions& a) { take_actions(p, a); },
-                 [&](const StepN&) { r.body = state_json(*p.state); },
-                 [&](const Reset& reset) {
-                   r.body = {{"auto", reset.automatic}};
-                   if (reset.automatic) r.body["fault"] = fault_text(p.fault, p.limit);
-                   clear_disturbances();
-                   record_.restart(baseline(p.snapshot, *p.rules));
-                 },
-                 [&](const AddGhost&) {
-                   r.body = {{"robot", p.robot},
-                             {"controller", controller_json(controller_view(*find_robot(p.snapshot, p.robot)))}};
-                 },
-                 [&](const RemoveGhost& g) { r.body = {{"robot", g.robot}}; },
-                 [&](const GetController& g) {
-                   r.body = controller_json(controller_view(*find_robot(p.snapshot, g.robot)));
-                 },
-                 [&](const GetRules&) { r.body = rule_sets_to_json(*p.rules, RuleFiring::written); },
-                 [&](const ExportSnapshot&) { r.body = rule_sets_to_json(*p.rules); },
-                 [&](const ExportScenario&) { r.body = record_.scenario(r.step, control_period_, export_name_); },
-                 [&](const LoadScenario& load) {
-                   info_ = load.start->info;
-                   trajectory_ = std::make_shared<const json>(load.start->trajectory);
-                   clear_disturbances();
-                   record_.restart(baseline(p.snapshot, *p.rules));
-                 },
-                 [&](const Fork& f) {
-                   f.into->info = info_;
-                   f.into->trajectory = *trajectory_;
-                 },
-                 [](const auto&) {},
-             },
-             p.command);
+  std::visit(
+      Overloaded{
+          [&](const ApplyActions& a) { take_actions(p, a); },
+          [&](const StepN&) { r.body = state_json(*p.state); },
+          [&](const Reset& reset) {
+            r.body = {{"auto", reset.automatic}};
+            if (reset.automatic) r.body["fault"] = fault_text(p.fault, p.limit);
+            clear_disturbances();
+            record_.restart(baseline(p.snapshot, *p.rules));
+          },
+          [&](const AddGhost&) {
+            r.body = {{"robot", p.robot},
+                      {"controller", controller_json(controller_view(*find_robot(p.snapshot, p.robot)))}};
+          },
+          [&](const RemoveGhost& g) {
+            r.body = {{"robot", g.robot}};
+          },
+          [&](const GetController& g) { r.body = controller_json(controller_view(*find_robot(p.snapshot, g.robot))); },
+          [&](const GetRules&) { r.body = rule_sets_to_json(*p.rules, RuleFiring::written); },
+          [&](const ExportSnapshot&) { r.body = rule_sets_to_json(*p.rules); },
+          [&](const ExportScenario&) { r.body = record_.scenario(r.step, control_period_, export_name_); },
+          [&](const LoadScenario& load) {
+            info_ = load.start->info;
+            trajectory_ = std::make_shared<const json>(load.start->trajectory);
+            clear_disturbances();
+            record_.restart(baseline(p.snapshot, *p.rules));
+          },
+          [&](const Fork& f) {
+            f.into->info = info_;
+            f.into->trajectory = *trajectory_;
+          },
+          [](const auto&) {},
+      },
+      p.command);
   if (p.view_changed) {
     publish(p.snapshot);
     p.view = view_;
@@ -164,8 +165,8 @@ void SessionBook::publish(const LoopSnapshot& s) {
   v->disturbances = shared_disturbances_;
   for (const RobotSnapshot& r : s.robots)
     if (r.present)
-      v->robots.push_back({r.robot, controller_view(r), r.fault == Fault::none ? "" : fault_text(r.fault, r.limit),
-                           r.steps, r.time});
+      v->robots.push_back(
+          {r.robot, controller_view(r), r.fault == Fault::none ? "" : fault_text(r.fault, r.limit), r.steps, r.time});
   v->conditions = s.conditions;
   v->scenario = info_;
   v->simulation = s.simulation;

@@ -49,8 +49,8 @@ class SessionBook {
 
   std::string export_name_;
   ScenarioInfo info_;
-  std::shared_ptr<const nlohmann::json> trajectory_;  ///< shared by the views while unchanged
-  std::vector<DisturbanceView> disturbances_;          ///< by id
+  std::shared_ptr<const nlohmann::json> trajectory_;                         ///< shared by the views while unchanged
+  std::vector<DisturbanceView> disturbances_;                                ///< by id
   std::shared_ptr<const std::vector<DisturbanceView>> shared_disturbances_;  ///< null: changed since the last view
   double control_period_ = 1e-3;
   std::uint64_t version_ = 0;

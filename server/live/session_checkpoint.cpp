@@ -38,8 +38,8 @@ RestoredStart restore_session(const json& j, const std::shared_ptr<const RobotMo
   if (!j.is_object()) throw InputError("", "must be a session checkpoint object");
   // "robot" of a ghost and "next_ghost" are optional: the files of psplab before they were kept renumber the ghosts
   require_keys(j, "", {"version", "step", "time", "paused", "speed", "scenario", "trajectory", "robots", "next_ghost"});
-  if (read_integer(required_field(j, "version", ""), "version", kSessionCheckpointVersion,
-                   kSessionCheckpointVersion) != kSessionCheckpointVersion)
+  if (read_integer(required_field(j, "version", ""), "version", kSessionCheckpointVersion, kSessionCheckpointVersion) !=
+      kSessionCheckpointVersion)
     throw InputError("version", "must be " + std::to_string(kSessionCheckpointVersion));
   RestoredStart out;
   out.step = read_integer(required_field(j, "step", ""), "step", 0, INT64_MAX);
@@ -70,9 +70,9 @@ RestoredStart restore_session(const json& j, const std::shared_ptr<const RobotMo
   }
   RobotId above = 1;  // the next ghost's id is above every ghost's
   for (const RobotId id : out.start.ghost_ids) above = std::max(above, id + 1);
-  out.start.next_ghost =
-      j.contains("next_ghost") ? static_cast<RobotId>(read_integer(j["next_ghost"], "next_ghost", above, kMaxRobotId))
-                               : above;
+  out.start.next_ghost = j.contains("next_ghost")
+                             ? static_cast<RobotId>(read_integer(j["next_ghost"], "next_ghost", above, kMaxRobotId))
+                             : above;
   if (out.start.main->steps() != out.step)
     throw InputError("step", "must be the main robot's step count (" + std::to_string(out.start.main->steps()) + ")");
   return out;

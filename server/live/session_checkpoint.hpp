@@ -28,10 +28,10 @@ nlohmann::json session_checkpoint(const ScenarioStart& forked, const SessionStat
 
 /// What a restored session starts from.
 struct RestoredStart {
-  ScenarioStart start;      ///< the robots at the checkpoint's step, its trajectory object and scenario info
+  ScenarioStart start;  ///< the robots at the checkpoint's step, its trajectory object and scenario info
   bool paused = false;
-  double speed = 1.0;       ///< factor, or kUnlimitedSpeed
-  std::int64_t step = 0;    ///< the checkpoint's step
+  double speed = 1.0;     ///< factor, or kUnlimitedSpeed
+  std::int64_t step = 0;  ///< the checkpoint's step
 };
 
 /// Reads session_checkpoint()'s JSON back onto `model` (the robot every session of the server runs).

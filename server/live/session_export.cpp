@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "server/live/live_json.hpp"
 #include "server/io/robot_json.hpp"
 #include "server/io/rules_json.hpp"
 #include "server/io/scenario.hpp"
+#include "server/live/live_json.hpp"
 
 namespace psplab::live {
 

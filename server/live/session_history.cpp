@@ -7,8 +7,8 @@
 namespace psplab::live {
 namespace {
 
-constexpr std::size_t kChunk = 4096;      ///< samples per ring read (2 MB of scratch)
-constexpr int kMaxChunksPerPoll = 64;     ///< a session at unlimited speed cannot hold the recorder
+constexpr std::size_t kChunk = 4096;   ///< samples per ring read (2 MB of scratch)
+constexpr int kMaxChunksPerPoll = 64;  ///< a session at unlimited speed cannot hold the recorder
 
 /// ⌈x⌉ for a quotient of decimal settings, without 1e-3 / 1e-4 rounding up to 11.
 std::int64_t ceil_ratio(double x) { return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(x - 1e-9))); }

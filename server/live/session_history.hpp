@@ -25,11 +25,11 @@
 
 namespace psplab::live {
 
-inline constexpr double kFineSeconds = 60;       ///< [s] of simulated time kept at the fine stride
-inline constexpr double kCoarseSeconds = 600;    ///< [s] kept at the coarse stride
-inline constexpr double kTierMargin = 1;         ///< [s] more per tier, for the poll's lag behind the ring
-inline constexpr double kFineRowPeriod = 1e-3;   ///< [s] of simulated time at least between fine rows
-inline constexpr double kCoarseRowPeriod = 0.1;  ///< [s] at least between coarse rows
+inline constexpr double kFineSeconds = 60;            ///< [s] of simulated time kept at the fine stride
+inline constexpr double kCoarseSeconds = 600;         ///< [s] kept at the coarse stride
+inline constexpr double kTierMargin = 1;              ///< [s] more per tier, for the poll's lag behind the ring
+inline constexpr double kFineRowPeriod = 1e-3;        ///< [s] of simulated time at least between fine rows
+inline constexpr double kCoarseRowPeriod = 0.1;       ///< [s] at least between coarse rows
 inline constexpr std::size_t kMaxFineRows = 61'000;   ///< (kFineSeconds + kTierMargin) / kFineRowPeriod
 inline constexpr std::size_t kMaxCoarseRows = 6'010;  ///< (kCoarseSeconds + kTierMargin) / kCoarseRowPeriod
 /// [bytes] of rows one session holds at most: 16 MB.
@@ -38,9 +38,9 @@ static_assert((1 + kMaxGhosts) * (kMaxFineRows + kMaxCoarseRows) * sizeof(Histor
 
 /// The strides and sizes of a session's tiers, from its control period.
 struct HistoryLayout {
-  double control_period = 1e-3;     ///< [s]
-  std::int64_t fine_stride = 1;     ///< steps per fine row: 1 (full rate) unless the period is below 1 ms
-  std::int64_t coarse_stride = 100; ///< steps per coarse row, a multiple of fine_stride (100 at 1 ms)
+  double control_period = 1e-3;      ///< [s]
+  std::int64_t fine_stride = 1;      ///< steps per fine row: 1 (full rate) unless the period is below 1 ms
+  std::int64_t coarse_stride = 100;  ///< steps per coarse row, a multiple of fine_stride (100 at 1 ms)
   std::size_t fine_rows = kMaxFineRows;
   std::size_t coarse_rows = kMaxCoarseRows;
 
@@ -63,11 +63,11 @@ class SampleSource {
 
 /// What SessionHistory::copy() found of one robot.
 struct HistoryCopy {
-  bool found = false;          ///< the robot has been recorded
-  std::uint64_t run = 0;       ///< the ring's run the rows come from (RingRead::run)
-  std::int64_t next_step = 0;  ///< one past the newest step recorded: the ring holds the steps after
-  std::vector<TierRow> fine;   ///< held fine rows with step ≥ from, oldest first
-  std::vector<TierRow> coarse; ///< held coarse rows with step ≥ from, oldest first
+  bool found = false;           ///< the robot has been recorded
+  std::uint64_t run = 0;        ///< the ring's run the rows come from (RingRead::run)
+  std::int64_t next_step = 0;   ///< one past the newest step recorded: the ring holds the steps after
+  std::vector<TierRow> fine;    ///< held fine rows with step ≥ from, oldest first
+  std::vector<TierRow> coarse;  ///< held coarse rows with step ≥ from, oldest first
 };
 
 class SessionHistory {

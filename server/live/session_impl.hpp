@@ -83,16 +83,16 @@ struct LiveSession::Impl final : LoopMember {
   std::unique_ptr<SessionPast> past;                ///< written by the worker, read by any thread
   bool anchor_asked = false;                        ///< worker only: a TakeAnchor is on its way
   std::mutex jobs_mutex;
-  std::vector<std::function<void()>> jobs;          ///< posted by branch(), run by the worker
+  std::vector<std::function<void()>> jobs;  ///< posted by branch(), run by the worker
   std::atomic<bool> has_jobs{false};
 
   std::atomic<bool> accepting{false};
   std::atomic<int> submitting{0};
-  std::atomic<bool> loop_done{false};  ///< the session has left its group: the outbox gets no more items
+  std::atomic<bool> loop_done{false};    ///< the session has left its group: the outbox gets no more items
   std::unique_ptr<LoopGroup> own_group;  ///< the thread of its own, when LiveConfig::group is null
-  LoopGroup* group = nullptr;           ///< the group that steps it, from start()
-  std::int64_t deadline = 0;            ///< group thread only: the next step's deadline [ns, CLOCK_MONOTONIC]
-  bool clock_started = false;           ///< group thread only: `deadline` is set
+  LoopGroup* group = nullptr;            ///< the group that steps it, from start()
+  std::int64_t deadline = 0;             ///< group thread only: the next step's deadline [ns, CLOCK_MONOTONIC]
+  bool clock_started = false;            ///< group thread only: `deadline` is set
   std::thread worker_thread;
   bool started = false, stopped = false;
 };

@@ -162,9 +162,8 @@ void SessionPast::trim() {
   const std::int64_t oldest_wanted = newest - span_steps_;
   // the anchor at or before the span's first step starts the span; the ones before it go, and
   // with a flood of changes, anchors until the changes fit
-  while (anchors_.size() > 1 &&
-         (anchors_[1]->step <= oldest_wanted ||
-          (changes_.size() > kMaxPastChanges && changes_.front().seq < anchors_[1]->seq))) {
+  while (anchors_.size() > 1 && (anchors_[1]->step <= oldest_wanted ||
+                                 (changes_.size() > kMaxPastChanges && changes_.front().seq < anchors_[1]->seq))) {
     anchor_bytes_ -= anchor_bytes(*anchors_.front());
     anchors_.pop_front();
   }
@@ -221,10 +220,10 @@ BranchPlan SessionPast::plan(std::int64_t at_step) const {
   const std::lock_guard lock(mutex_);
   const PastRange r = range_locked();
   if (!r.any || at_step < r.first_step || at_step > r.last_step)
-    throw BranchError(ErrorCode::not_found,
-                      "step " + std::to_string(at_step) + " is not in the session's past: " + steps_held(r) +
-                          " (at most the last " + std::to_string(static_cast<int>(kPastSeconds)) +
-                          " s of simulated time since the last reset)");
+    throw BranchError(ErrorCode::not_found, "step " + std::to_string(at_step) +
+                                                " is not in the session's past: " + steps_held(r) +
+                                                " (at most the last " + std::to_string(static_cast<int>(kPastSeconds)) +
+                                                " s of simulated time since the last reset)");
   // the newest anchor at or before the step (anchors come in step order within a run)
   auto it = std::find_if(anchors_.rbegin(), anchors_.rend(), [&](const auto& a) { return a->step <= at_step; });
   BranchPlan plan;

@@ -35,8 +35,8 @@
 
 namespace psplab::live {
 
-inline constexpr double kPastSeconds = 600;            ///< [s] of simulated time a branch may go back
-inline constexpr std::int64_t kAnchorSteps = 1000;     ///< steps at most between anchors of a running session
+inline constexpr double kPastSeconds = 600;             ///< [s] of simulated time a branch may go back
+inline constexpr std::int64_t kAnchorSteps = 1000;      ///< steps at most between anchors of a running session
 inline constexpr std::size_t kMaxPastChanges = 20'000;  ///< changes held at most (33 per simulated second)
 
 /// The robots of a session at one step boundary, as the simulation thread copied them (TakeAnchor).
@@ -58,10 +58,10 @@ struct PastAnchor {
 
 /// A command that changed the robots, as applied.
 struct PastChange {
-  std::uint64_t seq = 0;         ///< its place among the anchors and changes
-  std::int64_t step = 0;         ///< the step boundary it was applied at (Reply::step)
-  Command command;               ///< ApplyActions (not a timeline entry's), AddGhost or RemoveGhost
-  RobotId robot = kMainRobot;    ///< AddGhost: the ghost it made
+  std::uint64_t seq = 0;       ///< its place among the anchors and changes
+  std::int64_t step = 0;       ///< the step boundary it was applied at (Reply::step)
+  Command command;             ///< ApplyActions (not a timeline entry's), AddGhost or RemoveGhost
+  RobotId robot = kMainRobot;  ///< AddGhost: the ghost it made
 };
 
 /// One robot's recorded compute times [ns] of steps first_step, first_step + 1, …
@@ -73,19 +73,19 @@ struct ComputeTimes {
 
 /// The steps a branch may start from now.
 struct PastRange {
-  bool any = false;            ///< false: nothing recorded yet (or since the last reset)
-  std::int64_t first_step = 0; ///< the oldest step
-  std::int64_t last_step = 0;  ///< the newest step (a step whose sample is recorded)
-  std::size_t anchors = 0;     ///< anchors held
-  std::size_t bytes = 0;       ///< [bytes] held, about (anchors as copied, compute times)
+  bool any = false;             ///< false: nothing recorded yet (or since the last reset)
+  std::int64_t first_step = 0;  ///< the oldest step
+  std::int64_t last_step = 0;   ///< the newest step (a step whose sample is recorded)
+  std::size_t anchors = 0;      ///< anchors held
+  std::size_t bytes = 0;        ///< [bytes] held, about (anchors as copied, compute times)
 };
 
 /// What a replay from an anchor needs, copied out of the past (branch_replay.hpp).
 struct BranchPlan {
   std::shared_ptr<const PastAnchor> anchor;
   std::int64_t at_step = 0;
-  std::vector<PastChange> changes;     ///< after the anchor, at steps ≤ at_step, in order
-  std::vector<ComputeTimes> compute;   ///< per robot: its steps from the anchor (or its creation) on
+  std::vector<PastChange> changes;    ///< after the anchor, at steps ≤ at_step, in order
+  std::vector<ComputeTimes> compute;  ///< per robot: its steps from the anchor (or its creation) on
 };
 
 /// Why a branch cannot start at the asked step (field "at_step" of the request).

@@ -25,9 +25,7 @@ HttpResponse error_response(int status, const std::string& code, const std::stri
   return r;
 }
 
-HttpResponse error_response(const ApiError& e) {
-  return error_response(e.status(), e.code(), e.what(), e.field());
-}
+HttpResponse error_response(const ApiError& e) { return error_response(e.status(), e.code(), e.what(), e.field()); }
 
 int http_status(classroom::Reason reason) {
   using classroom::Reason;

@@ -2,8 +2,8 @@
 // The one error shape of the API, REST and socket alike:
 //   {"error": {"code": "…", "message": "…", "field": "…"}}   (field is null when no field is at fault)
 // with the HTTP status that goes with it.
-#include <stdexcept>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "server/classroom/refusal.hpp"
@@ -42,9 +42,9 @@ HttpResponse error_response(const ApiError& e);
 int http_status(classroom::Reason reason);
 /// The response for a classroom refusal (401 with WWW-Authenticate, 429 with Retry-After).
 HttpResponse error_response(const classroom::Refusal& refusal);
-/// The response for the exception being handled (call it inside a catch block): an ApiError or a classroom refusal as it
-/// says, an InputError as 400 invalid_field naming its field, anything else 500 internal_error (a
-/// defect: answered, and logged by the site, and the server goes on).
+/// The response for the exception being handled (call it inside a catch block): an ApiError or a classroom refusal as
+/// it says, an InputError as 400 invalid_field naming its field, anything else 500 internal_error (a defect: answered,
+/// and logged by the site, and the server goes on).
 HttpResponse current_error_response();
 
 }  // namespace psplab::net

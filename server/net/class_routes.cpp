@@ -61,7 +61,8 @@ classroom::NewSession new_session_request(const json& body, std::string address)
   classroom::NewSession request;
   request.address = std::move(address);
   if (const auto code = body.find("class"); code != body.end()) {
-    if (!code->is_string()) throw Refused(Reason::forbidden, "class", "not this class's code (the class link gives it)");
+    if (!code->is_string())
+      throw Refused(Reason::forbidden, "class", "not this class's code (the class link gives it)");
     if (body.contains("from")) throw Refused(Reason::invalid, "from", "a student's session starts from the teacher's");
     request.class_code = code->get<std::string>();
   }
@@ -98,9 +99,8 @@ void add_class_routes(Router& router, classroom::Classroom& cls) {
                 call.done(json_response(200, {{"gains_locked", cls.locked()}}));
               },
               "locking the students' gains"});
-  router.add({"GET", sessions + "/{session}", Who::anyone, false, [&cls](RouteCall& call) {
-                call.done(json_response(200, cls.describe(cls.get(call.params[0]))));
-              }});
+  router.add({"GET", sessions + "/{session}", Who::anyone, false,
+              [&cls](RouteCall& call) { call.done(json_response(200, cls.describe(cls.get(call.params[0])))); }});
   router.add({"DELETE", sessions + "/{session}", Who::teacher, false, [&cls](RouteCall& call) {
                 cls.remove(call.caller, call.params[0]);
                 call.done(json_response(200, {{"id", call.params[0]}, {"removed", true}}));

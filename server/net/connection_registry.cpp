@@ -52,8 +52,10 @@ void ConnectionRegistry::set_idle(const Connection* c, bool idle, Clock::time_po
   const std::lock_guard lock(mutex_);
   const auto it = open_.find(c);
   if (it == open_.end() || it->second.idle == idle) return;
-  if (idle) mark_idle(it->second, c, now);
-  else mark_busy(it->second);
+  if (idle)
+    mark_idle(it->second, c, now);
+  else
+    mark_busy(it->second);
 }
 
 void ConnectionRegistry::remove(const Connection* c) {

@@ -10,8 +10,8 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "binary frames are read and written in native order");
 
-constexpr std::size_t kHeaderBytes = 16;     ///< magic, robot count, seq
-constexpr std::size_t kRobotHeaderBytes = 8; ///< robot id, row count
+constexpr std::size_t kHeaderBytes = 16;      ///< magic, robot count, seq
+constexpr std::size_t kRobotHeaderBytes = 8;  ///< robot id, row count
 
 template <class T>
 void append_raw(std::string& out, T value) {
@@ -75,8 +75,7 @@ std::optional<DecodedRows> json_rows(const nlohmann::json& robot, std::size_t ro
 
 /// A binary frame: the header, then per robot its id, row count and rows, to the last byte.
 std::optional<DecodedStateFrame> decode_binary(std::string_view frame, std::size_t row_size) {
-  if (frame.size() < kHeaderBytes || frame.substr(0, kBinaryMagic.size()) != kBinaryMagic)
-    return std::nullopt;
+  if (frame.size() < kHeaderBytes || frame.substr(0, kBinaryMagic.size()) != kBinaryMagic) return std::nullopt;
   const auto robots = read_raw<std::uint32_t>(frame, 4);
   const auto seq = read_raw<double>(frame, 8);
   if (!(seq >= 0 && seq <= 0x1p53)) return std::nullopt;  // a whole number the double holds exactly
@@ -101,9 +100,8 @@ std::optional<DecodedStateFrame> decode_binary(std::string_view frame, std::size
 /// A JSON frame: {"type": "state", "seq", "robots": [{"robot", "rows"}]}.
 std::optional<DecodedStateFrame> decode_json(std::string_view text, std::size_t row_size) {
   const nlohmann::json message = nlohmann::json::parse(text, nullptr, false);
-  if (!message.is_object() || !message.contains("type") || message["type"] != "state" ||
-      !message.contains("seq") || !message["seq"].is_number_unsigned() || !message.contains("robots") ||
-      !message["robots"].is_array())
+  if (!message.is_object() || !message.contains("type") || message["type"] != "state" || !message.contains("seq") ||
+      !message["seq"].is_number_unsigned() || !message.contains("robots") || !message["robots"].is_array())
     return std::nullopt;
   DecodedStateFrame decoded{message["seq"].get<std::uint64_t>(), {}};
   for (const nlohmann::json& robot : message["robots"]) {

@@ -55,7 +55,6 @@ struct DecodedStateFrame {
 /// Reads a state frame in `format` (a binary message, or a text message for json) whose rows have
 /// `row_size` numbers; nullopt unless the message is exactly such a frame (binary: magic, counts and
 /// length agree; json: a "state" message, every row `row_size` numbers).
-std::optional<DecodedStateFrame> decode_state_frame(FrameFormat format, std::string_view message,
-                                                    std::size_t row_size);
+std::optional<DecodedStateFrame> decode_state_frame(FrameFormat format, std::string_view message, std::size_t row_size);
 
 }  // namespace psplab::net

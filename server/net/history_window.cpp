@@ -5,10 +5,10 @@
 #include <numeric>
 #include <sstream>
 
-#include "server/live/history_row.hpp"
-#include "server/live/live_json.hpp"
 #include "server/io/json_input.hpp"
 #include "server/io/samples_csv.hpp"
+#include "server/live/history_row.hpp"
+#include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
 
 namespace psplab::net {
@@ -129,7 +129,7 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
   for (std::string_view f : live::kHistoryFields)
     if (f == "step" || f == "robot" || std::find(fields.begin(), fields.end(), f) != fields.end()) names.push_back(f);
   return {{"robot", request.robot}, {"window", request.window}, {"from_step", from},
-          {"next_step", last + 1},    {"fields", names},           {"parts", std::move(parts)}};
+          {"next_step", last + 1},  {"fields", names},          {"parts", std::move(parts)}};
 }
 
 HttpResponse history_response(const live::LiveSession& session, const live::SessionHistory& history,
@@ -175,8 +175,7 @@ HttpResponse history_response(const live::LiveSession& session, const live::Sess
   }
 
   std::vector<live::StampedSample> samples;
-  const live::RingRead read =
-      session.copy_since(robot, since, samples, limit * static_cast<std::size_t>(decimation));
+  const live::RingRead read = session.copy_since(robot, since, samples, limit * static_cast<std::size_t>(decimation));
   std::erase_if(samples, [&](const live::StampedSample& s) { return s.sample.step % decimation != 0; });
   HttpResponse response;
   response.headers = {{"X-Next-Step", std::to_string(read.next_step)}, {"X-Missed", std::to_string(read.missed)}};

@@ -6,8 +6,8 @@
 // first, each at one decimation it names: the coarse tier's rows, then the fine tier's and the
 // ring's. Every part has the history's fields and precision (live/history_row.hpp).
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,9 +31,9 @@ struct HistoryWindowRequest {
   double window = 10;                      ///< [s] back from `until`, in [kMin, kMax]HistoryWindow
   /// The window's last step (a page passes its first live step); none, or past the newest: the newest.
   std::optional<std::int64_t> until;
-  std::int64_t decimation = 1;             ///< every part keeps only steps divisible by it
-  std::size_t limit = 10000;               ///< samples at most, over all parts
-  std::vector<std::string> fields;         ///< of live::kHistoryFields (empty: all of them)
+  std::int64_t decimation = 1;      ///< every part keeps only steps divisible by it
+  std::size_t limit = 10000;        ///< samples at most, over all parts
+  std::vector<std::string> fields;  ///< of live::kHistoryFields (empty: all of them)
 };
 
 /// The reply {"robot", "window", "from_step", "next_step", "fields", "parts": [{"decimation",

@@ -32,7 +32,7 @@ struct HttpResponse {
   std::string content_type = "application/json";
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;  ///< extra headers (Allow, ETag, …)
-  bool head_only = false;  ///< answer a HEAD: send the headers and Content-Length of body, not body
+  bool head_only = false;     ///< answer a HEAD: send the headers and Content-Length of body, not body
   std::string error_message;  ///< an error response's message (what the server logs), "" otherwise
 };
 

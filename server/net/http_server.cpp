@@ -3,11 +3,11 @@
 // ws_session.cpp, and a graceful stop on SIGINT/SIGTERM.
 #include "server/net/http_server.hpp"
 
+#include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/write.hpp>
-#include <atomic>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -164,12 +164,12 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
       return start_ws_session(std::move(stream_), std::move(req), std::move(request), context_);
     }
     request.body = std::move(req.body());
-    context_.services.http.handle(std::move(request), [self = shared_from_this(), version,
-                                                       keep_alive](HttpResponse response) {
-      asio::post(self->stream_.get_executor(), [self, version, keep_alive, r = std::move(response)]() mutable {
-        self->reply(std::move(r), version, keep_alive);
-      });
-    });
+    context_.services.http.handle(
+        std::move(request), [self = shared_from_this(), version, keep_alive](HttpResponse response) {
+          asio::post(self->stream_.get_executor(), [self, version, keep_alive, r = std::move(response)]() mutable {
+            self->reply(std::move(r), version, keep_alive);
+          });
+        });
   }
 
   void reply(HttpResponse r, unsigned version, bool keep_alive) {
@@ -236,15 +236,14 @@ struct HttpServer::Impl {
         return session->start();
       case Outcome::over_global:
         metrics.clients_refused.fetch_add(1);
-        return session->refuse("connections", "client limit " + std::to_string(limits.max_clients) +
-                                                  " reached and no connection is idle");
+        return session->refuse(
+            "connections", "client limit " + std::to_string(limits.max_clients) + " reached and no connection is idle");
       case Outcome::over_address:
         metrics.clients_refused_per_address.fetch_add(1);
-        return session->refuse("connections_per_address",
-                               "per-address client limit " + std::to_string(limits.max_clients_per_address) +
-                                   " reached and no connection of " + address + " is idle");
-      case Outcome::stopping:
-        return;  // the session ends with its last reference
+        return session->refuse("connections_per_address", "per-address client limit " +
+                                                              std::to_string(limits.max_clients_per_address) +
+                                                              " reached and no connection of " + address + " is idle");
+      case Outcome::stopping: return;  // the session ends with its last reference
     }
   }
 

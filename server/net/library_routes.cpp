@@ -54,9 +54,12 @@ auto item_done(const Done& done, int status) {
 void post(classroom::Library& library, LibraryKind kind, RouteCall& call) {
   const json& body = call.body;
   const std::string_view upload = kind == LibraryKind::run ? "scenario" : kind == LibraryKind::rules ? "rules" : "";
-  if (kind == LibraryKind::rules) allow_members(body, {"name", "session", "robot", "rules"});
-  else if (kind == LibraryKind::run) allow_members(body, {"name", "session", "scenario"});
-  else allow_members(body, {"name", "session"});
+  if (kind == LibraryKind::rules)
+    allow_members(body, {"name", "session", "robot", "rules"});
+  else if (kind == LibraryKind::run)
+    allow_members(body, {"name", "session", "scenario"});
+  else
+    allow_members(body, {"name", "session"});
   const std::string name = entry_name(body);
   const bool uploaded = !upload.empty() && body.contains(upload);
   if (uploaded && (body.contains("session") || body.contains("robot")))
@@ -83,8 +86,10 @@ void load(classroom::Library& library, LibraryKind kind, RouteCall& call) {
     return library.load_session(call.caller, id, entry_name(body),
                                 [done = call.done](const auto& result) { done(created_response(result)); });
   }
-  if (kind == LibraryKind::rules) allow_members(body, {"session", "robot"});
-  else allow_members(body, {"session"});
+  if (kind == LibraryKind::rules)
+    allow_members(body, {"session", "robot"});
+  else
+    allow_members(body, {"session"});
   library.load(call.caller, kind, id, session_member(body), body.contains("robot") ? body["robot"] : json(),
                [done = call.done](const live::Reply& reply) {
                  if (!reply.ok) return done(command_error_response(reply.error));
@@ -97,7 +102,8 @@ void load(classroom::Library& library, LibraryKind kind, RouteCall& call) {
 void add_library_routes(Router& router, classroom::Library& library) {
   const std::string root = std::string(kApiPrefix) + "/library";
   classroom::Library* lib = &library;
-  router.add({"GET", root, Who::anyone, false, [lib](RouteCall& call) { call.done(json_response(200, lib->overview())); }});
+  router.add(
+      {"GET", root, Who::anyone, false, [lib](RouteCall& call) { call.done(json_response(200, lib->overview())); }});
   for (LibraryKind kind : {LibraryKind::run, LibraryKind::rules, LibraryKind::session}) {
     const std::string base = root + "/" + std::string(store::library_kind_name(kind));
     router.add({"GET", base, Who::anyone, false,
@@ -114,21 +120,22 @@ void add_library_routes(Router& router, classroom::Library& library) {
                       200, lib->rename(call.caller, kind, entry_id(call.params[0]), entry_name(call.body))));
                 },
                 std::string(kWhat)});
-    router.add({"DELETE", base + "/{id}", Who::teacher, false,
-                [lib, kind](RouteCall& call) {
-                  const std::int64_t id = entry_id(call.params[0]);
-                  lib->remove(call.caller, kind, id);
-                  call.done(json_response(
-                      200, {{"kind", store::library_kind_name(kind)}, {"id", id}, {"removed", true}}));
-                },
-                std::string(kWhat)});
+    router.add(
+        {"DELETE", base + "/{id}", Who::teacher, false,
+         [lib, kind](RouteCall& call) {
+           const std::int64_t id = entry_id(call.params[0]);
+           lib->remove(call.caller, kind, id);
+           call.done(json_response(200, {{"kind", store::library_kind_name(kind)}, {"id", id}, {"removed", true}}));
+         },
+         std::string(kWhat)});
     router.add({"GET", base + "/{id}/file", Who::anyone, false, [lib, kind](RouteCall& call) {
                   const classroom::Library::File file = lib->file(kind, entry_id(call.params[0]));
                   HttpResponse r = json_response(200, file.content);
                   r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + file.file_name + "\"");
                   call.done(std::move(r));
                 }});
-    router.add({"POST", base + "/{id}/load", Who::writer, true, [lib, kind](RouteCall& call) { load(*lib, kind, call); }});
+    router.add(
+        {"POST", base + "/{id}/load", Who::writer, true, [lib, kind](RouteCall& call) { load(*lib, kind, call); }});
   }
 }
 

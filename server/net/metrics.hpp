@@ -16,19 +16,19 @@ namespace psplab::net {
 
 /// Network counters, updated lock-free from any thread.
 struct NetMetrics {
-  std::atomic<std::int64_t> http_connections{0};   ///< open HTTP connections (gauge)
-  std::atomic<std::int64_t> ws_clients{0};         ///< open WebSocket sessions (gauge)
-  std::atomic<std::uint64_t> ws_connects{0};       ///< WebSocket sessions accepted since start
-  std::atomic<std::uint64_t> frames_sent{0};       ///< state frames written to a socket
-  std::atomic<std::uint64_t> frames_dropped{0};    ///< state frames dropped from a full client queue
-  std::atomic<std::uint64_t> events_sent{0};       ///< event messages written
-  std::atomic<std::uint64_t> bytes_sent{0};        ///< WebSocket payload bytes written
-  std::atomic<std::uint64_t> frames_serialised{0}; ///< state frames built (once per group, not per client)
-  std::atomic<std::uint64_t> clients_refused{0};   ///< connections refused at the client limit
+  std::atomic<std::int64_t> http_connections{0};              ///< open HTTP connections (gauge)
+  std::atomic<std::int64_t> ws_clients{0};                    ///< open WebSocket sessions (gauge)
+  std::atomic<std::uint64_t> ws_connects{0};                  ///< WebSocket sessions accepted since start
+  std::atomic<std::uint64_t> frames_sent{0};                  ///< state frames written to a socket
+  std::atomic<std::uint64_t> frames_dropped{0};               ///< state frames dropped from a full client queue
+  std::atomic<std::uint64_t> events_sent{0};                  ///< event messages written
+  std::atomic<std::uint64_t> bytes_sent{0};                   ///< WebSocket payload bytes written
+  std::atomic<std::uint64_t> frames_serialised{0};            ///< state frames built (once per group, not per client)
+  std::atomic<std::uint64_t> clients_refused{0};              ///< connections refused at the client limit
   std::atomic<std::uint64_t> clients_refused_per_address{0};  ///< refused at the per-address client limit
-  std::atomic<std::uint64_t> connections_evicted{0};  ///< idle connections closed to admit a new one at a limit
-  std::atomic<std::uint64_t> header_timeouts{0};      ///< HTTP connections closed: request header too slow
-  std::atomic<std::uint64_t> slow_clients_closed{0};///< sockets closed because their event backlog overflowed
+  std::atomic<std::uint64_t> connections_evicted{0};          ///< idle connections closed to admit a new one at a limit
+  std::atomic<std::uint64_t> header_timeouts{0};              ///< HTTP connections closed: request header too slow
+  std::atomic<std::uint64_t> slow_clients_closed{0};          ///< sockets closed because their event backlog overflowed
   std::array<std::atomic<std::uint64_t>, 600> requests_by_status{};  ///< HTTP responses by status code
 
   /// Counts one response (status outside [0, 600) is counted as 500).

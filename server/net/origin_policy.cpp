@@ -93,8 +93,10 @@ OriginPolicy::OriginPolicy(const OriginPolicyConfig& config) : allow_origins_(co
     add_host_names(host_names_);
   }
   for (const std::string& h : config.allow_hosts) {
-    if (h == "*") any_host_ = true;
-    else host_names_.insert(host_name_of(h));
+    if (h == "*")
+      any_host_ = true;
+    else
+      host_names_.insert(host_name_of(h));
   }
 }
 
@@ -123,22 +125,21 @@ std::optional<HttpResponse> OriginPolicy::check(const HttpRequest& request, bool
   if (!host_allowed(request.host)) {
     std::string names;
     for (const std::string& n : host_names_) names += (names.empty() ? "" : ", ") + n;
-    return error_response(403, "forbidden_host",
-                          "Host '" + request.host + "' is not a name of this server (" + names +
-                              "; --allow-host adds one)",
-                          "host");
+    return error_response(
+        403, "forbidden_host",
+        "Host '" + request.host + "' is not a name of this server (" + names + "; --allow-host adds one)", "host");
   }
   if ((upgrade || is_write(request)) && !origin_allowed(request))
-    return error_response(403, "forbidden_origin",
-                          "a page from " + request.origin +
-                              " may not change this server (its own pages may; --allow-origin adds others)",
-                          "origin");
+    return error_response(
+        403, "forbidden_origin",
+        "a page from " + request.origin + " may not change this server (its own pages may; --allow-origin adds others)",
+        "origin");
   const bool body_method = request.method == "POST" || request.method == "PUT" || request.method == "PATCH";
   if ((body_method || (is_write(request) && !request.body.empty())) && !is_json_content(request.content_type))
-    return error_response(415, "unsupported_media_type",
-                          "writes take 'Content-Type: application/json' (even without a body), got '" +
-                              request.content_type + "'",
-                          "content-type");
+    return error_response(
+        415, "unsupported_media_type",
+        "writes take 'Content-Type: application/json' (even without a body), got '" + request.content_type + "'",
+        "content-type");
   return std::nullopt;
 }
 

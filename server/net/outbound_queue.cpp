@@ -38,8 +38,10 @@ OutboundQueue::PushResult OutboundQueue::push(OutboundMessage message) {
 bool OutboundQueue::pop() {
   queue_.pop_front();
   if (!queue_.empty()) {  // the new front() is in flight: it no longer counts as waiting
-    if (queue_.front().kind == OutboundMessage::Kind::state) --waiting_states_;
-    else --backlog_;
+    if (queue_.front().kind == OutboundMessage::Kind::state)
+      --waiting_states_;
+    else
+      --backlog_;
   }
   return !queue_.empty();
 }

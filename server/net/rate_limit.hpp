@@ -10,7 +10,7 @@ namespace psplab::net {
 
 /// A token bucket: holds at most `burst` tokens, refills at `rate` tokens per second.
 struct TokenBucket {
-  double tokens = 0;                                ///< [commands] available now
+  double tokens = 0;                               ///< [commands] available now
   std::chrono::steady_clock::time_point refilled;  ///< when `tokens` was last brought up to date
 
   /// Takes one token if there is one (after refilling for the time since `refilled`).

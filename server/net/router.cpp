@@ -25,8 +25,10 @@ bool match(std::string_view pattern, std::string_view path, std::vector<std::str
   for (;;) {
     const std::string_view p = next_segment(pattern), s = next_segment(path);
     if (p.empty() || s.empty()) return p.empty() && s.empty();
-    if (p.starts_with('{')) params.emplace_back(s);
-    else if (p != s) return false;
+    if (p.starts_with('{'))
+      params.emplace_back(s);
+    else if (p != s)
+      return false;
   }
 }
 
@@ -51,8 +53,8 @@ std::string normalise_path(std::string_view path) {
 json parse_json_body(const std::string& body, bool object) {
   if (body.empty()) return json::object();
   if (nests_deeper_than(body, kMaxJsonDepth))
-    throw ApiError(400, "invalid_json", "the request body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels",
-                   "body");
+    throw ApiError(400, "invalid_json",
+                   "the request body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels", "body");
   json parsed = json::parse(body, nullptr, false);
   if (parsed.is_discarded()) throw ApiError(400, "invalid_json", "the request body is not valid JSON", "body");
   if (object && !parsed.is_object()) throw ApiError(400, "invalid_field", "must be a JSON object", "body");

@@ -27,10 +27,10 @@ using Done = std::function<void(HttpResponse)>;
 
 /// Who may call a route (before the classroom's rights on the typed call).
 enum class Who {
-  anyone,  ///< a read: open, not rate-limited
-  queued,  ///< a read that runs through a session's command queue: open, rate-limited
-  writer,  ///< a write: valid credentials when the server needs a token; rate-limited
-  teacher, ///< the teacher's token (or open writes); rate-limited
+  anyone,   ///< a read: open, not rate-limited
+  queued,   ///< a read that runs through a session's command queue: open, rate-limited
+  writer,   ///< a write: valid credentials when the server needs a token; rate-limited
+  teacher,  ///< the teacher's token (or open writes); rate-limited
 };
 
 /// One call of a route.

@@ -18,17 +18,17 @@ namespace psplab::net {
 
 /// Connection limits (docs/protocol.md, "Limits") and socket timeouts.
 struct ServerLimits {
-  std::size_t max_body = 1u << 20;         ///< [bytes] request body; larger → 413
+  std::size_t max_body = 1u << 20;  ///< [bytes] request body; larger → 413
   /// Open connections (HTTP + WebSocket). At the limit the oldest idle connection is closed to admit a new
   /// one; with none idle, 503 and close.
   std::size_t max_clients = 256;
   std::size_t max_clients_per_address = 128;  ///< open connections from one remote address; the same at the limit
-  std::size_t max_ws_message = 64u << 10;  ///< [bytes] one incoming WebSocket message; larger → close 1009
-  std::size_t max_waiting_states = 2;      ///< state frames waiting behind the one being written, per client
-  std::size_t max_backlog = 1024;          ///< events + replies waiting per client; more → the client is closed
+  std::size_t max_ws_message = 64u << 10;     ///< [bytes] one incoming WebSocket message; larger → close 1009
+  std::size_t max_waiting_states = 2;         ///< state frames waiting behind the one being written, per client
+  std::size_t max_backlog = 1024;             ///< events + replies waiting per client; more → the client is closed
   std::chrono::seconds idle_timeout{30};  ///< WebSocket: no frame from the peer for this long → closed (pinged at half)
-  std::chrono::seconds http_timeout{30};   ///< HTTP: a kept-alive connection waits this long for the next request;
-                                           ///< a body must arrive, and a response be written, within it
+  std::chrono::seconds http_timeout{30};    ///< HTTP: a kept-alive connection waits this long for the next request;
+                                            ///< a body must arrive, and a response be written, within it
   std::chrono::seconds header_timeout{10};  ///< HTTP: a request header must arrive completely within this
 };
 

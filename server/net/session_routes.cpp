@@ -101,7 +101,8 @@ void get_controller(const SessionRoutesContext&, const Member& m, RouteCall& cal
 void get_disturbances(const SessionRoutesContext&, const Member& m, RouteCall& call) {
   const double now = m.session->state().time;
   json list = json::array();
-  for (const live::DisturbanceView& d : *m.session->view()->disturbances) list.push_back(live::disturbance_json(d, now));
+  for (const live::DisturbanceView& d : *m.session->view()->disturbances)
+    list.push_back(live::disturbance_json(d, now));
   call.done(json_response(200, {{"disturbances", list}}));
 }
 
@@ -187,7 +188,9 @@ std::vector<SessionRoute> session_routes() {
   using C = const SessionRoutesContext&;
   return {
       {"GET", "/state", Who::anyone,
-       [](C, const Member& m, RouteCall& call) { call.done(json_response(200, live::state_json(m.session->state()))); }},
+       [](C, const Member& m, RouteCall& call) {
+         call.done(json_response(200, live::state_json(m.session->state())));
+       }},
       {"GET", "/history", Who::anyone,
        [](C, const Member& m, RouteCall& call) {
          call.done(history_response(*m.session, *m.history, call.request.query));

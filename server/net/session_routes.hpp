@@ -18,10 +18,10 @@ namespace psplab::net {
 /// What the session routes work on; everything outlives the router.
 struct SessionRoutesContext {
   classroom::Classroom& classroom;
-  const live::HistoryRecorder& recorder;           ///< every session's history figures, for /metrics
+  const live::HistoryRecorder& recorder;  ///< every session's history figures, for /metrics
   NetMetrics& metrics;
-  std::chrono::steady_clock::time_point started;   ///< server start, for /healthz uptime
-  const classroom::DemoLibrary* demos = nullptr;   ///< GET /demos (null: none)
+  std::chrono::steady_clock::time_point started;  ///< server start, for /healthz uptime
+  const classroom::DemoLibrary* demos = nullptr;  ///< GET /demos (null: none)
 };
 
 /// Adds the session routes for the main session and for /sessions/{session}/….

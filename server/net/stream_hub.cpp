@@ -5,9 +5,9 @@
 
 #include "server/classroom/access.hpp"
 #include "server/io/json_input.hpp"
+#include "server/io/params_json.hpp"
 #include "server/live/live_json.hpp"
 #include "server/net/api_error.hpp"
-#include "server/io/params_json.hpp"
 
 namespace psplab::net {
 namespace {
@@ -54,11 +54,14 @@ Subscription parse_subscription(const std::map<std::string, std::string>& query,
 Subscription parse_subscription(const json& message, Subscription s) {
   for (const auto& [key, value] : message.items()) {
     if (key == "type" || key == "id") continue;
-    if (key == "rate") s.rate = static_cast<int>(read_integer(value, "rate", 1, kMaxRate));
-    else if (key == "decimation") s.decimation = static_cast<int>(read_integer(value, "decimation", 1, kMaxDecimation));
+    if (key == "rate")
+      s.rate = static_cast<int>(read_integer(value, "rate", 1, kMaxRate));
+    else if (key == "decimation")
+      s.decimation = static_cast<int>(read_integer(value, "decimation", 1, kMaxDecimation));
     else if (key == "format")
       s.format = read_format(value.is_string() ? value.get<std::string>() : value.dump(), "format");
-    else throw InputError(key, "unknown member (subscribe takes rate, decimation, format)");
+    else
+      throw InputError(key, "unknown member (subscribe takes rate, decimation, format)");
   }
   return s;
 }
@@ -68,8 +71,8 @@ json to_json(const Subscription& s) {
       {"rate", s.rate}, {"decimation", s.decimation}, {"format", s.format == FrameFormat::binary ? "binary" : "json"}};
 }
 
-StreamHub::StreamHub(live::LiveSession& session, HubAccess access, const OriginPolicy& origins,
-                     HttpHandler& commands, NetMetrics& metrics, std::function<void(const std::string&)> log)
+StreamHub::StreamHub(live::LiveSession& session, HubAccess access, const OriginPolicy& origins, HttpHandler& commands,
+                     NetMetrics& metrics, std::function<void(const std::string&)> log)
     : session_(session),
       access_(std::move(access)),
       origins_(origins),
@@ -108,8 +111,10 @@ std::uint64_t StreamHub::join(std::shared_ptr<StreamSink> sink, const HttpReques
   c.sink = sink;
   c.subscription = parse_subscription(upgrade.query);
   c.address = upgrade.client;
-  if (const auto token = upgrade.query.find("token"); token != upgrade.query.end()) c.token = token->second;
-  else if (const auto bearer = classroom::bearer_token(upgrade.authorization)) c.token = std::string(*bearer);
+  if (const auto token = upgrade.query.find("token"); token != upgrade.query.end())
+    c.token = token->second;
+  else if (const auto bearer = classroom::bearer_token(upgrade.authorization))
+    c.token = std::string(*bearer);
   std::uint64_t since = 0;
   bool resume = false;
   if (const auto s = upgrade.query.find("since"); s != upgrade.query.end()) {
@@ -217,7 +222,7 @@ void StreamHub::send_frame(Group& group, const live::SessionState& state) {
     const std::int64_t latest = robot.latest->sample.step;
     std::int64_t from =
         known == group.next_step.end() ? latest : known->second;  // a new robot starts at its newest sample
-    if (from > latest + 1) from = 0;  // the run restarted (reset): take it from its start
+    if (from > latest + 1) from = 0;                              // the run restarted (reset): take it from its start
     from = std::max(from, latest - static_cast<std::int64_t>(kMaxRowsPerFrame) * decimation + 1);
     const live::RingRead read = session_.copy_since(robot.robot, from, samples, SIZE_MAX);
     next_step[robot.robot] = read.copied ? read.next_step : from;
@@ -336,8 +341,10 @@ void StreamHub::command(std::uint64_t id, const json& message) {
     const std::lock_guard lock(mutex_);
     const auto it = clients_.find(id);
     if (it == clients_.end()) return;
-    if (token.empty()) token = it->second.token;
-    else if (access_.check(token).empty()) it->second.token = token;  // a valid token sticks to the socket
+    if (token.empty())
+      token = it->second.token;
+    else if (access_.check(token).empty())
+      it->second.token = token;  // a valid token sticks to the socket
     request.client = it->second.address;
   }
   if (!token.empty()) request.authorization = "Bearer " + token;

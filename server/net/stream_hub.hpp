@@ -4,8 +4,8 @@
 // format) form a group: each group's frame is built once and the same immutable buffer goes to
 // every member. Beast-free; the transport calls it through StreamService.
 #include <chrono>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "server/live/live_session.hpp"
-#include "server/net/origin_policy.hpp"
 #include "server/net/frame_codec.hpp"
+#include "server/net/origin_policy.hpp"
 #include "server/net/services.hpp"
 
 namespace psplab::net {
@@ -27,9 +27,9 @@ inline constexpr int kProtocolVersion = 2;
 
 /// What a client asked to receive.
 struct Subscription {
-  int rate = 60;                            ///< [Hz] state frames per second, 1…250
-  int decimation = 1;                       ///< every n-th step's sample (steps divisible by n), 1…1000
-  FrameFormat format = FrameFormat::binary; ///< state frame encoding
+  int rate = 60;                             ///< [Hz] state frames per second, 1…250
+  int decimation = 1;                        ///< every n-th step's sample (steps divisible by n), 1…1000
+  FrameFormat format = FrameFormat::binary;  ///< state frame encoding
   auto key() const { return std::make_tuple(rate, decimation, static_cast<int>(format)); }
 };
 inline constexpr int kMaxRate = 250;
@@ -54,8 +54,8 @@ class StreamHub final : public StreamService {
  public:
   /// `commands` answers socket commands as HTTP requests (the site handler); `origins` decides
   /// which pages may open the socket.
-  StreamHub(live::LiveSession& session, HubAccess access, const OriginPolicy& origins,
-            HttpHandler& commands, NetMetrics& metrics, std::function<void(const std::string&)> log);
+  StreamHub(live::LiveSession& session, HubAccess access, const OriginPolicy& origins, HttpHandler& commands,
+            NetMetrics& metrics, std::function<void(const std::string&)> log);
 
   std::optional<HttpResponse> check_upgrade(const HttpRequest& request) override;
   std::uint64_t join(std::shared_ptr<StreamSink> sink, const HttpRequest& upgrade) override;
@@ -74,8 +74,8 @@ class StreamHub final : public StreamService {
   struct Client {
     std::weak_ptr<StreamSink> sink;
     Subscription subscription;
-    std::string token;               ///< given with ?token=, an auth message or a command; "" if none
-    std::uint64_t next_event_seq = 1;///< the next event this client is owed (no gaps, no repeats)
+    std::string token;                 ///< given with ?token=, an auth message or a command; "" if none
+    std::uint64_t next_event_seq = 1;  ///< the next event this client is owed (no gaps, no repeats)
     std::string address;
   };
   struct Group {
@@ -86,9 +86,9 @@ class StreamHub final : public StreamService {
   };
   using GroupKey = decltype(Subscription{}.key());
 
-  void add_to_group(std::uint64_t id, const Subscription& s);  // mutex_ held
+  void add_to_group(std::uint64_t id, const Subscription& s);       // mutex_ held
   void remove_from_group(std::uint64_t id, const Subscription& s);  // mutex_ held
-  void send_frame(Group& group, const live::SessionState& state);  // mutex_ held
+  void send_frame(Group& group, const live::SessionState& state);   // mutex_ held
   void reply(std::uint64_t id, const nlohmann::json& message);
   void refuse(std::uint64_t id, const nlohmann::json& request_id, int status, const std::string& code,
               const std::string& message, const std::string& field);

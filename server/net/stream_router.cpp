@@ -30,8 +30,8 @@ std::optional<HttpResponse> StreamRouter::check_upgrade(const HttpRequest& reque
     return target("").hub->check_upgrade(request);  // the main session's host, origin, token rules
   }
   const Target found = target(session_of(request));
-  if (!found.hub) return error_response(404, "not_found", "no session with id '" + session_of(request) + "'",
-                                         "query.session");
+  if (!found.hub)
+    return error_response(404, "not_found", "no session with id '" + session_of(request) + "'", "query.session");
   return found.hub->check_upgrade(request);
 }
 

@@ -10,8 +10,8 @@
 #include <optional>
 #include <unordered_map>
 
-#include "server/net/services.hpp"
 #include "server/classroom/classroom.hpp"
+#include "server/net/services.hpp"
 #include "server/net/stream_hub.hpp"
 
 namespace psplab::net {

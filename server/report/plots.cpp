@@ -52,8 +52,9 @@ void write_trace(const fs::path& file, const std::vector<TracePoint>& trace) {
     for (int i = 0; i < 3; ++i) r.push_back(p.rules[i]);
     rows.push_back(std::move(r));
   }
-  write_data(file, {"t_s", "xd_mm", "yd_mm", "zd_mm", "x_mm", "y_mm", "z_mm", "err_um", "thref1", "thref2", "thref3",
-                    "th1", "th2", "th3", "e1_mrad", "e2_mrad", "e3_mrad", "tau1", "tau2", "tau3", "R1", "R2", "R3"},
+  write_data(file, {"t_s",     "xd_mm",  "yd_mm",  "zd_mm", "x_mm", "y_mm", "z_mm",    "err_um",
+                    "thref1",  "thref2", "thref3", "th1",   "th2",  "th3",  "e1_mrad", "e2_mrad",
+                    "e3_mrad", "tau1",   "tau2",   "tau3",  "R1",   "R2",   "R3"},
              rows);
 }
 
@@ -103,8 +104,10 @@ std::string angle_panel(const std::string& file, const std::string& title, const
 }
 
 std::string error_panel(const std::string& file, const std::string& title) {
-  return "set title '" + title + "'\nset xlabel 't [s]'\nset ylabel 'e = Θ_{ref} − Θ [mrad]'\nset xrange [*:*]\n"
-         "plot for [j=1:3] '" + file + "' u 1:(column(14+j)) w l lt j title sprintf('joint %d', j)\n";
+  return "set title '" + title +
+         "'\nset xlabel 't [s]'\nset ylabel 'e = Θ_{ref} − Θ [mrad]'\nset xrange [*:*]\n"
+         "plot for [j=1:3] '" +
+         file + "' u 1:(column(14+j)) w l lt j title sprintf('joint %d', j)\n";
 }
 
 std::string path_panel(const std::string& file, const std::string& title) {

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
 
 #include "server/crosscheck/mujoco_check.hpp"
 #include "server/io/scenario.hpp"
@@ -29,19 +29,19 @@ struct ControllerCase {
   std::string kind, label, scenario;  ///< scenario: the shipped file whose controller block it uses
 };
 inline const std::vector<ControllerCase> kControllers = {{"dgfnc", "DGFNC", ""},
-                                                  {"sofnn", "SOFNN with pruning", "circle-sofnn-pruning"},
-                                                  {"smc", "SMC alone", "circle-smc"},
-                                                  {"pid", "PID", "circle-pid"}};
+                                                         {"sofnn", "SOFNN with pruning", "circle-sofnn-pruning"},
+                                                         {"smc", "SMC alone", "circle-smc"},
+                                                         {"pid", "PID", "circle-pid"}};
 
 /// A scenario of the comparison and the window its error is measured in.
 struct ScenarioCase {
   std::string scenario, label, window;
 };
 inline const std::vector<ScenarioCase> kScenarios = {{"circle-dgfnc", "circle", "steady"},
-                                              {"helix-dgfnc", "helix", "steady"},
-                                              {"payload-step", "payload step 0.5 → 1.5 kg at 4 s", "after"},
-                                              {"push", "push 40 N × 50 ms at 3 s", "after"},
-                                              {"paper-circle", "circle, the paper's jump start", "steady"}};
+                                                     {"helix-dgfnc", "helix", "steady"},
+                                                     {"payload-step", "payload step 0.5 → 1.5 kg at 4 s", "after"},
+                                                     {"push", "push 40 N × 50 ms at 3 s", "after"},
+                                                     {"paper-circle", "circle, the paper's jump start", "steady"}};
 
 inline const std::vector<std::string> kRobustnessSweeps = {"robustness-payload", "robustness-friction",
                                                            "robustness-noise", "robustness-control-rate"};
@@ -79,7 +79,7 @@ class Report {
   std::map<std::string, RecordedRun> runs_;
   std::map<std::string, std::vector<json>> sweeps_;
   std::string body_, machine_;
-  std::map<double, std::pair<int, int>> map_counts_;  ///< start map: ramp_in → passed, runs
+  std::map<double, std::pair<int, int>> map_counts_;               ///< start map: ramp_in → passed, runs
   std::map<std::string, std::pair<int, int>> interaction_counts_;  ///< controller → tracking, runs
   CrossCheckResult mujoco_;
 };

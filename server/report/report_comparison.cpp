@@ -29,8 +29,8 @@ void Report::comparison() {
       if (!responses.empty()) {
         const json& r = responses[0];
         recovery = num(r["peak_error_mm"]) <= num(r["threshold_mm"]) ? "never above"
-                   : r["recovered"].get<bool>()                       ? fixed(num(r["recovery_time_s"]), 3)
-                                                                       : "not recovered";
+                   : r["recovered"].get<bool>()                      ? fixed(num(r["recovery_time_s"]), 3)
+                                                                     : "not recovered";
       }
       t.add({c.label, sig(1e3 * window_value(s, window, "tool_error_rms_mm")),
              sig(1e3 * window_value(s, window, "tool_error_max_mm")), recovery, fixed(max3(s["torque"]["max_abs"]), 3),

@@ -17,7 +17,9 @@ void Report::interactions() {
       "its last change; a run *ends tracking* with no fault and a tool-error RMS ≤ 50 µm over its last 2 s. The same "
       "sequences for DGFNC at its defaults, DGFNC with the `paper` preset (the controller before the change, "
       "docs/dgfnc-interaction.md) and PID.\n\n";
-  struct Count { int runs = 0, tracking = 0; };
+  struct Count {
+    int runs = 0, tracking = 0;
+  };
   std::map<std::string, Count> totals;
   std::map<std::string, std::map<std::string, Count>> by_kind;  // kind → controller → count
   std::vector<std::string> controllers;

@@ -4,8 +4,8 @@
 #include <chrono>
 #include <fstream>
 
-#include "server/io/json_input.hpp"
 #include "server/batch/scenario_run.hpp"
+#include "server/io/json_input.hpp"
 
 namespace psplab {
 namespace {
@@ -83,7 +83,8 @@ RecordedRun record_run(const Scenario& scenario, int decimation, double zoom_unt
   // A run stopped by a fault never reaches its last step: take the controllers where it stopped.
   if (!r.final_controllers[0]) {
     Simulation replay = make_simulation(scenario);
-    while (replay.step()) {}
+    while (replay.step()) {
+    }
     for (int j = 0; j < 3; ++j) r.final_controllers[j] = replay.controller(j).clone();
   }
   r.mean_rules = steps ? rule_sum / static_cast<double>(steps) : 0.0;

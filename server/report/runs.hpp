@@ -25,21 +25,21 @@ nlohmann::json quicken_sweep(nlohmann::json sweep, const std::filesystem::path& 
 
 /// One recorded instant of a run.
 struct TracePoint {
-  double time = 0;                                   ///< [s]
-  Vec3 tool_desired, tool;                           ///< [m], {B}
-  double tool_error = 0;                             ///< [m]
-  Vec3 angle_desired, angle, angle_error, torque;    ///< [rad], [rad], [rad], [N·m]
+  double time = 0;                                 ///< [s]
+  Vec3 tool_desired, tool;                         ///< [m], {B}
+  double tool_error = 0;                           ///< [m]
+  Vec3 angle_desired, angle, angle_error, torque;  ///< [rad], [rad], [rad], [N·m]
   std::array<int, 3> rules{};
 };
 
 /// A run with what the report needs from it.
 struct RecordedRun {
-  nlohmann::json summary;               ///< run_scenario's summary
-  std::vector<TracePoint> trace;        ///< every `decimation`-th step
-  std::vector<TracePoint> zoom;         ///< every step with time ≤ zoom_until
-  double mean_rules = 0;                ///< rules of all joints, averaged over the steps run
+  nlohmann::json summary;         ///< run_scenario's summary
+  std::vector<TracePoint> trace;  ///< every `decimation`-th step
+  std::vector<TracePoint> zoom;   ///< every step with time ≤ zoom_until
+  double mean_rules = 0;          ///< rules of all joints, averaged over the steps run
   std::array<std::unique_ptr<JointController>, 3> final_controllers;  ///< at the end of the run
-  std::vector<std::pair<Vec3, Vec3>> last_errors;  ///< (e, ė) of the last ≤ 1000 steps, to replay
+  std::vector<std::pair<Vec3, Vec3>> last_errors;                     ///< (e, ė) of the last ≤ 1000 steps, to replay
 };
 
 /// Runs `scenario`, recording every `decimation`-th step and every step up to `zoom_until` [s].

@@ -1,8 +1,8 @@
 #pragma once
 // Reading a run summary (`psplab run`'s summary.json, a sweep row's "summary") into the cells of
 // the report's tables. A missing or null number reads as NaN, which the tables print as "–".
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace psplab {
 

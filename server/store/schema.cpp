@@ -82,7 +82,7 @@ std::set<std::string> columns(SqliteDb& db, const std::string& table) {
 void check_schema(SqliteDb& db) {
   const int version = schema_version(db);
   if (version > kSchemaVersion) return;  // migrate() refuses it, naming both versions
-  SqliteDb reference(":memory:");  // what the migrations make at this version
+  SqliteDb reference(":memory:");        // what the migrations make at this version
   for (int k = 1; k <= version; ++k) reference.exec(migrations()[static_cast<std::size_t>(k - 1)]);
   std::vector<std::string> tables;
   Statement list(reference, "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'");

@@ -32,10 +32,10 @@ struct SessionRecord {
 
 /// One challenge as stored.
 struct ChallengeRecord {
-  std::int64_t id = 0;          ///< 1, 2, … in the order they were started
-  std::string state;            ///< "running", "done", …
-  std::string scenario;         ///< JSON text: the challenge's scenario
-  std::string results;          ///< JSON text: its ranked results
+  std::int64_t id = 0;   ///< 1, 2, … in the order they were started
+  std::string state;     ///< "running", "done", …
+  std::string scenario;  ///< JSON text: the challenge's scenario
+  std::string results;   ///< JSON text: its ranked results
 };
 
 class Store {

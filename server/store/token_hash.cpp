@@ -28,8 +28,8 @@ void compress(std::array<std::uint32_t, 8>& h, const std::uint8_t* block) {
   }
   auto [a, b, c, d, e, f, g, k] = h;
   for (int i = 0; i < 64; ++i) {
-    const std::uint32_t t1 = k + (std::rotr(e, 6) ^ std::rotr(e, 11) ^ std::rotr(e, 25)) + ((e & f) ^ (~e & g)) +
-                             kRound[i] + w[i];
+    const std::uint32_t t1 =
+        k + (std::rotr(e, 6) ^ std::rotr(e, 11) ^ std::rotr(e, 25)) + ((e & f) ^ (~e & g)) + kRound[i] + w[i];
     const std::uint32_t t2 = (std::rotr(a, 2) ^ std::rotr(a, 13) ^ std::rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
     k = g;
     g = f;

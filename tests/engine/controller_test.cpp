@@ -89,8 +89,7 @@ TEST_P(ControllerKind, SetParamRejectsBadValuesNamingFieldAndLimit) {
     const std::string name(spec.name);
     const double before = controller_->param(spec.name);
     const double span = spec.max - spec.min;
-    for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity(), spec.max + span,
-                             spec.min - span}) {
+    for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity(), spec.max + span, spec.min - span}) {
       const ParamError error = set_param_error(*controller_, spec.name, bad);
       EXPECT_EQ(error.field(), name);
       EXPECT_TRUE(contains(error.what(), name + ": must be")) << error.what();
@@ -145,17 +144,17 @@ TEST(ControllerParams, EachKindHasItsOwnTable) {
   using Names = std::vector<std::string_view>;
   EXPECT_EQ(names("pid"), (Names{"kp", "ki", "kd", "torque_max"}));
   EXPECT_EQ(names("smc"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "torque_max"}));
-  EXPECT_EQ(names("dgfnc"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "eta_xi", "eta_m", "sigma_c",
-                                   "gamma_th", "e_th", "c_th", "t_max", "r_max", "h", "torque_max", "xi_max",
-                                   "centre_max", "e_leakage", "dead_zone", "anti_windup"}));
-  EXPECT_EQ(names("sofnn"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "eta_xi", "eta_m", "sigma_c",
-                                   "gamma_th", "e_th", "r_max", "h", "tau_p", "gamma_prune", "i_th",
-                                   "torque_max"}));
+  EXPECT_EQ(names("dgfnc"),
+            (Names{"k1",         "k2",       "D1",         "phi",       "boundary_layer", "eta_xi",     "eta_m",
+                   "sigma_c",    "gamma_th", "e_th",       "c_th",      "t_max",          "r_max",      "h",
+                   "torque_max", "xi_max",   "centre_max", "e_leakage", "dead_zone",      "anti_windup"}));
+  EXPECT_EQ(names("sofnn"), (Names{"k1", "k2", "D1", "phi", "boundary_layer", "eta_xi", "eta_m", "sigma_c", "gamma_th",
+                                   "e_th", "r_max", "h", "tau_p", "gamma_prune", "i_th", "torque_max"}));
 }
 
 TEST_P(ControllerKind, ReportsErrorsOfTheStep) {
-  const ControlOutput out = controller_->update(
-      {.angle_ref = 0.3, .rate_ref = -1.0, .angle = 0.1, .rate = 0.5, .period = 1e-3});
+  const ControlOutput out =
+      controller_->update({.angle_ref = 0.3, .rate_ref = -1.0, .angle = 0.1, .rate = 0.5, .period = 1e-3});
   EXPECT_DOUBLE_EQ(out.error, 0.2);
   EXPECT_DOUBLE_EQ(out.error_rate, -1.5);
   EXPECT_DOUBLE_EQ(controller_->export_rules().integral, 0.2 * 1e-3);

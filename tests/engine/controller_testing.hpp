@@ -14,8 +14,8 @@
 namespace psplab::test_support {
 
 struct JointPlant {
-  static constexpr double kInertia = 3.24e-5;       ///< J [kg·m²].
-  static constexpr double kGravityTorque = 0.017;   ///< τ_g [N·m], pulls Θ down.
+  static constexpr double kInertia = 3.24e-5;      ///< J [kg·m²].
+  static constexpr double kGravityTorque = 0.017;  ///< τ_g [N·m], pulls Θ down.
 
   double angle = 0;  ///< Θ [rad].
   double rate = 0;   ///< Θ̇ [rad/s].
@@ -35,10 +35,10 @@ struct JointPlant {
 
 /// Result of holding a point in closed loop.
 struct HoldResult {
-  double final_error = 0;      ///< |e| [rad] at the end.
-  double late_max_error = 0;   ///< max |e| [rad] over the last second.
-  double max_error = 0;        ///< max |e| [rad] over the whole run.
-  double final_angle = 0;      ///< Θ [rad] at the end.
+  double final_error = 0;     ///< |e| [rad] at the end.
+  double late_max_error = 0;  ///< max |e| [rad] over the last second.
+  double max_error = 0;       ///< max |e| [rad] over the whole run.
+  double final_angle = 0;     ///< Θ [rad] at the end.
 };
 
 /// Starts the plant at rest at Θ = 0 and holds Θ_ref = angle_ref with `controller` for

@@ -171,8 +171,7 @@ TEST(DgfncAdaptation, GradientsMatchFiniteDifferences) {
     const double firing = dgfnc.rules()[k].firing;
     EXPECT_NEAR(fnn_derivative(k, &FuzzyRule::weight), firing, 1e-8) << "rule " << k;
     for (std::size_t i = 0; i < 2; ++i) {
-      const double analytic =
-          rule.weight * firing * 2 * (z[i] - rule.centre[i]) / (rule.width[i] * rule.width[i]);
+      const double analytic = rule.weight * firing * 2 * (z[i] - rule.centre[i]) / (rule.width[i] * rule.width[i]);
       EXPECT_NEAR(fnn_centre_derivative(k, i), analytic, 1e-9) << "rule " << k << " input " << i;
     }
   }

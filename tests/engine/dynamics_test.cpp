@@ -8,7 +8,6 @@
 namespace psplab {
 namespace {
 
-
 /// Random tilted states inside the workspace, with rates up to ±0.2 m/s.
 struct StateSampler {
   const RobotModel& model;

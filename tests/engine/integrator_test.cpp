@@ -32,7 +32,11 @@ RobotState tilted_moving_start() {
   return s;
 }
 
-struct DriftRun { double max_relative_drift; double min_d; double travel; };
+struct DriftRun {
+  double max_relative_drift;
+  double min_d;
+  double travel;
+};
 
 DriftRun run_energy(const RobotModel& model, RobotState s, double duration, double h) {
   const PlantInputs in = free_inputs(model);

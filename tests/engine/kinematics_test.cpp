@@ -13,7 +13,10 @@ constexpr double kDeg = kPi / 180.0;
 struct PoseSampler {
   const RobotModel& model;
   std::mt19937_64 rng{42};
-  struct Sample { double z, tilt, azimuth; Vec3 d; };
+  struct Sample {
+    double z, tilt, azimuth;
+    Vec3 d;
+  };
   Sample next() {
     std::uniform_real_distribution<double> z(0.15, 0.35), tilt(0.0, 25.0 * kDeg), az(-kPi, kPi);
     for (;;) {

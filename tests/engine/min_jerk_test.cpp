@@ -38,8 +38,8 @@ TEST(MinJerk, DerivativesAndIntegralMatchNumerics) {
     const MinJerkSample s = min_jerk(x);
     SCOPED_TRACE(x);
     EXPECT_NEAR(s.first_derivative, (min_jerk(x + h).value - min_jerk(x - h).value) / (2 * h), 1e-7);
-    EXPECT_NEAR(s.second_derivative,
-                (min_jerk(x + h).first_derivative - min_jerk(x - h).first_derivative) / (2 * h), 1e-7);
+    EXPECT_NEAR(s.second_derivative, (min_jerk(x + h).first_derivative - min_jerk(x - h).first_derivative) / (2 * h),
+                1e-7);
     EXPECT_NEAR(s.integral, integral, 1e-9);
   }
   EXPECT_NEAR(integral, 0.5, 1e-9);

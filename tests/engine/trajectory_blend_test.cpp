@@ -30,12 +30,10 @@ TEST(RampIn, StartsAtRestAtTheInnerStart) {
 TEST(RampIn, MatchesTheInnerTrajectoryDelayedByHalfTheRampAfterIt) {
   const Circle circle;
   const RampIn ramp(circle.clone(), 2.0);
-  for (double t : times_between(2.0, 20.0, 100))
-    expect_same_sample(ramp.sample(t), circle.sample(t - 1.0), 1e-12);
+  for (double t : times_between(2.0, 20.0, 100)) expect_same_sample(ramp.sample(t), circle.sample(t - 1.0), 1e-12);
   const Waypoints path(three_point_path());
   const RampIn ramped_path(path.clone(), 0.6);
-  for (double t : times_between(0.6, 8.0, 100))
-    expect_same_sample(ramped_path.sample(t), path.sample(t - 0.3), 1e-12);
+  for (double t : times_between(0.6, 8.0, 100)) expect_same_sample(ramped_path.sample(t), path.sample(t - 0.3), 1e-12);
 }
 
 TEST(RampIn, DerivativesMatchFiniteDifferencesThroughTheRampEnd) {

@@ -26,7 +26,7 @@ inline std::vector<double> times_between(double t0, double t1, int count) {
 
 /// Velocity and acceleration agree with central differences of position and velocity.
 inline void expect_derivatives_match(const Trajectory& trajectory, const std::vector<double>& times) {
-  const double h = 1e-7;   // [s]
+  const double h = 1e-7;    // [s]
   const double tol = 1e-6;  // absolute [m/s], [m/s²], plus the same relative
   for (double t : times) {
     const ToolSample s = trajectory.sample(t);
@@ -35,11 +35,11 @@ inline void expect_derivatives_match(const Trajectory& trajectory, const std::ve
     const Vec3 velocity_fd = (after.position - before.position) / (2 * h);
     const Vec3 acceleration_fd = (after.velocity - before.velocity) / (2 * h);
     EXPECT_LE((s.velocity - velocity_fd).norm(), tol * (1 + s.velocity.norm()))
-        << trajectory.kind() << " t = " << t << ": v = " << s.velocity.transpose()
-        << ", finite difference " << velocity_fd.transpose();
+        << trajectory.kind() << " t = " << t << ": v = " << s.velocity.transpose() << ", finite difference "
+        << velocity_fd.transpose();
     EXPECT_LE((s.acceleration - acceleration_fd).norm(), tol * (1 + s.acceleration.norm()))
-        << trajectory.kind() << " t = " << t << ": a = " << s.acceleration.transpose()
-        << ", finite difference " << acceleration_fd.transpose();
+        << trajectory.kind() << " t = " << t << ": a = " << s.acceleration.transpose() << ", finite difference "
+        << acceleration_fd.transpose();
   }
 }
 
@@ -73,8 +73,7 @@ inline CoverageGap coverage_gap(const Trajectory& trajectory, double covered, do
   for (double t : times_between(0.0, horizon, 2000)) {
     const Vec3 p = trajectory.sample(t).position;
     double nearest_squared = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : covered_set)
-      nearest_squared = std::min(nearest_squared, (p - q).squaredNorm());
+    for (const Vec3& q : covered_set) nearest_squared = std::min(nearest_squared, (p - q).squaredNorm());
     gap = std::max(gap, std::sqrt(nearest_squared));
   }
   return {gap, spacing};
@@ -105,9 +104,8 @@ inline void expect_error(const std::function<void()>& make, const std::string& f
 inline WaypointsParams three_point_path() {
   WaypointsParams params;
   params.start = Vec3(0.0, 0.0, 0.40);
-  params.points = {{Vec3(0.04, 0.0, 0.40), 1.5, 0.5},
-                   {Vec3(0.04, 0.02, 0.36), 0.8, 0.0},
-                   {Vec3(-0.01, 0.0, 0.42), 2.0, 1.0}};
+  params.points = {
+      {Vec3(0.04, 0.0, 0.40), 1.5, 0.5}, {Vec3(0.04, 0.02, 0.36), 0.8, 0.0}, {Vec3(-0.01, 0.0, 0.42), 2.0, 1.0}};
   return params;
 }
 

@@ -26,9 +26,7 @@ class CircleWithWrongAcceleration final : public Trajectory {
     return s;
   }
   double coverage_time() const override { return circle_.coverage_time(); }
-  std::unique_ptr<Trajectory> clone() const override {
-    return std::make_unique<CircleWithWrongAcceleration>(*this);
-  }
+  std::unique_ptr<Trajectory> clone() const override { return std::make_unique<CircleWithWrongAcceleration>(*this); }
 
  private:
   Circle circle_;
@@ -40,18 +38,15 @@ class CircleWithShortCoverage final : public Trajectory {
   std::string_view kind() const override { return "broken"; }
   ToolSample sample(double t) const override { return circle_.sample(t); }
   double coverage_time() const override { return 0.5 * circle_.coverage_time(); }
-  std::unique_ptr<Trajectory> clone() const override {
-    return std::make_unique<CircleWithShortCoverage>(*this);
-  }
+  std::unique_ptr<Trajectory> clone() const override { return std::make_unique<CircleWithShortCoverage>(*this); }
 
  private:
   Circle circle_;
 };
 
 TEST(TrajectoryChecks, DetectBrokenTrajectories) {
-  EXPECT_NONFATAL_FAILURE(
-      expect_derivatives_match(CircleWithWrongAcceleration{}, times_between(0.0, 4.0, 1)),
-      "finite difference");
+  EXPECT_NONFATAL_FAILURE(expect_derivatives_match(CircleWithWrongAcceleration{}, times_between(0.0, 4.0, 1)),
+                          "finite difference");
   EXPECT_NONFATAL_FAILURE(expect_coverage_is_tight(CircleWithShortCoverage{}), "coverage");
 }
 
@@ -391,46 +386,199 @@ TEST(TrajectoryErrors, MessageNamesFieldRangeAndValue) {
 TEST(TrajectoryErrors, BadParametersNameTheField) {
   const double nan = std::nan("");
   const double inf = std::numeric_limits<double>::infinity();
-  expect_error([&] { CircleParams p; p.centre.y() = nan; Circle{p}; }, "circle.centre");
-  expect_error([&] { CircleParams p; p.radius = nan; Circle{p}; }, "circle.radius");
-  expect_error([&] { CircleParams p; p.radius = 0.0; Circle{p}; }, "circle.radius");
-  expect_error([&] { CircleParams p; p.radius = 0.25; Circle{p}; }, "circle.radius");
-  expect_error([&] { CircleParams p; p.period = inf; Circle{p}; }, "circle.period");
-  expect_error([&] { CircleParams p; p.phase = 7.0; Circle{p}; }, "circle.phase");
+  expect_error(
+      [&] {
+        CircleParams p;
+        p.centre.y() = nan;
+        Circle{p};
+      },
+      "circle.centre");
+  expect_error(
+      [&] {
+        CircleParams p;
+        p.radius = nan;
+        Circle{p};
+      },
+      "circle.radius");
+  expect_error(
+      [&] {
+        CircleParams p;
+        p.radius = 0.0;
+        Circle{p};
+      },
+      "circle.radius");
+  expect_error(
+      [&] {
+        CircleParams p;
+        p.radius = 0.25;
+        Circle{p};
+      },
+      "circle.radius");
+  expect_error(
+      [&] {
+        CircleParams p;
+        p.period = inf;
+        Circle{p};
+      },
+      "circle.period");
+  expect_error(
+      [&] {
+        CircleParams p;
+        p.phase = 7.0;
+        Circle{p};
+      },
+      "circle.phase");
 
-  expect_error([&] { HelixParams p; p.centre_xy.x() = inf; Helix{p}; }, "helix.centre_xy");
-  expect_error([&] { HelixParams p; p.radius = -0.01; Helix{p}; }, "helix.radius");
-  expect_error([&] { HelixParams p; p.period = 0.0; Helix{p}; }, "helix.period");
-  expect_error([&] { HelixParams p; p.z_start = nan; Helix{p}; }, "helix.z_start");
-  expect_error([&] { HelixParams p; p.rise = 0.5; Helix{p}; }, "helix.rise");
-  expect_error([&] { HelixParams p; p.turns = 0.0; Helix{p}; }, "helix.turns");
-  expect_error([&] { HelixParams p; p.turns = 2.3; Helix{p}; }, "helix.turns");  // repeat needs k/2
-  expect_error([&] { HelixParams p; p.turn_time = -1.0; Helix{p}; }, "helix.turn_time");
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.centre_xy.x() = inf;
+        Helix{p};
+      },
+      "helix.centre_xy");
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.radius = -0.01;
+        Helix{p};
+      },
+      "helix.radius");
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.period = 0.0;
+        Helix{p};
+      },
+      "helix.period");
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.z_start = nan;
+        Helix{p};
+      },
+      "helix.z_start");
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.rise = 0.5;
+        Helix{p};
+      },
+      "helix.rise");
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.turns = 0.0;
+        Helix{p};
+      },
+      "helix.turns");
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.turns = 2.3;
+        Helix{p};
+      },
+      "helix.turns");  // repeat needs k/2
+  expect_error(
+      [&] {
+        HelixParams p;
+        p.turn_time = -1.0;
+        Helix{p};
+      },
+      "helix.turn_time");
 
-  expect_error([&] { PointParams p; p.position.z() = nan; Point{p}; }, "point.position");
+  expect_error(
+      [&] {
+        PointParams p;
+        p.position.z() = nan;
+        Point{p};
+      },
+      "point.position");
 
-  expect_error([&] { WaypointsParams p; p.start.x() = inf; Waypoints{p}; }, "waypoints.start");
-  expect_error([&] { WaypointsParams p; p.points.clear(); Waypoints{p}; }, "waypoints.points");
-  expect_error([&] { WaypointsParams p; p.points.assign(1001, p.points.front()); Waypoints{p}; },
-               "waypoints.points");
-  expect_error([&] { WaypointsParams p; p.points[1].duration = 0.0; Waypoints{p}; },
-               "waypoints.points[1].duration");
-  expect_error([&] { WaypointsParams p; p.points[0].duration = -1.0; Waypoints{p}; },
-               "waypoints.points[0].duration");
-  expect_error([&] { WaypointsParams p; p.points[3].duration = nan; Waypoints{p}; },
-               "waypoints.points[3].duration");
-  expect_error([&] { WaypointsParams p; p.points[2].dwell = -0.1; Waypoints{p}; },
-               "waypoints.points[2].dwell");
-  expect_error([&] { WaypointsParams p; p.points[2].position.y() = nan; Waypoints{p}; },
-               "waypoints.points[2].position");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.start.x() = inf;
+        Waypoints{p};
+      },
+      "waypoints.start");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points.clear();
+        Waypoints{p};
+      },
+      "waypoints.points");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points.assign(1001, p.points.front());
+        Waypoints{p};
+      },
+      "waypoints.points");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points[1].duration = 0.0;
+        Waypoints{p};
+      },
+      "waypoints.points[1].duration");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points[0].duration = -1.0;
+        Waypoints{p};
+      },
+      "waypoints.points[0].duration");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points[3].duration = nan;
+        Waypoints{p};
+      },
+      "waypoints.points[3].duration");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points[2].dwell = -0.1;
+        Waypoints{p};
+      },
+      "waypoints.points[2].dwell");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points[2].position.y() = nan;
+        Waypoints{p};
+      },
+      "waypoints.points[2].position");
 
-  expect_error([&] { FigureEightParams p; p.centre.z() = nan; FigureEight{p}; }, "figure_eight.centre");
-  expect_error([&] { FigureEightParams p; p.x_amplitude = 0.0; FigureEight{p}; },
-               "figure_eight.x_amplitude");
-  expect_error([&] { FigureEightParams p; p.y_amplitude = nan; FigureEight{p}; },
-               "figure_eight.y_amplitude");
-  expect_error([&] { FigureEightParams p; p.period = 0.0; FigureEight{p}; }, "figure_eight.period");
-
+  expect_error(
+      [&] {
+        FigureEightParams p;
+        p.centre.z() = nan;
+        FigureEight{p};
+      },
+      "figure_eight.centre");
+  expect_error(
+      [&] {
+        FigureEightParams p;
+        p.x_amplitude = 0.0;
+        FigureEight{p};
+      },
+      "figure_eight.x_amplitude");
+  expect_error(
+      [&] {
+        FigureEightParams p;
+        p.y_amplitude = nan;
+        FigureEight{p};
+      },
+      "figure_eight.y_amplitude");
+  expect_error(
+      [&] {
+        FigureEightParams p;
+        p.period = 0.0;
+        FigureEight{p};
+      },
+      "figure_eight.period");
 }
 
 TEST(TrajectoryErrors, AcceptsTheEdgesOfTheRanges) {

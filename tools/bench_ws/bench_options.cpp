@@ -18,8 +18,11 @@ BenchOptions parse_bench_options(std::span<const std::string> args) {
   if (b.sessions > 0 && b.mode != "ws") throw InputError("--sessions", "needs --mode ws");
   b.token = o.get("token").value_or("");
   // with sessions: one client each unless --clients says otherwise
-  b.clients = static_cast<int>(o.integer("clients", b.sessions > 0 ? b.sessions + 1 : b.mode == "ws" ? 100 : 32, 1,
-                                         10000));
+  b.clients = static_cast<int>(o.integer("clients",
+                                         b.sessions > 0   ? b.sessions + 1
+                                         : b.mode == "ws" ? 100
+                                                          : 32,
+                                         1, 10000));
   b.rate = o.number("rate", b.rate, 1, 250);
   b.duration = o.number("duration", b.duration, 0.1, 3600);
   b.warmup = o.number("warmup", b.warmup, 0, 60);

@@ -7,19 +7,19 @@ namespace psplab {
 
 /// What the command line asks for.
 struct BenchOptions {
-  std::string mode = "ws";       ///< "ws" or "state"
+  std::string mode = "ws";  ///< "ws" or "state"
   std::string host = "127.0.0.1";
   std::string port = "8080";
-  int clients = 100;             ///< WebSocket clients or HTTP connections
-  double rate = 60;              ///< state frames per second asked by each client [Hz]
-  double duration = 10;          ///< measured window [s]
-  double warmup = 1;             ///< time between the last client's hello and the window [s]
-  std::string format = "binary"; ///< state frame encoding asked for
-  int server_pid = 0;            ///< 0: no CPU figure
+  int clients = 100;              ///< WebSocket clients or HTTP connections
+  double rate = 60;               ///< state frames per second asked by each client [Hz]
+  double duration = 10;           ///< measured window [s]
+  double warmup = 1;              ///< time between the last client's hello and the window [s]
+  std::string format = "binary";  ///< state frame encoding asked for
+  int server_pid = 0;             ///< 0: no CPU figure
   /// ws mode: student sessions to create first (POST /api/v1/sessions) and remove after; the clients
   /// go to the main session and these in turn (client k to session k mod (sessions + 1)).
   int sessions = 0;
-  std::string token;             ///< the teacher's token for creating them ("" on an open server)
+  std::string token;  ///< the teacher's token for creating them ("" on an open server)
 };
 
 /// Reads the options after "bench-ws"; throws InputError naming a bad one.

@@ -99,12 +99,12 @@ struct Window {
 
 /// What one client saw inside the window.
 struct ClientStats {
-  std::uint64_t frames = 0;         ///< state frames (ws) or 200 responses (state)
-  std::uint64_t bytes = 0;          ///< payload bytes of those frames / bodies
-  std::uint64_t events = 0;         ///< other text messages (events, replies)
-  std::uint64_t failures = 0;       ///< frames without a stamp, non-200 responses
-  std::vector<double> latency_ms;   ///< newest sample's age at receipt (ws), request latency (state)
-  std::vector<double> oldest_ms;    ///< oldest sample's age at receipt (ws)
+  std::uint64_t frames = 0;        ///< state frames (ws) or 200 responses (state)
+  std::uint64_t bytes = 0;         ///< payload bytes of those frames / bodies
+  std::uint64_t events = 0;        ///< other text messages (events, replies)
+  std::uint64_t failures = 0;      ///< frames without a stamp, non-200 responses
+  std::vector<double> latency_ms;  ///< newest sample's age at receipt (ws), request latency (state)
+  std::vector<double> oldest_ms;   ///< oldest sample's age at receipt (ws)
 };
 
 /// One WebSocket subscriber.
@@ -146,8 +146,8 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
     if (ec) return fail("connect", ec);
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-    const std::string target = "/ws?rate=" + std::to_string(static_cast<int>(options_.rate)) + "&format=" +
-                               options_.format + (session_.empty() ? "" : "&session=" + session_);
+    const std::string target = "/ws?rate=" + std::to_string(static_cast<int>(options_.rate)) +
+                               "&format=" + options_.format + (session_.empty() ? "" : "&session=" + session_);
     ws_.async_handshake(options_.host + ":" + options_.port, target,
                         beast::bind_front_handler(&WsClient::on_handshake, shared_from_this()));
   }
@@ -432,9 +432,13 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
     const Delivery d = delivery(frames, expected);
     report["rate_hz"] = options.rate;
     report["format"] = options.format;
-    report["frames"] = {{"expected_per_client", expected}, {"min_ratio", d.min_ratio}, {"mean_ratio", d.mean_ratio},
-                        {"total", d.total_frames}, {"clients_below_99_percent", d.clients_below_99},
-                        {"without_stamp", failures}, {"other_messages", events}};
+    report["frames"] = {{"expected_per_client", expected},
+                        {"min_ratio", d.min_ratio},
+                        {"mean_ratio", d.mean_ratio},
+                        {"total", d.total_frames},
+                        {"clients_below_99_percent", d.clients_below_99},
+                        {"without_stamp", failures},
+                        {"other_messages", events}};
     report["latency_ms"] = to_json(summarize(latency));
     report["oldest_sample_age_ms"] = to_json(summarize(oldest));
     report["server_ws"] = {
@@ -449,8 +453,10 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
     report["latency_ms"] = to_json(d);
   }
   const auto jitter = histogram_quantile_delta(before, after, kJitter, 0.99);
-  report["loop"] = {{"steps", delta(kSteps)}, {"overruns", delta(kOverruns)},
-                    {"jitter_p99_us", jitter ? json(*jitter * 1e6) : json(nullptr)}, {"metrics_read", !after.empty()}};
+  report["loop"] = {{"steps", delta(kSteps)},
+                    {"overruns", delta(kOverruns)},
+                    {"jitter_p99_us", jitter ? json(*jitter * 1e6) : json(nullptr)},
+                    {"metrics_read", !after.empty()}};
   // since the server started, at 1 µs resolution (the server's fine histogram)
   const auto gauge_us = [&](const char* name) {
     const auto it = after.find(name);

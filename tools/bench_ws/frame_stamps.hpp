@@ -2,9 +2,9 @@
 // What `psplab bench-ws` reads of the server's messages: the row layout from the hello, and the
 // production times of the samples in a state frame (decoded by server/net/frame_codec).
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string_view>
-#include <nlohmann/json.hpp>
 
 #include "server/net/frame_codec.hpp"
 

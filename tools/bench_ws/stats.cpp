@@ -75,10 +75,14 @@ MetricSamples parse_prometheus(std::string_view text) {
     std::string value_word;
     value_text >> value_word;
     double value = 0;
-    if (value_word == "+Inf") value = std::numeric_limits<double>::infinity();
-    else if (value_word == "-Inf") value = -std::numeric_limits<double>::infinity();
-    else if (value_word == "NaN") value = std::numeric_limits<double>::quiet_NaN();
-    else if (!(std::istringstream(value_word) >> value)) continue;
+    if (value_word == "+Inf")
+      value = std::numeric_limits<double>::infinity();
+    else if (value_word == "-Inf")
+      value = -std::numeric_limits<double>::infinity();
+    else if (value_word == "NaN")
+      value = std::numeric_limits<double>::quiet_NaN();
+    else if (!(std::istringstream(value_word) >> value))
+      continue;
     out[line.substr(0, series_end)] = value;
   }
   return out;

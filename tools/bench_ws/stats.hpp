@@ -59,7 +59,7 @@ std::optional<double> histogram_quantile_delta(const MetricSamples& before, cons
 struct Delivery {
   double min_ratio = 0, mean_ratio = 0;  ///< received / expected, over the clients
   std::uint64_t total_frames = 0;
-  std::size_t clients_below_99 = 0;      ///< clients that got < 99 % of their frames
+  std::size_t clients_below_99 = 0;  ///< clients that got < 99 % of their frames
 };
 Delivery delivery(const std::vector<std::uint64_t>& frames_per_client, double expected_per_client);
 

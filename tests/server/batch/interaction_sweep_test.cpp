@@ -28,20 +28,23 @@ TEST(InteractionSweep, DefaultsEndTrackingInNinetyNinePercent) {
   std::map<std::string, Tally> tallies;
   std::vector<std::string> lost_defaults;
   const int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  run_sweep(sweep, {}, jobs, [&](const json& row) {
-    ASSERT_FALSE(row.contains("error")) << row.dump();
-    const std::string controller = row["params"]["controller"].dump();
-    const bool tracking = row["metrics"]["pass"].get<bool>();
-    Tally& t = tallies[controller];
-    ++t.runs;
-    t.tracking += tracking;
-    std::set<std::string> kinds(row["sequence"].begin(), row["sequence"].end());
-    for (const std::string& kind : kinds) {
-      ++t.by_kind[kind].first;
-      t.by_kind[kind].second += tracking;
-    }
-    if (!tracking && controller == R"({"kind":"dgfnc"})") lost_defaults.push_back(row.dump());
-  }, [](const SweepProgress&) {}, 60.0);
+  run_sweep(
+      sweep, {}, jobs,
+      [&](const json& row) {
+        ASSERT_FALSE(row.contains("error")) << row.dump();
+        const std::string controller = row["params"]["controller"].dump();
+        const bool tracking = row["metrics"]["pass"].get<bool>();
+        Tally& t = tallies[controller];
+        ++t.runs;
+        t.tracking += tracking;
+        std::set<std::string> kinds(row["sequence"].begin(), row["sequence"].end());
+        for (const std::string& kind : kinds) {
+          ++t.by_kind[kind].first;
+          t.by_kind[kind].second += tracking;
+        }
+        if (!tracking && controller == R"({"kind":"dgfnc"})") lost_defaults.push_back(row.dump());
+      },
+      [](const SweepProgress&) {}, 60.0);
   for (const auto& [controller, t] : tallies) {
     std::cout << controller << ": " << t.tracking << " of " << t.runs << " end tracking;";
     for (const auto& [kind, counts] : t.by_kind)

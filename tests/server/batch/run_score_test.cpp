@@ -114,7 +114,7 @@ json score(double rms, double max, std::optional<double> fault_time = std::nullo
 }
 
 TEST(RunScore, RanksFaultsLastThenByRmsThenByMax) {
-  const std::vector<json> best_first = {score(1.0, 2.0), score(1.0, 3.0), score(2.0, 0.5),
+  const std::vector<json> best_first = {score(1.0, 2.0),      score(1.0, 3.0),      score(2.0, 0.5),
                                         score(5.0, 9.0, 4.0), score(0.1, 0.2, 1.0), score(0.2, 0.1, 1.0)};
   for (std::size_t i = 0; i < best_first.size(); ++i) {
     EXPECT_FALSE(ranks_before(best_first[i], best_first[i])) << i;
@@ -123,8 +123,8 @@ TEST(RunScore, RanksFaultsLastThenByRmsThenByMax) {
       EXPECT_FALSE(ranks_before(best_first[j], best_first[i])) << j << " not before " << i;
     }
   }
-  std::vector<json> shuffled = {best_first[4], best_first[2], best_first[5], best_first[0], best_first[3],
-                                best_first[1]};
+  std::vector<json> shuffled = {best_first[4], best_first[2], best_first[5],
+                                best_first[0], best_first[3], best_first[1]};
   std::sort(shuffled.begin(), shuffled.end(), ranks_before);
   EXPECT_EQ(shuffled, best_first);
 }

@@ -75,7 +75,10 @@ std::vector<Case> wide_set() {
       for (double phase : {0.0, 2.0})
         for (bool clockwise : {false, true})
           if (within_speed(radius, period))
-            cases.push_back({{{"kind", "circle"}, {"radius", radius}, {"period", period}, {"phase", phase},
+            cases.push_back({{{"kind", "circle"},
+                              {"radius", radius},
+                              {"period", period},
+                              {"phase", phase},
                               {"clockwise", clockwise}}});
   for (double radius : {0.01, 0.03, 0.05})
     for (double period : {2.0, 4.0, 8.0})  // one turn up, one down: both turn-arounds inside the run
@@ -84,8 +87,8 @@ std::vector<Case> wide_set() {
                          2.0 * period + 2.0});
   for (double amplitude : {0.01, 0.03, 0.05})
     for (double period : {2.0, 4.0, 8.0})
-      cases.push_back({{{"kind", "figure_eight"}, {"x_amplitude", amplitude}, {"y_amplitude", amplitude / 2},
-                        {"period", period}}});
+      cases.push_back(
+          {{{"kind", "figure_eight"}, {"x_amplitude", amplitude}, {"y_amplitude", amplitude / 2}, {"period", period}}});
   cases.push_back({{{"kind", "waypoints"}}});
   return cases;
 }

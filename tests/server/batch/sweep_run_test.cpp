@@ -54,7 +54,8 @@ TEST(SweepRun, RowsComeInRunOrderWhateverTheThreadCount) {
   std::vector<std::string> one, three;
   const SweepProgress p1 = run_sweep(
       s, {}, 1, [&](const json& row) { one.push_back(row.dump()); }, [](const SweepProgress&) {});
-  run_sweep(s, {}, 3, [&](const json& row) { three.push_back(row.dump()); }, [](const SweepProgress&) {});
+  run_sweep(
+      s, {}, 3, [&](const json& row) { three.push_back(row.dump()); }, [](const SweepProgress&) {});
   EXPECT_EQ(one, three);
   ASSERT_EQ(one.size(), 8u);
   for (std::size_t k = 0; k < one.size(); ++k) EXPECT_EQ(json::parse(one[k])["run"], k);

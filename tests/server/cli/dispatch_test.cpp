@@ -59,9 +59,11 @@ TEST(Cli, InverseKinematicsSolvesAndReportsUnreachable) {
   const CliRun ok = cli({"ik", "--tool", "0.01,-0.02,0.40", "--from", "0.25,0.25,0.25"});
   ASSERT_EQ(ok.code, 0) << ok.err;
   const json j = json::parse(ok.out);
-  const json back = json::parse(cli({"fk", "--d", std::to_string(j["d"][0].get<double>()) + "," +
-                                                    std::to_string(j["d"][1].get<double>()) + "," +
-                                                    std::to_string(j["d"][2].get<double>())}).out);
+  const json back =
+      json::parse(cli({"fk", "--d",
+                       std::to_string(j["d"][0].get<double>()) + "," + std::to_string(j["d"][1].get<double>()) + "," +
+                           std::to_string(j["d"][2].get<double>())})
+                      .out);
   EXPECT_NEAR(back["tool"][0].get<double>(), 0.01, 1e-6);
   const CliRun far = cli({"ik", "--tool", "0,0,0.9"});
   EXPECT_EQ(far.code, 3);

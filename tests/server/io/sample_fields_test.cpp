@@ -30,10 +30,16 @@ TEST(SampleFields, NamesAreUniqueIdentifiersWithSiUnits) {
 TEST(SampleFields, EveryFieldReadsItsMember) {
   const StampedSample s = testing::distinct_sample();
   const Sample& x = s.sample;
-  std::map<std::string, double> expected = {{"step", 7}, {"time", x.time}, {"tool_error", 0.5},
-                                            {"saturated", 1 + 4}, {"at_stop", 2 + 4}, {"disturbances", 2 + 8},
-                                            {"loop_time", 1e-3}, {"compute_time", 1.0 / 3.0},
-                                            {"wall_ns", 123456789012.0}, {"robot", 2}};
+  std::map<std::string, double> expected = {{"step", 7},
+                                            {"time", x.time},
+                                            {"tool_error", 0.5},
+                                            {"saturated", 1 + 4},
+                                            {"at_stop", 2 + 4},
+                                            {"disturbances", 2 + 8},
+                                            {"loop_time", 1e-3},
+                                            {"compute_time", 1.0 / 3.0},
+                                            {"wall_ns", 123456789012.0},
+                                            {"robot", 2}};
   const auto each = [&](const std::string& prefix, const std::array<std::string, 3>& suffix, auto value) {
     for (int i = 0; i < 3; ++i) expected[prefix + suffix[i]] = value(i);
   };

@@ -1,7 +1,7 @@
 #include "server/io/scenario.hpp"
 
-#include <fstream>
 #include <gtest/gtest.h>
+#include <fstream>
 
 #include "server/io/json_input.hpp"
 
@@ -25,9 +25,13 @@ std::string error_field(const json& j) {
 }
 
 TEST(Scenario, SimulationConfigIsWrittenAsItIsRead) {
-  const SimulationConfig config{.control_period = 2e-3, .substeps = 3, .integrator = Integrator::semi_implicit_euler,
-                                .loop_timing = LoopTiming::measured, .loop_time_base = 1e-6,
-                                .loop_time_per_rule = 3e-7, .noise_seed = 18446744073709551557ull};
+  const SimulationConfig config{.control_period = 2e-3,
+                                .substeps = 3,
+                                .integrator = Integrator::semi_implicit_euler,
+                                .loop_timing = LoopTiming::measured,
+                                .loop_time_base = 1e-6,
+                                .loop_time_per_rule = 3e-7,
+                                .noise_seed = 18446744073709551557ull};
   const json written = simulation_config_json(config);
   EXPECT_EQ(written["integrator"], "semi_implicit_euler");
   const SimulationConfig back = parse_simulation_config(json::parse(written.dump()), "simulation");
@@ -75,11 +79,10 @@ TEST(Scenario, BadFieldsAreNamed) {
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 1, "payload": 50}]})")), "timeline[0].payload");
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 9, "payload": 1}]})")), "timeline[0].time");
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 1, "explode": 1}]})")), "timeline[0].explode");
-  EXPECT_EQ(
-      error_field(with(
-          R"({"timeline": [{"time": 1, "disturbance": {"channel": "tool_force", "profile": "impulse",
+  EXPECT_EQ(error_field(with(
+                R"({"timeline": [{"time": 1, "disturbance": {"channel": "tool_force", "profile": "impulse",
               "force": [1e5, 0, 0]}}]})")),
-      "timeline[0].disturbance.force");
+            "timeline[0].disturbance.force");
   EXPECT_EQ(error_field(with(R"({"warm_start": {"learn_for": 1, "rules_file": "x.json"}})")), "warm_start");
   EXPECT_EQ(error_field(with(R"({"output": {"windows": [{"name": "w", "from": 1, "to": 0.5}]}})")),
             "output.windows[0].to");

@@ -33,8 +33,10 @@ TEST(BoundedQueue, ManyProducersLoseNothing) {
     producers.emplace_back([&q, p] {
       for (int k = 0; k < kPerProducer;) {
         int v = p * kPerProducer + k;
-        if (q.try_push(v)) ++k;
-        else std::this_thread::yield();
+        if (q.try_push(v))
+          ++k;
+        else
+          std::this_thread::yield();
       }
     });
   std::vector<int> last(3, -1);

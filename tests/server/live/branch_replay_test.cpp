@@ -43,7 +43,7 @@ TEST(BranchReplay, EveryStepOfTheRecordedRunIsReachedBitForBitThroughItsChanges)
   run.steps(200);
   run.apply(AddGhost{"pid", {}});  // ghost 1 at 1200
   run.steps(400);
-  run.apply(TakeAnchor{});  // at 1600
+  run.apply(TakeAnchor{});                                // at 1600
   run.apply(R"({"op": "trajectory", "kind": "helix"})");  // blended on from where the robot is
   run.steps(500);
   run.apply(RemoveGhost{1});  // at 2100

@@ -7,12 +7,12 @@
 #include <thread>
 
 #include "server/batch/ghost_runs.hpp"
+#include "server/batch/scenario_run.hpp"
 #include "server/io/json_input.hpp"
+#include "server/io/scenario.hpp"
 #include "server/live/live_json.hpp"
 #include "server/live/loop_group.hpp"
 #include "server/live/scenario_start.hpp"
-#include "server/io/scenario.hpp"
-#include "server/batch/scenario_run.hpp"
 #include "tests/server/live/live_testing.hpp"
 
 namespace psplab::live {
@@ -185,10 +185,8 @@ TEST(LiveSession, AGhostWithTheSameControllerIsBitIdentical) {
   const RobotId ghost = g.body["robot"];
   EXPECT_EQ(ghost, 1);
   ok(s, StepN{200});
-  ok(s,
-     command(
-         s,
-         R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [5, 0, 0],
+  ok(s, command(s,
+                R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [5, 0, 0],
              "duration": 0.02})"));
   ok(s, StepN{300});
   const auto a = samples_of(s, kMainRobot), b = samples_of(s, ghost);
@@ -248,11 +246,9 @@ TEST(LiveSession, DisturbancesHaveIdsAndStartAndEndEvents) {
   LiveSession s(testing::paused_config());
   s.start();
   ok(s, StepN{5});
-  const Reply add = ok(
-      s,
-      command(
-          s,
-          R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [1, 0, 0],
+  const Reply add =
+      ok(s, command(s,
+                    R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [1, 0, 0],
               "duration": 0.003})"));
   EXPECT_EQ(add.body["disturbance_ids"], json::array({1}));
   const Reply second = ok(

@@ -84,12 +84,14 @@ TEST(LoopCoreAllocation, GainsConditionsPushesAndTimingAllocateNothingEvenAfterT
   const RobotModel model;
   const auto parse = [&](const char* text) { return parse_command(json::parse(text), {&model, "", 0}); };
   const Command commands[] = {
-      parse(R"({"op": "controller", "params": {"k1": 40}})"),                // a slider
-      parse(R"({"op": "controller", "params": {"k1": 40, "k2": 3}})"),       // two gains
+      parse(R"({"op": "controller", "params": {"k1": 40}})"),           // a slider
+      parse(R"({"op": "controller", "params": {"k1": 40, "k2": 3}})"),  // two gains
       parse(R"({"op": "apply", "payload": 0.5, "friction": {"viscous": 0, "coulomb": 0}})"),
       parse(R"({"op": "disturbance", "channel": "tool_force", "profile": "impulse", "force": [0.1, 0, 0],
                 "duration": 0.001})"),
-      parse(R"({"op": "pause"})"), parse(R"({"op": "resume"})"), parse(R"({"op": "speed", "speed": 1})"),
+      parse(R"({"op": "pause"})"),
+      parse(R"({"op": "resume"})"),
+      parse(R"({"op": "speed", "speed": 1})"),
       parse(R"({"op": "controller", "kind": "dgfnc", "params": {"k1": 40}})")};  // a kind, then a gain: copies
   std::int64_t k = 0;
   const auto cost = [&] {  // allocations of each command, applied at once then stepped past

@@ -202,7 +202,7 @@ TEST(LoopCore, ALongStepRequestRunsInSlicesWithOtherCommandsBetween) {
     ++slices;
     EXPECT_LE(rig.core->steps(), static_cast<std::int64_t>(slices) * kStepSliceSteps);
     if (slices == 3) {
-      rig.drain();  // the rules learnt so far
+      rig.drain();                               // the rules learnt so far
       rig.apply(R"({"op": "get_controller"})");  // answered between slices, at once
       items = rig.drain();
       ASSERT_EQ(items.size(), 1u);
@@ -319,7 +319,7 @@ TEST(LoopCore, AnUnforeseenExceptionFaultsTheSessionWithItsMessageUntilReset) {
 }
 
 TEST(LoopCore, AFullOutboxKeepsEventsInOrderThenCountsTheLostOnes) {
-  CoreRig rig(2);  // a 2-cell queue: the overflow buffer takes the rest
+  CoreRig rig(2);                                         // a 2-cell queue: the overflow buffer takes the rest
   for (int k = 0; k < 4096 + 10; ++k) rig.core->step(k);  // quiet steps emit nothing…
   std::size_t sent = 0;
   for (int k = 0; k < 4200; ++k) {  // …pauses do, one event each

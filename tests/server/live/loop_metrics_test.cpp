@@ -10,7 +10,7 @@ TEST(LoopMetrics, JitterQuantilesHaveMicrosecondResolution) {
   EXPECT_EQ(c.snapshot().jitter_quantiles.p99_s, 0.0) << "nothing recorded yet";
   for (int k = 0; k < 989; ++k) c.record_jitter(4'200);  // in [4, 5) µs
   for (int k = 0; k < 10; ++k) c.record_jitter(73'500);  // in [73, 74) µs
-  c.record_jitter(20'000'000);                            // beyond the fine range: counted, the max kept
+  c.record_jitter(20'000'000);                           // beyond the fine range: counted, the max kept
   c.add_spin(2'000);
   c.set_cpu(9'000);
   const LoopMetrics m = c.snapshot();

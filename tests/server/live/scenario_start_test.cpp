@@ -54,8 +54,10 @@ TEST(ScenarioStart, BadInputIsRefusedNamingTheField) {
   EXPECT_EQ(refused_field(with("/trajectory/radius", 0.5)), "trajectory.radius");
   EXPECT_EQ(refused_field(with("/ghosts", json::parse(R"([{"controller": {"kind": "lqr"}}])"))),
             "ghosts[0].controller.kind");
-  const json four = json::array({{{"controller", {{"kind", "pid"}}}}, {{"controller", {{"kind", "pid"}}}},
-                                  {{"controller", {{"kind", "pid"}}}}, {{"controller", {{"kind", "pid"}}}}});
+  const json four = json::array({{{"controller", {{"kind", "pid"}}}},
+                                 {{"controller", {{"kind", "pid"}}}},
+                                 {{"controller", {{"kind", "pid"}}}},
+                                 {{"controller", {{"kind", "pid"}}}}});
   EXPECT_EQ(refused_field(with("/ghosts", four)), "ghosts");
   EXPECT_EQ(refused_field(with("/launch", true)), "launch");
 }

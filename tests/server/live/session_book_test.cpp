@@ -35,8 +35,8 @@ struct BookRig : LoopParts {
 
 TEST(SessionBook, DisturbanceViewsFollowAddRemoveAndClearAtTheirTime) {
   BookRig rig;
-  auto p = rig.run(
-      R"({"op": "apply", "disturbance": {"channel": "tool_force", "profile": "step", "force": [0.01, 0, 0]}})");
+  auto p =
+      rig.run(R"({"op": "apply", "disturbance": {"channel": "tool_force", "profile": "step", "force": [0.01, 0, 0]}})");
   ASSERT_TRUE(p->reply.ok);
   EXPECT_EQ(p->reply.body["disturbance_ids"], json::array({1}));
   rig.steps(2);

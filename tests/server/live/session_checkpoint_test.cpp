@@ -30,8 +30,8 @@ TEST(SessionCheckpoint, ARestoredSessionStepsOnBitForBitWithItsGhostAndGains) {
   LiveSession original(testing::paused_config());
   original.start();
   ok(original, StepN{1500});
-  ok(original, testing::command(original,
-                                R"({"op": "apply", "payload": 1.2, "controller_param": {"name": "k1", "value": 31}})"));
+  ok(original,
+     testing::command(original, R"({"op": "apply", "payload": 1.2, "controller_param": {"name": "k1", "value": 31}})"));
   ok(original, testing::command(original, R"({"op": "add_ghost", "controller": {"kind": "pid"}})"));
   ok(original, StepN{300});
   const json j = checkpoint_text(original);

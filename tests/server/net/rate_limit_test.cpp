@@ -13,9 +13,9 @@ TEST(RateLimit, BucketRefillsAtItsRate) {
   EXPECT_TRUE(b.take(10, 2, t0));
   EXPECT_TRUE(b.take(10, 2, t0));
   EXPECT_FALSE(b.take(10, 2, t0));
-  EXPECT_FALSE(b.take(10, 2, t0 + 50ms));   // half a token
-  EXPECT_TRUE(b.take(10, 2, t0 + 150ms));   // 1.5 tokens by now
-  EXPECT_TRUE(b.take(10, 2, t0 + 10s));     // capped at the burst
+  EXPECT_FALSE(b.take(10, 2, t0 + 50ms));  // half a token
+  EXPECT_TRUE(b.take(10, 2, t0 + 150ms));  // 1.5 tokens by now
+  EXPECT_TRUE(b.take(10, 2, t0 + 10s));    // capped at the burst
   EXPECT_TRUE(b.take(10, 2, t0 + 10s));
   EXPECT_FALSE(b.take(10, 2, t0 + 10s));
 }

@@ -63,7 +63,7 @@ TEST_F(StaticFilesTest, NoWayOutOfTheFolder) {
   EXPECT_EQ(dotdot->status, 400);
   EXPECT_EQ(files.serve(get("/js/../../secret.txt"))->status, 400);
   EXPECT_EQ(files.serve(get("/js\\..\\..\\secret.txt"))->status, 400);
-  EXPECT_FALSE(files.serve(get("/link.txt")));  // a symlink leading outside is not served
+  EXPECT_FALSE(files.serve(get("/link.txt")));                   // a symlink leading outside is not served
   const std::string absolute = (root_ / "secret.txt").string();  // "/tmp/…": served as a path below the folder
   EXPECT_FALSE(files.serve(get(std::string("/").append(absolute))));
   EXPECT_FALSE(files.serve(get("/missing.js")));

@@ -34,7 +34,8 @@ TEST(ReportRuns, QuickSweepsKeepTheEndsOfEachParameter) {
 
 TEST(ReportRuns, ARecordedRunHasItsTraceZoomRulesAndControllers) {
   const Scenario s = parse_scenario(json::parse(R"({"duration": 0.3, "trajectory": {"kind": "circle", "ramp_in": 0},
-    "controller": {"kind": "dgfnc"}})"), ".");
+    "controller": {"kind": "dgfnc"}})"),
+                                    ".");
   const RecordedRun r = record_run(s, 10, 0.1);
   EXPECT_EQ(r.trace.size(), 30u);
   EXPECT_EQ(r.zoom.size(), 101u);  // t = 0, 0.001, …, 0.1

@@ -11,7 +11,13 @@ namespace psplab::store {
 namespace {
 
 SessionRecord session(std::string id, std::int64_t serial) {
-  return {id, serial, "name of " + id, "hash of " + id, 1000 * serial, static_cast<double>(serial), R"({"robots": []})",
+  return {id,
+          serial,
+          "name of " + id,
+          "hash of " + id,
+          1000 * serial,
+          static_cast<double>(serial),
+          R"({"robots": []})",
           R"({"trajectory": {"kind": "circle"}})"};
 }
 

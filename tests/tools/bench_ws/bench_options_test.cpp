@@ -33,8 +33,8 @@ TEST(BenchOptions, DefaultsDependOnTheMode) {
 }
 
 TEST(BenchOptions, ReadsEveryOption) {
-  const BenchOptions b = parse({"--port", "9001", "--clients", "7", "--rate", "30.5", "--duration",
-                                "2", "--warmup", "0", "--format", "json", "--server-pid", "42"});
+  const BenchOptions b = parse({"--port", "9001", "--clients", "7", "--rate", "30.5", "--duration", "2", "--warmup",
+                                "0", "--format", "json", "--server-pid", "42"});
   EXPECT_EQ(b.port, "9001");
   EXPECT_EQ(b.clients, 7);
   EXPECT_DOUBLE_EQ(b.rate, 30.5);

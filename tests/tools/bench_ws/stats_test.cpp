@@ -1,8 +1,8 @@
 #include "tools/bench_ws/stats.hpp"
 
-#include <cmath>
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <cmath>
 
 namespace psplab {
 namespace {
