@@ -21,7 +21,7 @@ async function codeOf(server) {
   return new URL(await server.classLink()).searchParams.get("class");
 }
 
-test("wrong class codes back off per address: 403 five times, then 429 with Retry-After, even for the right code", async (t) => {
+test("wrong class codes back off per address: 403 five times, then 429 with Retry-After", async (t) => {
   const server = await startServer(["--token", teacher]);
   t.after(() => server.stop());
   const code = await codeOf(server);
