@@ -124,8 +124,10 @@ TEST_F(StreamHubTest, OneBufferPerGroup) {
     EXPECT_EQ(fa[i].payload.get(), fb[i].payload.get()) << "the same immutable buffer";
   ASSERT_FALSE(fc.empty());
   EXPECT_FALSE(fc[0].binary);
-  for (const auto& m : fc)
-    for (const auto& row : json::parse(*m.payload)["robots"][0]["rows"]) EXPECT_EQ(row[0].get<std::int64_t>() % 5, 0);
+  for (const auto& m : fc) {
+    const json frame = json::parse(*m.payload);  // held: a range over a temporary's member dangles
+    for (const auto& row : frame["robots"][0]["rows"]) EXPECT_EQ(row[0].get<std::int64_t>() % 5, 0);
+  }
   EXPECT_EQ(metrics_.frames_serialised.load(), fa.size() + fc.size());
 }
 
