@@ -89,7 +89,7 @@ std::optional<DecodedStateFrame> decode_binary(std::string_view frame, std::size
     at += kRobotHeaderBytes;
     if (rows > (frame.size() - at) / row_bytes) return std::nullopt;
     r.values.resize(rows * row_size);
-    std::memcpy(r.values.data(), frame.data() + at, rows * row_bytes);
+    if (rows) std::memcpy(r.values.data(), frame.data() + at, rows * row_bytes);  // an empty vector's data may be null
     at += rows * row_bytes;
     decoded.robots.push_back(std::move(r));
   }

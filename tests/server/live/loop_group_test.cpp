@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <thread>
 
@@ -124,7 +125,12 @@ TEST(LoopGroup, ItsThreadsPrioritySpinAndCpuTimeReachEveryMember) {
   EXPECT_EQ(a.metrics().realtime_priority, group.realtime_granted());
   ok(a, Resume{});
   ok(b, Resume{});
-  while (b.state().step < 1100) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // A pass that runs late steps several times and spins not at all (a sanitizer's build on a busy
+  // machine), so the test waits for the figures rather than for a step count.
+  const auto reported = [](const LiveSession& s) { return s.metrics().spin_s > 0 && s.metrics().cpu_s > 0; };
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!(reported(a) && reported(b)) && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ok(a, Pause{});
   ok(b, Pause{});
   for (const LiveSession* s : {&a, &b}) {
