@@ -92,8 +92,10 @@ struct Created {
 using CreateDone = std::function<void(std::variant<Created, Refusal>)>;
 
 /// Makes a new session durable before its creation is answered: runs `then` once the store holds
-/// the session (its id, name, token hash and a first checkpoint), or could not.
-using Persist = std::function<void(const Member& member, std::function<void()> then)>;
+/// the session (its id, name, token hash and a first checkpoint), with the refusal when the store
+/// could not keep it (full or failing), nullopt otherwise (kept, or not taken: the session stopped).
+using Kept = std::function<void(std::optional<Refusal> failure)>;
+using Persist = std::function<void(const Member& member, Kept then)>;
 
 /// Restores saved session `id` of the library; throws Refused (not_found, conflict).
 using SavedSessions = std::function<live::RestoredStart(std::int64_t id)>;
@@ -115,6 +117,9 @@ struct ClassroomContext {
   /// Sessions a student may branch from its own (and from those branches) at once
   /// (--max-branches-per-student), so that one student cannot fill the class.
   std::size_t max_branches_per_student = 3;
+  /// Robots the simulation thread may step (--max-robots): every session's own robot and its
+  /// ghosts, the main session's included. A ghost, a scenario or a session beyond it is refused.
+  std::size_t max_robots = SIZE_MAX;
   std::string class_code;  ///< the class link's code (/join?class=CODE)
   std::function<void(const std::string&)> log;
   /// Called with a student session's id after remove() removed it (may be empty).
@@ -154,6 +159,8 @@ class Classroom {
   /// The student sessions, in the order they were made.
   std::vector<Member> members() const;
   std::size_t size() const;  ///< student sessions now
+  /// Robots stepped now (every session's and their ghosts), with those of sessions under way.
+  std::size_t robots() const;
   const std::string& class_code() const { return context_.class_code; }
   /// Wrong class codes and backed-off attempts since the start (for /metrics).
   CodeFigures code_figures() const { return code_guard_.figures(); }
@@ -223,6 +230,9 @@ class Classroom {
   void collect();
   /// One less session under way (a branch counted against `owner`'s quota while under way).
   void created_one(const std::string& owner);
+  /// Throws Refused (conflict naming `field`) unless `adding` more robots in place of `replacing`
+  /// fit max_robots.
+  void check_robots(std::size_t adding, std::size_t replacing, const std::string& field) const;
 
   ClassroomContext context_;
   Attach attach_;
@@ -235,7 +245,8 @@ class Classroom {
   std::vector<std::shared_ptr<Entry>> retired_;                         ///< removed, freed by collect()
   std::size_t creating_ = 0;                                            ///< sessions under way (count toward the limit)
   std::map<std::string, std::size_t> pending_branches_;                 ///< students' branches under way, by owner
-  std::uint64_t serial_ = 0;                                            ///< sessions made so far
+  std::size_t starting_robots_ = 0;  ///< robots of sessions being started (checked, not yet listed)
+  std::uint64_t serial_ = 0;         ///< sessions made so far
   bool gains_locked_ = false;
   ClassChallenge challenge_;
   CodeGuard code_guard_;

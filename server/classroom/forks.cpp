@@ -2,11 +2,12 @@
 // branch from a session's past, a scenario file, a saved session of the library.
 #include <algorithm>
 #include <cmath>
-#include "server/classroom/class_entry.hpp"
-#include "server/io/json_input.hpp"
-#include "server/store/token_hash.hpp"
 
 #include "engine/overloaded.hpp"
+#include "server/classroom/class_entry.hpp"
+#include "server/io/json_input.hpp"
+#include "server/live/scenario_start.hpp"
+#include "server/store/token_hash.hpp"
 
 namespace psplab::classroom {
 
@@ -124,17 +125,33 @@ void Classroom::create(const Caller& caller, NewSession request, CreateDone done
 
 void Classroom::start_entry(std::string name, live::LiveConfig config, std::shared_ptr<live::ScenarioStart> start,
                             std::string owner, bool own, CreateDone done) {
+  const std::size_t robots = start ? live::robot_count(*start) : 1;
+  try {  // the robots it brings (a fork's ghosts too) must fit what the simulation thread steps
+    check_robots(robots, 0, "sessions");
+  } catch (const Refused& e) {
+    created_one(owner);
+    return done(e.refusal());
+  }
+  {
+    const std::lock_guard lock(mutex_);
+    starting_robots_ += robots;
+  }
   const std::string token = generate_token();
   std::shared_ptr<Entry> entry;
   try {
     entry = build_entry(session_id(), std::move(name), store::token_hash(token), std::move(config), std::move(start));
   } catch (const std::exception& e) {
+    {
+      const std::lock_guard lock(mutex_);
+      starting_robots_ -= robots;
+    }
     created_one(owner);
     return done(Refusal{Reason::internal, "", std::string("the session could not start: ") + e.what()});
   }
   Created created;
   {
     const std::lock_guard lock(mutex_);
+    starting_robots_ -= robots;
     --creating_;
     if (!owner.empty() && --pending_branches_[owner] == 0) pending_branches_.erase(owner);
     entry->owner = own ? entry->id : std::move(owner);
@@ -143,9 +160,17 @@ void Classroom::start_entry(std::string name, live::LiveConfig config, std::shar
   }
   if (context_.log) context_.log("session " + created.id + " '" + created.name + "' created");  // never its token
   if (!persist_) return done(std::move(created));
-  // answered once the store holds it: a 201 is never lost to a crash right after it
+  // answered once the store holds it: a 201 is never lost to a crash right after it; one the store
+  // cannot keep is removed again and refused
   persist_(member_of(entry),
-           [done = std::move(done), created = std::move(created)]() mutable { done(std::move(created)); });
+           [this, done = std::move(done), created = std::move(created)](std::optional<Refusal> failure) mutable {
+             if (!failure) return done(std::move(created));
+             try {
+               remove(Caller::teacher(), created.id);
+             } catch (const Refused&) {  // removed meanwhile
+             }
+             done(std::move(*failure));
+           });
 }
 
 }  // namespace psplab::classroom

@@ -74,6 +74,9 @@ void answer(const EntryDone& done, const std::function<json()>& f) {
     done(f());
   } catch (const Refused& e) {
     done(e.refusal());
+  } catch (const store::StoreError& e) {
+    done(store_refusal(e));
+    throw;  // the writer counts and logs the store's failure
   } catch (const std::exception& e) {
     done(Refusal{Reason::internal, "", e.what()});
   }

@@ -15,6 +15,8 @@ std::string_view code_name(Reason reason) {
     case Reason::stopped: return "stopped";
     case Reason::too_large: return "too_large";
     case Reason::rate_limited: return "rate_limited";
+    case Reason::insufficient_storage: return "insufficient_storage";
+    case Reason::store_failing: return "store_failing";
     case Reason::internal: return "internal_error";
   }
   return "internal_error";
@@ -31,6 +33,13 @@ Refusal from_command(const live::CommandError& error) {
     case live::ErrorCode::internal: reason = Reason::internal; break;
   }
   return {reason, error.field, error.message, 0};
+}
+
+Refusal store_refusal(const store::StoreError& error) {
+  if (error.full())
+    return {Reason::insufficient_storage, "store", "not kept: the store is full (" + std::string(error.what()) + ")",
+            0};
+  return {Reason::store_failing, "store", "not kept: the store failed (" + std::string(error.what()) + ")", 0};
 }
 
 }  // namespace psplab::classroom

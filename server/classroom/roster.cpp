@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "server/classroom/class_entry.hpp"
+#include "server/live/scenario_start.hpp"
 #include "server/store/token_hash.hpp"
 
 namespace psplab::classroom {
@@ -111,6 +112,9 @@ void Classroom::submit(const Caller& caller, std::string_view session, live::Com
                        live::ReplyHandler on_reply) {
   const Member member = get(session);
   require(caller, act_of(command), member.id);
+  if (std::holds_alternative<live::AddGhost>(command)) check_robots(1, 0, "controller");
+  if (const auto* load = std::get_if<live::LoadScenario>(&command); load && load->start)
+    check_robots(live::robot_count(*load->start), member.session->view()->robots.size(), "scenario");
   // the member lives until the reply is out, even if it is removed meanwhile
   auto reply = [keep = member.keep, on_reply = std::move(on_reply)](const live::Reply& r) {
     if (on_reply) on_reply(r);
@@ -121,6 +125,22 @@ void Classroom::submit(const Caller& caller, std::string_view session, live::Com
       throw Refused(Reason::queue_full, "", "the simulation's command queue is full; retry shortly");
     case live::SubmitStatus::stopped: throw Refused(Reason::stopped, "", "the simulation is not running");
   }
+}
+
+std::size_t Classroom::robots() const {
+  std::size_t n = context_.main.view()->robots.size();
+  const std::lock_guard lock(mutex_);
+  for (const auto& [id, entry] : entries_) n += entry->session->view()->robots.size();
+  return n + starting_robots_;
+}
+
+void Classroom::check_robots(std::size_t adding, std::size_t replacing, const std::string& field) const {
+  const std::size_t now = robots();
+  if (now - std::min(now, replacing) + adding > context_.max_robots)
+    throw Refused(Reason::conflict, field,
+                  "the server steps at most " + std::to_string(context_.max_robots) +
+                      " robots in real time (--max-robots; " + std::to_string(now) +
+                      " now, each session's own and its ghosts): remove a ghost or a session first");
 }
 
 void Classroom::remove(const Caller& caller, std::string_view id) {

@@ -43,7 +43,7 @@ void SessionKeeper::run() {
   }
 }
 
-bool SessionKeeper::checkpoint(const Member& t, bool force, std::function<void()> done) {
+bool SessionKeeper::checkpoint(const Member& t, bool force, Kept done) {
   const std::int64_t now = t.session->state().step;
   const std::uint64_t seq = t.session->last_event_seq();
   {
@@ -58,17 +58,21 @@ bool SessionKeeper::checkpoint(const Member& t, bool force, std::function<void()
   // capture_session's handlers hold no reference to the session (the last one must never be dropped
   // on its own worker): a session that stops first refuses the export, and the checkpoint is dropped.
   store::SessionRecord record{t.id, static_cast<std::int64_t>(t.serial), t.name, t.token_hash, 0, 0, "", ""};
-  auto finish = [this, id = t.id, seq, done = std::move(done)](std::optional<std::int64_t> step) {
-    const std::lock_guard lock(mutex_);
-    Followed& f = followed_[id];
-    f.in_flight = false;
-    if (step) {
-      f.step = *step;
-      f.event_seq = seq;
+  auto finish = [this, id = t.id, seq, done = std::move(done)](std::optional<std::int64_t> step,
+                                                               std::optional<Refusal> failure = {}) {
+    {
+      const std::lock_guard lock(mutex_);
+      Followed& f = followed_[id];
+      f.in_flight = false;
+      if (step) {
+        f.step = *step;
+        f.event_seq = seq;
+      }
     }
+    if (done) done(std::move(failure));  // outside the lock: it may remove the session (forget())
+    const std::lock_guard lock(mutex_);
     --in_flight_;
     changed_.notify_all();
-    if (done) done();
   };
   auto on_capture = [this, record, finish](std::shared_ptr<SessionCapture> capture, const std::string&) {
     if (!capture) return finish(std::nullopt);
@@ -87,9 +91,12 @@ bool SessionKeeper::checkpoint(const Member& t, bool force, std::function<void()
         s.put_session(record);
         ++written_;
         finish(capture->state.step);
-      } catch (...) {
-        finish(std::nullopt);
-        throw;  // the writer logs it
+      } catch (const store::StoreError& e) {
+        finish(std::nullopt, store_refusal(e));
+        throw;  // the writer counts and logs it
+      } catch (const std::exception& e) {
+        finish(std::nullopt, Refusal{Reason::internal, "", std::string("the session was not kept: ") + e.what(), 0});
+        throw;
       }
     });
   };
@@ -114,10 +121,12 @@ std::size_t SessionKeeper::checkpoint_all() {
   return started;
 }
 
-void SessionKeeper::keep_now(const Member& member, std::function<void()> then) {
+void SessionKeeper::keep_now(const Member& member, Kept then) {
   auto once = std::make_shared<std::once_flag>();
-  auto run_then = [once, then = std::move(then)] { std::call_once(*once, then); };
-  if (!checkpoint(member, true, run_then)) run_then();  // forgotten meanwhile: nothing to wait for
+  auto run_then = [once, then = std::move(then)](std::optional<Refusal> failure) {
+    std::call_once(*once, then, std::move(failure));
+  };
+  if (!checkpoint(member, true, run_then)) run_then(std::nullopt);  // forgotten meanwhile: nothing to wait for
 }
 
 void SessionKeeper::forget(const std::string& id) {

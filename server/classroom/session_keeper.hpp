@@ -49,9 +49,10 @@ class SessionKeeper {
   /// Checkpoints every session now and returns once the store has them (SIGTERM). Returns how many
   /// sessions it wrote.
   std::size_t checkpoint_all();
-  /// Checkpoints `member` now (a session just made) and runs `then` once the store holds it, or
-  /// once the checkpoint could not be taken.
-  void keep_now(const Member& member, std::function<void()> then);
+  /// Checkpoints `member` now (a session just made) and runs `then` once the store holds it (with
+  /// nullopt), once the store failed to write it (with the refusal naming the store), or once the
+  /// checkpoint could not be taken (the session stopped: nullopt).
+  void keep_now(const Member& member, Kept then);
   /// A student session was removed: its row goes, and a checkpoint of it under way is dropped.
   void forget(const std::string& id);
   /// Checkpoints written so far (for the log and the tests).
@@ -67,8 +68,8 @@ class SessionKeeper {
   void run();
   std::vector<Member> targets() const;
   /// Starts a checkpoint of `t` when it is due (or always, with `force`); `done` runs once it is
-  /// written or dropped. Returns whether one was started.
-  bool checkpoint(const Member& t, bool force, std::function<void()> done = {});
+  /// written or dropped, with the refusal when the store failed. Returns whether one was started.
+  bool checkpoint(const Member& t, bool force, Kept done = {});
   void keep_class();
 
   KeeperContext context_;

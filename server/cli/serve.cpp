@@ -9,10 +9,12 @@
 #include <mutex>
 #include <sstream>
 
+#include "server/batch/scenario_run.hpp"
 #include "server/classroom/classroom.hpp"
 #include "server/classroom/demo_library.hpp"
 #include "server/classroom/library.hpp"
 #include "server/classroom/session_keeper.hpp"
+#include "server/cli/exit_code.hpp"
 #include "server/cli/stored_class.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
@@ -20,6 +22,7 @@
 #include "server/live/live_session.hpp"
 #include "server/live/loop_clock.hpp"
 #include "server/live/loop_group.hpp"
+#include "server/live/robot_budget.hpp"
 #include "server/live/scenario_start.hpp"
 #include "server/net/class_routes.hpp"
 #include "server/net/http_server.hpp"
@@ -39,6 +42,7 @@ const char* const kDefaultHost = "127.0.0.1";
 constexpr int kDefaultPort = 8080;
 constexpr double kMinAutoReset = 0.1;  // [s] --auto-reset range
 constexpr double kMaxAutoReset = 3600;
+constexpr std::size_t kHeavyRequests = 8;  // expensive requests waiting or running at once (then 503 busy)
 
 /// The session `psplab serve` starts without --scenario: the paper's circle, DGFNC from rest,
 /// the trajectory's default ramp-in.
@@ -166,6 +170,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                                "loop-cpu",
                                "max-sessions",
                                "max-branches-per-student",
+                               "max-robots",
                                "data",
                                "checkpoint-interval"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
@@ -225,6 +230,15 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const Scenario start_scenario = live::parse_live_scenario(config.scenario, {config.base_dir, config.loop_timing});
   StoredClass stored = read_stored_class(*store, start_scenario.robot);
   store::StoreWriter writer(*store, log_line);
+  // What the simulation thread steps in real time: a robot's period measured now, on this machine
+  const double step_cost = live::measure_step_cost(make_simulation(start_scenario));
+  const double period = start_scenario.simulation.control_period;
+  const auto max_robots = static_cast<std::size_t>(opts.integer(
+      "max-robots", static_cast<std::int64_t>(std::min<std::size_t>(live::robots_within(period, step_cost), 10'000)), 1,
+      10'000));
+  log("a robot's control period costs " + json(std::round(step_cost * 1e8) / 100).dump() + " µs here: at most " +
+      std::to_string(max_robots) + " robots (--max-robots" +
+      (opts.get("max-robots") ? "" : ", the default: half of each " + json(period * 1e3).dump() + " ms period") + ")");
 
   // One simulation thread steps the main session and every student's, on one set of deadlines.
   live::LoopGroup loops({config.realtime_priority, config.spin_ns, config.loop_cpu, 1 + max_sessions});
@@ -261,7 +275,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   student.auto_reset = 0;
   std::unique_ptr<classroom::SessionKeeper> keeper;  // from when the class is restored; stopped before the class
   classroom::Classroom room({session, main_history.history(), recorder, student, access, max_sessions, max_branches,
-                             stored.class_code.value_or(classroom::generate_class_code()), log_line,
+                             max_robots, stored.class_code.value_or(classroom::generate_class_code()), log_line,
                              [&keeper](const std::string& id) {
                                if (keeper) keeper->forget(id);
                              }});
@@ -274,7 +288,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   // The REST API: one router for the sessions' routes, the class's and the library's.
   net::Router router(room, limiter);
-  const net::SessionRoutesContext session_routes{room, recorder, metrics, std::chrono::steady_clock::now(), &demos};
+  const net::SessionRoutesContext session_routes{room,   recorder, metrics, std::chrono::steady_clock::now(),
+                                                 &demos, &writer};
   net::add_session_routes(router, session_routes);
   net::add_class_routes(router, room);
   net::add_library_routes(router, library);
@@ -298,9 +313,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   if (stored.challenge) room.challenge().restore(*stored.challenge);
   keeper =
       std::make_unique<classroom::SessionKeeper>(classroom::KeeperContext{room, writer, checkpoint_interval, log_line});
-  room.set_persist([&keeper](const classroom::Member& member, std::function<void()> then) {
+  room.set_persist([&keeper](const classroom::Member& member, classroom::Kept then) {
     if (keeper) return keeper->keep_now(member, std::move(then));
-    then();  // stopping: the final checkpoint keeps it
+    then(std::nullopt);  // stopping: the final checkpoint keeps it
   });
   log("store " + store->file().string() + " (schema " + std::to_string(store->schema_version()) + "): " +
       (stored.main ? "restored the main session at step " + std::to_string(stored.main->record.step) + " and " +
@@ -323,7 +338,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   if (!no_mlock) log(live::lock_memory());
   session.start();
   if (config.loop_cpu >= 0) live::pin_thread(live::cpus_except(config.loop_cpu));  // the io threads inherit it
-  recorder.start();  // after the pinning: off the loop's CPU too
+  recorder.start();                         // after the pinning: off the loop's CPU too
+  net::HeavyWork heavy(1, kHeavyRequests);  // history, library uploads and files: off the I/O threads
+  router.set_heavy_work(&heavy);
   std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" +
                     std::to_string(server->port()) + "/";
   if (access.token() && access.generated()) url += "?token=" + *access.token();
@@ -343,12 +360,20 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   server->run(threads,
               [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });
-  const std::size_t kept = keeper->checkpoint_all();
-  log("final checkpoint of " + std::to_string(kept) + " sessions written to " + store->file().string());
+  const std::uint64_t failed_before = writer.failures(), written_before = keeper->written();
+  const std::size_t started = keeper->checkpoint_all();
+  const std::uint64_t written = keeper->written() - written_before;
+  const bool final_failed = writer.failures() > failed_before || written < started;
+  if (final_failed)
+    log("final checkpoint failed: " + std::to_string(started - std::min<std::uint64_t>(written, started)) + " of " +
+        std::to_string(started) + " sessions not written to " + store->file().string() +
+        " (the store's last error is logged above); a restart comes back from the last checkpoint that was kept");
+  else
+    log("final checkpoint of " + std::to_string(written) + " sessions written to " + store->file().string());
   keeper.reset();
   session.stop();
   log("stopped after " + std::to_string(session.state().step) + " steps");
-  return 0;
+  return final_failed ? exit_code::not_kept : exit_code::ok;
 }
 
 }  // namespace psplab

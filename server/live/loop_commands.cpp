@@ -137,9 +137,7 @@ void LoopCore::reset_all() {
   for (auto& r : robots_) {
     if (!r->sim) continue;
     r->sim->reset();
-    r->ring->begin_run(r->id, 0);
-    r->at_stop = {};
-    r->fault_sent = false;
+    begin_run(*r);
   }
   status_.step.store(0, std::memory_order_release);
 }
@@ -292,7 +290,7 @@ Reply LoopCore::add_ghost(const AddGhost& g, PendingCommand& p) {
   }
   slot->id = next_ghost_++;
   slot->sim = std::move(ghost);
-  slot->ring->begin_run(slot->id, slot->sim->steps());
+  slot->ring->begin_run(slot->id, slot->sim->steps());  // its first sample is its own, at the next step
   slot->at_stop = {};
   slot->fault_sent = false;
   p.robot = slot->id;

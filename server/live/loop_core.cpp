@@ -26,11 +26,7 @@ void LoopCore::install(ScenarioStart& start) {
     if (robots_[k]->sim) robots_[k]->id = start.ghost_ids[k - 1] > 0 ? start.ghost_ids[k - 1] : next_ghost_++;
   }
   next_ghost_ = std::max(next_ghost_, start.next_ghost);
-  for (auto& r : robots_) {  // a forked start runs on from its robots' step
-    r->ring->begin_run(r->sim ? r->id : -1, r->sim ? r->sim->steps() : 0);
-    r->at_stop = {};
-    r->fault_sent = false;
-  }
+  for (auto& r : robots_) begin_run(*r);  // a forked or restored start runs on from its robots' step
   std::swap(timeline_, start.timeline);
   std::swap(timeline_times_, start.timeline_times);
   timeline_next_ = 0;
@@ -111,6 +107,16 @@ void LoopCore::reply(std::unique_ptr<PendingCommand> p, std::optional<EventKind>
   }
   item.command = std::move(p);
   outbox_.send(std::move(item), false);
+}
+
+// A robot that has stepped (a forked or a restored session's) has its last sample in the ring at
+// once, so that a paused one still has a pose to show.
+void LoopCore::begin_run(Robot& r) {
+  const bool stepped = r.sim && r.sim->steps() > 0;
+  r.ring->begin_run(r.sim ? r.id : -1, stepped ? r.sim->steps() - 1 : 0);
+  if (stepped) r.ring->push(r.sim->last_sample(), now_ns());
+  r.at_stop = {};
+  r.fault_sent = false;
 }
 
 // --- stepping --------------------------------------------------------------------------------

@@ -104,6 +104,7 @@ class LoopCore {
   Robot* find(RobotId id);
   std::vector<Robot*> active();
   void publish(Robot& r, std::int64_t wall_ns);
+  void begin_run(Robot& r);
   void apply_due_timeline();
   void emit(OutItem item);
   bool step_robots(std::int64_t wall_ns);

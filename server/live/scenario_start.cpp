@@ -93,6 +93,11 @@ ScenarioStart prepare_start(const Scenario& scenario, json trajectory) {
   return start;
 }
 
+std::size_t robot_count(const ScenarioStart& start) {
+  return (start.main ? 1 : 0) + static_cast<std::size_t>(std::count_if(start.ghosts.begin(), start.ghosts.end(),
+                                                                       [](const auto& g) { return g.has_value(); }));
+}
+
 void set_timeline(ScenarioStart& start, const std::vector<std::pair<double, Command>>& entries) {
   start.timeline.clear();
   start.timeline_times.clear();

@@ -50,6 +50,9 @@ struct ScenarioStart {
   std::vector<double> timeline_times;                     ///< their times [s]
 };
 
+/// The robots `start` holds: its main robot and its ghosts.
+std::size_t robot_count(const ScenarioStart& start);
+
 /// Builds the start of `scenario` (make_simulation without the timeline, which becomes commands so
 /// that it is logged, broadcast and exported like any change); `trajectory` is its JSON object.
 /// Throws InputError if a ghost cannot be built.

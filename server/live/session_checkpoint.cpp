@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "server/io/action_json.hpp"
 #include "server/io/checkpoint_json.hpp"
 #include "server/io/json_input.hpp"
 
@@ -12,6 +13,47 @@ using nlohmann::json;
 
 namespace {
 constexpr std::int64_t kMaxRobotId = 1'000'000'000;  ///< ghost ids count up from 1 for the session's life
+
+/// The timeline entries still to come, as a scenario file writes them ({"time", <action>: value}),
+/// with "robot" when an entry targets a ghost.
+json timeline_json(const ScenarioStart& forked) {
+  json out = json::array();
+  for (std::size_t k = 0; k < forked.timeline.size(); ++k) {
+    const auto* apply = std::get_if<ApplyActions>(&forked.timeline[k]->command);
+    if (!apply) throw CheckpointError("timeline[" + std::to_string(k) + "]", "is not a list of actions");
+    json entry{{"time", forked.timeline_times[k]}};
+    if (apply->robot != kMainRobot) entry["robot"] = apply->robot;
+    for (const Action& a : apply->actions) entry[a.key] = a.value;
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+/// Reads timeline_json()'s entries back, by time; each action parsed as a scenario's (its controller
+/// params are checked again when it applies). An entry may be due already: it applies at the next step.
+std::vector<std::pair<double, Command>> read_timeline(const json& j, const RobotModel& model) {
+  if (!j.is_array()) throw InputError("timeline", "must be an array of timeline entries");
+  std::vector<std::pair<double, Command>> out;
+  double previous = 0;
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const std::string path = "timeline[" + std::to_string(k) + "]";
+    if (!j[k].is_object()) throw InputError(path, "must be an object {\"time\": s, <action>: …}");
+    const double time = read_number(required_field(j[k], "time", path), path + ".time", previous, 1e9);
+    previous = time;
+    ApplyActions apply;
+    for (const auto& [key, value] : j[k].items()) {
+      if (key == "time") continue;
+      if (key == "robot") {
+        apply.robot = static_cast<RobotId>(read_integer(value, path + ".robot", 1, kMaxRobotId));
+        continue;
+      }
+      apply.actions.push_back(parse_action(key, value, path + "." + key, {&model, "", time}));
+    }
+    if (apply.actions.empty()) throw InputError(path, "needs at least one action beside \"time\"");
+    out.emplace_back(time, std::move(apply));
+  }
+  return out;
+}
 }  // namespace
 
 json session_checkpoint(const ScenarioStart& forked, const SessionState& state) {
@@ -31,13 +73,17 @@ json session_checkpoint(const ScenarioStart& forked, const SessionState& state) 
            {{"name", forked.info.name}, {"title", forked.info.title}, {"description", forked.info.description}}},
           {"trajectory", forked.trajectory},
           {"robots", std::move(robots)},
-          {"next_ghost", forked.next_ghost}};
+          {"next_ghost", forked.next_ghost},
+          {"timeline", timeline_json(forked)}};
 }
 
 RestoredStart restore_session(const json& j, const std::shared_ptr<const RobotModel>& model) {
   if (!j.is_object()) throw InputError("", "must be a session checkpoint object");
-  // "robot" of a ghost and "next_ghost" are optional: the files of psplab before they were kept renumber the ghosts
-  require_keys(j, "", {"version", "step", "time", "paused", "speed", "scenario", "trajectory", "robots", "next_ghost"});
+  // "robot" of a ghost and "next_ghost" are optional: the files of psplab before they were kept renumber the
+  // ghosts; without "timeline" (files before it was kept) nothing is pending
+  require_keys(
+      j, "",
+      {"version", "step", "time", "paused", "speed", "scenario", "trajectory", "robots", "next_ghost", "timeline"});
   if (read_integer(required_field(j, "version", ""), "version", kSessionCheckpointVersion, kSessionCheckpointVersion) !=
       kSessionCheckpointVersion)
     throw InputError("version", "must be " + std::to_string(kSessionCheckpointVersion));
@@ -75,6 +121,7 @@ RestoredStart restore_session(const json& j, const std::shared_ptr<const RobotMo
                              : above;
   if (out.start.main->steps() != out.step)
     throw InputError("step", "must be the main robot's step count (" + std::to_string(out.start.main->steps()) + ")");
+  if (j.contains("timeline")) set_timeline(out.start, read_timeline(j["timeline"], *model));
   return out;
 }
 

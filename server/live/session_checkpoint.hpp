@@ -5,10 +5,11 @@
 //   {"version": 1, "step", "time", "paused", "speed": number or "max",
 //    "scenario": {"name", "title", "description"}, "trajectory": {…},
 //    "robots": [{"slot": 0 (main) | 1…3 (ghosts), "robot": the ghost's id, "simulation": {…}}],
-//    "next_ghost": the id the next ghost gets}
+//    "next_ghost": the id the next ghost gets,
+//    "timeline": the scenario's entries still to come, by time [{"time": s, "robot"?: ghost id, <action>: value…}]}
 // A restored session continues from that step bit for bit with its ghosts' ids (a file without
 // "robot" and "next_ghost" numbers them again from 1, in slot order); its scenario export starts at
-// that step (as a fork's does).
+// that step (as a fork's does) and its pending timeline applies at the same steps as it would have.
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>

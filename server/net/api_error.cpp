@@ -42,6 +42,8 @@ int http_status(classroom::Reason reason) {
     case Reason::internal: return 500;
     case Reason::busy: return 503;
     case Reason::stopped: return 503;
+    case Reason::insufficient_storage: return 507;
+    case Reason::store_failing: return 503;
   }
   return 500;
 }
@@ -65,6 +67,8 @@ HttpResponse current_error_response() {
     return error_response(e.refusal());
   } catch (const InputError& e) {
     return error_response(400, "invalid_field", e.message(), e.field());
+  } catch (const store::StoreError& e) {
+    return error_response(classroom::store_refusal(e));
   } catch (const std::exception& e) {
     return error_response(500, "internal_error", std::string("internal error: ") + e.what());
   } catch (...) {

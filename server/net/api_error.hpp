@@ -38,13 +38,14 @@ HttpResponse error_response(int status, const std::string& code, const std::stri
 /// The response for a caught ApiError.
 HttpResponse error_response(const ApiError& e);
 /// The HTTP status of a classroom refusal (invalid 400, unauthorized 401, forbidden and gains_locked
-/// 403, not_found 404, conflict 409, too_large 413, queue_full 429, internal 500, busy and stopped 503).
+/// 403, not_found 404, conflict 409, too_large 413, queue_full 429, internal 500, busy, stopped and
+/// store_failing 503, insufficient_storage 507).
 int http_status(classroom::Reason reason);
 /// The response for a classroom refusal (401 with WWW-Authenticate, 429 with Retry-After).
 HttpResponse error_response(const classroom::Refusal& refusal);
 /// The response for the exception being handled (call it inside a catch block): an ApiError or a classroom refusal as
-/// it says, an InputError as 400 invalid_field naming its field, anything else 500 internal_error (a defect: answered,
-/// and logged by the site, and the server goes on).
+/// it says, an InputError as 400 invalid_field naming its field, a store's failure as store_refusal() says, anything
+/// else 500 internal_error (a defect: answered, and logged by the site, and the server goes on).
 HttpResponse current_error_response();
 
 }  // namespace psplab::net

@@ -37,6 +37,16 @@ namespace {
 
 constexpr std::size_t kHistoryDefaultLimit = 10000;  // samples per GET /history unless ?limit=
 
+/// 400 naming query.limit when `samples` of `fields` numbers each are more than kMaxHistoryValues.
+void require_values_within(std::size_t samples, std::size_t fields) {
+  if (samples * fields <= kMaxHistoryValues) return;
+  throw ApiError(400, "invalid_field",
+                 std::to_string(samples) + " samples of " + std::to_string(fields) + " numbers are more than " +
+                     std::to_string(kMaxHistoryValues) +
+                     " numbers per reply: ask for fewer fields (?fields=), a larger decimation or a lower limit",
+                 "query.limit");
+}
+
 /// An integer query parameter in [lo, hi], or `fallback` when absent.
 std::int64_t query_integer(const std::map<std::string, std::string>& query, const std::string& name, std::int64_t lo,
                            std::int64_t hi, std::int64_t fallback) {
@@ -122,6 +132,7 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
   std::vector<std::string> fields = request.fields;
   if (fields.empty())
     for (std::string_view f : live::kHistoryFields) fields.emplace_back(f);
+  require_values_within(count, fields.size() + 2);
   json parts = json::array();
   for (const Part* p : {&coarse, &fine})
     if (!p->samples.empty()) parts.push_back(part_json(*p, fields));
@@ -177,6 +188,7 @@ HttpResponse history_response(const live::LiveSession& session, const live::Sess
   std::vector<live::StampedSample> samples;
   const live::RingRead read = session.copy_since(robot, since, samples, limit * static_cast<std::size_t>(decimation));
   std::erase_if(samples, [&](const live::StampedSample& s) { return s.sample.step % decimation != 0; });
+  require_values_within(samples.size(), fields.empty() ? kSampleFieldCount : fields.size() + 2);
   HttpResponse response;
   response.headers = {{"X-Next-Step", std::to_string(read.next_step)}, {"X-Missed", std::to_string(read.missed)}};
   if (format == "csv") {

@@ -24,6 +24,9 @@ inline constexpr double kMaxHistoryWindow = live::kCoarseSeconds;
 inline constexpr double kMinHistoryWindow = 1e-3;
 /// Samples of one GET /history at most (?limit=), with or without a window.
 inline constexpr std::size_t kMaxHistoryLimit = 1u << 16;
+/// Numbers of one GET /history reply at most (samples × their fields, "step" and "robot" included):
+/// about 20 MB of JSON, so that a reply's size and the memory it takes while it is written are bounded.
+inline constexpr std::size_t kMaxHistoryValues = 1u << 20;
 
 /// A window request, validated by history_response().
 struct HistoryWindowRequest {

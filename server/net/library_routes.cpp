@@ -102,40 +102,41 @@ void load(classroom::Library& library, LibraryKind kind, RouteCall& call) {
 void add_library_routes(Router& router, classroom::Library& library) {
   const std::string root = std::string(kApiPrefix) + "/library";
   classroom::Library* lib = &library;
-  router.add(
-      {"GET", root, Who::anyone, false, [lib](RouteCall& call) { call.done(json_response(200, lib->overview())); }});
+  // every library route reads or writes the store (and waits for its writer): off the I/O threads
+  const auto add = [&router](Route route) {
+    route.heavy = true;
+    router.add(std::move(route));
+  };
+  add({"GET", root, Who::anyone, false, [lib](RouteCall& call) { call.done(json_response(200, lib->overview())); }});
   for (LibraryKind kind : {LibraryKind::run, LibraryKind::rules, LibraryKind::session}) {
     const std::string base = root + "/" + std::string(store::library_kind_name(kind));
-    router.add({"GET", base, Who::anyone, false,
-                [lib, kind](RouteCall& call) { call.done(json_response(200, lib->list(kind))); }});
-    router.add({"POST", base, Who::teacher, true, [lib, kind](RouteCall& call) { post(*lib, kind, call); },
-                std::string(kWhat)});
-    router.add({"GET", base + "/{id}", Who::anyone, false, [lib, kind](RouteCall& call) {
-                  call.done(json_response(200, lib->entry(kind, entry_id(call.params[0]))));
-                }});
-    router.add({"PATCH", base + "/{id}", Who::teacher, true,
-                [lib, kind](RouteCall& call) {
-                  allow_members(call.body, {"name"});
-                  call.done(json_response(
-                      200, lib->rename(call.caller, kind, entry_id(call.params[0]), entry_name(call.body))));
-                },
-                std::string(kWhat)});
-    router.add(
-        {"DELETE", base + "/{id}", Who::teacher, false,
+    add({"GET", base, Who::anyone, false,
+         [lib, kind](RouteCall& call) { call.done(json_response(200, lib->list(kind))); }});
+    add({"POST", base, Who::teacher, true, [lib, kind](RouteCall& call) { post(*lib, kind, call); },
+         std::string(kWhat)});
+    add({"GET", base + "/{id}", Who::anyone, false,
+         [lib, kind](RouteCall& call) { call.done(json_response(200, lib->entry(kind, entry_id(call.params[0])))); }});
+    add({"PATCH", base + "/{id}", Who::teacher, true,
+         [lib, kind](RouteCall& call) {
+           allow_members(call.body, {"name"});
+           call.done(
+               json_response(200, lib->rename(call.caller, kind, entry_id(call.params[0]), entry_name(call.body))));
+         },
+         std::string(kWhat)});
+    add({"DELETE", base + "/{id}", Who::teacher, false,
          [lib, kind](RouteCall& call) {
            const std::int64_t id = entry_id(call.params[0]);
            lib->remove(call.caller, kind, id);
            call.done(json_response(200, {{"kind", store::library_kind_name(kind)}, {"id", id}, {"removed", true}}));
          },
          std::string(kWhat)});
-    router.add({"GET", base + "/{id}/file", Who::anyone, false, [lib, kind](RouteCall& call) {
-                  const classroom::Library::File file = lib->file(kind, entry_id(call.params[0]));
-                  HttpResponse r = json_response(200, file.content);
-                  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + file.file_name + "\"");
-                  call.done(std::move(r));
-                }});
-    router.add(
-        {"POST", base + "/{id}/load", Who::writer, true, [lib, kind](RouteCall& call) { load(*lib, kind, call); }});
+    add({"GET", base + "/{id}/file", Who::anyone, false, [lib, kind](RouteCall& call) {
+           const classroom::Library::File file = lib->file(kind, entry_id(call.params[0]));
+           HttpResponse r = json_response(200, file.content);
+           r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + file.file_name + "\"");
+           call.done(std::move(r));
+         }});
+    add({"POST", base + "/{id}/load", Who::writer, true, [lib, kind](RouteCall& call) { load(*lib, kind, call); }});
   }
 }
 

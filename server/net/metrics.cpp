@@ -122,7 +122,8 @@ void write_history_metrics(const live::HistoryRecorder& recorder, PrometheusText
 }  // namespace
 
 std::string session_metrics_text(const live::LiveSession& session, const live::HistoryRecorder& recorder,
-                                 const NetMetrics& metrics, const classroom::CodeFigures& codes) {
+                                 const NetMetrics& metrics, const classroom::CodeFigures& codes,
+                                 const store::StoreWriter* store) {
   PrometheusText out;
   const live::LoopMetrics m = session.metrics();
   write_histogram(out, "psplab_loop_period_jitter_seconds", "Wake-up minus deadline of real-time steps.", m.jitter);
@@ -164,6 +165,12 @@ std::string session_metrics_text(const live::LiveSession& session, const live::H
   out.scalar("psplab_class_code_backoff_total", "counter",
              "Attempts to join refused (429) while their address was backing off after wrong class codes.",
              static_cast<double>(codes.backed_off));
+  if (store) {
+    out.scalar("psplab_store_write_failures_total", "counter",
+               "Writes to the store that failed (a full disk, a store gone read-only).",
+               static_cast<double>(store->failures()));
+    out.scalar("psplab_store_failing", "gauge", "1 while the store's last write failed.", store->failing() ? 1 : 0);
+  }
   return out.text();
 }
 

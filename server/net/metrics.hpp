@@ -11,6 +11,7 @@
 #include "server/classroom/code_guard.hpp"
 #include "server/live/history_recorder.hpp"
 #include "server/live/live_session.hpp"
+#include "server/store/store_writer.hpp"
 
 namespace psplab::net {
 
@@ -60,7 +61,8 @@ void write_net_metrics(const NetMetrics& m, PrometheusText& out);
 /// GET /metrics of one session: its loop's timing and state, every session's history figures and the
 /// network counters, as Prometheus text.
 std::string session_metrics_text(const live::LiveSession& session, const live::HistoryRecorder& recorder,
-                                 const NetMetrics& metrics, const classroom::CodeFigures& codes);
+                                 const NetMetrics& metrics, const classroom::CodeFigures& codes,
+                                 const store::StoreWriter* store);
 /// A number as Prometheus writes it (shortest round-trip form, +Inf/-Inf/NaN spelled out).
 std::string prometheus_number(double v);
 

@@ -1,5 +1,6 @@
 #include "server/net/router.hpp"
 
+#include <memory>
 #include <sstream>
 
 #include "server/classroom/access.hpp"
@@ -100,11 +101,29 @@ void Router::handle(const HttpRequest& request, Done done) const {
       inner(std::move(r));
     };
   }
+  if (!found->heavy || !heavy_) return call_route(*found, request, std::move(params), done);
+  auto copy = std::make_shared<const HttpRequest>(request);  // the job outlives this call
+  const bool queued = heavy_->try_post([this, route = found, copy, params = std::move(params), done]() mutable {
+    call_route(*route, *copy, std::move(params), done);
+  });
+  if (!queued) {
+    HttpResponse r = error_response(503, "busy",
+                                    "the server is answering " + std::to_string(heavy_->capacity()) +
+                                        " expensive requests (history, library uploads and files) already; "
+                                        "retry shortly",
+                                    "path");
+    r.headers.emplace_back("Retry-After", "1");
+    done(std::move(r));
+  }
+}
+
+void Router::call_route(const Route& route, const HttpRequest& request, std::vector<std::string> params,
+                        const Done& done) const {
   try {
     const auto bearer = classroom::bearer_token(request.authorization);
     RouteCall call{request, std::move(params), json::object(),
                    classroom_.identify(bearer ? std::optional<std::string_view>(*bearer) : std::nullopt), done};
-    dispatch(*found, call);
+    dispatch(route, call);
   } catch (...) {
     done(current_error_response());
   }

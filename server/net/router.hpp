@@ -5,7 +5,8 @@
 // methods of OPTIONS, identifies the caller from the bearer token (Classroom::identify), refuses a
 // write without valid credentials (401 with WWW-Authenticate, 403), rate-limits what is not a plain
 // read (429), parses the JSON body (depth, validity, an object where the route wants one) and turns
-// what a handler throws into the API's error shape. What a caller may do to which session is not
+// what a handler throws into the API's error shape. Heavy routes run on HeavyWork, off the I/O
+// threads, 503 `busy` when it is full. What a caller may do to which session is not
 // decided here but on the typed call, by the classroom (rights.hpp). Beast-free.
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "server/classroom/classroom.hpp"
+#include "server/net/heavy_work.hpp"
 #include "server/net/http_message.hpp"
 #include "server/net/rate_limit.hpp"
 
@@ -49,6 +51,8 @@ struct Route {
   bool object_body = false;  ///< the body must be a JSON object
   std::function<void(RouteCall&)> run;
   std::string what = {};  ///< Who::teacher: the act named in a student's refusal
+  /// Expensive (a large reply or body): runs on the router's HeavyWork, not on the I/O thread.
+  bool heavy = false;
 };
 
 /// RFC 3986's remove_dot_segments on a decoded path, with empty segments (doubled slashes) and a
@@ -63,6 +67,8 @@ class Router {
  public:
   Router(classroom::Classroom& classroom, RateLimiter& limiter) : classroom_(classroom), limiter_(limiter) {}
   void add(Route route) { routes_.push_back(std::move(route)); }
+  /// Where heavy routes run (before serving; unset: on the caller's thread, as in unit tests).
+  void set_heavy_work(HeavyWork* heavy) { heavy_ = heavy; }
 
   /// True when a route's pattern matches `path` (normalised) with some method.
   bool owns(std::string_view path) const { return !allowed(path).empty(); }
@@ -73,9 +79,13 @@ class Router {
 
  private:
   void dispatch(const Route& route, RouteCall& call) const;
+  /// Identifies the caller and dispatches; `done` gets the error response of what it throws.
+  void call_route(const Route& route, const HttpRequest& request, std::vector<std::string> params,
+                  const Done& done) const;
 
   classroom::Classroom& classroom_;
   RateLimiter& limiter_;
+  HeavyWork* heavy_ = nullptr;
   std::vector<Route> routes_;
 };
 

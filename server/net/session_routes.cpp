@@ -25,6 +25,7 @@ struct SessionRoute {
   std::string path;  ///< below the session's prefix: "/state"
   Who who;
   std::function<void(const SessionRoutesContext&, const Member&, RouteCall&)> run;
+  bool heavy = false;  ///< runs off the I/O threads (Route::heavy)
 };
 
 using Shape = std::function<json(const live::Reply&)>;
@@ -173,14 +174,20 @@ void get_demo(const SessionRoutesContext& c, const Member&, RouteCall& call) {
 void get_healthz(const SessionRoutesContext& c, const Member& m, RouteCall& call) {
   const live::SessionState s = m.session->state();
   const double uptime = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.started).count();
-  call.done(
-      json_response(200, {{"status", "ok"}, {"session", m.session->id()}, {"step", s.step}, {"uptime_s", uptime}}));
+  const bool failing = c.store && c.store->failing();  // 503 while what the class does is not being kept
+  call.done(json_response(failing ? 503 : 200, {{"status", failing ? "degraded" : "ok"},
+                                                {"session", m.session->id()},
+                                                {"step", s.step},
+                                                {"uptime_s", uptime},
+                                                {"store", !c.store  ? "none"
+                                                          : failing ? "failing"
+                                                                    : "ok"}}));
 }
 
 void get_metrics(const SessionRoutesContext& c, const Member& m, RouteCall& call) {
   HttpResponse r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";
-  r.body = session_metrics_text(*m.session, c.recorder, c.metrics, c.classroom.code_figures());
+  r.body = session_metrics_text(*m.session, c.recorder, c.metrics, c.classroom.code_figures(), c.store);
   call.done(std::move(r));
 }
 
@@ -194,7 +201,8 @@ std::vector<SessionRoute> session_routes() {
       {"GET", "/history", Who::anyone,
        [](C, const Member& m, RouteCall& call) {
          call.done(history_response(*m.session, *m.history, call.request.query));
-       }},
+       },
+       true},
       {"GET", "/config", Who::anyone,
        [](C, const Member& m, RouteCall& call) { call.done(json_response(200, live::config_json(*m.session))); }},
       {"GET", "/trajectory", Who::anyone,
@@ -262,11 +270,13 @@ HttpResponse command_error_response(const live::CommandError& error) {
 void add_session_routes(Router& router, const SessionRoutesContext& context) {
   for (const SessionRoute& r : session_routes()) {
     const auto run = r.run;
-    router.add({r.method, std::string(kApiPrefix) + r.path, r.who, false, [&context, run](RouteCall& call) {
-                  run(context, context.classroom.get(classroom::kMainSessionId), call);
-                }});
+    router.add(
+        {r.method, std::string(kApiPrefix) + r.path, r.who, false,
+         [&context, run](RouteCall& call) { run(context, context.classroom.get(classroom::kMainSessionId), call); }, "",
+         r.heavy});
     router.add({r.method, std::string(kApiPrefix) + "/sessions/{session}" + r.path, r.who, false,
-                [&context, run](RouteCall& call) { run(context, context.classroom.get(call.params.front()), call); }});
+                [&context, run](RouteCall& call) { run(context, context.classroom.get(call.params.front()), call); },
+                "", r.heavy});
   }
 }
 

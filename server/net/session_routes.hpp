@@ -22,6 +22,7 @@ struct SessionRoutesContext {
   NetMetrics& metrics;
   std::chrono::steady_clock::time_point started;  ///< server start, for /healthz uptime
   const classroom::DemoLibrary* demos = nullptr;  ///< GET /demos (null: none)
+  const store::StoreWriter* store = nullptr;      ///< the store's writes, for /healthz and /metrics (null: none)
 };
 
 /// Adds the session routes for the main session and for /sessions/{session}/….

@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <cerrno>
+
 namespace psplab::store {
 
 SqliteDb::SqliteDb(const std::filesystem::path& file) : file_(file) {
@@ -26,7 +28,10 @@ void SqliteDb::check(int rc, std::string_view doing) const {
     why = "the database is locked by another process (another psplab serve with the same --data?): " + why;
   else if (primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT)
     why = "the file is not a psplab database or is corrupt: " + why;
-  throw StoreError(file_, std::string(doing) + ": " + why);
+  const int system = sqlite3_system_errno(db_);
+  const bool full = primary == SQLITE_FULL || (primary == SQLITE_IOERR && (system == ENOSPC || system == EDQUOT));
+  if (full && primary != SQLITE_FULL) why = "the disk is full: " + why;
+  throw StoreError(file_, std::string(doing) + ": " + why, full);
 }
 
 void SqliteDb::exec(std::string_view sql) {

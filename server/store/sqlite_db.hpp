@@ -13,15 +13,18 @@ struct sqlite3_stmt;
 
 namespace psplab::store {
 
-/// A failure of the store: `file()` is the database file, what() says what went wrong with it.
+/// A failure of the store: `file()` is the database file, what() says what went wrong with it;
+/// `full()` when it is out of space (the disk or a quota), so that the write could not be kept.
 class StoreError : public std::runtime_error {
  public:
-  StoreError(const std::filesystem::path& file, const std::string& what)
-      : std::runtime_error(file.string() + ": " + what), file_(file) {}
+  StoreError(const std::filesystem::path& file, const std::string& what, bool full = false)
+      : std::runtime_error(file.string() + ": " + what), file_(file), full_(full) {}
   const std::filesystem::path& file() const { return file_; }
+  bool full() const { return full_; }
 
  private:
   std::filesystem::path file_;
+  bool full_;
 };
 
 class SqliteDb;

@@ -32,6 +32,13 @@ Store::Store(const std::filesystem::path& dir, int schema) : db_(prepare_folder(
   if (check != "ok") throw StoreError(db_.file(), "the database is corrupt (integrity check: " + check + ")");
   check_schema(db_);  // the tables of the version it says it has
   migrate(db_, schema < 0 ? kSchemaVersion : schema);
+  std::error_code error;
+  const std::uintmax_t free = std::filesystem::space(db_.file().parent_path(), error).available;
+  if (!error && free < kMinFreeBytes)
+    throw StoreError(db_.file(),
+                     "the disk is full: " + std::to_string(free >> 10) + " KiB free, the store needs at least " +
+                         std::to_string(kMinFreeBytes >> 10) + " KiB (free some space or choose another --data)",
+                     true);
 }
 
 int Store::schema_version() { return store::schema_version(db_); }

@@ -42,11 +42,16 @@ class Store {
  public:
   /// The database file's name inside the data folder.
   static constexpr std::string_view kFileName = "psplab.db";
+  /// Free space a store needs on its filesystem to open [bytes]: a few minutes of a class's
+  /// checkpoints (a session's is ~30 KiB), so that a start on a full disk is refused, not a
+  /// class that loses its work minutes later.
+  static constexpr std::uintmax_t kMinFreeBytes = 4u << 20;
 
   /// Opens DIR/psplab.db, creating the folder and the file if missing: WAL journal, an exclusive
   /// lock held until the store closes (a second server on the same folder is refused), an integrity
   /// check, then the migrations up to `schema` (kSchemaVersion unless a test builds an older file).
-  /// Throws StoreError naming the file: not writable, locked, corrupt or not a database, newer schema.
+  /// Throws StoreError naming the file: not writable, locked, corrupt or not a database, newer schema,
+  /// less than kMinFreeBytes free beside it (full()).
   explicit Store(const std::filesystem::path& dir, int schema = -1);
 
   const std::filesystem::path& file() const { return db_.file(); }

@@ -67,6 +67,49 @@ test("SIGTERM, then a restart on the same folder: gains, rules, step, students, 
     }
   });
 
+test("a paused session comes back with its last sample and its pending timeline, main and student alike",
+  async () => {
+    const data = freshData();
+    let server = await serve(data, ["--paused", "--loop-timing", "modelled"]);
+    const scenario = {
+      name: "later", trajectory: { kind: "circle" }, controller: { kind: "dgfnc" },
+      timeline: [
+        { time: 4, disturbance: { channel: "tool_force", profile: "impulse", force: [40, 0, 0], duration: 0.05 } },
+        { time: 5, payload: 1.5 },
+      ],
+    };
+    assert.equal((await write(server, "POST", "/api/v1/session/scenario", scenario)).status, 200);
+    const student = (await write(server, "POST", "/api/v1/sessions", { name: "Ada" })).json;  // a fork: its timeline
+    const prefixes = ["/api/v1", `/api/v1/sessions/${student.id}`];
+    for (const p of prefixes) {
+      assert.equal((await write(server, "POST", `${p}/sim/pause`)).status, 200);
+      assert.equal((await write(server, "POST", `${p}/sim/step`, { steps: 1800 })).status, 200);
+    }
+    // the sample as the simulation left it (wall_ns: the time it was published, a new one after the restart)
+    const lastSample = async (p) => {
+      const { wall_ns: published, ...sample } = (await get(server, `${p}/state`)).robots[0].sample ?? {};
+      assert.ok(published > 0, `${p}: a sample was published`);
+      return sample;
+    };
+    const before = await Promise.all(prefixes.map(lastSample));
+    assert.equal(await server.stop("SIGTERM"), 0);
+
+    server = await serve(data, ["--loop-timing", "modelled"]);
+    try {
+      for (const [k, p] of prefixes.entries()) {
+        assert.equal((await get(server, `${p}/state`)).paused, true);
+        assert.deepEqual(await lastSample(p), before[k], `${p}: the last sample, before anyone resumes`);
+        assert.equal((await write(server, "POST", `${p}/sim/step`, { steps: 3500 })).status, 200);
+        const events = (await get(server, `${p}/events?since=0`)).events;
+        const applied = events.filter((e) => e.kind === "change_applied" && e.data.timeline)
+          .map((e) => [Math.round(e.time), Object.keys(e.data.actions[0])[0]]);
+        assert.deepEqual(applied, [[4, "disturbance"], [5, "payload"]], `${p}: the timeline after the restart`);
+      }
+    } finally {
+      assert.equal(await server.stop("SIGTERM"), 0);
+    }
+  });
+
 test("SIGKILL loses at most the checkpoint interval (1 s of simulated time)", async () => {
   const data = freshData();
   let server = await serve(data);

@@ -69,10 +69,11 @@ Refusal refusal_of(F&& f) {
 class ClassBench {
  public:
   /// `token`: the teacher's (none: writes open on loopback); at most `max_sessions` students;
-  /// `removed`: the classroom's hook for a removed session; `main_config`: the main session's.
+  /// `removed`: the classroom's hook for a removed session; `main_config`: the main session's; at
+  /// most `max_robots` robots in all.
   explicit ClassBench(std::optional<std::string> token = kTeacherToken, std::size_t max_sessions = 3,
                       std::function<void(const std::string&)> removed = {},
-                      live::LiveConfig main_config = test_session_config())
+                      live::LiveConfig main_config = test_session_config(), std::size_t max_robots = SIZE_MAX)
       : main(std::move(main_config)),
         access(std::move(token), false, true),
         room({.main = main,
@@ -81,6 +82,7 @@ class ClassBench {
               .config = test_session_config(),
               .access = access,
               .max_sessions = max_sessions,
+              .max_robots = max_robots,
               .class_code = kClassCode,
               .log =
                   [this](const std::string& line) {

@@ -241,5 +241,23 @@ TEST_F(ForksTest, ASavedSessionNeedsALibrary) {
   EXPECT_EQ(bench_.fork("b").name, "b") << "the refused ones hold no place";
 }
 
+TEST_F(ForksTest, ASessionTheStoreCannotKeepIsRefusedAndGone) {
+  std::vector<std::string> kept;
+  room_.set_persist([&](const Member& member, Kept then) {
+    if (member.name == "Ada") return then(std::nullopt);
+    kept.push_back(member.id);  // the session is in the roster while the store writes it
+    then(store_refusal(store::StoreError("/data/psplab.db", "database or disk is full", true)));
+  });
+  const Refusal full = refused(bench_.create(Caller::anonymous(), joining("Bob")));
+  EXPECT_EQ(full.reason, Reason::insufficient_storage);
+  EXPECT_EQ(full.field, "store");
+  EXPECT_NE(full.message.find("/data/psplab.db"), std::string::npos) << full.message;
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_THROW(room_.get(kept[0]), Refused) << "removed again: no session the store does not hold";
+  EXPECT_EQ(room_.size(), 0u);
+  EXPECT_EQ(made(bench_.create(Caller::anonymous(), joining("Ada"))).name, "Ada");
+  EXPECT_EQ(room_.size(), 1u);
+}
+
 }  // namespace
 }  // namespace psplab::classroom

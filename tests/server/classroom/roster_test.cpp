@@ -226,5 +226,34 @@ TEST_F(RosterTest, ARestoredSessionComesBackWithItsIdNameTokenAndPlace) {
   EXPECT_EQ(room_.members().back().id, next.id);
 }
 
+TEST(Roster, GhostsScenariosAndSessionsBeyondTheRobotLimitAreRefusedNamingIt) {
+  ClassBench bench(kTeacherToken, 3, {}, testing::test_session_config(), 3);
+  Classroom& room = bench.room;
+  EXPECT_EQ(room.robots(), 1u) << "the main session's robot";
+  ASSERT_TRUE(bench.submit(Caller::teacher(), "main", "add_ghost", {{"controller", {{"kind", "pid"}}}}).ok);
+  EXPECT_EQ(room.robots(), 2u);
+  // a fork copies main's robot and its ghost: 4 robots would be too many
+  const auto ada = bench.create(Caller::teacher(), testing::new_session("Ada", FromSession{"main"}));
+  ASSERT_TRUE(std::holds_alternative<Refusal>(ada));
+  EXPECT_EQ(std::get<Refusal>(ada).field, "sessions");
+  ASSERT_TRUE(bench.submit(Caller::teacher(), "main", "remove_ghost", {{"robot", 1}}).ok);
+  const Created grace = bench.fork("Grace");
+  ASSERT_FALSE(grace.id.empty());
+  EXPECT_EQ(room.robots(), 2u);
+  ASSERT_TRUE(bench.submit(Caller::teacher(), grace.id, "add_ghost", {{"controller", {{"kind", "smc"}}}}).ok);
+  const Refusal ghost = refusal_of([&] {
+    bench.submit(Caller::teacher(), "main", "add_ghost", {{"controller", {{"kind", "pid"}}}});
+  });
+  EXPECT_EQ(ghost.reason, Reason::conflict);
+  EXPECT_EQ(ghost.field, "controller");
+  EXPECT_NE(ghost.message.find("at most 3 robots in real time (--max-robots"), std::string::npos) << ghost.message;
+  const auto refused = bench.create(Caller::teacher(), testing::new_session("Eve", FromSession{"main"}));
+  ASSERT_TRUE(std::holds_alternative<Refusal>(refused));
+  EXPECT_EQ(std::get<Refusal>(refused).field, "sessions");
+  EXPECT_EQ(room.robots(), 3u) << "nothing refused is counted";
+  room.remove(Caller::teacher(), grace.id);
+  EXPECT_EQ(room.robots(), 1u);
+}
+
 }  // namespace
 }  // namespace psplab::classroom

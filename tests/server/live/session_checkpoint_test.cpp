@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 
 #include "server/io/json_input.hpp"
@@ -85,6 +86,43 @@ TEST(SessionCheckpoint, GhostsKeepTheirIdsAndTheNextGhostItsNumber) {
   EXPECT_EQ(renumbered.view()->robots[1].robot, 1);
 }
 
+TEST(SessionCheckpoint, ThePendingTimelineAndTheLastSampleComeBack) {
+  json scenario = testing::circle_scenario();
+  scenario["timeline"] = json::parse(R"([
+    {"time": 0.5, "payload": 0.4},
+    {"time": 1.0, "payload": 1.5},
+    {"time": 1.2, "disturbance": {"channel": "tool_force", "profile": "impulse", "force": [40, 0, 0],
+                                  "duration": 0.05}}])");
+  LiveSession original(testing::paused_config(scenario));
+  original.start();
+  ok(original, StepN{800});
+  const json j = checkpoint_text(original);
+  ASSERT_EQ(j["timeline"].size(), 2u) << "the entry at 0.5 s has been applied";
+  EXPECT_EQ(j["timeline"][0]["time"], 1.0);
+  EXPECT_EQ(j["timeline"][0]["payload"], 1.5);
+  EXPECT_TRUE(j["timeline"][1].contains("disturbance"));
+
+  const LiveConfig config = testing::paused_config(scenario);
+  LiveSession restored(config, std::move(restore_session(j, model_of(config)).start));
+  restored.start();
+  const SessionState paused = restored.state();
+  ASSERT_TRUE(paused.robots[0].latest) << "a restored paused session shows its last sample";
+  EXPECT_EQ(paused.robots[0].latest->sample.step, 799);
+  testing::expect_same_sample(paused.robots[0].latest->sample, original.state().robots[0].latest->sample);
+
+  ok(original, StepN{600});
+  ok(restored, StepN{600});
+  std::vector<StampedSample> a, b;
+  original.copy_since(kMainRobot, 800, a);
+  restored.copy_since(kMainRobot, 800, b);
+  ASSERT_EQ(a.size(), 600u);
+  ASSERT_EQ(b.size(), 600u);
+  for (std::size_t k = 0; k < a.size(); ++k) testing::expect_same_sample(a[k].sample, b[k].sample);
+  double largest = 0;
+  for (const StampedSample& x : b) largest = std::max(largest, x.sample.tool_error);
+  EXPECT_GT(largest, 5e-5) << "the 40 N push at 1.2 s reached the restored robot";
+}
+
 TEST(SessionCheckpoint, ABadDocumentIsAnInputErrorNamingTheField) {
   LiveSession s(testing::paused_config());
   s.start();
@@ -108,6 +146,11 @@ TEST(SessionCheckpoint, ABadDocumentIsAnInputErrorNamingTheField) {
       {[](json& j) { j["extra"] = 1; }, ""},
       {[](json& j) { j["next_ghost"] = 0; }, "next_ghost"},
       {[](json& j) { j["robots"][0]["simulation"]["state"] = "x"; }, "robots[0].simulation.state"},
+      {[](json& j) { j["timeline"] = 1; }, "timeline"},
+      {[](json& j) { j["timeline"] = json::parse(R"([{"time": 2, "payload": 1}, {"time": 1, "payload": 2}])"); },
+       "timeline[1].time"},
+      {[](json& j) { j["timeline"] = json::parse(R"([{"time": 2, "payload": 99}])"); }, "timeline[0].payload"},
+      {[](json& j) { j["timeline"] = json::parse(R"([{"time": 2}])"); }, "timeline[0]"},
   };
   for (const auto& [mutate, field] : cases) {
     json j = good;

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <future>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "server/io/json_input.hpp"
 #include "server/net/api_error.hpp"
@@ -232,6 +235,39 @@ TEST_F(OpenRouterTest, OpenWritesLetEveryoneThrough) {
   EXPECT_EQ(call("POST", "/api/v1/things", "{}", "").status, 200);
   EXPECT_EQ(call("POST", "/api/v1/things", "{}", "any-token").status, 200);
   EXPECT_EQ(call("DELETE", "/api/v1/things/3", "", "").status, 200);
+}
+
+TEST(RouterHeavy, AHeavyRouteRunsOffTheCallersThreadAndIsRefusedWhenTheWorkIsFull) {
+  ClassBench bench;
+  RateLimiter limiter(0, 3);
+  Router router(bench.room, limiter);
+  std::promise<void> open_gate;
+  std::shared_future<void> gate = open_gate.get_future().share();
+  router.add({"GET", "/api/v1/heavy/{wait}", Who::anyone, false,
+              [gate](RouteCall& call) {
+                if (call.params[0] == "wait") gate.wait();
+                const auto id = std::hash<std::thread::id>{}(std::this_thread::get_id());
+                call.done(json_response(200, {{"thread", std::to_string(id)}}));
+              },
+              "", true});
+  const auto here = std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  const auto thread_of = [&](const std::string& path) {
+    return json::parse(answer(router, request("GET", path)).body).at("thread").get<std::string>();
+  };
+  EXPECT_EQ(thread_of("/api/v1/heavy/now"), here) << "without its work a heavy route runs where it is called";
+
+  HeavyWork heavy(1, 1);
+  router.set_heavy_work(&heavy);
+  EXPECT_NE(thread_of("/api/v1/heavy/now"), here);
+  auto blocked = std::make_shared<std::promise<HttpResponse>>();
+  router.handle(request("GET", "/api/v1/heavy/wait"), [blocked](HttpResponse r) { blocked->set_value(std::move(r)); });
+  const HttpResponse full = answer(router, request("GET", "/api/v1/heavy/now"));
+  EXPECT_EQ(full.status, 503);
+  EXPECT_EQ(error_of(full)["code"], "busy");
+  EXPECT_EQ(header_of(full, "Retry-After"), "1");
+  EXPECT_NE(error_of(full)["message"].get<std::string>().find("1 expensive requests"), std::string::npos);
+  open_gate.set_value();
+  EXPECT_EQ(blocked->get_future().get().status, 200);
 }
 
 }  // namespace

@@ -28,6 +28,27 @@ TEST(SqliteDb, BindsStepsAndReadsEveryColumnType) {
   EXPECT_FALSE(s.step());
 }
 
+TEST(SqliteDb, AWriteThatFindsNoRoomIsAFullStoreError) {
+  testing::TempFolder dir;
+  SqliteDb db(dir.path() / "x.db");
+  db.exec("CREATE TABLE t (s TEXT)");
+  // SQLite's page limit stands in for the disk here (SQLITE_FULL); tests/api/full_disk.test.js fills a real one
+  db.exec("PRAGMA max_page_count = " + db.scalar("PRAGMA page_count").value_or("2"));
+  try {
+    Statement(db, "INSERT INTO t VALUES (?)").bind(1, std::string(1 << 20, 'x')).run();
+    FAIL() << "the write went through";
+  } catch (const StoreError& e) {
+    EXPECT_TRUE(e.full()) << e.what();
+    EXPECT_EQ(e.file(), dir.path() / "x.db");
+  }
+  try {
+    db.exec("SELECT * FROM no_such_table");
+    FAIL() << "the query went through";
+  } catch (const StoreError& e) {
+    EXPECT_FALSE(e.full()) << e.what();
+  }
+}
+
 TEST(SqliteDb, ATransactionNotCommittedIsRolledBack) {
   testing::TempFolder dir;
   SqliteDb db(dir.path() / "x.db");

@@ -1,0 +1,33 @@
+#include "server/live/robot_budget.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "server/batch/scenario_run.hpp"
+#include "server/io/scenario.hpp"
+
+namespace psplab::live {
+namespace {
+
+TEST(RobotBudget, RobotsFitHalfThePeriod) {
+  EXPECT_EQ(robots_within(1e-3, 4e-6), 125u);
+  EXPECT_EQ(robots_within(1e-3, 1e-6), 500u);
+  EXPECT_EQ(robots_within(1e-3, 2e-3), 1u) << "at least the main robot";
+  EXPECT_EQ(robots_within(1e-3, 0), 1u) << "no measurement: nothing to promise";
+  EXPECT_EQ(robots_within(1e-3, std::nan("")), 1u);
+}
+
+TEST(RobotBudget, TheMeasuredCostIsAPeriodsCpuTimeAndLeavesTheSimulationAlone) {
+  const Scenario scenario = parse_scenario(
+      nlohmann::json::parse(R"({"duration": 1, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"}})"),
+      ".");
+  const Simulation sim = make_simulation(scenario);
+  const double cost = measure_step_cost(sim, 3, 200);
+  EXPECT_GT(cost, 1e-8);
+  EXPECT_LT(cost, 1e-3) << "a period's step is well within the period, even in a sanitizer's build";
+  EXPECT_EQ(sim.steps(), 0) << "a copy was stepped";
+}
+
+}  // namespace
+}  // namespace psplab::live
