@@ -5,14 +5,14 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { api } from "../api/lib/server.js";
-import { startDashboard, openPage, screenshot, snapshot, until, unexpectedProblems } from "./lib/browser.js";
+import {
+  startDashboard, startRunningDashboard, openPage, screenshot, snapshot, until, unexpectedProblems,
+} from "./lib/browser.js";
 
 let session, server, page;
 before(async () => {
-  session = await startDashboard(["--rate-limit", "0", "--loop-timing", "modelled"]);
+  session = await startRunningDashboard(["--rate-limit", "0", "--loop-timing", "modelled"]);
   ({ server, page } = session);
-  await until(page, async () => (await snapshot(page)).writable && (await snapshot(page)).time > 0.5,
-    "a running, writable page");
 });
 after(async () => {
   const { problems, code } = await session.stop();

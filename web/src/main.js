@@ -10,14 +10,18 @@ import { toCommands, MARKED_EVENTS } from "./model/commands.js";
 import { SampleStore } from "./model/sample_store.js";
 import { SceneView } from "./scene/scene_view.js";
 import { Playback } from "./scene/playback.js";
-import { robotCss } from "./scene/robot_colors.js";
+import { robotCss, robotDash } from "./scene/robot_colors.js";
+import { cameraKeys } from "./scene/camera_keys.js";
+import { MotionSwitch } from "./scene/motion.js";
 import { PlotSet } from "./plots/plot_set.js";
+import { DataTable } from "./plots/data_table.js";
 import { ControlPanel } from "./panel/control_panel.js";
 import { CONTROLLER_NAMES } from "./panel/controller_section.js";
 import { StatusBar } from "./status/status_bar.js";
 import { FaultBanner } from "./status/fault_banner.js";
 import { DemoBanner } from "./status/demo_banner.js";
 import { showLeaderboard } from "./status/leaderboard.js";
+import { RobotSummary } from "./status/robot_summary.js";
 import { samplesCsv } from "./export/samples_csv.js";
 import { download } from "./panel/dom.js";
 import { Timeline } from "./past/timeline.js";
@@ -42,6 +46,10 @@ const status = new StatusBar(document, api);
 const faults = new FaultBanner($("fault-banner"), api, nameOf);
 const demo = new DemoBanner($("demo-banner"));
 const playback = new Playback();
+const summary = new RobotSummary($("robot-summary"));
+const table = new DataTable($("data-view"), $("data-caption"), $("data-rows"));
+const motion = new MotionSwitch($("motion"), matchMedia("(prefers-reduced-motion: reduce)"));
+cameraKeys($("scene"), view);
 const timeline = new Timeline(
   { root: $("timeline"), range: $("tl-range"), label: $("tl-label"), live: $("tl-live"), branch: $("tl-branch") },
   api, { onMoment: showMoment, onLive: showLive, onBranch: branchHere });
@@ -53,6 +61,7 @@ const app = {
   kinds: new Map(),  // robot id → controller kind
   paused: false,
   lastForce: null,   // the force of the newest disturbance change, for its marker's arrow
+  lastChannel: null, // that change's channel ("tool_force", "motor_torque"…), for the live summary
   storeVersion: 0,   // bumped by every batch of rows
   fps: 0,            // frames rendered in the last second
   firstPoseAt: null, // performance.now() when the robot was first drawn from the stream [ms]
@@ -124,6 +133,7 @@ function restart() {
   plots.clearEvents();
   view.clearMarkers();
   faults.clear();
+  summary.reset();
 }
 
 /**
@@ -164,7 +174,9 @@ function widen() {
 function showLegend() {
   $("legend").replaceChildren(...[...app.kinds.keys()].sort((a, b) => a - b).map((id) => {
     const s = document.createElement("span");
-    s.innerHTML = `<i style="background:${robotCss(id)}"></i>`;
+    // a line as drawn in the plots: the robot's colour and its dash pattern
+    s.innerHTML = `<svg width="24" height="8" aria-hidden="true"><line x1="0" y1="4" x2="24" y2="4" stroke-width="3"
+      stroke="${robotCss(id)}" stroke-dasharray="${robotDash(id)?.join(" ") ?? "none"}"/></svg>`;
     s.append(id === 0 ? `${labelOf(0)} (main robot)` : `${labelOf(id)} (translucent)`);
     s.dataset.robot = id;
     return s;
@@ -236,7 +248,10 @@ function onEvent(e) {
     case "change_applied":
       for (const a of d.actions ?? []) {
         const [key, value] = Object.entries(a)[0] ?? [];
-        if (key === "disturbance") app.lastForce = value.channel === "motor_torque" ? null : value.force;
+        if (key === "disturbance") {
+          app.lastForce = value.channel === "motor_torque" ? null : value.force;
+          app.lastChannel = value.channel;
+        }
         if (d.robot === 0 && key === "trajectory") panel.trajectory.set(value);
         if (CONTROLLER_ACTIONS.has(key)) {
           panel.controller.refresh();
@@ -246,6 +261,8 @@ function onEvent(e) {
       }
       break;
     case "disturbance_started": {
+      const causes = { motor_torque: "a torque step", tool_force: "a push", platform_wrench: "a push" };
+      summary.disturbed(causes[app.lastChannel] ?? "a disturbance", e.time);
       const s = app.store?.robots.get(0);
       if (s && s.length) {
         const i = Math.min(s.length - 1, s.lowerBound(app.layout.step, e.step));
@@ -337,17 +354,24 @@ function frame(now) {
   if (app.store) {
     const shown = app.past?.store ?? app.store;  // a moment of the past, or the stream
     const t = app.past ? app.past.time : playback.timeAt(now);
-    if (t !== shownTime || app.storeVersion !== shownVersion) {
+    const still = !motion.on && motion.frame(now);  // animation off: a still every 5 s
+    if ((motion.on || still) && (t !== shownTime || app.storeVersion !== shownVersion)) {
       view.update(shown, t);
       shownTime = t;
       shownVersion = app.storeVersion;
     }
     if (now - lastPlot >= PLOT_PERIOD_MS) {
       lastPlot = now;
-      plots.refresh(shown);
+      if (motion.on || still) plots.refresh(shown);
+      table.refresh(now, shown, app.layout, plots.charts);
       const row = app.store.latest(0);
-      if (row) status.sample(app.layout, row, playback.rate, app.paused);
-    }
+      if (row) {
+        status.sample(app.layout, row, playback.rate, app.paused);
+        const L = app.layout;
+        summary.sample(performance.now(), { time: row[L.time], error: row[L.error],
+          rules: L.rules.map((c) => row[c]), paused: app.paused, fault: faults.faults.get(0)?.text });
+      }
+    } else if (still) plots.refresh(shown);
   }
   if (view.render()) {
     fpsFrames += 1;
@@ -394,7 +418,7 @@ $("export-png").addEventListener("click", () => plots.toCanvas().toBlob((blob) =
 
 /** What the browser tests and the measurement script read. */
 window.psplab = {
-  app, view, plots, playback, connection, api, timeline,
+  app, view, plots, playback, connection, api, timeline, motion,
   snapshot() {
     const row = app.store?.latest(0);
     return {

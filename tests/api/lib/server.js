@@ -23,7 +23,9 @@ export const TIMEOUT = 30_000;
 export async function startServer(args = [], { host = "127.0.0.1" } = {}) {
   // Every server its own store, unless the test names one (a restart on the same --data restores it).
   const data = args.includes("--data") ? [] : ["--data", mkdtempSync(join(tmpdir(), "psplab-data-"))];
-  const proc = spawn(binary, ["serve", "--host", host, "--port", "0", ...data, ...args],
+  // The pages of this checkout (PSPLAB_SOURCE_DIR), not those of the tree the binary was built from.
+  const web = args.includes("--web") ? [] : ["--web", join(repo, "web")];
+  const proc = spawn(binary, ["serve", "--host", host, "--port", "0", ...data, ...web, ...args],
                      { stdio: ["ignore", "pipe", "pipe"] });
   let stderr = "";
   proc.stderr.on("data", (d) => (stderr += d));

@@ -154,3 +154,11 @@ export async function startDashboard(serverArgs = [], device = {}) {
   };
   return session;
 }
+
+/** startDashboard(serverArgs) once its page writes and the simulation has run half a second. */
+export async function startRunningDashboard(serverArgs) {
+  const session = await startDashboard(serverArgs);
+  await until(session.page, async (p) => (await snapshot(p)).writable && (await snapshot(p)).time > 0.5,
+    "a running, writable page");
+  return session;
+}

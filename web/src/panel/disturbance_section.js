@@ -22,7 +22,8 @@ export function disturbanceSection(ctx, schema) {
   const payloadDefault = schema.robot.payload_mass;  // [kg] the robot's default payload
   const line = resultLine("disturbance");
   const pushForce = num(40, "force [N], each component within ±1000 N", "push_force");
-  const pushAxis = h("select", { name: "push_axis" }, ["x", "y", "z"].map((a) => h("option", { value: a }, `+${a}`)));
+  const pushAxis = h("select", { name: "push_axis", "aria-label": "push direction" },
+    ["x", "y", "z"].map((a) => h("option", { value: a }, `+${a}`)));
   // A horizontal force at P is mostly taken by the joints (3 DOF: height and tilt); at the tool tip
   // it tilts the platform, as the shipped push scenario does.
   const pushWhere =
@@ -30,16 +31,15 @@ export function disturbanceSection(ctx, schema) {
       h("option", { value: "tool_force" }, "platform, at the tool tip"),
       h("option", { value: "platform_wrench" }, "platform, at its centre P"));
   const pushTime = num(0.05, "impulse duration [s]", "push_duration");
-  const motor =
-    h("select", { name: "torque_motor" }, [0, 1, 2].map((j) => h("option", { value: String(j) }, `motor ${j + 1}`)));
+  const motors = () => [0, 1, 2].map((j) => h("option", { value: String(j) }, `motor ${j + 1}`));
+  const motor = h("select", { name: "torque_motor", "aria-label": "motor of the torque step" }, motors());
   const torque = num(0.05, "torque [N·m], within ±10 N·m", "torque");
   const torqueTime = num(0.5, "step duration [s]", "torque_duration");
   const payload =
     num(3 * payloadDefault, `payload mass at the tool tip [kg], in [0, 20] (default ${payloadDefault})`, "payload");
   const noiseAngle = num(1e-4, "standard deviation of measured motor angles [rad], in [0, 10]", "noise_angle");
   const noiseRate = num(0, "standard deviation of measured motor rates [rad/s], in [0, 1000]", "noise_rate");
-  const faultMotor =
-    h("select", { name: "fault_motor" }, [0, 1, 2].map((j) => h("option", { value: String(j) }, `motor ${j + 1}`)));
+  const faultMotor = h("select", { name: "fault_motor", "aria-label": "faulty motor" }, motors());
   const faultFactor = num(0.5, "torque factor of the faulty motor, in [0, 1] (1 = healthy)", "fault_factor");
 
   const push = () => ctx.act(

@@ -1,6 +1,6 @@
 // What each live plot shows: its title, unit and series, per joint j (0-based) and per robot.
 // A series reads one column of a robot's rows, scaled (e.g. metres → micrometres).
-import { robotCss } from "../scene/robot_colors.js";
+import { robotCss, robotDash } from "../scene/robot_colors.js";
 
 /**
  * The charts for layout L, the selected joint j, the robots present (0 first) and their labels.
@@ -9,7 +9,8 @@ import { robotCss } from "../scene/robot_colors.js";
 export function chartSpecs(L, j, robots, labelOf) {
   const ghosts = robots.filter((id) => id !== 0);
   const ghostSeries = (column, what) =>
-    ghosts.map((g) => ({ label: `${labelOf(g)} ${what}`, robot: g, column: column, scale: 1, stroke: robotCss(g) }));
+    ghosts.map((g) => ({ label: `${labelOf(g)} ${what}`, robot: g, column, scale: 1, stroke: robotCss(g),
+      dash: robotDash(g) }));
   const J = j + 1;
   return [
     {
@@ -18,8 +19,8 @@ export function chartSpecs(L, j, robots, labelOf) {
       unit: "µm",
       series: [
         { label: `${labelOf(0)} error`, robot: 0, column: L.error, scale: 1e6, stroke: robotCss(0) },
-        ...ghosts.map(
-          (g) => ({ label: `${labelOf(g)} error`, robot: g, column: L.error, scale: 1e6, stroke: robotCss(g) })),
+        ...ghosts.map((g) => ({ label: `${labelOf(g)} error`, robot: g, column: L.error, scale: 1e6,
+          stroke: robotCss(g), dash: robotDash(g) })),
       ],
     },
     {

@@ -8,6 +8,36 @@ import { eventMarkersPlugin } from "./event_markers.js";
 const HEIGHT = 150;
 const MAX_EVENTS = 2000;
 
+/** The y axis' width [CSS px] that fits its longest tick label ("100,000" too), as in uPlot's autosize example. */
+function yAxisSize(self, values, axisIdx, cycleNum) {
+  const axis = self.axes[axisIdx];
+  if (cycleNum > 1) return axis._size;
+  const longest = (values ?? []).reduce((a, v) => (String(v).length > a.length ? String(v) : a), "");
+  self.ctx.font = axis.font[0];
+  return Math.ceil(axis.ticks.size + axis.gap + self.ctx.measureText(longest).width / devicePixelRatio) + 4;
+}
+
+/** uPlot's legend entries toggle their series on a click only: as buttons, Enter and Space toggle them too. */
+function keyboardLegend(plot) {
+  const rows = [...plot.root.querySelectorAll(".u-legend .u-series")];
+  const first = plot.series.length - rows.length;  // the series of the first row: 1 when time has none
+  rows.forEach((row, k) => {
+    const label = row.querySelector(".u-label"), i = first + k;
+    if (i === 0 || !label) return;  // 0: the time axis
+    label.tabIndex = 0;
+    label.setAttribute("role", "button");
+    const sync = () => label.setAttribute("aria-pressed", String(plot.series[i].show));
+    sync();
+    row.firstChild.addEventListener("click", sync);  // after uPlot's own handler on that cell
+    label.addEventListener("keydown", (e) => {
+      if (e.key !== "Enter" && e.key !== " ") return;
+      e.preventDefault();
+      plot.setSeries(i, { show: !plot.series[i].show });
+      sync();
+    });
+  });
+}
+
 export class PlotSet {
   /** @param {HTMLElement} container */
   constructor(container) {
@@ -86,7 +116,7 @@ export class PlotSet {
         cursor: { drag: { x: false, y: false } },
         legend: { live: false },
         scales: { x: { time: false, range: () => this.xRange } },
-        axes: [{ label: "t [s]", size: 34, labelSize: 14 }, { size: 56 }],
+        axes: [{ label: "t [s]", size: 34, labelSize: 14 }, { size: yAxisSize }],
         series: [
           { label: "t" }, ...spec.series.map((s) => ({
                                                label: s.label,
@@ -100,6 +130,11 @@ export class PlotSet {
         plugins: [eventMarkersPlugin(() => this.events)],
       };
       const plot = new uPlot(opts, [[], ...spec.series.map(() => [])], box);
+      keyboardLegend(plot);
+      // A name for screen readers; the figures are in the data table (plots/data_table.js).
+      plot.ctx.canvas.setAttribute("role", "img");
+      plot.ctx.canvas.setAttribute("aria-label", `plot of ${h.textContent} against time: ${
+        spec.series.map((s) => s.label).join(", ")}; the data table under the plots gives the figures`);
       return { spec, plot, box };
     });
   }

@@ -102,6 +102,27 @@ export class SceneView {
     this.dirty = true;
   }
 
+  /** Turns the camera about the robot: `azimuth` about the vertical, `polar` towards it [rad]. */
+  orbit(azimuth, polar) {
+    const offset = this.camera.position.clone().sub(this.controls.target);
+    const r = offset.length();
+    const az = Math.atan2(offset.y, offset.x) + azimuth;
+    const pol = THREE.MathUtils.clamp(Math.acos(offset.z / r) + polar, 0.01, Math.PI - 0.01);
+    offset.set(r * Math.sin(pol) * Math.cos(az), r * Math.sin(pol) * Math.sin(az), r * Math.cos(pol));
+    this.camera.position.copy(this.controls.target).add(offset);
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  /** Moves the camera `factor` times its distance from the robot (< 1: closer). */
+  zoom(factor) {
+    const offset = this.camera.position.clone().sub(this.controls.target);
+    const r = THREE.MathUtils.clamp(offset.length() * factor, 0.2 * this.radius, 20 * this.radius);
+    this.camera.position.copy(this.controls.target).addScaledVector(offset.normalize(), r);
+    this.controls.update();
+    this.dirty = true;
+  }
+
   setExaggeration(k) {
     this.exaggeration = k;
     this.dirty = true;

@@ -1,8 +1,9 @@
 // The status bar: connection, simulated time, real-time factor, loop jitter (p99 since the last
 // poll of /metrics), rules per joint (marked where a joint reached its controller's r_max),
-// WebSocket clients and the current tool error.
+// WebSocket clients and the current tool error (µm, mm above 1000 µm).
 import { metricValue, histogramBuckets, quantileBetween } from "./metrics_text.js";
 import { h } from "../panel/dom.js";
+import { errorReadout } from "./error_units.js";
 
 const RMAX_TITLE = (joint, r) =>
   `joint ${joint}: R = R_max = ${r} rules. Its controller adds no more rules, so it cannot learn new regions of ` +
@@ -17,7 +18,8 @@ export class StatusBar {
   constructor(doc, api) {
     const $ = (id) => doc.getElementById(id);
     this.el = { connection: $("st-connection"), time: $("st-time"), rtf: $("st-rtf"), jitter: $("st-jitter"),
-      rules: $("st-rules"), clients: $("st-clients"), error: $("st-error"), controller: $("st-controller") };
+      rules: $("st-rules"), clients: $("st-clients"), error: $("st-error"), errorUnit: $("st-error-unit"),
+      controller: $("st-controller") };
     this.api = api;
     this.previousJitter = [];
     this.limits = [null, null, null];  // the main controller's r_max per joint, null when it has none
@@ -42,7 +44,9 @@ export class StatusBar {
   sample(layout, row, rate, paused) {
     this.el.time.textContent = row[layout.time].toFixed(2);
     this.showRules(layout.rules.map((c) => row[c]));
-    this.el.error.textContent = (row[layout.error] * 1e6).toFixed(2);
+    const error = errorReadout(row[layout.error]);
+    this.el.error.textContent = error.value;
+    this.el.errorUnit.textContent = error.unit;
     this.el.rtf.textContent = paused ? "paused" : rate.toFixed(2);
   }
 

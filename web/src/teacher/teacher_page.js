@@ -68,7 +68,7 @@ function card(s) {
     el = document.createElement("article");
     el.className = "card";
     el.dataset.id = s.id;
-    el.innerHTML = `<h2><span class="name"></span><span class="clients"></span></h2><canvas></canvas>
+    el.innerHTML = `<h2><span class="name"></span><span class="clients"></span></h2><canvas role="img"></canvas>
       <div class="figures"><span>error</span><b class="error"></b><span>rules</span><b class="rules"></b>
       <span>gains</span><b class="gains"></b><span>t</span><b class="time"></b></div><div class="fault"></div>
       <div class="links"><a class="open">open</a></div>`;
@@ -83,7 +83,7 @@ function card(s) {
     $("class-grid").append(el);
   }
   el.querySelector(".name").textContent = s.name;
-  el.querySelector(".clients").textContent = `${s.clients} 👁`;
+  el.querySelector(".clients").textContent = `${s.clients} ${s.clients === 1 ? "viewer" : "viewers"}`;
   const error = s.tool_error_rms_mm;
   el.querySelector(".error").textContent = error === null ? "–" : `${(1e3 * error).toFixed(1)} µm`;
   el.querySelector(".rules").textContent = s.rules ? s.rules.join("/") : "–";
@@ -94,7 +94,9 @@ function card(s) {
   el.querySelector(".fault").textContent = s.fault ?? "";
   el.toggleAttribute("data-fault", s.fault !== null);
   el.querySelector(".open").href = dashboardUrl(s);
-  drawPath(el.querySelector("canvas"), s.path);
+  const canvas = el.querySelector("canvas");
+  canvas.setAttribute("aria-label", `${s.name}'s tool path over the last 4 s, seen from above`);
+  drawPath(canvas, s.path);
 }
 
 function show(message) {
