@@ -7,7 +7,7 @@ import { RobotFigure } from "./robot_figure.js";
 import { ToolPath, exaggerated } from "./tool_paths.js";
 import { DisturbanceMarkers } from "./disturbance_markers.js";
 import { interpolate } from "./playback.js";
-import { robotColor } from "./robot_colors.js";
+import { robotColor, robotDash } from "./robot_colors.js";
 import { geometry, actuatorPositions, forwardKinematics } from "../model/kinematics.js";
 
 const GHOST_OPACITY = 0.35;
@@ -49,7 +49,7 @@ export class SceneView {
     this.robot = robot;
     this.layout = layout;
     this.geometry = geometry(robot);
-    this.desired = new ToolPath(TRACE_POINTS, 0x333333, { dashed: true });
+    this.desired = new ToolPath(TRACE_POINTS, 0x333333, { dash: [0.004, 0.003] });
     this.scene.add(this.desired.line);
     this.markers = new DisturbanceMarkers(robot.base_radius);
     this.scene.add(this.markers.group);
@@ -73,7 +73,9 @@ export class SceneView {
     const figure = new RobotFigure(this.robot, id === 0 ? { color } : { color, opacity: GHOST_OPACITY, base: false });
     this.figures.set(id, figure);
     this.scene.add(figure.group);
-    const trace = new ToolPath(TRACE_POINTS, color, { opacity: id === 0 ? 1 : 0.7 });
+    // a ghost's trace dashed as its plot lines, 1 px there → 1 mm here (the first two lengths)
+    const dash = robotDash(id)?.slice(0, 2).map((px) => px * 1e-3);
+    const trace = new ToolPath(TRACE_POINTS, color, { opacity: id === 0 ? 1 : 0.7, dash });
     this.traces.set(id, trace);
     this.scene.add(trace.line);
     this.dirty = true;

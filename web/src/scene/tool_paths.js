@@ -4,20 +4,23 @@
 import * as THREE from "three";
 
 export class ToolPath {
-  /** @param {number} capacity points kept  @param {number} color  @param {object} [o] { dashed } */
-  constructor(capacity, color, { dashed = false, opacity = 1 } = {}) {
+  /**
+   * @param {number} capacity points kept  @param {number} color
+   * @param {object} [o] { dash: [dash, gap] lengths [m] of a dashed line, opacity }
+   */
+  constructor(capacity, color, { dash = null, opacity = 1 } = {}) {
     this.capacity = capacity;
     this.positions = new Float32Array(capacity * 3);
     this.geometry = new THREE.BufferGeometry();
     this.geometry.setAttribute(
       "position", new THREE.BufferAttribute(this.positions, 3).setUsage(THREE.DynamicDrawUsage));
     this.geometry.setDrawRange(0, 0);
-    const material = dashed
-      ? new THREE.LineDashedMaterial({ color, dashSize: 0.004, gapSize: 0.003, transparent: opacity < 1, opacity })
+    const material = dash
+      ? new THREE.LineDashedMaterial({ color, dashSize: dash[0], gapSize: dash[1], transparent: opacity < 1, opacity })
       : new THREE.LineBasicMaterial({ color, transparent: opacity < 1, opacity });
     this.line = new THREE.Line(this.geometry, material);
     this.line.frustumCulled = false;
-    this.dashed = dashed;
+    this.dashed = !!dash;
   }
 
   /** Points from a function i → [x, y, z] for i in [0, n); n is capped at the capacity (newest kept). */
