@@ -33,10 +33,12 @@ test("the page goes live and the canvas shows the robot where the platform is", 
 });
 
 test("frames arrive and the error plot grows; the status bar follows the simulation", async () => {
-  const a = await snapshot(page);
+  // the error plot's newest time: it moves on (its count of points stops growing once the window is full)
+  const newest = () => page.evaluate(() => window.psplab.plots.charts[0].plot.data[0].at(-1));
+  const a = await snapshot(page), aEnd = await newest();
   await page.waitForTimeout(2000);
-  const b = await snapshot(page);
-  assert.ok(b.points > a.points, `error plot points ${a.points} → ${b.points}`);
+  const b = await snapshot(page), bEnd = await newest();
+  assert.ok(b.points > 10 && bEnd > aEnd, `error plot: ${b.points} points, newest t ${aEnd} → ${bEnd} s`);
   assert.ok(b.time > a.time, `sim time ${a.time} → ${b.time}`);
   const state = (await api(server, "GET", "/api/v1/state")).json;
   assert.ok(Math.abs(state.time - b.time) < 5, `page time ${b.time} s vs server ${state.time} s`);
