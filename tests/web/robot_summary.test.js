@@ -1,6 +1,7 @@
 // The robot in words: the live region under the 3D view says "tracking, error … µm, rules …" at
 // most every 5 s, "recovering from a push" at once when the robot is pushed, "lost: …" at once
-// when it faults; the data table gives every plotted series' value now and its minute's range.
+// when it faults; the data table gives every plotted series' value now and its minute's range; the
+// plots' y axes fit their labels, the status bar's error turns to mm.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { api } from "../api/lib/server.js";
@@ -61,6 +62,15 @@ test("a fault: 'lost: …' at once, and the data table shows the error's minute"
   assert.match(text, /^lost: .*tilt limit/);
   assert.ok((await page.evaluate(() => performance.now())) - lostAt < 2000);
   assert.match(await page.textContent("#st-error-unit"), /^mm$/, "a lost robot's error in mm");
+  // each plot's y axis is as wide as its longest tick label needs ("100,000" µm of a lost robot's error)
+  const axes = await page.evaluate(() => window.psplab.plots.charts.map(({ plot }) => {
+    const axis = plot.axes[1], ctx = plot.ctx;
+    ctx.font = axis.font[0];
+    const widest = Math.max(...(axis._values ?? []).map((v) => ctx.measureText(String(v)).width / devicePixelRatio));
+    return { labels: axis._values, need: axis.ticks.size + axis.gap + widest, size: axis._size };
+  }));
+  for (const a of axes) assert.ok(a.size >= a.need, `y axis ${a.size} px for ${JSON.stringify(a)}`);
+  assert.ok(axes[0].labels.some((v) => String(v).length >= 6), `the error plot's labels ${axes[0].labels}`);
 
   await page.click("#data-view summary");
   const row = await until(page, () => page.$$eval("#data-rows tr", (rows) => rows.map((r) =>
