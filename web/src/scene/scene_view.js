@@ -7,7 +7,7 @@ import { RobotFigure } from "./robot_figure.js";
 import { ToolPath, exaggerated } from "./tool_paths.js";
 import { DisturbanceMarkers } from "./disturbance_markers.js";
 import { interpolate } from "./playback.js";
-import { robotColor } from "./robot_colors.js";
+import { robotColor, robotDash } from "./robot_colors.js";
 import { geometry, actuatorPositions, forwardKinematics } from "../model/kinematics.js";
 
 const GHOST_OPACITY = 0.35;
@@ -49,7 +49,7 @@ export class SceneView {
     this.robot = robot;
     this.layout = layout;
     this.geometry = geometry(robot);
-    this.desired = new ToolPath(TRACE_POINTS, 0x333333, { dashed: true });
+    this.desired = new ToolPath(TRACE_POINTS, 0x333333, { dash: [0.004, 0.003] });
     this.scene.add(this.desired.line);
     this.markers = new DisturbanceMarkers(robot.base_radius);
     this.scene.add(this.markers.group);
@@ -73,7 +73,9 @@ export class SceneView {
     const figure = new RobotFigure(this.robot, id === 0 ? { color } : { color, opacity: GHOST_OPACITY, base: false });
     this.figures.set(id, figure);
     this.scene.add(figure.group);
-    const trace = new ToolPath(TRACE_POINTS, color, { opacity: id === 0 ? 1 : 0.7 });
+    // a ghost's trace dashed as its plot lines, 1 px there → 1 mm here (the first two lengths)
+    const dash = robotDash(id)?.slice(0, 2).map((px) => px * 1e-3);
+    const trace = new ToolPath(TRACE_POINTS, color, { opacity: id === 0 ? 1 : 0.7, dash });
     this.traces.set(id, trace);
     this.scene.add(trace.line);
     this.dirty = true;
@@ -98,6 +100,27 @@ export class SceneView {
     const fit = Math.min(half, Math.atan(Math.tan(half) * this.camera.aspect));
     this.camera.position.copy(this.target).addScaledVector(d, (1.05 * this.radius) / Math.sin(fit));
     this.controls.target.copy(this.target);
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  /** Turns the camera about the robot: `azimuth` about the vertical, `polar` towards it [rad]. */
+  orbit(azimuth, polar) {
+    const offset = this.camera.position.clone().sub(this.controls.target);
+    const r = offset.length();
+    const az = Math.atan2(offset.y, offset.x) + azimuth;
+    const pol = THREE.MathUtils.clamp(Math.acos(offset.z / r) + polar, 0.01, Math.PI - 0.01);
+    offset.set(r * Math.sin(pol) * Math.cos(az), r * Math.sin(pol) * Math.sin(az), r * Math.cos(pol));
+    this.camera.position.copy(this.controls.target).add(offset);
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  /** Moves the camera `factor` times its distance from the robot (< 1: closer). */
+  zoom(factor) {
+    const offset = this.camera.position.clone().sub(this.controls.target);
+    const r = THREE.MathUtils.clamp(offset.length() * factor, 0.2 * this.radius, 20 * this.radius);
+    this.camera.position.copy(this.controls.target).addScaledVector(offset.normalize(), r);
     this.controls.update();
     this.dirty = true;
   }
