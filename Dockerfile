@@ -1,8 +1,9 @@
 # psplab in a container: the dashboard on http://localhost:8080.
 #   docker build -t psplab . && docker run --rm -p 8080:8080 -v psplab-data:/data psplab
 # The store (sessions, rules, the class) lives in the /data volume: a restart restores it.
-# It listens on 0.0.0.0, so writes need a token: the server prints http://0.0.0.0:8080/?token=…
-# on start — open http://localhost:8080/?token=… to use the control panel.
+# Writes need a token (generated at start unless --token): the server prints http://0.0.0.0:8080/?token=…
+# on start — open http://localhost:8080/?token=… to use the control panel. Behind a TLS proxy add
+# --public-url https://NAME/ --trusted-proxy CIDR (deploy/README.md).
 # Every RUN step is a script that CI runs too (scripts/test.sh; tests/docker/runtime_stage.test.js
 # stages the runtime files and runs them as a non-root user).
 

@@ -6,13 +6,9 @@
 
 namespace psplab::classroom {
 
-AccessPolicy::AccessPolicy(std::optional<std::string> token, bool open_writes, bool loopback_listener)
-    : token_(std::move(token)) {
+AccessPolicy::AccessPolicy(std::optional<std::string> token, bool open_writes) : token_(std::move(token)) {
   if (token_ && open_writes) throw std::invalid_argument("--token and --open-writes exclude each other");
-  if (!token_ && !open_writes && !loopback_listener) {
-    token_ = generate_token();
-    generated_ = true;
-  }
+  if (!token_ && !open_writes) token_ = generate_token();
 }
 
 std::optional<std::string_view> bearer_token(std::string_view authorization) {

@@ -1,10 +1,9 @@
 #pragma once
 // The server's write rule (docs/protocol.md, "Access"); a class's students' tokens are the classroom's
 // (classroom.hpp), and who may do what is rights.hpp's. Reads are open to everyone. Writes (REST methods
-// other than GET/HEAD, socket commands that change something) need the bearer token whenever one
-// is set; a token is set when given with --token, or generated when the server listens on a
-// non-loopback address without --token. On loopback without a token writes are open, and
-// --open-writes opens them everywhere.
+// other than GET/HEAD, socket commands that change something) need the bearer token on every
+// address, loopback included: the --token value, or one generated at start (as Jupyter does).
+// Only --open-writes opens them.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,15 +13,13 @@ namespace psplab::classroom {
 /// The write rule in force for the whole server; fixed at start.
 class AccessPolicy {
  public:
-  /// `token`: the --token value or nothing; `open_writes`: --open-writes; `loopback_listener`:
-  /// whether the listening address is a loopback one. Generates a token when the rule needs one.
-  AccessPolicy(std::optional<std::string> token, bool open_writes, bool loopback_listener);
+  /// `token`: the --token value or nothing; `open_writes`: --open-writes. Generates a token when
+  /// neither is given.
+  AccessPolicy(std::optional<std::string> token, bool open_writes);
 
   /// The token writes need, if any.
   const std::optional<std::string>& token() const { return token_; }
-  /// True when the token was generated here (so the start line prints it).
-  bool generated() const { return generated_; }
-  /// True when anyone may write (--open-writes or loopback without token).
+  /// True when anyone may write (--open-writes).
   bool writes_open() const { return !token_; }
 
   /// Checks an `Authorization` header value. Returns "" when the write is allowed, otherwise the
@@ -33,7 +30,6 @@ class AccessPolicy {
 
  private:
   std::optional<std::string> token_;
-  bool generated_ = false;
 };
 
 /// The token of an `Authorization: Bearer T` header value (the scheme in any case), or nothing

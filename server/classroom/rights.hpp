@@ -45,7 +45,7 @@ enum class Act {
 
 /// The class's switches the rule reads.
 struct ClassSwitches {
-  bool writes_open = false;   ///< the server needs no token (--open-writes, or loopback without one)
+  bool writes_open = false;   ///< the server needs no token (--open-writes)
   bool gains_locked = false;  ///< the teacher locked the students' controllers
 };
 

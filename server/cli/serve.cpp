@@ -13,6 +13,7 @@
 #include "server/classroom/demo_library.hpp"
 #include "server/classroom/library.hpp"
 #include "server/classroom/session_keeper.hpp"
+#include "server/cli/serve_links.hpp"
 #include "server/cli/stored_class.hpp"
 #include "server/io/cli_options.hpp"
 #include "server/io/json_input.hpp"
@@ -70,6 +71,25 @@ bool take_flag(std::vector<std::string>& args, const std::string& flag) {
   return true;
 }
 
+/// Every value of the repeatable `--name V` (and comma lists in each), taken out of args.
+std::vector<std::string> take_repeated(std::vector<std::string>& args, const std::string& name) {
+  std::vector<std::string> values;
+  for (auto it = args.begin(); it != args.end();) {
+    if (*it != name) {
+      ++it;
+      continue;
+    }
+    if (it + 1 == args.end()) throw InputError(name, "needs a value");
+    for (std::size_t start = 0; start <= (it + 1)->size();) {
+      const std::size_t end = std::min((it + 1)->find(',', start), (it + 1)->size());
+      if (end > start) values.push_back((it + 1)->substr(start, end - start));
+      start = end + 1;
+    }
+    it = args.erase(it, it + 2);
+  }
+  return values;
+}
+
 /// One line on stderr per start, stop, client, change and refusal, from any thread.
 class ServerLog {
  public:
@@ -118,15 +138,21 @@ const char* const kServeUsage =
     "        [--demos DIR] [--loop-timing measured|modelled] [--paused] [--speed F] [--auto-reset S]\n"
     "        [--rate-limit N] [--max-clients N] [--max-clients-per-address N] [--header-timeout S]\n"
     "        [--max-body BYTES] [--threads N] [--ws-idle-timeout S] [--spin-us N] [--loop-cpu auto|none|K]\n"
-    "        [--no-mlock] [--data DIR] [--checkpoint-interval S]\n"
-    "        [--allow-host NAME,…|*] [--allow-origin ORIGIN,…|*]\n"
+    "        [--no-mlock] [--data DIR] [--checkpoint-interval S] [--max-sessions N]\n"
+    "        [--allow-host NAME,…|*] [--allow-origin ORIGIN,…|*] [--public-url URL] [--trusted-proxy CIDR]…\n"
     "                                           live simulation behind HTTP + WebSocket (docs/protocol.md);\n"
-    "                                           --port 0 picks a free port; prints the URL on stdout;\n"
+    "                                           --port 0 picks a free port; prints the link with the token\n"
+    "                                           (generated unless --token; --open-writes: writes need none);\n"
+    "                                           --public-url: the address people open (its host and origin\n"
+    "                                           allowed, every printed link on it); --trusted-proxy CIDR\n"
+    "                                           (repeatable): the client of its connections is the one\n"
+    "                                           X-Forwarded-For / Forwarded names;\n"
     "                                           --demos: scenario files with a title (default assets/scenarios);\n"
     "                                           --auto-reset S in [0.1, 3600]: reset S s after the robot faults;\n"
     "                                           --allow-host: more names the server answers to (Host header);\n"
     "                                           --allow-origin: other pages that may write (e.g. http://lab:8000);\n"
-    "                                           --max-clients N (default 256), --max-clients-per-address N (128):\n"
+    "                                           --max-clients N (default 256), --max-clients-per-address N\n"
+    "                                           (default 4 × (--max-sessions + 1) + 64, at least 128):\n"
     "                                           open connections; at a limit the oldest idle one is closed for a\n"
     "                                           new one, 503 when none is idle; --header-timeout S in [1, 3600]\n"
     "                                           (default 10): a request header must arrive within S s;\n"
@@ -144,6 +170,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const bool open_writes = take_flag(args, "--open-writes");
   const bool paused = take_flag(args, "--paused");
   const bool no_mlock = take_flag(args, "--no-mlock");
+  const std::vector<std::string> proxy_cidrs = take_repeated(args, "--trusted-proxy");
+  const net::ProxyTrust proxies(proxy_cidrs);
   const CliOptions opts(args, {"host",
                                "port",
                                "token",
@@ -167,7 +195,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                                "max-sessions",
                                "max-branches-per-student",
                                "data",
-                               "checkpoint-interval"});
+                               "checkpoint-interval",
+                               "public-url"});
   if (!opts.positional().empty()) throw InputError(opts.positional()[0], "serve takes no positional arguments");
   const std::string host = opts.get("host").value_or(kDefaultHost);
   const auto port = static_cast<unsigned short>(opts.integer("port", kDefaultPort, 0, 65535));
@@ -197,7 +226,12 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   config.spin_ns = 1000 * opts.integer("spin-us", kDefaultSpinUs, 0, 900);
   config.loop_cpu = loop_cpu(opts.get("loop-cpu").value_or("auto"));
 
+  const auto max_sessions = static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200));
   net::ServerLimits limits;
+  // A class behind one NAT or proxy address: every student's sockets, the teacher's and some viewers.
+  limits.max_clients_per_address =
+      std::max(limits.max_clients_per_address, net::kMaxStudentSockets * (max_sessions + 1) + 64);
+  limits.max_clients = std::max(limits.max_clients, limits.max_clients_per_address);
   limits.max_clients =
       static_cast<std::size_t>(opts.integer("max-clients", static_cast<std::int64_t>(limits.max_clients), 1, 10000));
   limits.max_clients_per_address = static_cast<std::size_t>(
@@ -209,10 +243,17 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   const double rate = opts.number("rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
   const int threads = static_cast<int>(opts.integer("threads", 1, 1, 16));
 
-  const classroom::AccessPolicy access(token, open_writes, classroom::is_loopback_host(host));
-  const net::OriginPolicy origins({host, list_option(opts, "allow-host"), list_option(opts, "allow-origin")});
+  const classroom::AccessPolicy access(token, open_writes);
+  const std::optional<PublicUrl> public_url =
+      opts.get("public-url") ? std::optional(parse_public_url(*opts.get("public-url"))) : std::nullopt;
+  std::vector<std::string> allow_hosts = list_option(opts, "allow-host");
+  std::vector<std::string> allow_origins = list_option(opts, "allow-origin");
+  if (public_url) {
+    allow_hosts.push_back(public_url->host);
+    allow_origins.push_back(public_url->origin);
+  }
+  const net::OriginPolicy origins({host, allow_hosts, allow_origins});
   const double checkpoint_interval = opts.number("checkpoint-interval", 1.0, 0.1, 60);
-  const auto max_sessions = static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200));
   const auto max_branches = static_cast<std::size_t>(opts.integer("max-branches-per-student", 3, 0, 50));
 
   // The store first: a file that cannot be opened or read back stops the start, naming it.
@@ -315,8 +356,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
 
   std::unique_ptr<net::HttpServer> server;
   try {
-    server =
-        std::make_unique<net::HttpServer>(host, port, net::ServerServices{site, streams, metrics, limits, log_line});
+    server = std::make_unique<net::HttpServer>(host, port,
+                                               net::ServerServices{site, streams, metrics, limits, log_line, proxies});
   } catch (const std::runtime_error& e) {
     throw InputError("--host/--port", e.what());
   }
@@ -324,12 +365,9 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   session.start();
   if (config.loop_cpu >= 0) live::pin_thread(live::cpus_except(config.loop_cpu));  // the io threads inherit it
   recorder.start();  // after the pinning: off the loop's CPU too
-  std::string url = "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" +
-                    std::to_string(server->port()) + "/";
-  if (access.token() && access.generated()) url += "?token=" + *access.token();
-  out << url << std::endl;
-  out << "class link: " << url.substr(0, url.find('/', 7)) << "/join?class=" << room.class_code() << std::endl;
-  std::string writes = access.writes_open() ? "open to every client" : "need the bearer token";
+  const std::string origin = public_url ? public_url->origin : listen_origin(host, server->port());
+  for (const std::string& line : start_links(origin, access.token(), room.class_code())) out << line << std::endl;
+  std::string writes = access.writes_open() ? "open to every client (--open-writes)" : "need the bearer token";
   log("started on " + host + ":" + std::to_string(server->port()) + ", session " + session.id() + ", writes " + writes +
       ", web " + web.string() + ", " + std::to_string(demos.demos().size()) + " demos from " + demos_dir.string() +
       ", loop timing " + opts.get("loop-timing").value_or("measured") + (paused ? ", paused" : "") +
@@ -338,8 +376,11 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   for (const std::string& n : origins.host_names()) names += (names.empty() ? "" : ", ") + n;
   log("answers to the host names " + names +
       (opts.get("allow-host") ? " (and --allow-host " + *opts.get("allow-host") + ")" : ""));
-  if (open_writes && !classroom::is_loopback_host(host))
-    log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
+  if (open_writes) log("warning: --open-writes: anyone who reaches " + host + " can change the simulation");
+  if (public_url) log("public URL " + public_url->origin + "/ (its host and origin allowed)");
+  std::string cidrs;
+  for (const std::string& c : proxy_cidrs) cidrs += (cidrs.empty() ? "" : ", ") + c;
+  if (proxies.any()) log("trusted proxies " + cidrs + ": their X-Forwarded-For / Forwarded name the client");
 
   server->run(threads,
               [&log](int signal) { log("signal " + std::to_string(signal) + ": closing the sockets and stopping"); });

@@ -8,7 +8,8 @@ ConnectionRegistry::ConnectionRegistry(std::size_t max_clients, std::size_t max_
     : max_clients_(max_clients), max_per_address_(max_clients_per_address) {}
 
 ConnectionRegistry::Admission ConnectionRegistry::admit(const std::shared_ptr<Connection>& c,
-                                                        const std::string& address, Clock::time_point now) {
+                                                        const std::string& address, Clock::time_point now,
+                                                        bool capped) {
   using Outcome = Admission::Outcome;
   const std::lock_guard lock(mutex_);
   Admission a;
@@ -18,7 +19,7 @@ ConnectionRegistry::Admission ConnectionRegistry::admit(const std::shared_ptr<Co
   }
   const Connection* victim = nullptr;
   const auto at = addresses_.find(address);
-  if (at != addresses_.end() && at->second.open >= max_per_address_) {
+  if (capped && at != addresses_.end() && at->second.open >= max_per_address_) {
     if (at->second.idle.empty()) {
       a.outcome = Outcome::over_address;
       return a;

@@ -49,8 +49,10 @@ class ConnectionRegistry {
   };
 
   /// Registers a new connection from `address` as idle since `now`, if the limits leave room or
-  /// an idle connection can be evicted for it (see Admission).
-  Admission admit(const std::shared_ptr<Connection>& c, const std::string& address, Clock::time_point now);
+  /// an idle connection can be evicted for it (see Admission). `capped`: the per-address limit
+  /// applies (not to a trusted proxy's connections; the global one always does).
+  Admission admit(const std::shared_ptr<Connection>& c, const std::string& address, Clock::time_point now,
+                  bool capped = true);
   /// Registers `c` as busy without checking the limits (a WebSocket taking over the HTTP
   /// connection that was admitted for it). False when the server is stopping.
   bool add(const std::shared_ptr<Connection>& c, const std::string& address);

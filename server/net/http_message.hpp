@@ -24,6 +24,7 @@ struct HttpRequest {
   std::string body;                           ///< the raw body (already within the size limit)
   std::string client;                         ///< who sent it, for rate limits and logs: "127.0.0.1:5123"
   std::string client_key;                     ///< the rate-limit bucket it counts against (address or socket)
+  std::string scheme = "http";                ///< "https" when a trusted proxy says so (X-Forwarded-Proto)
 };
 
 /// One HTTP response; the transport adds Content-Length, Server and the connection headers.

@@ -29,7 +29,8 @@ std::string endpoint_text(const tcp::socket& socket) {
   return remote.address().to_string() + ":" + std::to_string(remote.port());
 }
 
-std::string header(const http::request<http::string_body>& req, http::field f) {
+template <class Field>
+std::string header(const http::request<http::string_body>& req, Field f) {
   const auto it = req.find(f);
   return it == req.end() ? std::string{} : std::string(it->value());
 }
@@ -146,8 +147,12 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
     request.origin = header(req, http::field::origin);
     request.access_control_request_method = header(req, http::field::access_control_request_method);
     request.if_none_match = header(req, http::field::if_none_match);
-    request.client = client_;
-    request.client_key = address();
+    const ProxyTrust::Client from =
+        context_.services.proxies.resolve(address(), header(req, http::field::forwarded),
+                                          header(req, "X-Forwarded-For"), header(req, "X-Forwarded-Proto"));
+    request.client = from.forwarded ? from.address : client_;  // the client behind a trusted proxy
+    request.client_key = from.address;
+    request.scheme = from.scheme;
     const unsigned version = req.version();
     const bool keep_alive = req.keep_alive();
     if (!parse_target(req.target(), request.path, request.query))
@@ -158,6 +163,13 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
     if (websocket::is_upgrade(req)) {
       if (request.path != "/ws")
         return reply(error_response(404, "not_found", "WebSocket endpoint is /ws", "path"), version, false);
+      const std::size_t per_address = context_.services.limits.max_clients_per_address;
+      if (from.forwarded && context_.registry.size(request.client_key) >= per_address)  // counted as a direct one
+        return reply(error_response(503, "too_many_clients",
+                                    "per-address client limit " + std::to_string(per_address) + " reached by " +
+                                        request.client_key + " (behind the proxy)",
+                                    "connections_per_address"),
+                     version, false);
       if (auto refusal = context_.services.stream.check_upgrade(request))
         return reply(std::move(*refusal), version, false);
       context_.registry.remove(this);  // the WebSocket session registers itself, never idle
@@ -222,7 +234,10 @@ struct HttpServer::Impl {
   void admit(const std::shared_ptr<HttpSession>& session) {
     using Outcome = ConnectionRegistry::Admission::Outcome;
     const std::string address = session->address();
-    ConnectionRegistry::Admission a = context.registry.admit(session, address, std::chrono::steady_clock::now());
+    // A trusted proxy carries many clients: each of them is counted when its request names it.
+    const bool capped = !context.services.proxies.trusted(address);
+    ConnectionRegistry::Admission a =
+        context.registry.admit(session, address, std::chrono::steady_clock::now(), capped);
     const ServerLimits& limits = context.services.limits;
     NetMetrics& metrics = context.services.metrics;
     switch (a.outcome) {

@@ -117,7 +117,7 @@ bool OriginPolicy::cross_origin_allowed(std::string_view origin) const {
 
 bool OriginPolicy::origin_allowed(const HttpRequest& request) const {
   if (request.origin.empty()) return true;  // not sent by a browser page
-  if (request.origin != "null" && lower(request.origin) == "http://" + lower(request.host)) return true;
+  if (request.origin != "null" && lower(request.origin) == request.scheme + "://" + lower(request.host)) return true;
   return cross_origin_allowed(request.origin);
 }
 

@@ -13,6 +13,7 @@
 #include "server/net/http_message.hpp"
 #include "server/net/metrics.hpp"
 #include "server/net/outbound_queue.hpp"
+#include "server/net/proxy_trust.hpp"
 
 namespace psplab::net {
 
@@ -72,6 +73,7 @@ struct ServerServices {
   NetMetrics& metrics;
   ServerLimits limits;
   std::function<void(const std::string&)> log;  ///< one line to the server log
+  ProxyTrust proxies;                           ///< --trusted-proxy: whose forwarded headers name the client
 };
 
 }  // namespace psplab::net

@@ -23,7 +23,23 @@ StreamRouter::Target StreamRouter::target(const std::string& id) const {
   return {&static_cast<SessionEndpoint*>(member->attachment)->hub(), member->keep};
 }
 
+std::string StreamRouter::student_of(const HttpRequest& request) const {
+  std::optional<std::string_view> token = classroom::bearer_token(request.authorization);
+  if (const auto it = request.query.find("token"); it != request.query.end()) token = it->second;
+  const classroom::Caller caller = classroom_.identify(token);
+  return caller.kind == classroom::Caller::Kind::student ? caller.session : std::string();
+}
+
 std::optional<HttpResponse> StreamRouter::check_upgrade(const HttpRequest& request) {
+  if (const std::string student = student_of(request); !student.empty()) {
+    const std::lock_guard lock(mutex_);
+    const auto it = student_sockets_.find(student);
+    if (it != student_sockets_.end() && it->second >= kMaxStudentSockets)
+      return error_response(429, "too_many_sockets",
+                            "a student token holds at most " + std::to_string(kMaxStudentSockets) +
+                                " sockets at once; close one (another tab, an old page) first",
+                            "query.token");
+  }
   if (wants_class(request)) {
     if (request.query.at("class") != "1")
       return error_response(400, "invalid_field", "must be 1 (the class's state)", "query.class");
@@ -52,8 +68,10 @@ std::uint64_t StreamRouter::join(std::shared_ptr<StreamSink> sink, const HttpReq
     return id;
   }
   const std::uint64_t hub_id = found.hub->join(std::move(sink), upgrade);
+  std::string student = student_of(upgrade);
   const std::lock_guard lock(mutex_);
-  sockets_[id] = {std::move(found), hub_id};
+  if (!student.empty()) ++student_sockets_[student];
+  sockets_[id] = {std::move(found), hub_id, std::move(student)};
   return id;
 }
 
@@ -77,6 +95,8 @@ void StreamRouter::leave(std::uint64_t id) {
     if (it == sockets_.end()) return;
     s = std::move(it->second);
     sockets_.erase(it);
+    if (const auto n = student_sockets_.find(s->student); n != student_sockets_.end() && --n->second == 0)
+      student_sockets_.erase(n);
   }
   s->target.hub->leave(s->hub_id);
 }

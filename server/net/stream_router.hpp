@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <unordered_map>
 
 #include "server/classroom/classroom.hpp"
@@ -18,12 +19,16 @@ namespace psplab::net {
 
 /// How often a class socket gets the class's state.
 inline constexpr std::chrono::milliseconds kClassPeriod{500};
+/// Sockets one student token may hold at once (a dashboard, a reload, a phone): a class behind one
+/// address is counted per student, not per address (docs/protocol.md, "Limits").
+inline constexpr std::size_t kMaxStudentSockets = 4;
 
 class StreamRouter final : public StreamService {
  public:
   explicit StreamRouter(classroom::Classroom& classroom) : classroom_(classroom) {}
 
-  /// 404 for an unknown ?session=, else the hub's own checks.
+  /// 404 for an unknown ?session=, 429 for a student token that holds kMaxStudentSockets, else the
+  /// hub's own checks.
   std::optional<HttpResponse> check_upgrade(const HttpRequest& request) override;
   std::uint64_t join(std::shared_ptr<StreamSink> sink, const HttpRequest& upgrade) override;
   void receive(std::uint64_t id, std::string text) override;
@@ -42,7 +47,10 @@ class StreamRouter final : public StreamService {
   struct Socket {
     Target target;
     std::uint64_t hub_id = 0;
+    std::string student;  ///< the student session whose token it presented, "" for another caller
   };
+  /// The student session whose token `request` presents (?token= or Authorization), "" if none.
+  std::string student_of(const HttpRequest& request) const;
   std::optional<Socket> find(std::uint64_t id);
   void send_class();
 
@@ -50,6 +58,7 @@ class StreamRouter final : public StreamService {
   std::mutex mutex_;
   std::unordered_map<std::uint64_t, Socket> sockets_;
   std::unordered_map<std::uint64_t, std::weak_ptr<StreamSink>> class_sockets_;
+  std::unordered_map<std::string, std::size_t> student_sockets_;  ///< open sockets per student session
   std::chrono::steady_clock::time_point class_due_{};
   std::uint64_t next_id_ = 1;
 };

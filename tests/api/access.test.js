@@ -1,14 +1,33 @@
-// Who may write: loopback without a token (open), loopback with --token (required), a
-// non-loopback listener (a token is generated and required from every client, loopback
-// included), --open-writes; REST and socket alike.
+// Who may write: without --token a token is generated, printed with the start links and required
+// from every client on every address (loopback included); --token (required); --open-writes (open,
+// and the log says so); REST and socket alike.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { startServer, api, connect, errorOf } from "./lib/server.js";
 
 const pause = (server, opts) => api(server, "POST", "/api/v1/sim/pause", undefined, opts);
 
-test("loopback without a token: writes are open, no token printed", async () => {
-  const server = await startServer();
+test("by default a token is generated, printed in the links and required even on loopback", async () => {
+  const server = await startServer([], { defaultAccess: true });
+  try {
+    assert.match(server.url, /^http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32}$/);
+    const teacher = new RegExp(`teacher's view: http://127\\.0\\.0\\.1:\\d+/teacher\\?token=${server.token}\n`);
+    assert.match(server.stdout(), teacher);
+    assert.equal((await pause(server)).status, 401);
+    assert.equal((await pause(server, { token: server.token })).status, 200);
+    assert.equal((await api(server, "GET", "/api/v1/state")).status, 200, "reads stay open");
+    const c = await connect(server);
+    assert.equal(c.hello.writes.token_required, true);
+    assert.equal((await c.request("POST", "/api/v1/sim/resume")).status, 401);
+    await c.close();
+    assert.match(server.log(), /writes need the bearer token/);
+  } finally {
+    assert.equal(await server.stop(), 0);
+  }
+});
+
+test("--open-writes on loopback: anyone writes, no token printed, and the log says so", async () => {
+  const server = await startServer(["--open-writes"]);
   try {
     assert.equal(server.token, null);
     assert.equal((await pause(server)).status, 200);
@@ -16,6 +35,8 @@ test("loopback without a token: writes are open, no token printed", async () => 
     assert.equal(c.hello.writes.token_required, false);
     assert.equal((await c.request("POST", "/api/v1/sim/resume")).status, 200);
     await c.close();
+    assert.match(server.log(), /writes open to every client \(--open-writes\)/);
+    assert.match(server.log(), /warning: --open-writes/);
   } finally {
     assert.equal(await server.stop(), 0);
   }
@@ -25,7 +46,7 @@ test("loopback with --token: writes need it (401 without, 403 wrong), reads stay
   const token = "loopback-secret-1";
   const server = await startServer(["--token", token]);
   try {
-    assert.equal(server.token, null, "a given token is not printed");
+    assert.equal(server.token, token, "the link to click carries the given token");
     const none = await pause(server);
     assert.equal(none.status, 401);
     assert.equal(errorOf(none).code, "unauthorized");
@@ -72,7 +93,7 @@ test("loopback with --token: writes need it (401 without, 403 wrong), reads stay
 
 test(
   "non-loopback listener without --token: a token is generated, printed and required even from loopback", async () => {
-    const server = await startServer([], { host: "0.0.0.0" });
+    const server = await startServer([], { host: "0.0.0.0", defaultAccess: true });
     try {
       assert.match(server.url, /^http:\/\/0\.0\.0\.0:\d+\/\?token=[0-9a-f]{32}$/);
       assert.equal((await pause(server)).status, 401);

@@ -4,7 +4,8 @@
 // fill the class by branching (--max-branches-per-student: the next branch is refused with 409
 // naming the quota, and the class link still admits the next student), and a student answered 201
 // is in the store before the answer (killed at once, the server comes back with the session and its
-// token).
+// token). Behind a --trusted-proxy the backoff counts the forwarded client, not the proxy; a student
+// token holds at most 4 sockets, the teacher's and token-less viewers more.
 //
 //   PSPLAB_BINARY=build/release/server/psplab node --test tests/api/class_trust.test.js
 import { test } from "node:test";
@@ -13,7 +14,8 @@ import { randomBytes } from "node:crypto";
 import { mkdtempSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { startServer, api, metric } from "./lib/server.js";
+import WebSocket from "ws";
+import { startServer, api, connect, metric } from "./lib/server.js";
 
 const teacher = randomBytes(16).toString("hex");
 
@@ -112,4 +114,43 @@ test("a student answered 201 is durable: SIGKILL at once, and the restart has th
   } finally {
     await server.stop();
   }
+});
+
+test("behind a trusted proxy the backoff counts the forwarded client, not the proxy", async (t) => {
+  const server = await startServer(["--token", teacher, "--trusted-proxy", "127.0.0.1"]);
+  t.after(() => server.stop());
+  const code = await codeOf(server);
+  const from = (address) => ({ headers: { "x-forwarded-for": `198.51.100.9, ${address}` } });
+  for (let k = 0; k < 6; ++k)
+    await api(server, "POST", "/api/v1/sessions", { name: "eve", class: "0000000000" }, from("203.0.113.7"));
+  const eve = await api(server, "POST", "/api/v1/sessions", { name: "eve", class: code }, from("203.0.113.7"));
+  assert.equal(eve.status, 429, "the guessing client backs off");
+  const ann = await api(server, "POST", "/api/v1/sessions", { name: "ann", class: code }, from("203.0.113.8"));
+  assert.equal(ann.status, 201, "a classmate behind the same proxy joins: " + ann.text);
+  assert.match(server.log(), /from 203\.0\.113\.7: 429/);
+});
+
+/** The status of a /ws upgrade: 101 when it opened (then closed again), else the refusal's. */
+function upgradeStatus(server, query) {
+  return new Promise((resolve) => {
+    const ws = new WebSocket(`ws://127.0.0.1:${server.port}/ws${query}`);
+    ws.once("open", () => resolve(101) || ws.close());
+    ws.once("unexpected-response", (_, res) => resolve(res.statusCode));
+    ws.once("error", () => {});
+  });
+}
+
+test("a student token holds at most 4 sockets; the teacher's and token-less viewers more", async (t) => {
+  const server = await startServer(["--token", teacher]);
+  t.after(() => server.stop());
+  const ann = (await api(server, "POST", "/api/v1/sessions", { name: "ann", class: await codeOf(server) })).json;
+  const sockets = [];
+  t.after(() => sockets.forEach((c) => c.ws.close()));
+  for (let k = 0; k < 4; ++k) sockets.push(await connect(server, `?session=${ann.id}&token=${ann.token}`));
+  assert.equal(await upgradeStatus(server, `?session=${ann.id}&token=${ann.token}`), 429);
+  assert.equal(await upgradeStatus(server, `?token=${ann.token}`), 429, "on any session's socket");
+  sockets.pop().ws.close();
+  await new Promise((r) => setTimeout(r, 300));
+  sockets.push(await connect(server, `?session=${ann.id}&token=${ann.token}`));  // a closed one makes room
+  for (let k = 0; k < 6; ++k) sockets.push(await connect(server, `?token=${teacher}`), await connect(server));
 });

@@ -68,8 +68,9 @@ test("branch here opens a second dashboard on a session paused at that step", as
   await until(page, async () => (await snapshot(page)).past?.step === at, "the moment drawn");
   assert.equal(await page.isDisabled("#tl-branch"), false, "the teacher may branch");
   const [tab] = await Promise.all([browser.context.waitForEvent("page"), page.click("#tl-branch")]);
-  await tab.waitForURL(/\?session=[0-9a-f]+&token=/);
+  await tab.waitForURL(/\?session=[0-9a-f]+/);
   const id = new URL(tab.url()).searchParams.get("session");
+  await until(tab, () => !tab.url().includes("token="), "the token dropped from the address bar");
   const sim = (await api(server, "GET", `/api/v1/sessions/${id}/sim`)).json;
   assert.equal(sim.step, at, "the branch starts at the step shown");
   assert.equal(sim.paused, true);

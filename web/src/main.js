@@ -5,7 +5,7 @@
 import { Connection } from "./net/connection.js";
 import { ApiClient } from "./net/api_client.js";
 import { fillFromHistory } from "./net/history_fill.js";
-import { pageSession, showOwner } from "./net/page_session.js";
+import { dropTokenFromAddress, pageSession, showOwner } from "./net/page_session.js";
 import { toCommands, MARKED_EVENTS } from "./model/commands.js";
 import { SampleStore } from "./model/sample_store.js";
 import { SceneView } from "./scene/scene_view.js";
@@ -31,6 +31,7 @@ const FILL_WAIT_MS = 500;   // a paused session sends no frame: fill from the hi
 const $ = (id) => document.getElementById(id);
 
 const { session, token } = pageSession(new URLSearchParams(location.search), window.localStorage);
+dropTokenFromAddress();
 const api = new ApiClient(location.origin, token, session);
 const rootApi = new ApiClient(location.origin, token);  // /api/v1/sessions: a branch is made there
 showOwner(api, session, $("st-session"));

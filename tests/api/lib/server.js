@@ -17,13 +17,16 @@ export const repo = process.env.PSPLAB_SOURCE_DIR ?? new URL("../../..", import.
 export const TIMEOUT = 30_000;
 
 /**
- * Starts `psplab serve --port 0 …args` and waits for the URL it prints.
+ * Starts `psplab serve --port 0 …args` and waits for the URL it prints. Writes need the token the
+ * server generates unless args name --token or --open-writes; the helper adds --open-writes then,
+ * unless `defaultAccess` asks for the server's own default (a generated token).
  * Returns { url, origin, token, proc, log(): stderr so far, stop(signal) → exit code }.
  */
-export async function startServer(args = [], { host = "127.0.0.1" } = {}) {
+export async function startServer(args = [], { host = "127.0.0.1", defaultAccess = false } = {}) {
   // Every server its own store, unless the test names one (a restart on the same --data restores it).
   const data = args.includes("--data") ? [] : ["--data", mkdtempSync(join(tmpdir(), "psplab-data-"))];
-  const proc = spawn(binary, ["serve", "--host", host, "--port", "0", ...data, ...args],
+  const access = defaultAccess || args.includes("--token") || args.includes("--open-writes") ? [] : ["--open-writes"];
+  const proc = spawn(binary, ["serve", "--host", host, "--port", "0", ...data, ...access, ...args],
                      { stdio: ["ignore", "pipe", "pipe"] });
   let stderr = "";
   proc.stderr.on("data", (d) => (stderr += d));
@@ -31,26 +34,35 @@ export async function startServer(args = [], { host = "127.0.0.1" } = {}) {
   let out = "";
   const url = await new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error(`no URL within ${TIMEOUT} ms; stderr:\n${stderr}`)), TIMEOUT);
-    proc.stdout.on("data", (d) => {
-      out += d;
-      const m = out.match(/(http:\/\/\S+)\n/);
-      if (m) {
+    const check = () => {
+      const m = out.match(/^(https?:\/\/\S+)\n/);
+      const withToken = m?.[1].includes("?token=");
+      const linksDone = /class link: \S+\n/.test(out) && (!withToken || /teacher's view: \S+\n/.test(out));
+      if (m && linksDone && /started on \S+:\d+,/.test(stderr)) {
         clearTimeout(timer);
         resolve(m[1]);
       }
+    };
+    proc.stdout.on("data", (d) => {
+      out += d;
+      check();
     });
+    proc.stderr.on("data", check);
     exited.then(({ code }) => {
       clearTimeout(timer);
       reject(new Error(`psplab serve exited with ${code}; stderr:\n${stderr}`));
     });
   });
   const parsed = new URL(url);
-  // Connect through loopback whatever the listening address (0.0.0.0 included).
-  const origin = `http://127.0.0.1:${parsed.port}`;
+  // Connect through loopback whatever the listening address (0.0.0.0 included) or --public-url.
+  const port = stderr.match(/started on \S+:(\d+),/)[1];
+  const origin = `http://127.0.0.1:${port}`;
   const server = {
     url,
     origin,
-    port: Number(parsed.port),
+    port: Number(port),
+    /** Everything on stdout so far (the start links). */
+    stdout: () => out,
     token: parsed.searchParams.get("token"),
     proc,
     exited,

@@ -5,36 +5,29 @@
 namespace psplab::classroom {
 namespace {
 
-TEST(Access, LoopbackWithoutTokenIsOpen) {
-  const AccessPolicy p(std::nullopt, false, true);
-  EXPECT_TRUE(p.writes_open());
-  EXPECT_EQ(p.check_header(""), "");
-}
-
-TEST(Access, NonLoopbackWithoutTokenGeneratesOne) {
-  const AccessPolicy p(std::nullopt, false, false);
+TEST(Access, WithoutTokenGeneratesOne) {
+  const AccessPolicy p(std::nullopt, false);
+  EXPECT_FALSE(p.writes_open());
   ASSERT_TRUE(p.token());
-  EXPECT_TRUE(p.generated());
   EXPECT_EQ(p.token()->size(), 32u);
   EXPECT_EQ(p.check_header(""), "missing");
   EXPECT_EQ(p.check_header("Bearer " + *p.token()), "");
   EXPECT_EQ(p.check_header("bearer " + *p.token()), "");
   EXPECT_EQ(p.check_header("Bearer wrong"), "invalid");
   EXPECT_EQ(p.check_header("Basic abc"), "missing");
-  EXPECT_NE(*AccessPolicy(std::nullopt, false, false).token(), *p.token());
+  EXPECT_NE(*AccessPolicy(std::nullopt, false).token(), *p.token());
 }
 
-TEST(Access, GivenTokenIsRequiredEvenOnLoopback) {
-  const AccessPolicy p(std::string("secret-token"), false, true);
-  EXPECT_FALSE(p.generated());
+TEST(Access, GivenTokenIsRequired) {
+  const AccessPolicy p(std::string("secret-token"), false);
   EXPECT_EQ(p.check_token("secret-token"), "");
   EXPECT_EQ(p.check_token("secret-tokeN"), "invalid");
   EXPECT_EQ(p.check_token(""), "missing");
 }
 
-TEST(Access, OpenWritesOpensNonLoopback) {
-  EXPECT_TRUE(AccessPolicy(std::nullopt, true, false).writes_open());
-  EXPECT_THROW(AccessPolicy(std::string("t"), true, true), std::invalid_argument);
+TEST(Access, OpenWritesOpensWrites) {
+  EXPECT_TRUE(AccessPolicy(std::nullopt, true).writes_open());
+  EXPECT_THROW(AccessPolicy(std::string("t"), true), std::invalid_argument);
 }
 
 TEST(Access, BearerTokenTakesOnlyTheBearerScheme) {

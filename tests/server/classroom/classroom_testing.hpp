@@ -68,13 +68,13 @@ Refusal refusal_of(F&& f) {
 
 class ClassBench {
  public:
-  /// `token`: the teacher's (none: writes open on loopback); at most `max_sessions` students;
+  /// `token`: the teacher's (none: --open-writes); at most `max_sessions` students;
   /// `removed`: the classroom's hook for a removed session; `main_config`: the main session's.
   explicit ClassBench(std::optional<std::string> token = kTeacherToken, std::size_t max_sessions = 3,
                       std::function<void(const std::string&)> removed = {},
                       live::LiveConfig main_config = test_session_config())
       : main(std::move(main_config)),
-        access(std::move(token), false, true),
+        access(token, !token),
         room({.main = main,
               .main_history = main_history.history(),
               .recorder = recorder,

@@ -71,10 +71,15 @@ TEST(HttpServer, AHandlerThatThrowsIsLoggedAndTheServerKeepsAnswering) {
   NetMetrics metrics;
   std::mutex log_mutex;
   std::vector<std::string> log;
-  ServerServices services{site, streams, metrics, {}, [&](const std::string& line) {
+  ServerServices services{site,
+                          streams,
+                          metrics,
+                          {},
+                          [&](const std::string& line) {
                             const std::lock_guard lock(log_mutex);
                             log.push_back(line);
-                          }};
+                          },
+                          ProxyTrust{}};
   HttpServer server("127.0.0.1", 0, services);
   std::thread serving([&] { server.run(1, {}); });
   EXPECT_EQ(exchange(server.port(), "/boom"), "") << "that connection is lost, without an answer";

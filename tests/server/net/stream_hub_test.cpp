@@ -64,7 +64,7 @@ class StreamHubTest : public ::testing::Test {
   }
 
   live::LiveSession session_{test_session_config(true)};
-  classroom::AccessPolicy access_{std::string("secret-token"), false, true};
+  classroom::AccessPolicy access_{std::string("secret-token"), false};
   EchoHandler echo_;
   NetMetrics metrics_;
   OriginPolicy origins_{{"127.0.0.1", "localhost"}, {}};

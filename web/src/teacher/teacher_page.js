@@ -2,11 +2,12 @@
 // (/ws?class=1, a "class" message twice a second: name, error, rules, gains, fault, clients, the
 // tool path of the last 4 s), each card opening that session's dashboard; and actions on every
 // session at once through the REST API with the teacher's token.
+import { dropTokenFromAddress, pageSession } from "../net/page_session.js";
 import { showLeaderboard } from "../status/leaderboard.js";
 
 const $ = (id) => document.getElementById(id);
-const params = new URLSearchParams(location.search);
-const token = params.get("token") || undefined;
+const { token } = pageSession(new URLSearchParams(location.search), window.localStorage);  // the server's token
+dropTokenFromAddress();
 const PUSH = { channel: "tool_force", profile: "impulse", force: [0.5, 0, 0], duration: 0.05 };
 
 let sessions = [];
