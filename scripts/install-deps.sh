@@ -11,6 +11,7 @@ packages=(
   clang-14 libclang-rt-14-dev clang-format-14   # the fuzz build; style.clang_format (scripts/format.sh)
   gnuplot-nox libmujoco-dev python3-yaml   # report figures, MuJoCo cross-check, Job manifest test
   sqlite3                                  # the API tests make half-made stores with its shell
+  nginx openssl                            # tests/api/nginx_proxy.test.js: TLS in front of a real server
   nodejs
 )
 # npm runs the API tests' package install (tests/api, npm ci). Debian ships it as its own package;

@@ -71,7 +71,7 @@ gtest_discover_tests(live_alloc_tests DISCOVERY_TIMEOUT 60)
 # deploy/: the Kubernetes manifests (parsed with python3-yaml).
 file(GLOB PSPLAB_DEPLOY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deploy/*.cpp)
 add_executable(deploy_tests ${PSPLAB_DEPLOY_TESTS})
-target_link_libraries(deploy_tests PRIVATE psplab_batch GTest::gtest_main psplab_warnings)
+target_link_libraries(deploy_tests PRIVATE psplab_cli GTest::gtest_main psplab_warnings)  # serve's parsers
 target_compile_definitions(deploy_tests PRIVATE PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(deploy_tests DISCOVERY_TIMEOUT 60)
 

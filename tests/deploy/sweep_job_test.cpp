@@ -3,40 +3,17 @@
 // matches, running a sweep file that exists and parses.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 
 #include "server/batch/sweep_file.hpp"
+#include "tests/deploy/yaml_documents.hpp"
 
 namespace psplab {
 namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-const fs::path kSource = PSPLAB_SOURCE_DIR;
-
-/// Every YAML document of the file, as JSON, through python3-yaml's safe loader.
-json load_yaml(const fs::path& file) {
-  const std::string command =
-      "python3 -c 'import json, sys, yaml; json.dump(list(yaml.safe_load_all(open(sys.argv[1]))), sys.stdout)' '" +
-      file.string() + "'";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot run python3");
-  std::string text;
-  std::array<char, 4096> buffer;
-  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) text.append(buffer.data(), n);
-  if (::pclose(pipe) != 0) throw std::runtime_error(file.string() + " is not valid YAML");
-  return json::parse(text);
-}
-
-const json& find_kind(const json& documents, const std::string& kind) {
-  for (const json& d : documents)
-    if (d.value("kind", "") == kind) return d;
-  throw std::runtime_error("no " + kind);
-}
 
 TEST(SweepJob, IsAnIndexedJobOnTheProjectImage) {
   const json docs = load_yaml(kSource / "deploy" / "sweep-job.yaml");
