@@ -25,19 +25,30 @@ constexpr ParamField kTMaxParam{
      .min_exclusive = true},
     &ControllerParams::t_max};
 
-// D1 above the largest load the rule base may fail to cancel (the hold torque, 0.0167 N·m nominal and
-// 0.0245 N·m with a 2 kg payload), as the paper's eq. 11 needs; SMC and SOFNN keep the paper's 0.01.
+// D1 above the largest load the rule base may fail to cancel: the hold torque (0.0167 N·m nominal,
+// 0.0245 N·m with 2 kg) and what a 60 N push at the tool leaves, so that the supervisor does not
+// saturate after a push; φ is widened with it so that the slope D1/φ = 0.016 N·m/(rad/s) inside the
+// layer, which sets how much sensor noise reaches the motor, stays that of the old 0.03/2
+// (docs/dgfnc-defaults.md). SMC and SOFNN keep the paper's 0.01 N·m and 2 rad/s.
 constexpr ParamField kDgfncD1Param{
     {.name = "D1",
      .unit = "N·m",
      .min = 0,
      .max = 10,
-     .default_value = 0.03,
+     .default_value = 0.08,
      .meaning = "supervisory sliding-mode gain: bound on the approximation error it rejects (above the hold torque)"},
     &ControllerParams::d1};
+constexpr ParamField kDgfncPhiParam{{.name = "phi",
+                                     .unit = "rad/s",
+                                     .min = 0,
+                                     .max = 1e3,
+                                     .default_value = 5.0,
+                                     .meaning = "boundary-layer width: u_H is linear in s for |s| < phi",
+                                     .min_exclusive = true},
+                                    &ControllerParams::phi};
 
 constexpr auto kDgfncParams =
-    make_param_table(kK1Param, kK2Param, kDgfncD1Param, kPhiParam, kBoundaryLayerParam, kEtaXiParam, kEtaMParam,
+    make_param_table(kK1Param, kK2Param, kDgfncD1Param, kDgfncPhiParam, kBoundaryLayerParam, kEtaXiParam, kEtaMParam,
                      kSigmaCParam, kGammaThParam, kEThParam, kCThParam, kTMaxParam, kRMaxParam, kHParam,
                      kTorqueMaxParam, kXiMaxParam, kCentreMaxParam, kELeakageParam, kDeadZoneParam, kAntiWindupParam);
 

@@ -337,7 +337,7 @@ TEST(DgfncSupervisor, BoundaryLayerAndSign) {
   EXPECT_DOUBLE_EQ(linear.u_smc, d1 * linear.s / phi);
   EXPECT_EQ(linear.u_fnn, 0);
   EXPECT_EQ(linear.torque, linear.u_smc);
-  EXPECT_DOUBLE_EQ(dgfnc.update(at(0, 5.0)).u_smc, d1) << "|s| > φ";
+  EXPECT_DOUBLE_EQ(dgfnc.update(at(0, 2 * phi)).u_smc, d1) << "|s| > φ";
   dgfnc.set_param("boundary_layer", 0);
   EXPECT_EQ(dgfnc.update(at(0, 0.01)).u_smc, d1);
   EXPECT_EQ(dgfnc.update(at(0, -0.5)).u_smc, -d1);

@@ -191,7 +191,7 @@ test("a change by another client shows in the panel's log; the page's own change
             .map((d) => d.textContent)
             .filter((t) => /another client/.test(t)));
   assert.equal(others.length, 1, `only the other client's change is logged as another client's: ${others.join(" | ")}`);
-  assert.match((await api(server, "PATCH", "/api/v1/controller", { params: { D1: 0.03 } })).text, /"step"/);
+  assert.match((await api(server, "PATCH", "/api/v1/controller", { params: { D1: 0.08 } })).text, /"step"/);
 });
 
 test("a preset chosen in the panel sets every gain: the paper's controller, then the defaults again", async () => {
