@@ -91,6 +91,7 @@ test("the help explains what is shown and links the paper's section", async () =
   await page.click("#help summary");
   const text = await page.textContent("#help");
   assert.match(text, /DGFNC/);
+  assert.match(text, /At the default gains the learning you see/, "it says what learning does at the defaults");
   assert.match(await page.getAttribute("#paper-link", "href"), /^https:/);
   await screenshot(page, "help");
   await page.click("#help summary");
