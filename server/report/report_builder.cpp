@@ -98,6 +98,7 @@ ReportOutcome Report::run() {
       "| sweep | runs | threads | wall [s] | runs/s | simulated s per wall s |\n|---|---|---|---|---|---|\n";
   paper_figures();
   comparison();
+  ablation();
   start_map();
   robustness();
   interactions();

@@ -66,6 +66,7 @@ class Report {
 
   void paper_figures();
   void comparison();
+  void ablation();
   void start_map();
   void robustness();
   void interactions();
