@@ -50,11 +50,12 @@ TEST_F(QuickReport, HasEveryFigureAndTable) {
     ASSERT_TRUE(fs::exists(svg)) << f;
     EXPECT_NE(read(svg).find("<svg"), std::string::npos) << f;
   }
-  EXPECT_EQ(outcome_->tables.size(), 10u);
+  EXPECT_EQ(outcome_->tables.size(), 14u);
   const std::string report = read(*dir_ / "report.md");
-  for (const char* heading : {"## The paper's claims against psplab's runs", "## What differs from the paper",
-                              "## The paper's figures, regenerated", "## Controllers compared",
-                              "## Start-up and robustness", "## Computation", "## Cross-validation against MuJoCo"})
+  for (const char* heading :
+       {"## The paper's claims against psplab's runs", "## What differs from the paper",
+        "## The paper's figures, regenerated", "## Controllers compared", "## What the learning adds (ablation)",
+        "## Start-up and robustness", "## Computation", "## Cross-validation against MuJoCo"})
     EXPECT_NE(report.find(heading), std::string::npos) << heading;
   EXPECT_NE(report.find("psplab report --quick"), std::string::npos) << "names its command";
   EXPECT_NE(read(*dir_ / "machine.md").find("machine-dependent"), std::string::npos);
