@@ -6,6 +6,7 @@
 
 #include <set>
 
+#include "engine/controller.hpp"
 #include "server/io/json_input.hpp"
 #include "server/io/scenario.hpp"
 
@@ -78,6 +79,9 @@ TEST(Interaction, GainChangesScaleTheStartingValueByAtMostTwo) {
 
 TEST(Interaction, GainsFromScalesAnotherControllersValuesAndIntensityScalesTheLoads) {
   const json paper = {{"kind", "dgfnc"}, {"preset", "paper"}};
+  double default_d1 = 0;
+  for (const auto& [name, value] : preset_values("dgfnc", "default"))
+    if (name == "D1") default_d1 = value;
   int compared = 0;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     int d1_changes = 0;
@@ -98,9 +102,9 @@ TEST(Interaction, GainsFromScalesAnotherControllersValuesAndIntensityScalesTheLo
                            2 * a["disturbance"][amplitude][k].get<double>());
       }
       if (a.contains("controller_param") && a["controller_param"]["name"] == "D1" && ++d1_changes == 1) {
-        // the first D1 change of a sequence scales 0.03 (the default) and 0.01 (the paper's) by the same factor
+        // the first D1 change of a sequence scales the default D1 and the paper's 0.01 by the same factor
         EXPECT_NEAR(b["controller_param"]["value"].get<double>() / 0.01,
-                    a["controller_param"]["value"].get<double>() / 0.03, 1e-12);
+                    a["controller_param"]["value"].get<double>() / default_d1, 1e-12);
         ++compared;
       }
     }
