@@ -6,6 +6,7 @@
 
 #include "server/batch/run_score.hpp"
 #include "server/io/json_input.hpp"
+#include "server/io/recording_mcap.hpp"
 #include "server/io/rules_json.hpp"
 #include "server/io/samples_csv.hpp"
 
@@ -73,7 +74,8 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
                   int robot, std::array<RuleSet, 3>* final_rules_out) {
   std::vector<ChangeRecord> change_log;  // the run's recorder of changes, beside the step
   Simulation sim = make_simulation(s, &change_log);
-  std::ofstream csv;
+  std::ofstream csv, mcap;
+  std::optional<RecordingWriter> recording;  // run.mcap, beside samples.csv at its decimation
   if (out_dir) {
     std::error_code error;
     std::filesystem::create_directories(*out_dir, error);
@@ -81,6 +83,11 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     csv.open(*out_dir / "samples.csv");
     if (!csv) throw InputError("--out", "cannot write '" + (*out_dir / "samples.csv").string() + "'");
     write_samples_csv_header(csv);
+    mcap.open(*out_dir / "run.mcap", std::ios::binary);
+    if (!mcap) throw InputError("--out", "cannot write '" + (*out_dir / "run.mcap").string() + "'");
+    recording.emplace(mcap, sim.model(), kSampleFieldNames);
+    recording->add_robot(robot, {{"decimation", std::to_string(s.decimation) + " from step 0"},
+                                 {"control_period", std::to_string(s.simulation.control_period) + " s"}});
   }
 
   std::vector<WindowStats> windows;
@@ -104,7 +111,15 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     if (observe) observe(sim);
     if (csv.is_open() && done % s.decimation == 0) {
       const auto now = std::chrono::steady_clock::now().time_since_epoch();
-      write_samples_csv_row(csv, {robot, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(), x});
+      const StampedSample stamped{robot, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(), x};
+      write_samples_csv_row(csv, stamped);
+      recording->add_sample(stamped);
+    }
+    if (recording) {
+      for (const ChangeRecord& c : sim.last_changes()) recording->add_event(c.time, 2, "change_applied", c.what);
+      for (const SimulationEvent& e : sim.last_events())
+        if (e.event.kind == ControllerEventKind::rule_added)
+          recording->add_event(e.time, 2, "rule_added", "joint " + std::to_string(e.joint + 1) + ": a rule added");
     }
     score.add(x);
     for (WindowStats& w : windows) {
@@ -139,6 +154,10 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
                            {"angle_error_rms_rad", to_json((w.sum_sq_angle / n).cwiseSqrt())}});
   }
   if (sim.fault()) score.set_fault(sim.fault_text(), sim.time());
+  if (recording) {
+    if (sim.fault()) recording->add_event(sim.time(), 4, "fault", sim.fault_text());
+    recording->finish();
+  }
   json response_json = json::array();
   std::size_t i = 0;
   for (const TimedChange& tc : s.timeline) {

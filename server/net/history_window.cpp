@@ -16,13 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-/// One part of the reply: samples at one decimation.
-struct Part {
-  std::int64_t decimation = 1;
-  std::vector<StampedSample> samples;
-};
-
-json part_json(const Part& p, const std::vector<std::string>& fields) {
+json part_json(const HistoryPart& p, const std::vector<std::string>& fields) {
   json samples = json::array();
   for (const StampedSample& s : p.samples) samples.push_back(live::sample_json(s, fields));
   return {{"decimation", p.decimation},
@@ -72,8 +66,8 @@ std::vector<std::string> query_fields(const std::string& list_text, std::span<co
 
 }  // namespace
 
-json history_window(const live::LiveSession& session, const live::SessionHistory& history,
-                    const HistoryWindowRequest& request) {
+HistoryParts history_parts(const live::LiveSession& session, const live::SessionHistory& history,
+                           const HistoryWindowRequest& request) {
   const live::HistoryLayout& layout = history.layout();
   const auto window_steps = static_cast<std::int64_t>(std::llround(request.window / layout.control_period));
   std::int64_t latest = -1;  // the robot's newest step now (-1: none in this run yet)
@@ -99,14 +93,14 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
   const auto decode = [&](const live::HistoryRow& row, std::int64_t step) {
     return live::decode_row(row, step, request.robot, model, layout.control_period);
   };
-  Part fine{std::lcm(request.decimation, layout.fine_stride), {}};
+  HistoryPart fine{std::lcm(request.decimation, layout.fine_stride), {}};
   for (const live::TierRow& r : recorded.fine)
     if (in_window(r.step) && r.step % fine.decimation == 0) fine.samples.push_back(decode(r.row, r.step));
   for (const StampedSample& s : ring)  // through the row as well: every part has the same precision
     if (in_window(s.sample.step) && s.sample.step % fine.decimation == 0)
       fine.samples.push_back(decode(live::encode_row(s.sample), s.sample.step));
   const std::int64_t fine_first = fine.samples.empty() ? last + 1 : fine.samples.front().sample.step;
-  Part coarse{std::lcm(request.decimation, layout.coarse_stride), {}};
+  HistoryPart coarse{std::lcm(request.decimation, layout.coarse_stride), {}};
   for (const live::TierRow& r : recorded.coarse)
     if (in_window(r.step) && r.step < fine_first && r.step % coarse.decimation == 0)
       coarse.samples.push_back(decode(r.row, r.step));
@@ -119,17 +113,25 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
                        "), more than limit = " + std::to_string(request.limit) + " (at most " +
                        std::to_string(kMaxHistoryLimit) + "): raise limit or decimation, or shorten the window",
                    "query.limit");
+  HistoryParts result{from, last + 1, {}};
+  for (HistoryPart* p : {&coarse, &fine})
+    if (!p->samples.empty()) result.parts.push_back(std::move(*p));
+  return result;
+}
+
+json history_window(const live::LiveSession& session, const live::SessionHistory& history,
+                    const HistoryWindowRequest& request) {
+  const HistoryParts window = history_parts(session, history, request);
   std::vector<std::string> fields = request.fields;
   if (fields.empty())
     for (std::string_view f : live::kHistoryFields) fields.emplace_back(f);
   json parts = json::array();
-  for (const Part* p : {&coarse, &fine})
-    if (!p->samples.empty()) parts.push_back(part_json(*p, fields));
+  for (const HistoryPart& p : window.parts) parts.push_back(part_json(p, fields));
   json names = json::array();
   for (std::string_view f : live::kHistoryFields)
     if (f == "step" || f == "robot" || std::find(fields.begin(), fields.end(), f) != fields.end()) names.push_back(f);
-  return {{"robot", request.robot}, {"window", request.window}, {"from_step", from},
-          {"next_step", last + 1},  {"fields", names},          {"parts", std::move(parts)}};
+  return {{"robot", request.robot},        {"window", request.window}, {"from_step", window.from},
+          {"next_step", window.next_step}, {"fields", names},          {"parts", std::move(parts)}};
 }
 
 HttpResponse history_response(const live::LiveSession& session, const live::SessionHistory& history,

@@ -36,6 +36,23 @@ struct HistoryWindowRequest {
   std::vector<std::string> fields;  ///< of live::kHistoryFields (empty: all of them)
 };
 
+/// One part of a window: samples at one decimation, oldest first.
+struct HistoryPart {
+  std::int64_t decimation = 1;
+  std::vector<StampedSample> samples;
+};
+
+/// A window's samples: its parts (the coarse tier's, then the fine tier's and the ring's; none
+/// empty) from step `from` to `next_step` − 1. Throws ApiError 400 (field query.limit) when they
+/// are more than the request's `limit`.
+struct HistoryParts {
+  std::int64_t from = 0;
+  std::int64_t next_step = 0;
+  std::vector<HistoryPart> parts;
+};
+HistoryParts history_parts(const live::LiveSession& session, const live::SessionHistory& history,
+                           const HistoryWindowRequest& request);
+
 /// The reply {"robot", "window", "from_step", "next_step", "fields", "parts": [{"decimation",
 /// "from_step", "to_step", "samples"}]}. Throws ApiError 400 (field query.limit) when the window
 /// holds more than `limit` samples.

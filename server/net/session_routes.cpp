@@ -10,6 +10,7 @@
 #include "server/net/api_error.hpp"
 #include "server/net/history_window.hpp"
 #include "server/net/openapi.hpp"
+#include "server/net/recording_route.hpp"
 
 namespace psplab::net {
 namespace {
@@ -194,6 +195,10 @@ std::vector<SessionRoute> session_routes() {
       {"GET", "/history", Who::anyone,
        [](C, const Member& m, RouteCall& call) {
          call.done(history_response(*m.session, *m.history, call.request.query));
+       }},
+      {"GET", "/recording.mcap", Who::anyone,
+       [](C, const Member& m, RouteCall& call) {
+         call.done(recording_response(*m.session, *m.history, call.request.query));
        }},
       {"GET", "/config", Who::anyone,
        [](C, const Member& m, RouteCall& call) { call.done(json_response(200, live::config_json(*m.session))); }},

@@ -93,6 +93,7 @@ TEST_F(SessionRoutesTest, EveryRouteOfTheMainSessionIsEveryRouteOfASession) {
                            "/demos",
                            "/demos/push",
                            "/events",
+                           "/recording.mcap",
                            "/schema",
                            "/openapi.json",
                            "/healthz",
