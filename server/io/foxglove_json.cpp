@@ -22,13 +22,15 @@ json time_schema() {
 }
 json xyz(std::string_view title) { return object(title, {{"x", number("x")}, {"y", number("y")}, {"z", number("z")}}); }
 json quaternion_schema() {
-  return object("foxglove.Quaternion", {{"x", number("x")}, {"y", number("y")}, {"z", number("z")}, {"w", number("w")}});
+  return object("foxglove.Quaternion",
+                {{"x", number("x")}, {"y", number("y")}, {"z", number("z")}, {"w", number("w")}});
 }
 json pose_schema() {
   return object("foxglove.Pose", {{"position", xyz("foxglove.Vector3")}, {"orientation", quaternion_schema()}});
 }
 json color_schema() {
-  return object("foxglove.Color", {{"r", number("0-1")}, {"g", number("0-1")}, {"b", number("0-1")}, {"a", number("0-1")}});
+  return object("foxglove.Color",
+                {{"r", number("0-1")}, {"g", number("0-1")}, {"b", number("0-1")}, {"a", number("0-1")}});
 }
 json shape_schema(std::string_view title) {
   return object(title, {{"pose", pose_schema()}, {"size", xyz("foxglove.Vector3")}, {"color", color_schema()}});
@@ -62,19 +64,26 @@ json transform(double t, const std::string& parent, const std::string& child, co
 }
 /// An entity with every primitive list (empty), locked to `frame`.
 json entity(double t, std::string frame, std::string id) {
-  return {{"timestamp", stamp(t)}, {"frame_id", std::move(frame)}, {"id", std::move(id)},
-          {"lifetime", {{"sec", 0}, {"nsec", 0}}}, {"frame_locked", true}, {"metadata", json::array()},
-          {"arrows", json::array()}, {"cubes", json::array()}, {"spheres", json::array()},
-          {"cylinders", json::array()}, {"lines", json::array()}, {"triangles", json::array()},
-          {"texts", json::array()}, {"models", json::array()}};
+  return {{"timestamp", stamp(t)},    {"frame_id", std::move(frame)},
+          {"id", std::move(id)},      {"lifetime", {{"sec", 0}, {"nsec", 0}}},
+          {"frame_locked", true},     {"metadata", json::array()},
+          {"arrows", json::array()},  {"cubes", json::array()},
+          {"spheres", json::array()}, {"cylinders", json::array()},
+          {"lines", json::array()},   {"triangles", json::array()},
+          {"texts", json::array()},   {"models", json::array()}};
 }
 /// A line primitive: `type` 0 strip, 1 loop, 2 list.
 json line(int type, const std::vector<Vec3>& points, double thickness, const json& color) {
   json list = json::array();
   for (const Vec3& p : points) list.push_back(vec(p));
-  return {{"type", type},           {"pose", pose(Vec3::Zero())}, {"thickness", thickness},
-          {"scale_invariant", false}, {"points", list},           {"color", color},
-          {"colors", json::array()},  {"indices", json::array()}};
+  return {{"type", type},
+          {"pose", pose(Vec3::Zero())},
+          {"thickness", thickness},
+          {"scale_invariant", false},
+          {"points", list},
+          {"color", color},
+          {"colors", json::array()},
+          {"indices", json::array()}};
 }
 
 }  // namespace
@@ -89,29 +98,37 @@ json frame_transforms_schema() {
 }
 
 json scene_update_schema() {
-  json line_schema = object("foxglove.LinePrimitive", {{"type", {{"type", "integer"}, {"description", "0 strip, 1 loop, 2 list"}}},
-                                                       {"pose", pose_schema()},
-                                                       {"thickness", number("[m] unless scale_invariant")},
-                                                       {"scale_invariant", {{"type", "boolean"}}},
-                                                       {"points", array_of(xyz("foxglove.Point3"))},
-                                                       {"color", color_schema()},
-                                                       {"colors", array_of(color_schema())},
-                                                       {"indices", array_of({{"type", "integer"}})}});
+  json line_schema =
+      object("foxglove.LinePrimitive", {{"type", {{"type", "integer"}, {"description", "0 strip, 1 loop, 2 list"}}},
+                                        {"pose", pose_schema()},
+                                        {"thickness", number("[m] unless scale_invariant")},
+                                        {"scale_invariant", {{"type", "boolean"}}},
+                                        {"points", array_of(xyz("foxglove.Point3"))},
+                                        {"color", color_schema()},
+                                        {"colors", array_of(color_schema())},
+                                        {"indices", array_of({{"type", "integer"}})}});
   json cylinder = shape_schema("foxglove.CylinderPrimitive");
   cylinder["properties"]["bottom_scale"] = number("0-1");
   cylinder["properties"]["top_scale"] = number("0-1");
   const json any_list = array_of({{"type", "object"}});
-  const json entity_schema = object(
-      "foxglove.SceneEntity",
-      {{"timestamp", time_schema()},        {"frame_id", {{"type", "string"}}},
-       {"id", {{"type", "string"}}},        {"lifetime", time_schema()},
-       {"frame_locked", {{"type", "boolean"}}}, {"metadata", any_list},
-       {"arrows", any_list},                {"cubes", array_of(shape_schema("foxglove.CubePrimitive"))},
-       {"spheres", array_of(shape_schema("foxglove.SpherePrimitive"))}, {"cylinders", array_of(cylinder)},
-       {"lines", array_of(line_schema)},    {"triangles", any_list},
-       {"texts", any_list},                 {"models", any_list}});
-  const json deletion = object("foxglove.SceneEntityDeletion",
-                               {{"timestamp", time_schema()}, {"type", {{"type", "integer"}}}, {"id", {{"type", "string"}}}});
+  const json entity_schema =
+      object("foxglove.SceneEntity", {{"timestamp", time_schema()},
+                                      {"frame_id", {{"type", "string"}}},
+                                      {"id", {{"type", "string"}}},
+                                      {"lifetime", time_schema()},
+                                      {"frame_locked", {{"type", "boolean"}}},
+                                      {"metadata", any_list},
+                                      {"arrows", any_list},
+                                      {"cubes", array_of(shape_schema("foxglove.CubePrimitive"))},
+                                      {"spheres", array_of(shape_schema("foxglove.SpherePrimitive"))},
+                                      {"cylinders", array_of(cylinder)},
+                                      {"lines", array_of(line_schema)},
+                                      {"triangles", any_list},
+                                      {"texts", any_list},
+                                      {"models", any_list}});
+  const json deletion =
+      object("foxglove.SceneEntityDeletion",
+             {{"timestamp", time_schema()}, {"type", {{"type", "integer"}}}, {"id", {{"type", "string"}}}});
   return with_schema_id(
       object("foxglove.SceneUpdate", {{"deletions", array_of(deletion)}, {"entities", array_of(entity_schema)}}));
 }

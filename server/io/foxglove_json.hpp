@@ -37,8 +37,7 @@ nlohmann::json tf_message(const RobotModel& model, const Sample& s, std::string_
 nlohmann::json joints_message(const Sample& s, const Vec3& rate);
 /// The robot as primitives sized from `model` (base triangle and rails for the main robot only;
 /// carriages, arms, platform and tool locked to their frames), and `path` (points in {B}) as a line strip.
-nlohmann::json scene_message(const RobotModel& model, double time, std::string_view prefix,
-                             std::span<const Vec3> path);
+nlohmann::json scene_message(const RobotModel& model, double time, std::string_view prefix, std::span<const Vec3> path);
 /// foxglove.Log: `level` 1 debug, 2 info, 3 warning, 4 error.
 nlohmann::json log_message(double time, int level, std::string_view name, std::string_view text);
 /// The sample's `fields` by name (whole numbers as integers).

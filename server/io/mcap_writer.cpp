@@ -136,7 +136,7 @@ void McapWriter::flush_chunk() {
   std::string content;
   put64(content, chunk_start_);
   put64(content, chunk_end_);
-  put64(content, chunk_.size());      // uncompressed size
+  put64(content, chunk_.size());       // uncompressed size
   put32(content, mcap_crc32(chunk_));  // uncompressed CRC
   put_string(content, "");             // no compression
   put64(content, chunk_.size());

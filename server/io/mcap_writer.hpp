@@ -43,8 +43,8 @@ class McapWriter {
   void flush_chunk();
 
   std::ostream& out_;
-  std::uint64_t position_ = 0;  ///< [bytes] written so far
-  std::uint32_t data_crc_ = 0;  ///< of every byte written, until the data end
+  std::uint64_t position_ = 0;      ///< [bytes] written so far
+  std::uint32_t data_crc_ = 0;      ///< of every byte written, until the data end
   std::string schemas_, channels_;  ///< the records, repeated in the summary
   std::uint16_t schema_count_ = 0, channel_count_ = 0;
   std::vector<std::uint32_t> sequences_;  ///< per channel: the next message's sequence number

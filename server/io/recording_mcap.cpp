@@ -12,8 +12,8 @@ RecordingWriter::RecordingWriter(std::ostream& out, const RobotModel& model, std
   joints_schema_ = mcap_.add_schema("psplab.JointStates", "jsonschema", joint_states_schema().dump());
   scene_schema_ = mcap_.add_schema("foxglove.SceneUpdate", "jsonschema", scene_update_schema().dump());
   sample_schema_ = mcap_.add_schema("psplab.Sample", "jsonschema", sample_schema(fields_).dump());
-  events_ = mcap_.add_channel(mcap_.add_schema("foxglove.Log", "jsonschema", log_schema().dump()), "/psplab/events",
-                              "json");
+  events_ =
+      mcap_.add_channel(mcap_.add_schema("foxglove.Log", "jsonschema", log_schema().dump()), "/psplab/events", "json");
 }
 
 void RecordingWriter::add_robot(int robot, const std::map<std::string, std::string>& metadata) {

@@ -45,11 +45,11 @@ class RecordingWriter {
     std::string prefix;  ///< topic prefix: "" or "/ghost/K"
     std::string frames;  ///< frame prefix: "" or "ghost_K/"
     std::uint16_t tf, joints, scene, sample;
-    bool any = false;         ///< a sample has been written
-    Sample previous;          ///< the last one (for Θ̇ by difference)
-    double next_scene = 0;    ///< [s] the time from which the next scene is due
-    std::deque<Vec3> path;    ///< desired tool tips [m], {B}, the last kScenePathSeconds
-    double last_point = -1;   ///< [s] the newest point's time
+    bool any = false;        ///< a sample has been written
+    Sample previous;         ///< the last one (for Θ̇ by difference)
+    double next_scene = 0;   ///< [s] the time from which the next scene is due
+    std::deque<Vec3> path;   ///< desired tool tips [m], {B}, the last kScenePathSeconds
+    double last_point = -1;  ///< [s] the newest point's time
   };
 
   McapWriter mcap_;

@@ -1,7 +1,9 @@
 #include "server/net/recording_route.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <sstream>
+#include <thread>
 
 #include "server/io/json_input.hpp"
 #include "server/io/recording_mcap.hpp"
@@ -16,14 +18,11 @@ namespace {
 int event_level(live::EventKind kind) {
   switch (kind) {
     case live::EventKind::fault:
-    case live::EventKind::events_lost:
-      return 4;
+    case live::EventKind::events_lost: return 4;
     case live::EventKind::disturbance_started:
     case live::EventKind::disturbance_ended:
-    case live::EventKind::hard_stop:
-      return 3;
-    default:
-      return 2;
+    case live::EventKind::hard_stop: return 3;
+    default: return 2;
   }
 }
 
@@ -38,14 +37,20 @@ std::string decimations(const HistoryParts& window) {
 
 }  // namespace
 
-HttpResponse recording_response(const live::LiveSession& session, const live::SessionHistory& history,
-                                const std::map<std::string, std::string>& query) {
-  HistoryWindowRequest request;
-  request.window = kRecordingDefaultWindow;
+RecordingRequest recording_request(const std::map<std::string, std::string>& query) {
+  RecordingRequest r;
   if (const auto it = query.find("window"); it != query.end())
-    request.window = parse_number_argument(it->second, "query.window", kMinHistoryWindow, kMaxHistoryWindow);
+    r.window = parse_number_argument(it->second, "query.window", kMinHistoryWindow, kMaxHistoryWindow);
   if (const auto it = query.find("decimation"); it != query.end())
-    request.decimation = parse_integer_argument(it->second, "query.decimation", 1, 100000);
+    r.decimation = parse_integer_argument(it->second, "query.decimation", 1, 100000);
+  return r;
+}
+
+HttpResponse recording_response(const live::LiveSession& session, const live::SessionHistory& history,
+                                const RecordingRequest& asked) {
+  HistoryWindowRequest request;
+  request.window = asked.window;
+  request.decimation = asked.decimation;
   request.limit = kMaxHistoryLimit;
 
   std::vector<std::string_view> fields(live::kHistoryFields.begin(), live::kHistoryFields.end());
@@ -91,6 +96,27 @@ HttpResponse recording_response(const live::LiveSession& session, const live::Se
   response.headers = {{"Content-Disposition", "attachment; filename=\"psplab-" + session.id() + ".mcap\""}};
   response.body = std::move(out).str();
   return response;
+}
+
+void answer_recording(const classroom::Member& member, const std::map<std::string, std::string>& query, Done done) {
+  static std::atomic<bool> building{false};  // the server's one recording being built
+  const RecordingRequest request = recording_request(query);
+  if (building.exchange(true)) {
+    HttpResponse busy = error_response(503, "busy", "another recording is being built: try again in a few seconds");
+    busy.headers.emplace_back("Retry-After", "5");
+    return done(std::move(busy));
+  }
+  std::thread([member, request, done = std::move(done)] {  // `member.keep` keeps the session alive
+    HttpResponse response;
+    try {
+      response = recording_response(*member.session, *member.history, request);
+    } catch (...) {
+      response = current_error_response();
+    }
+    building = false;
+    done(std::move(response));
+  })
+      .detach();
 }
 
 }  // namespace psplab::net

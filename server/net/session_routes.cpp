@@ -197,9 +197,7 @@ std::vector<SessionRoute> session_routes() {
          call.done(history_response(*m.session, *m.history, call.request.query));
        }},
       {"GET", "/recording.mcap", Who::anyone,
-       [](C, const Member& m, RouteCall& call) {
-         call.done(recording_response(*m.session, *m.history, call.request.query));
-       }},
+       [](C, const Member& m, RouteCall& call) { answer_recording(m, call.request.query, call.done); }},
       {"GET", "/config", Who::anyone,
        [](C, const Member& m, RouteCall& call) { call.done(json_response(200, live::config_json(*m.session))); }},
       {"GET", "/trajectory", Who::anyone,

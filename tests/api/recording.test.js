@@ -2,7 +2,7 @@
 // (CRCs checked): the channels and their schemas, a robot's messages one per sample of GET /history's
 // window (the same parts and decimations, named in the channel metadata), the scene at the window's
 // start and once a second, the events of the window, and one sample equal to /history's (the
-// server) or to samples.csv's row (psplab run).
+// server) or to samples.csv's row (psplab run); one recording is built at a time.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
@@ -54,9 +54,11 @@ test("a session with a ghost: every robot's samples of the window, its scenes an
   assert.equal((await api(server, "POST", "/api/v1/sim/pause")).status, 200);
   await sleep(1500);  // the history recorder has read the rings to the last step
   const window = 62, decimation = 20;
-  const { reader, channels, messages } = await recording(`/api/v1/recording.mcap?window=${window}&decimation=${decimation}`);
+  const query = `window=${window}&decimation=${decimation}`;
+  const { reader, channels, messages } = await recording(`/api/v1/recording.mcap?${query}`);
 
-  const topics = [...robotTopics(""), "/psplab/sample", "/psplab/events", ...robotTopics("/ghost/1"), "/ghost/1/sample"];
+  const topics = [...robotTopics(""), "/psplab/sample", "/psplab/events", ...robotTopics("/ghost/1"),
+    "/ghost/1/sample"];
   assert.deepEqual([...channels.keys()].sort(), topics.sort());
   for (const [topic, c] of channels) {
     assert.equal(c.messageEncoding, "json");
@@ -69,8 +71,7 @@ test("a session with a ghost: every robot's samples of the window, its scenes an
   assert.match(sampleSchema.properties.tau_1.description, /\[N·m\]/);
 
   for (const robot of [0, 1]) {
-    const history = await api(server, "GET", `/api/v1/history?window=${window}&decimation=${decimation}&robot=${robot}` +
-      "&limit=65536");
+    const history = await api(server, "GET", `/api/v1/history?${query}&robot=${robot}&limit=65536`);
     assert.equal(history.status, 200, history.text);
     const { parts } = history.json;
     assert.equal(parts.length, 2, "the coarse tier, then the fine");
@@ -104,7 +105,7 @@ test("a session with a ghost: every robot's samples of the window, its scenes an
   assert.equal((await api(server, "POST", "/api/v1/sim/resume")).status, 200);
 });
 
-test("a student session's recording is its own; the window is checked", async () => {
+test("a student session's recording is its own; one is built at a time; the window is checked", async () => {
   const made = await api(server, "POST", "/api/v1/sessions", { name: "Ada" });
   assert.equal(made.status, 201, made.text);
   await sleep(500);
@@ -117,6 +118,12 @@ test("a student session's recording is its own; the window is checked", async ()
     ["/tf", ...ghosts.map((k) => `/ghost/${k}/tf`)].sort(), "the student session's own robots");
   const history = (await api(server, "GET", `${prefix}/history?window=1`)).json;
   assert.deepEqual(messages.get("/psplab/sample").at(-1).json, history.parts.at(-1).samples.at(-1));
+  const both = await Promise.all([1, 2].map(() => fetch(`${server.origin}${prefix}/recording.mcap?window=3`)));
+  assert.deepEqual(both.map((r) => r.status).sort(), [200, 503], "one recording at a time");
+  const busy = both.find((r) => r.status === 503);
+  assert.equal(busy.headers.get("retry-after"), "5");
+  assert.equal((await busy.json()).error.code, "busy");
+  await Promise.all(both.map((r) => r.arrayBuffer().catch(() => {})));
   for (const [q, field] of [["window=0", "query.window"], ["window=601", "query.window"],
     ["window=1&decimation=0", "query.decimation"]]) {
     const r = await api(server, "GET", `/api/v1/recording.mcap?${q}`);

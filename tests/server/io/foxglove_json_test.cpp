@@ -52,7 +52,8 @@ TEST(FoxgloveJson, TheSceneHasTheBaseForTheMainRobotOnlyAndThePath) {
   const json scene = scene_message(model, 0, "", path);
   std::vector<std::string> ids;
   for (const json& e : scene["entities"]) ids.push_back(e["id"]);
-  EXPECT_EQ(ids, (std::vector<std::string>{"base", "carriage_1", "carriage_2", "carriage_3", "platform", "desired_path"}));
+  EXPECT_EQ(ids,
+            (std::vector<std::string>{"base", "carriage_1", "carriage_2", "carriage_3", "platform", "desired_path"}));
   const json ghost = scene_message(model, 0, "ghost_1/", {})["entities"];
   ASSERT_EQ(ghost.size(), 4u);
   EXPECT_EQ(ghost[3]["frame_id"], "ghost_1/platform");

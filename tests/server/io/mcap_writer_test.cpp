@@ -105,7 +105,7 @@ TEST(McapWriter, SummaryHasSchemasChannelsStatisticsChunkIndexesAndItsOffsetsAnd
   // The chunk index points at the chunk record and its message indexes.
   const McapRecord& ci = summary[4];
   const auto data = mcap_records(f, 8, summary_start);
-  EXPECT_EQ(f.u(ci.at + 16, 8), data[4].at - 9);     // chunk start offset
+  EXPECT_EQ(f.u(ci.at + 16, 8), data[4].at - 9);      // chunk start offset
   EXPECT_EQ(f.u(ci.at + 24, 8), data[4].length + 9);  // chunk length
   EXPECT_EQ(f.u(ci.at + 32, 4), 20u);
   EXPECT_EQ(f.u(ci.at + 36 + 2, 8), data[5].at - 9);  // channel 0's message index
@@ -118,7 +118,8 @@ TEST(McapWriter, SummaryHasSchemasChannelsStatisticsChunkIndexesAndItsOffsetsAnd
   EXPECT_EQ(f.u(offsets[1].at + 1, 8), summary[1].at - 9);
   EXPECT_EQ(f.u(offsets[1].at + 9, 8), summary[1].length + summary[2].length + 18);
   // The footer's CRC: the summary, its offsets and the footer up to the CRC.
-  EXPECT_EQ(f.u(footer + 25, 4), mcap_crc32(std::string_view(f.data).substr(summary_start, footer + 25 - summary_start)));
+  EXPECT_EQ(f.u(footer + 25, 4),
+            mcap_crc32(std::string_view(f.data).substr(summary_start, footer + 25 - summary_start)));
 }
 
 TEST(McapWriter, RefusesAMessageOnNoChannel) {
