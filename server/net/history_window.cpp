@@ -135,6 +135,8 @@ json history_window(const live::LiveSession& session, const live::SessionHistory
   std::vector<std::string> fields = request.fields;
   if (fields.empty())
     for (std::string_view f : live::kHistoryFields) fields.emplace_back(f);
+  std::size_t count = 0;
+  for (const HistoryPart& p : window.parts) count += p.samples.size();
   require_values_within(count, fields.size() + 2);
   json parts = json::array();
   for (const HistoryPart& p : window.parts) parts.push_back(part_json(p, fields));
