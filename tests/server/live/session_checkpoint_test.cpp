@@ -118,9 +118,12 @@ TEST(SessionCheckpoint, ThePendingTimelineAndTheLastSampleComeBack) {
   ASSERT_EQ(a.size(), 600u);
   ASSERT_EQ(b.size(), 600u);
   for (std::size_t k = 0; k < a.size(); ++k) testing::expect_same_sample(a[k].sample, b[k].sample);
-  double largest = 0;
-  for (const StampedSample& x : b) largest = std::max(largest, x.sample.tool_error);
-  EXPECT_GT(largest, 5e-5) << "the 40 N push at 1.2 s reached the restored robot";
+  double before_payload = 0, after_push = 0;  // the largest tool error in [0.8, 1.0) s and from 1.2 s on
+  for (const StampedSample& x : b) {
+    if (x.sample.step < 1000) before_payload = std::max(before_payload, x.sample.tool_error);
+    if (x.sample.step >= 1200) after_push = std::max(after_push, x.sample.tool_error);
+  }
+  EXPECT_GT(after_push, 3 * before_payload) << "the 40 N push at 1.2 s reached the restored robot";
 }
 
 TEST(SessionCheckpoint, ABadDocumentIsAnInputErrorNamingTheField) {
