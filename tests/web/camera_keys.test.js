@@ -92,11 +92,14 @@ test("the 3D view's camera by keys: arrows orbit, + and − zoom, 1–3 the pres
 });
 
 test("the animation switch stops the motion; prefers-reduced-motion turns it off", async () => {
-  // over 2 s: the frames the 3D view drew, and whether the plots' time axis moved on
+  // over 2 s: the frames the 3D view drew, and whether the plots' newest point moved on (not the
+  // axis, which stands at the window's width until the run is that long)
+  const newest = () =>
+    page.evaluate(() => [window.psplab.view.frames, window.psplab.plots.charts[0].plot.data[0].at(-1)]);
   const motionOver2s = async () => {
-    const before = await page.evaluate(() => [window.psplab.view.frames, window.psplab.plots.xRange[1]]);
+    const before = await newest();
     await page.waitForTimeout(2000);
-    const after = await page.evaluate(() => [window.psplab.view.frames, window.psplab.plots.xRange[1]]);
+    const after = await newest();
     return { frames: after[0] - before[0], plotsMoved: after[1] > before[1] };
   };
   await page.click("#motion");
