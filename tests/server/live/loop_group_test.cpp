@@ -125,16 +125,20 @@ TEST(LoopGroup, ItsThreadsPrioritySpinAndCpuTimeReachEveryMember) {
   EXPECT_EQ(a.metrics().realtime_priority, group.realtime_granted());
   ok(a, Resume{});
   ok(b, Resume{});
-  // A pass that runs late steps several times and spins not at all (a sanitizer's build on a busy
-  // machine), so the test waits for the figures rather than for a step count.
-  const auto reported = [](const LiveSession& s) { return s.metrics().spin_s > 0 && s.metrics().cpu_s > 0; };
+  // A pass that runs late steps several times and spins not at all, so the test waits for the
+  // figures rather than for a step count. A sanitized step of two sessions outlasts the period: the
+  // loop is never early, so it never spins, and only the CPU time can be checked there.
+  const bool spins = !testing::kSanitized;
+  const auto reported = [&](const LiveSession& s) {
+    return (!spins || s.metrics().spin_s > 0) && s.metrics().cpu_s > 0;
+  };
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (!(reported(a) && reported(b)) && std::chrono::steady_clock::now() < give_up)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ok(a, Pause{});
   ok(b, Pause{});
   for (const LiveSession* s : {&a, &b}) {
-    EXPECT_GT(s->metrics().spin_s, 0);
+    if (spins) EXPECT_GT(s->metrics().spin_s, 0);
     EXPECT_GT(s->metrics().cpu_s, 0) << "set every 1024 passes";
   }
 }

@@ -6,6 +6,7 @@
 
 #include "server/batch/scenario_run.hpp"
 #include "server/io/scenario.hpp"
+#include "tests/server/live/live_testing.hpp"
 
 namespace psplab::live {
 namespace {
@@ -25,7 +26,8 @@ TEST(RobotBudget, TheMeasuredCostIsAPeriodsCpuTimeAndLeavesTheSimulationAlone) {
   const Simulation sim = make_simulation(scenario);
   const double cost = measure_step_cost(sim, 3, 200);
   EXPECT_GT(cost, 1e-8);
-  EXPECT_LT(cost, 1e-3) << "a period's step is well within the period, even in a sanitizer's build";
+  // a sanitized step takes many times as long (about 1.4 ms under ASan), the optimised one a few µs
+  EXPECT_LT(cost, testing::kSanitized ? 1e-2 : 1e-3);
   EXPECT_EQ(sim.steps(), 0) << "a copy was stepped";
 }
 
