@@ -138,7 +138,9 @@ TEST(LoopGroup, ItsThreadsPrioritySpinAndCpuTimeReachEveryMember) {
   ok(a, Pause{});
   ok(b, Pause{});
   for (const LiveSession* s : {&a, &b}) {
-    if (spins) EXPECT_GT(s->metrics().spin_s, 0);
+    if (spins) {
+      EXPECT_GT(s->metrics().spin_s, 0);
+    }
     EXPECT_GT(s->metrics().cpu_s, 0) << "set every 1024 passes";
   }
 }
