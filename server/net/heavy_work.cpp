@@ -34,6 +34,11 @@ std::uint64_t HeavyWork::refused() const {
   return refused_;
 }
 
+std::size_t HeavyWork::under_way() const {
+  const std::lock_guard lock(mutex_);
+  return jobs_.size() + running_;
+}
+
 void HeavyWork::run() {
   std::unique_lock lock(mutex_);
   for (;;) {

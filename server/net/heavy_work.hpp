@@ -28,6 +28,8 @@ class HeavyWork {
   std::size_t capacity() const { return capacity_; }
   /// Jobs refused so far because `capacity` were under way.
   std::uint64_t refused() const;
+  /// Jobs waiting or running now (a job counts until it returns, after it has answered).
+  std::size_t under_way() const;
 
  private:
   void run();

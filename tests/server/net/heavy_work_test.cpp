@@ -34,9 +34,11 @@ TEST(HeavyWork, AtCapacityTheNextJobIsRefusedAndCounted) {
   ASSERT_TRUE(heavy.try_post(blocked));  // waiting
   EXPECT_FALSE(heavy.try_post(blocked)) << "two under way: full";
   EXPECT_EQ(heavy.refused(), 1u);
+  EXPECT_EQ(heavy.under_way(), 2u);
   release.set_value();
-  for (int k = 0; k < 500 && done < 2; ++k) std::this_thread::sleep_for(10ms);
+  for (int k = 0; k < 500 && heavy.under_way() > 0; ++k) std::this_thread::sleep_for(10ms);
   EXPECT_EQ(done, 2);
+  EXPECT_EQ(heavy.under_way(), 0u);
   EXPECT_TRUE(heavy.try_post([&] { ++done; })) << "room again once they ran";
 }
 

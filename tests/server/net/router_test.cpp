@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <functional>
 #include <future>
 #include <optional>
@@ -259,6 +260,9 @@ TEST(RouterHeavy, AHeavyRouteRunsOffTheCallersThreadAndIsRefusedWhenTheWorkIsFul
   HeavyWork heavy(1, 1);
   router.set_heavy_work(&heavy);
   EXPECT_NE(thread_of("/api/v1/heavy/now"), here);
+  // Its job still counts for a moment after it answered.
+  for (int k = 0; k < 500 && heavy.under_way() > 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(heavy.under_way(), 0u);
   auto blocked = std::make_shared<std::promise<HttpResponse>>();
   router.handle(request("GET", "/api/v1/heavy/wait"), [blocked](HttpResponse r) { blocked->set_value(std::move(r)); });
   const HttpResponse full = answer(router, request("GET", "/api/v1/heavy/now"));
