@@ -1,4 +1,5 @@
 // Classroom: the figures of the teacher's view (GET /api/v1/sessions, the class socket).
+#include <algorithm>
 #include <cmath>
 
 #include "server/classroom/classroom.hpp"
@@ -10,9 +11,9 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kErrorWindow = 5.0;        // [s] of simulated time behind the tool-error RMS of the list
-constexpr std::size_t kPathSamples = 4000;  // the class view's tool path: the last 4 s at 1 kHz …
-constexpr std::size_t kPathPoints = 40;     // … as this many points
+constexpr double kErrorWindow = 5.0;  // [s] of simulated time behind the tool-error RMS of the list
+constexpr double kPathWindow = 4.0;   // [s] of the class view's tool path …
+constexpr int kPathPoints = 40;       // … as this many points
 
 }  // namespace
 
@@ -21,33 +22,38 @@ json Classroom::describe(const Member& member, bool with_path) const {
   const live::SessionState state = session.state();
   const auto view = session.view();
   const double period = view->simulation.control_period;
-  std::vector<live::StampedSample> recent;
-  session.copy_since(live::kMainRobot, state.step - static_cast<std::int64_t>(kErrorWindow / period), recent);
+  // From the session's history (the recorder's rows, at most a poll behind the loop): no copies.
+  const auto steps_of = [period](double seconds) { return static_cast<std::int64_t>(std::llround(seconds / period)); };
+  const std::int64_t path_from = state.step - steps_of(kPathWindow);
+  const std::int64_t path_stride = std::max<std::int64_t>(1, steps_of(kPathWindow) / kPathPoints);
   double sum_sq = 0;
-  for (const live::StampedSample& s : recent) sum_sq += s.sample.tool_error * s.sample.tool_error;
-  json rules = nullptr;
-  if (!recent.empty())
-    rules = json::array({recent.back().sample.rules[0], recent.back().sample.rules[1], recent.back().sample.rules[2]});
+  std::size_t rows = 0;
+  live::HistoryRow last;
+  json path = json::array();
+  member.history->for_each_fine(
+      live::kMainRobot, state.step - steps_of(kErrorWindow), [&](std::int64_t step, const live::HistoryRow& row) {
+        sum_sq += static_cast<double>(row.tool_error) * row.tool_error;
+        ++rows;
+        last = row;
+        if (with_path && step >= path_from && step % path_stride == 0) {
+          const auto tip = live::decode_row(row, step, live::kMainRobot, session.robot(), period).sample.tool_actual;
+          path.push_back({tip.x(), tip.y()});
+        }
+      });
   const live::RobotView& main = view->robots.front();
-  json entry = {{"id", member.id},
-                {"name", member.name},
-                {"clients", member.attachment ? member.attachment->clients() : 0},
-                {"step", state.step},
-                {"time", state.time},
-                {"paused", state.paused},
-                {"tool_error_rms_mm",
-                 recent.empty() ? json(nullptr) : json(1e3 * std::sqrt(sum_sq / static_cast<double>(recent.size())))},
-                {"rules", rules},
-                {"controller", live::controller_json(main.controller)},
-                {"ghosts", view->robots.size() - 1},
-                {"fault", main.fault.empty() ? json(nullptr) : json(main.fault)}};
-  if (with_path) {
-    json path = json::array();
-    const std::size_t from = recent.size() > kPathSamples ? recent.size() - kPathSamples : 0;
-    for (std::size_t k = from; k < recent.size(); k += kPathSamples / kPathPoints)
-      path.push_back({recent[k].sample.tool_actual.x(), recent[k].sample.tool_actual.y()});
-    entry["path"] = std::move(path);
-  }
+  json entry = {
+      {"id", member.id},
+      {"name", member.name},
+      {"clients", member.attachment ? member.attachment->clients() : 0},
+      {"step", state.step},
+      {"time", state.time},
+      {"paused", state.paused},
+      {"tool_error_rms_mm", rows == 0 ? json(nullptr) : json(1e3 * std::sqrt(sum_sq / static_cast<double>(rows)))},
+      {"rules", rows == 0 ? json(nullptr) : json::array({last.rules[0], last.rules[1], last.rules[2]})},
+      {"controller", live::controller_json(main.controller)},
+      {"ghosts", view->robots.size() - 1},
+      {"fault", main.fault.empty() ? json(nullptr) : json(main.fault)}};
+  if (with_path) entry["path"] = std::move(path);
   return entry;
 }
 

@@ -311,8 +311,13 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   live::HistoryRecorder recorder(log_line);
   const live::HistoryRecorder::Registration main_history =
       recorder.add(std::string(classroom::kMainSessionId), session);
-  live::LiveConfig student = config;  // a student session: on the same thread, 16 s of samples, no auto reset
-  student.sample_capacity = 1u << 14;
+  // A student session (docs/load.md, "Memory"): on the same thread, 4 s of samples of its robot and
+  // 2 s of each ghost's (the recorder and the worker read them every 100 ms: 0.4 and 0.2 s at the
+  // fastest real-time speed), the last 4096 events, no auto reset.
+  live::LiveConfig student = config;
+  student.sample_capacity = 1u << 12;
+  student.ghost_sample_capacity = 1u << 11;
+  student.event_log_capacity = 1u << 12;
   student.auto_reset = 0;
   std::unique_ptr<classroom::SessionKeeper> keeper;  // from when the class is restored; stopped before the class
   classroom::Classroom room({session, main_history.history(), recorder, student, access, max_sessions, max_branches,

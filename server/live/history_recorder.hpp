@@ -1,7 +1,7 @@
 #pragma once
 // The history recorder: one thread for every session of the server (the main one and each
-// student's) that polls their sample rings every `period` (250 ms: a student's 16 s ring at the
-// fastest real-time speed, 10×, lasts 1.6 s) and records what is new into each session's
+// student's) that polls their sample rings every `period` (100 ms: a student's 4 s ring at the
+// fastest real-time speed, 10×, lasts 0.4 s) and records what is new into each session's
 // SessionHistory. The simulation thread keeps no history and never waits for it.
 //
 // Sessions come and go: add() registers one, and its Registration's end (reset() or destruction)
@@ -23,7 +23,7 @@
 namespace psplab::live {
 
 /// [ms] between two polls of every session.
-inline constexpr std::chrono::milliseconds kHistoryPollPeriod{250};
+inline constexpr std::chrono::milliseconds kHistoryPollPeriod{100};
 
 /// One session's figures, for /metrics.
 struct HistoryFigures {

@@ -4,6 +4,7 @@
 // step is never stored twice and needs no column of its own; the slots of steps that never came
 // (samples the recorder missed) are not held and read as a gap. Memory is allocated once, in the
 // constructor. Not synchronised: its owner locks.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -35,10 +36,27 @@ class HistoryTier {
   bool push(std::int64_t step, const HistoryRow& row);
   /// Appends the held rows with from ≤ step < to, oldest first.
   void copy(std::int64_t from, std::int64_t to, std::vector<TierRow>& out) const;
+  /// Calls `visit(step, row)` for the held rows with from ≤ step < to, oldest first.
+  template <class Visit>
+  void for_each(std::int64_t from, std::int64_t to, Visit&& visit) const {
+    const auto capacity = static_cast<std::int64_t>(rows_.size());
+    const std::int64_t begin = std::max(first_, slot_at_or_after(from));
+    const std::int64_t end = std::min(end_, slot_at_or_after(to));
+    for (std::int64_t k = begin; k < end; ++k) {
+      const HistoryRow& row = rows_[static_cast<std::size_t>(k % capacity)];
+      if ((row.flags & kRowHeld) != 0) visit(k * stride_, row);
+    }
+  }
   /// Slots held or skipped from the oldest to the newest (at most the capacity).
   std::size_t span() const { return static_cast<std::size_t>(end_ - first_); }
 
  private:
+  /// The first slot whose step is ≥ `step` (⌈step / stride⌉ for step ≥ 0, without overflow).
+  std::int64_t slot_at_or_after(std::int64_t step) const {
+    const std::int64_t s = std::max<std::int64_t>(step, 0);
+    return s / stride_ + (s % stride_ != 0 ? 1 : 0);
+  }
+
   std::vector<HistoryRow> rows_;
   std::int64_t stride_;
   std::int64_t first_ = 0;  ///< slot index (step / stride) of the oldest slot in the span

@@ -17,7 +17,9 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::size_t kOutboxCapacity = 1u << 16;
+// Items the loop hands the worker, waiting (with the outbox's 4096 of overflow): the worker takes
+// them every pass, so this holds seconds of the busiest flood of events (3 rules a step).
+constexpr std::size_t kOutboxCapacity = 1u << 12;
 
 std::size_t round_up_pow2(std::size_t n) {
   std::size_t p = 2;
@@ -51,7 +53,8 @@ LiveSession::Impl::Impl(LiveConfig c, std::optional<ScenarioStart> start)
     throw InputError("auto_reset", "must be ≥ 0 s (0 = off)");
   parts =
       std::make_unique<LoopParts>(start ? std::move(*start) : prepare_start(scenario, config.scenario["trajectory"]),
-                                  round_up_pow2(config.sample_capacity), kOutboxCapacity, "live-" + id);
+                                  round_up_pow2(config.sample_capacity), kOutboxCapacity, "live-" + id,
+                                  config.ghost_sample_capacity == 0 ? 0 : round_up_pow2(config.ghost_sample_capacity));
   core = parts->core.get();
   core->set_timing(config.speed, config.start_paused);
   status().speed.store(config.speed);

@@ -52,7 +52,8 @@ struct LiveConfig {
   std::optional<LoopTiming> loop_timing;
   double speed = 1.0;                         ///< initial speed: [kMinSpeed, kMaxSpeed] or kUnlimitedSpeed
   bool start_paused = false;                  ///< start() leaves the session paused at step 0
-  std::size_t sample_capacity = 1u << 16;     ///< samples kept per robot (power of two), allocated up front
+  std::size_t sample_capacity = 1u << 16;     ///< samples kept of the main robot (power of two), allocated up front
+  std::size_t ghost_sample_capacity = 0;      ///< … of each ghost slot (power of two; 0: as sample_capacity)
   std::size_t command_capacity = 256;         ///< queued commands before submit() answers busy
   std::size_t event_log_capacity = 1u << 14;  ///< events kept for events_since()
   /// The thread that steps this session, shared with other sessions (it must outlive the session;

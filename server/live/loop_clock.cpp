@@ -61,8 +61,16 @@ std::string lock_memory() {
   if (limit.rlim_cur != RLIM_INFINITY)
     return "memory not locked: RLIMIT_MEMLOCK is " + std::to_string(limit.rlim_cur / 1024) +
            " KiB, not unlimited (ulimit -l unlimited; docker run --ulimit memlock=-1)";
+  // Locked, a thread's whole stack is resident: the threads made from now on (a worker per
+  // session) get 2 MiB instead of the usual 8.
+  pthread_attr_t stacks;
+  if (pthread_attr_init(&stacks) == 0) {
+    if (pthread_attr_setstacksize(&stacks, kLockedThreadStack) == 0) pthread_setattr_default_np(&stacks);
+    pthread_attr_destroy(&stacks);
+  }
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) return std::string("memory not locked: ") + std::strerror(errno);
-  return "memory locked (mlockall): no page faults on the simulation thread";
+  return "memory locked (mlockall): no page faults on the simulation thread; threads made from now on have " +
+         std::to_string(kLockedThreadStack >> 20) + " MiB stacks";
 }
 
 std::vector<int> allowed_cpus() {

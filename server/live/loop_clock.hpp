@@ -3,6 +3,7 @@
 // clock), an absolute sleep, and the sleep-then-spin wake-up that real-time Linux practice uses on
 // a stock kernel (sleep until a spin window before the deadline, then poll the clock), plus the
 // thread settings that make the sleep itself punctual (timer slack, CPU pinning).
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,8 +34,11 @@ bool tighten_timer_slack();
 
 /// Locks the process's memory, now and future (mlockall), so that the simulation thread never waits
 /// on a page fault — only when RLIMIT_MEMLOCK is unlimited, since under a finite limit later
-/// allocations would fail instead. Returns a log line saying what was done and why.
+/// allocations would fail instead. Threads made after it get kLockedThreadStack of stack (a locked
+/// stack is resident whole). Returns a log line saying what was done and why.
 std::string lock_memory();
+/// [bytes] of stack of the threads made after lock_memory() locked the memory.
+inline constexpr std::size_t kLockedThreadStack = std::size_t{2} << 20;
 
 /// The CPUs this process may run on, in order.
 std::vector<int> allowed_cpus();

@@ -9,11 +9,12 @@ LoopParts::LoopParts(const Scenario& scenario, const json& trajectory, std::size
     : LoopParts(prepare_start(scenario, trajectory), sample_capacity, outbox_capacity) {}
 
 LoopParts::LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity,
-                     std::string export_name)
+                     std::string export_name, std::size_t ghost_sample_capacity)
     : outbox(outbox_capacity, counters) {
   std::array<SampleRing*, 1 + kMaxGhosts> ptrs{};
   for (std::size_t k = 0; k < rings.size(); ++k) {
-    rings[k] = std::make_unique<SampleRing>(sample_capacity);
+    rings[k] =
+        std::make_unique<SampleRing>(k == 0 || ghost_sample_capacity == 0 ? sample_capacity : ghost_sample_capacity);
     ptrs[k] = rings[k].get();
   }
   core = std::make_unique<LoopCore>(start, ptrs, outbox, status, counters);

@@ -17,10 +17,10 @@ namespace psplab::live {
 /// shared status, one ring per robot slot and the core; and the worker's book of what it sends.
 /// LiveSession owns one; tests and benchmarks drive one directly on their own thread.
 struct LoopParts {
-  /// The parts for `start` (prepare_start()); capacities are powers of two; exports are named
-  /// `export_name`.
+  /// The parts for `start` (prepare_start()); capacities are powers of two (the ghosts' rings hold
+  /// `ghost_sample_capacity` samples, 0: as the main robot's); exports are named `export_name`.
   LoopParts(ScenarioStart start, std::size_t sample_capacity, std::size_t outbox_capacity,
-            std::string export_name = "live");
+            std::string export_name = "live", std::size_t ghost_sample_capacity = 0);
   /// The parts for `scenario` (prepare_start() here); `trajectory` is its trajectory object.
   LoopParts(const Scenario& scenario, const nlohmann::json& trajectory, std::size_t sample_capacity,
             std::size_t outbox_capacity);

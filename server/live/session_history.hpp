@@ -83,6 +83,18 @@ class SessionHistory {
   // --- any thread ---
   /// The rows of `robot` with step ≥ `from`.
   HistoryCopy copy(RobotId robot, std::int64_t from) const;
+  /// Calls `visit(step, row)` for the fine rows of `robot` with step ≥ `from`, oldest first,
+  /// under the history's lock (nothing copied); false if the robot has not been recorded.
+  template <class Visit>
+  bool for_each_fine(RobotId robot, std::int64_t from, Visit&& visit) const {
+    const std::lock_guard lock(mutex_);
+    for (const auto& t : tracks_)
+      if (t && t->robot == robot && t->run != 0) {
+        t->fine.for_each(from, t->next_step, visit);
+        return true;
+      }
+    return false;
+  }
   /// [bytes] of the rows held now (allocated for the robots present; ≤ kHistoryBudgetBytes).
   std::size_t bytes() const;
   /// Samples the rings overwrote before a poll read them (recorded as gaps).

@@ -9,7 +9,7 @@
 namespace psplab::live {
 namespace {
 
-constexpr std::size_t kReadChunk = 4096;  ///< samples per ring read
+constexpr std::size_t kReadChunk = 256;  ///< samples per ring read (80 KB of scratch)
 
 /// [bytes] an anchor holds, about: the copies and what grows in them (rules, disturbances).
 std::size_t anchor_bytes(const PastAnchor& a) {
@@ -196,7 +196,7 @@ PastRange SessionPast::range_locked() const {
   PastRange r;
   r.anchors = anchors_.size();
   r.bytes = anchor_bytes_ + changes_.size() * sizeof(PastChange);
-  for (const Timing& t : timings_) r.bytes += t.ns.size() * sizeof(std::uint32_t);
+  for (const Timing& t : timings_) r.bytes += t.ns.bytes();
   if (anchors_.empty()) return r;
   const Timing* main = timing(kMainRobot);
   const std::int64_t recorded_from = main ? main->first_step : anchors_.back()->step;
@@ -246,7 +246,7 @@ BranchPlan SessionPast::plan(std::int64_t at_step) const {
     // up to at_step, or fewer if the robot stopped on a fault or was removed before (the replay checks)
     const std::int64_t to = std::max(from, std::min(at_step, t->end_step()));
     ComputeTimes times{robot, from, {}};
-    times.ns.assign(t->ns.begin() + (from - t->first_step), t->ns.begin() + (to - t->first_step));
+    times.ns = t->ns.copy(static_cast<std::size_t>(from - t->first_step), static_cast<std::size_t>(to - t->first_step));
     plan.compute.push_back(std::move(times));
   }
   return plan;

@@ -29,6 +29,7 @@
 
 #include "engine/simulation.hpp"
 #include "server/live/command.hpp"
+#include "server/live/compact_ticks.hpp"
 #include "server/live/live_session.hpp"
 #include "server/live/outbox.hpp"
 #include "server/live/sample_ring.hpp"
@@ -36,7 +37,7 @@
 namespace psplab::live {
 
 inline constexpr double kPastSeconds = 600;             ///< [s] of simulated time a branch may go back
-inline constexpr std::int64_t kAnchorSteps = 1000;      ///< steps at most between anchors of a running session
+inline constexpr std::int64_t kAnchorSteps = 2000;      ///< steps at most between anchors of a running session
 inline constexpr std::size_t kMaxPastChanges = 20'000;  ///< changes held at most (33 per simulated second)
 
 /// The robots of a session at one step boundary, as the simulation thread copied them (TakeAnchor).
@@ -141,7 +142,7 @@ class SessionPast {
     RobotId robot = kMainRobot;
     std::uint64_t run = 0;  ///< the ring run (its slot's) the times come from
     std::int64_t first_step = 0;
-    std::deque<std::uint32_t> ns;
+    CompactTicks ns;  ///< the compute time of each step from first_step on [ns]
     std::int64_t end_step() const { return first_step + static_cast<std::int64_t>(ns.size()); }
   };
   /// Where the reading of one slot's ring is.

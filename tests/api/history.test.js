@@ -1,6 +1,6 @@
 // GET /history?window= against a real server at 10× speed: a window longer than the sample ring
 // comes from the server's history in parts that name their decimation, with contiguous steps, for
-// the main session (65 s ring) and a student session (16 s ring); it meets the live stream without
+// the main session (65 s ring) and a student session (4 s ring); it meets the live stream without
 // a seam; every parameter is checked; /metrics names the bytes each session's history holds; a reset
 // starts the history over.
 import { test, before, after } from "node:test";
@@ -71,7 +71,7 @@ test("a window older than the main session's ring comes from the history: decima
   assert.ok(fine.samples.every((s) => s.robot === 0 && Number.isFinite(s.tool_error) && s.tool_z > 0.3));
 });
 
-test("a student session's history outlasts its 16 s ring", async () => {
+test("a student session's history outlasts its 4 s ring", async () => {
   const prefix = `/api/v1/sessions/${student}`;
   await ranFor(prefix, 33_000);  // forked from the main session near step 0
   const r = await api(server, "GET", `${prefix}/history?window=30&decimation=10&fields=tool_error,theta_1`);

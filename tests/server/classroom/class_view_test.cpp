@@ -24,6 +24,8 @@ class ClassViewTest : public ::testing::Test {
 TEST_F(ClassViewTest, ASessionIsDescribedByItsFigures) {
   ASSERT_TRUE(bench_.submit(Caller::teacher(), "main", "add_ghost", {{"controller", {{"kind", "pid"}}}}).ok);
   std::this_thread::sleep_for(200ms);
+  EXPECT_TRUE(room_.describe(room_.get("main"))["tool_error_rms_mm"].is_null()) << "nothing recorded yet";
+  bench_.recorder.poll_once();  // the figures come from the session's history
   const json main = room_.describe(room_.get("main"));
   EXPECT_EQ(main["id"], "main");
   EXPECT_EQ(main["name"], "teacher");
