@@ -11,14 +11,23 @@ OutboundQueue::PushResult OutboundQueue::push(OutboundMessage message) {
     r.start_write = true;
     return r;
   }
-  if (message.kind == OutboundMessage::Kind::state) {
+  const auto waiting = [](const OutboundMessage& m) { return m.kind == OutboundMessage::Kind::state; };
+  if (message.kind == OutboundMessage::Kind::state && message.lane != 0) {
+    const auto same = std::find_if(queue_.begin() + 1, queue_.end(),
+                                   [&](const OutboundMessage& m) { return waiting(m) && m.lane == message.lane; });
+    if (same != queue_.end()) {
+      *same = std::move(message);  // the stale frame of the lane gives way, in its place in the queue
+      r.dropped = 1;
+      return r;
+    }
+    ++waiting_states_;
+  } else if (message.kind == OutboundMessage::Kind::state) {
     if (max_states_ == 0) {
       r.dropped = 1;
       return r;
     }
     while (waiting_states_ >= max_states_) {  // drop the oldest waiting state frame (never front())
-      const auto oldest = std::find_if(queue_.begin() + 1, queue_.end(),
-                                       [](const OutboundMessage& m) { return m.kind == OutboundMessage::Kind::state; });
+      const auto oldest = std::find_if(queue_.begin() + 1, queue_.end(), waiting);
       queue_.erase(oldest);
       --waiting_states_;
       ++r.dropped;

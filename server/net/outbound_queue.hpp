@@ -1,9 +1,12 @@
 #pragma once
-// What one WebSocket client still has to be sent (docs/protocol.md, "WebSocket"): state frames are latest-value
-// (a bounded number wait; a newer frame pushes the oldest waiting one out), events and replies
-// are never dropped but their backlog is bounded too: a client that lets it overflow is too slow
-// to follow and gets closed. Not thread-safe: each session touches it only on its strand.
+// What one WebSocket client still has to be sent (docs/protocol.md, "WebSocket"): state frames
+// are latest-value (a bounded number wait; a newer frame pushes the oldest waiting one out),
+// events and replies are never dropped but their backlog is bounded too: a client that lets it
+// overflow is too slow to follow and gets closed. A state frame on a lane (/foxglove's channels)
+// waits only behind the one in flight: a newer frame of its lane takes its place. Not
+// thread-safe: each session touches it only on its strand.
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <string>
@@ -15,7 +18,8 @@ struct OutboundMessage {
   enum class Kind { state, event, reply };
   std::shared_ptr<const std::string> payload;
   Kind kind = Kind::event;
-  bool binary = false;  ///< a binary WebSocket message (else text)
+  bool binary = false;     ///< a binary WebSocket message (else text)
+  std::uint32_t lane = 0;  ///< state frames: 0 shares max_waiting_states; else at most one waits per lane
 };
 
 /// The per-client send queue; front() is the message being written (one write in flight).

@@ -35,6 +35,25 @@ TEST(OutboundQueue, DropsOldestWaitingStateFramesNeverTheOneInFlightNorEvents) {
   EXPECT_EQ(order, (std::vector<std::string>{"s1", "e1", "s3", "s4"}));
 }
 
+TEST(OutboundQueue, ALaneKeepsItsNewestFrameInPlaceBesideTheOtherLanes) {
+  OutboundQueue q(1, 8);
+  const auto on = [](const std::string& text, std::uint32_t lane) {
+    OutboundMessage m = message(text, Kind::state);
+    m.lane = lane;
+    return m;
+  };
+  q.push(on("tf1", 1));  // in flight
+  q.push(on("tf2", 1));
+  q.push(on("scene1", 3));
+  q.push(message("e1", Kind::event));
+  EXPECT_EQ(q.push(on("tf3", 1)).dropped, 1u);     // tf2 gives way, never the one in flight
+  EXPECT_EQ(q.push(on("scene2", 3)).dropped, 1u);  // a lane's frame never pushes another lane's out
+  std::vector<std::string> order;
+  do order.push_back(*q.front().payload);
+  while (q.pop());
+  EXPECT_EQ(order, (std::vector<std::string>{"tf1", "tf3", "scene2", "e1"}));
+}
+
 TEST(OutboundQueue, EventBacklogOverflowAsksToClose) {
   OutboundQueue q(1, 2);
   q.push(message("e0", Kind::event));
