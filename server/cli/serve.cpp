@@ -363,8 +363,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
                          std::to_string(stored.students.size()) + " student sessions"
                    : std::string("a new class")) +
       "; a checkpoint every " + json(checkpoint_interval).dump() + " s of simulated time");
-  session.set_event_handler([&hub = main_endpoint->hub(), &log](const live::Event& e) {
-    hub.publish(e);
+  session.set_event_handler([&endpoint = *main_endpoint, &log](const live::Event& e) {
+    endpoint.publish(e);
     if (logged(e.kind))
       log("event " + std::to_string(e.seq) + " at step " + std::to_string(e.step) + ": " + e.description);
   });

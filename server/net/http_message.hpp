@@ -21,6 +21,7 @@ struct HttpRequest {
   std::string origin;                         ///< the Origin header (a browser page's origin), "" if absent
   std::string access_control_request_method;  ///< a CORS preflight's Access-Control-Request-Method, "" if absent
   std::string if_none_match;                  ///< the If-None-Match header, "" if absent
+  std::string websocket_protocol;             ///< an upgrade's Sec-WebSocket-Protocol (offered, "a, b"), "" if absent
   std::string body;                           ///< the raw body (already within the size limit)
   std::string client;                         ///< who sent it, for rate limits and logs: "127.0.0.1:5123"
   std::string client_key;                     ///< the rate-limit bucket it counts against (address or socket)

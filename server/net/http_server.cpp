@@ -147,6 +147,7 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
     request.origin = header(req, http::field::origin);
     request.access_control_request_method = header(req, http::field::access_control_request_method);
     request.if_none_match = header(req, http::field::if_none_match);
+    request.websocket_protocol = header(req, http::field::sec_websocket_protocol);
     const ProxyTrust::Client from =
         context_.services.proxies.resolve(address(), header(req, http::field::forwarded),
                                           header(req, "X-Forwarded-For"), header(req, "X-Forwarded-Proto"));
@@ -161,8 +162,9 @@ class HttpSession final : public Connection, public std::enable_shared_from_this
           version, false);
 
     if (websocket::is_upgrade(req)) {
-      if (request.path != "/ws")
-        return reply(error_response(404, "not_found", "WebSocket endpoint is /ws", "path"), version, false);
+      if (request.path != "/ws" && request.path != "/foxglove")
+        return reply(error_response(404, "not_found", "the WebSocket endpoints are /ws and /foxglove", "path"), version,
+                     false);
       const std::size_t per_address = context_.services.limits.max_clients_per_address;
       if (from.forwarded && context_.registry.size(request.client_key) >= per_address)  // counted as a direct one
         return reply(error_response(503, "too_many_clients",

@@ -12,18 +12,6 @@
 namespace psplab::net {
 namespace {
 
-/// foxglove.Log's level of an event: faults are errors, disturbances warnings, the rest information.
-int event_level(live::EventKind kind) {
-  switch (kind) {
-    case live::EventKind::fault:
-    case live::EventKind::events_lost: return 4;
-    case live::EventKind::disturbance_started:
-    case live::EventKind::disturbance_ended:
-    case live::EventKind::hard_stop: return 3;
-    default: return 2;
-  }
-}
-
 /// "100 from step 0; 1 from step 4300": the decimation of each part, oldest first.
 std::string decimations(const HistoryParts& window) {
   std::string text;
@@ -34,6 +22,17 @@ std::string decimations(const HistoryParts& window) {
 }
 
 }  // namespace
+
+int log_level(live::EventKind kind) {
+  switch (kind) {
+    case live::EventKind::fault:
+    case live::EventKind::events_lost: return 4;
+    case live::EventKind::disturbance_started:
+    case live::EventKind::disturbance_ended:
+    case live::EventKind::hard_stop: return 3;
+    default: return 2;
+  }
+}
 
 RecordingRequest recording_request(const std::map<std::string, std::string>& query) {
   RecordingRequest r;
@@ -82,7 +81,7 @@ HttpResponse recording_response(const live::LiveSession& session, const live::Se
   const auto add_events_before = [&](std::int64_t step) {  // the events of the window, in step order
     for (; event != events.events.end() && event->step < step; ++event)
       if (!samples.empty() && event->step >= samples.front()->sample.step)
-        recording.add_event(event->time, event_level(event->kind), live::to_string(event->kind), event->description);
+        recording.add_event(event->time, log_level(event->kind), live::to_string(event->kind), event->description);
   };
   for (const StampedSample* s : samples) {
     add_events_before(s->sample.step + 1);

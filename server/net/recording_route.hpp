@@ -28,6 +28,10 @@ struct RecordingRequest {
 /// The query checked; throws ApiError 400 naming the parameter.
 RecordingRequest recording_request(const std::map<std::string, std::string>& query);
 
+/// foxglove.Log's level of an event (/psplab/events): faults are errors (4), disturbances and hard
+/// stops warnings (3), the rest information (2).
+int log_level(live::EventKind kind);
+
 /// The recording of `session` (seconds of CPU for a long window at full rate). Throws ApiError 400
 /// naming query.window when the robots' samples are more than kMaxRecordingSamples.
 HttpResponse recording_response(const live::LiveSession& session, const live::SessionHistory& history,

@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "server/net/http_message.hpp"
 #include "server/net/metrics.hpp"
@@ -49,6 +51,20 @@ class StreamSink {
   /// Sends a close frame with `code` (RFC 6455) and `reason`, then ends the session.
   virtual void close(std::uint16_t code, std::string reason) = 0;
 };
+
+/// Closes the socket of every client of `clients` (a map of id → a client with a weak_ptr `sink`)
+/// with `code` and `reason`, the sinks taken under `mutex` and closed outside it (leave() follows
+/// from the transport).
+template <class Clients>
+void close_clients(std::mutex& mutex, const Clients& clients, std::uint16_t code, const std::string& reason) {
+  std::vector<std::shared_ptr<StreamSink>> sinks;
+  {
+    const std::lock_guard lock(mutex);
+    for (const auto& [id, c] : clients)
+      if (auto sink = c.sink.lock()) sinks.push_back(std::move(sink));
+  }
+  for (const auto& sink : sinks) sink->close(code, reason);
+}
 
 /// The WebSocket side of the application: hello, subscriptions, frames, events, commands.
 class StreamService {

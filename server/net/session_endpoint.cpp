@@ -19,7 +19,8 @@ HubAccess hub_access(const EndpointContext& context, std::string id) {
 
 SessionEndpoint::SessionEndpoint(const EndpointContext& context, std::string id, live::LiveSession& session)
     : commands_(context.site, id),
-      hub_(session, hub_access(context, id), context.origins, commands_, context.metrics, context.log) {}
+      hub_(session, hub_access(context, id), context.origins, commands_, context.metrics, context.log),
+      foxglove_(id, session, hub_access(context, id), context.origins, commands_, context.log) {}
 
 void SessionEndpoint::Commands::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
   request.path = normalise_path(request.path);
@@ -33,7 +34,7 @@ void SessionEndpoint::Commands::handle(HttpRequest request, std::function<void(H
 classroom::Attach attach_endpoints(const EndpointContext& context) {
   return [&context](const std::string& id, live::LiveSession& session) -> std::shared_ptr<classroom::Attachment> {
     auto endpoint = std::make_shared<SessionEndpoint>(context, id, session);
-    session.set_event_handler([hub = &endpoint->hub()](const live::Event& e) { hub->publish(e); });
+    session.set_event_handler([e = endpoint.get()](const live::Event& event) { e->publish(event); });
     return endpoint;
   };
 }

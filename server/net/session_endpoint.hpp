@@ -1,5 +1,6 @@
 #pragma once
-// What the transport attaches to each session of the class (classroom::Attachment): its socket hub,
+// What the transport attaches to each session of the class (classroom::Attachment): its socket hub
+// (/ws) and its Foxglove hub (/foxglove),
 // whose socket commands ({"method", "path", "body"}) go to the site as that session's own REST
 // routes (/api/v1/sim/pause on a student's socket is /api/v1/sessions/{id}/sim/pause), so that a
 // socket command meets the same router and the same rights as a request. Beast-free.
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "server/classroom/classroom.hpp"
+#include "server/net/foxglove_hub.hpp"
 #include "server/net/metrics.hpp"
 #include "server/net/origin_policy.hpp"
 #include "server/net/services.hpp"
@@ -30,8 +32,17 @@ class SessionEndpoint final : public classroom::Attachment {
   /// The endpoint of session `id` ("main" or a student's).
   SessionEndpoint(const EndpointContext& context, std::string id, live::LiveSession& session);
   StreamHub& hub() { return hub_; }
-  std::size_t clients() override { return hub_.client_count(); }
-  void close(const std::string& reason) override { hub_.close_all(1001, reason); }
+  FoxgloveHub& foxglove() { return foxglove_; }
+  std::size_t clients() override { return hub_.client_count() + foxglove_.client_count(); }
+  void close(const std::string& reason) override {
+    hub_.close_all(1001, reason);
+    foxglove_.close_all(1001, reason);
+  }
+  /// An event of the session to both hubs.
+  void publish(const live::Event& event) {
+    hub_.publish(event);
+    foxglove_.publish(event);
+  }
 
  private:
   /// A socket command's path as the session's own route.
@@ -46,6 +57,7 @@ class SessionEndpoint final : public classroom::Attachment {
   };
   Commands commands_;
   StreamHub hub_;
+  FoxgloveHub foxglove_;
 };
 
 /// The classroom's Attach: a student session's endpoint, its events published to its hub.

@@ -28,7 +28,8 @@ void Site::handle(HttpRequest request, std::function<void(HttpResponse)> done) {
     return logged(origins_.options(request, allow));
   }
   if (api) return api_.handle(request, std::move(logged));
-  if (path == "/ws") return logged(error_response(426, "upgrade_required", "/ws is a WebSocket endpoint", "path"));
+  if (path == "/ws" || path == "/foxglove")
+    return logged(error_response(426, "upgrade_required", request.path + " is a WebSocket endpoint", "path"));
   logged(serve_file(request));
 }
 

@@ -363,13 +363,7 @@ std::size_t StreamHub::client_count() {
 }
 
 void StreamHub::close_all(std::uint16_t code, const std::string& reason) {
-  std::vector<std::shared_ptr<StreamSink>> sinks;
-  {
-    const std::lock_guard lock(mutex_);
-    for (auto& [id, c] : clients_)
-      if (auto sink = c.sink.lock()) sinks.push_back(std::move(sink));
-  }
-  for (const auto& sink : sinks) sink->close(code, reason);  // leave() follows from the transport
+  close_clients(mutex_, clients_, code, reason);
 }
 
 }  // namespace psplab::net

@@ -8,7 +8,7 @@
 namespace psplab::net {
 namespace {
 
-bool wants_class(const HttpRequest& request) { return request.query.contains("class"); }
+bool wants_class(const HttpRequest& request) { return request.path != "/foxglove" && request.query.contains("class"); }
 
 std::string session_of(const HttpRequest& request) {
   const auto it = request.query.find("session");
@@ -17,10 +17,12 @@ std::string session_of(const HttpRequest& request) {
 
 }  // namespace
 
-StreamRouter::Target StreamRouter::target(const std::string& id) const {
+StreamRouter::Target StreamRouter::target(const std::string& id, const HttpRequest& request) const {
   const auto member = classroom_.find(id.empty() ? classroom::kMainSessionId : std::string_view(id));
   if (!member || !member->attachment) return {};
-  return {&static_cast<SessionEndpoint*>(member->attachment)->hub(), member->keep};
+  auto* endpoint = static_cast<SessionEndpoint*>(member->attachment);
+  if (request.path == "/foxglove") return {&endpoint->foxglove(), member->keep};
+  return {&endpoint->hub(), member->keep};
 }
 
 std::string StreamRouter::student_of(const HttpRequest& request) const {
@@ -43,16 +45,16 @@ std::optional<HttpResponse> StreamRouter::check_upgrade(const HttpRequest& reque
   if (wants_class(request)) {
     if (request.query.at("class") != "1")
       return error_response(400, "invalid_field", "must be 1 (the class's state)", "query.class");
-    return target("").hub->check_upgrade(request);  // the main session's host, origin, token rules
+    return target("", request).hub->check_upgrade(request);  // the main session's host, origin, token rules
   }
-  const Target found = target(session_of(request));
+  const Target found = target(session_of(request), request);
   if (!found.hub)
     return error_response(404, "not_found", "no session with id '" + session_of(request) + "'", "query.session");
   return found.hub->check_upgrade(request);
 }
 
 std::uint64_t StreamRouter::join(std::shared_ptr<StreamSink> sink, const HttpRequest& upgrade) {
-  Target found = target(session_of(upgrade));
+  Target found = target(session_of(upgrade), upgrade);
   std::uint64_t id = 0;
   {
     const std::lock_guard lock(mutex_);
@@ -120,7 +122,10 @@ std::chrono::steady_clock::duration StreamRouter::tick() {
   send_class();
   std::chrono::steady_clock::duration next = kClassPeriod;
   for (const classroom::Member& m : classroom_.all())
-    if (m.attachment) next = std::min(next, static_cast<SessionEndpoint*>(m.attachment)->hub().tick());
+    if (m.attachment) {
+      auto* endpoint = static_cast<SessionEndpoint*>(m.attachment);
+      next = std::min({next, endpoint->hub().tick(), endpoint->foxglove().tick()});
+    }
   return next;
 }
 

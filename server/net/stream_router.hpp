@@ -1,6 +1,7 @@
 #pragma once
 // The one StreamService the transport sees: /ws goes to the main session's hub, /ws?session={id}
-// to that student session's (its SessionEndpoint); the router keeps which hub each socket is on.
+// to that student session's (its SessionEndpoint), /foxglove?session={id} to its Foxglove hub; the
+// router keeps which hub each socket is on.
 // /ws?class=1 is the teacher's view: one socket for the whole class, a "class" message (the list of
 // sessions with their tool paths, Classroom::class_message) every kClassPeriod.
 #include <chrono>
@@ -39,11 +40,12 @@ class StreamRouter final : public StreamService {
  private:
   /// A session's hub and what keeps it alive while a socket uses it.
   struct Target {
-    StreamHub* hub = nullptr;
+    StreamService* hub = nullptr;
     std::shared_ptr<const void> keep;
   };
-  /// The hub of session `id` ("" or "main": the main session's); a null hub when there is none.
-  Target target(const std::string& id) const;
+  /// The hub of session `id` ("" or "main": the main session's) for `request`'s path (/ws or
+  /// /foxglove); a null hub when there is none.
+  Target target(const std::string& id, const HttpRequest& request) const;
   struct Socket {
     Target target;
     std::uint64_t hub_id = 0;

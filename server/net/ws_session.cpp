@@ -2,6 +2,7 @@
 // runs on its own strand, has one write in flight, and its OutboundQueue drops stale state frames.
 #include <boost/asio/post.hpp>
 
+#include "server/net/foxglove_protocol.hpp"
 #include "server/net/transport.hpp"
 
 namespace psplab::net {
@@ -26,8 +27,12 @@ class WsSession final : public StreamSink, public Connection, public std::enable
     timeouts.keep_alive_pings = true;
     ws_.set_option(timeouts);
     ws_.read_message_max(context_.services.limits.max_ws_message);
-    ws_.set_option(websocket::stream_base::decorator(
-        [](websocket::response_type& res) { res.set(http::field::server, "psplab"); }));
+    std::string protocol;  // the subprotocol answered (/foxglove's), none for /ws
+    if (upgrade_.path == "/foxglove") protocol = foxglove::choose_subprotocol(upgrade_.websocket_protocol);
+    ws_.set_option(websocket::stream_base::decorator([protocol = std::move(protocol)](websocket::response_type& res) {
+      res.set(http::field::server, "psplab");
+      if (!protocol.empty()) res.set(http::field::sec_websocket_protocol, protocol);
+    }));
     ws_.async_accept(request, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
   }
 

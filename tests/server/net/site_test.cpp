@@ -66,6 +66,7 @@ TEST_F(SiteTest, TheHostAndTheContentTypeAreCheckedFirst) {
 
 TEST_F(SiteTest, TheRestIsTheWebSocketAndTheStaticFiles) {
   EXPECT_EQ(call("GET", "/ws").status, 426);
+  EXPECT_EQ(call("GET", "/foxglove").status, 426);
   const HttpResponse index = call("GET", "/");
   EXPECT_EQ(index.status, 200);
   EXPECT_EQ(index.content_type, "text/html; charset=utf-8");

@@ -87,6 +87,24 @@ TEST_F(StreamRouterTest, EachSocketJoinsItsSessionsHub) {
   EXPECT_EQ(rig_.room.get(id).attachment->clients(), 0u);
 }
 
+TEST_F(StreamRouterTest, AFoxgloveSocketJoinsItsSessionsFoxgloveHub) {
+  const std::string id = create("Ada");
+  HttpRequest r = upgrade("/foxglove?session=" + id + "&class=1");  // ?class= is /ws's only
+  EXPECT_EQ(router_.check_upgrade(r)->status, 400) << "no subprotocol offered";
+  r.websocket_protocol = "foxglove.websocket.v1";
+  EXPECT_FALSE(router_.check_upgrade(r));
+  auto sink = std::make_shared<RecordingSink>();
+  const std::uint64_t socket = router_.join(sink, r);
+  ASSERT_FALSE(sink->texts.empty());
+  const json info = json::parse(sink->texts.front());
+  EXPECT_EQ(info["op"], "serverInfo");
+  EXPECT_EQ(info["sessionId"], id);
+  EXPECT_EQ(rig_.room.get(id).attachment->clients(), 1u);
+  EXPECT_EQ(hub_.client_count(), 0u) << "not the main session's /ws hub";
+  router_.leave(socket);
+  EXPECT_EQ(rig_.room.get(id).attachment->clients(), 0u);
+}
+
 TEST_F(StreamRouterTest, ARemovedSessionsSocketsAreClosedAndItsIdRefused) {
   const std::string id = create("Ada");
   auto sink = std::make_shared<RecordingSink>();
