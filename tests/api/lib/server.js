@@ -83,6 +83,14 @@ export async function startServer(args = [], { host = "127.0.0.1", defaultAccess
   return server;
 }
 
+/** A student session joined with the class link, as the join page does: { id, name, token, url }. */
+export async function joinClass(server, name) {
+  const code = new URL(await server.classLink()).searchParams.get("class");
+  const joined = await api(server, "POST", "/api/v1/sessions", { name, class: code });
+  if (joined.status !== 201) throw new Error(`joining the class: ${joined.status} ${joined.text}`);
+  return joined.json;
+}
+
 export function withTimeout(promise, ms, what) {
   let timer;
   return Promise.race([
