@@ -42,7 +42,7 @@ const JointReference& ReferenceGenerator::update(const ToolSample& tool) {
     last_.angular_acceleration.setZero();
     return last_;
   }
-  const PlatformPose pose = forward_kinematics(*model_, ik.d);
+  const PlatformPose& pose = ik.pose;
   const Jacobians jac = jacobians(*model_, pose);
   const auto lu = jac.tool.partialPivLu();
   const double k = model_->screw_ratio();

@@ -229,6 +229,7 @@ ToolIkResult newton_tool_ik(const RobotModel& model, const Vec3& target, const V
     result.residual = residual.norm();
     if (!std::isfinite(result.residual) || pose.normal.z() < kCosTiltGuard) {  // θ > guard
       result.status = Reach::not_converged;
+      result.pose = pose;
       return result;
     }
     if (result.residual <= tolerance || result.iterations >= max_iterations) break;
@@ -240,6 +241,7 @@ ToolIkResult newton_tool_ik(const RobotModel& model, const Vec3& target, const V
     pose = forward_kinematics(model, result.d);
     if (step.norm() <= tolerance * 1e-3) break;  // converged to round-off
   }
+  result.pose = pose;
   if (result.residual > 1e-9) {
     result.status = Reach::not_converged;
     return result;

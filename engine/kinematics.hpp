@@ -50,6 +50,7 @@ struct ToolIkResult {
   Vec3 d = Vec3::Zero();                ///< solution [m] (last iterate when not ok).
   int iterations = 0;                   ///< Newton iterations used.
   double residual = 0;                  ///< |tool(d) − target| [m] at the end.
+  PlatformPose pose{};                  ///< forward_kinematics of d.
 };
 
 /// Tool-space IK by Newton from `start`: finds d with tool(d) = target, then checks the
