@@ -1,4 +1,4 @@
-// Whole closed loop: 3 DGFNC controllers + reference IK + RK4 dynamics (4 substeps), one
+// Whole closed loop: 3 DGFNC controllers + reference IK + RK4 dynamics (a period in one step or 4 substeps), one
 // control period per iteration. items_per_second = control periods per second; dividing by
 // 1000 (periods per simulated second at 1 kHz) gives simulated seconds per wall second.
 // Run: ./build/release/bench/psplab_bench --benchmark_filter=ClosedLoop

@@ -39,9 +39,8 @@ struct Balance {
   Vec3 passive;
 };
 
-Balance balance(const RobotModel& model, const Vec3& d, const Vec3& dd, const PlantInputs& in) {
+Balance balance(const RobotModel& model, const PlatformPose& pose, const Vec3& dd, const PlantInputs& in) {
   const RobotParams& p = model.params();
-  const PlatformPose pose = forward_kinematics(model, d);
   const PlatformJacobians jac = platform_jacobians(model, pose);
   const PlatformAccelerationBias ab = platform_acceleration_bias(model, pose, jac, dd);
   const Mat3& R = pose.rotation;
@@ -132,13 +131,18 @@ Vec3 stop_forces(const RobotModel& model, const Vec3& d, const Vec3& dd) {
 }
 
 Vec3 forward_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const PlantInputs& in) {
-  const Balance b = balance(model, d, dd, in);
+  return forward_dynamics(model, forward_kinematics(model, d), d, dd, in);
+}
+
+Vec3 forward_dynamics(const RobotModel& model, const PlatformPose& pose, const Vec3& d, const Vec3& dd,
+                      const PlantInputs& in) {
+  const Balance b = balance(model, pose, dd, in);
   const Vec3 rhs = actuator_forces(model, dd, in) + stop_forces(model, d, dd) - b.passive;
   return solve_spd(b.mass, rhs);
 }
 
 Vec3 inverse_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const Vec3& ddd, const PlantInputs& in) {
-  const Balance b = balance(model, d, dd, in);
+  const Balance b = balance(model, forward_kinematics(model, d), dd, in);
   const Vec3 required = b.mass * ddd + b.passive - stop_forces(model, d, dd);
   const double k = model.screw_ratio();
   Vec3 tau;

@@ -1,6 +1,7 @@
 #pragma once
 // Fixed-step time integration of the robot's rigid-body state (docs/model.md §6).
 #include <array>
+#include <optional>
 #include <string>
 
 #include "engine/dynamics.hpp"
@@ -48,5 +49,23 @@ inline constexpr double kStopPenetrationLimit = 0.01;
 /// unchanged and the report says why.
 StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h,
                      Integrator method = Integrator::rk4);
+/// The same from `pose` = forward_kinematics(model, state.position), which it keeps so: the
+/// workspace check's pose of the new state becomes the next step's first stage.
+StepReport integrate(const RobotModel& model, RobotState& state, PlatformPose& pose, const PlantInputs& in, double h,
+                     Integrator method = Integrator::rk4);
+
+/// Bounds on the local error estimate of one RK4 step (integrate_within).
+struct StepTolerance {
+  double position;  ///< [m] on d.
+  double velocity;  ///< [m/s] on ḋ.
+};
+
+/// One RK4 step of h [s], kept only when its error estimate is within `tolerance` and the new
+/// state is finite and inside the workspace; otherwise nothing changes and it returns nullopt.
+/// The estimate is the gap to the embedded third-order solution that weights the slopes of the
+/// stages and of the end state (k₅, one more evaluation) by (1/6, 1/3, 1/3, 0, 1/6):
+/// h/6·(k₄ − k₅), larger than RK4's own error. `pose` as in integrate().
+std::optional<StepReport> integrate_within(const RobotModel& model, RobotState& state, PlatformPose& pose,
+                                           const PlantInputs& in, double h, const StepTolerance& tolerance);
 
 }  // namespace psplab

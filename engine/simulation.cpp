@@ -108,8 +108,7 @@ bool Simulation::step_plant(double compute_time) {
     fault_limit_ = report.limit;
     return false;
   }
-  ++steps_;
-  pose_ = forward_kinematics(*model_, state_.position);
+  ++steps_;  // pose_ is the new state's: the integration kept it
   return true;
 }
 
@@ -227,21 +226,44 @@ void Simulation::follow_disturbances(double t) {
   });
 }
 
+bool Simulation::inputs_held(const PlantInputs& in) const {
+  const double h = config_.control_period / config_.substeps;
+  double t = state_.time;
+  for (int k = 1; k < config_.substeps; ++k) {
+    t += h;
+    const PlantInputs later = plant_inputs(t);
+    if (later.platform_force != in.platform_force || later.platform_moment != in.platform_moment ||
+        later.tool_force != in.tool_force || later.torque_disturbance != in.torque_disturbance)
+      return false;
+  }
+  return true;
+}
+
 StepReport Simulation::integrate_period() {
   const RobotState start = state_;
+  const PlatformPose start_pose = pose_;
+  const double end = static_cast<double>(steps_ + 1) * config_.control_period;  // no drift from summing h
+  const PlantInputs first = plant_inputs(state_.time);
+  if (config_.integrator == Integrator::rk4 && config_.substeps > 1 && inputs_held(first))
+    if (const auto one = integrate_within(*model_, state_, pose_, first, config_.control_period, kPeriodTolerance)) {
+      state_.time = end;
+      return *one;
+    }
   const double h = config_.control_period / config_.substeps;
   StepReport total;
   for (int k = 0; k < config_.substeps; ++k) {
-    const StepReport r = integrate(*model_, state_, plant_inputs(state_.time), h, config_.integrator);
+    const PlantInputs in = k == 0 ? first : plant_inputs(state_.time);
+    const StepReport r = integrate(*model_, state_, pose_, in, h, config_.integrator);
     for (int i = 0; i < 3; ++i) total.at_stop[i] = total.at_stop[i] || r.at_stop[i];
     if (r.fault != Fault::none) {
       state_ = start;
+      pose_ = start_pose;
       total.fault = r.fault;
       total.limit = r.limit;
       return total;
     }
   }
-  state_.time = static_cast<double>(steps_ + 1) * config_.control_period;  // no drift from summing h
+  state_.time = end;
   return total;
 }
 

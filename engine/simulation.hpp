@@ -4,7 +4,7 @@
 // step() advances one control period in named stages, in two halves:
 //   step_control(): apply_due_changes → sense → reference → control (the one point where the
 //                   controllers write the motor command);
-//   step_plant():   record → disturbances → integrate (RK4 substeps, command held: zero-order hold).
+//   step_plant():   record → disturbances → integrate (RK4, command held: zero-order hold).
 // The engine reads no clock: the caller measures the controller's compute time (the run time of
 // step_control(), which the live loop times) or takes it from a recording, and hands it to the step;
 // LoopTiming::measured gives it to the next step's C_t as Δt. Given the same configuration, seed,
@@ -40,13 +40,18 @@ enum class LoopTiming {
 /// Timing and numerics of a run (docs/model.md §6 defaults).
 struct SimulationConfig {
   double control_period = 1e-3;  ///< [s], controller rate 1 kHz.
-  int substeps = 4;              ///< RK4 substeps per control period.
+  int substeps = 4;              ///< RK4 substeps of a period whose one-step error is above kPeriodTolerance.
   Integrator integrator = Integrator::rk4;
   LoopTiming loop_timing = LoopTiming::modelled;
   double loop_time_base = 2e-6;        ///< modelled Δt at R = 0 [s].
   double loop_time_per_rule = 0.1e-6;  ///< modelled Δt per rule of all joints [s].
   std::uint64_t noise_seed = 1;        ///< seed of the sensor noise.
 };
+
+/// Error bounds under which a period's RK4 integration is one step of the whole period instead of
+/// `substeps` (docs/model.md §3): its estimated error stays at that of the 4 substeps (circle: tool
+/// within 2 pm of 16 substeps over 8 s, where 4 substeps are within 0.9 pm).
+inline constexpr StepTolerance kPeriodTolerance{.position = 1e-12, .velocity = 1e-9};
 
 /// Bits of Sample::disturbances.
 enum DisturbanceFlag : std::uint32_t {
@@ -264,6 +269,8 @@ class Simulation {
   /// nothing, when a controller's output is not finite (the step faults, the state stays).
   bool control(const Measurement& measured, const JointReference& ref);
   StepReport integrate_period();
+  /// True when every substep of the period would see the inputs `in` of its start.
+  bool inputs_held(const PlantInputs& in) const;
   void record(const JointReference& ref);
   PlantInputs plant_inputs(double t) const;
   std::uint32_t disturbance_flags(double t) const;
