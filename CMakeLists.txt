@@ -12,6 +12,7 @@ endif()
 option(PSPLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PSPLAB_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(PSPLAB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(PSPLAB_UNITY_BUILD "Compile each target's sources in batches of 8 (a fifth of the compile time)" ON)
 option(PSPLAB_FUZZ "Build only the engine and the JSON fuzz target (preset fuzz: clang, libFuzzer, ASan/UBSan)" OFF)
 
 # Every dependency comes from a Debian 12 package (see scripts/install-deps.sh).
@@ -22,6 +23,12 @@ find_package(Threads REQUIRED)
 add_library(psplab_warnings INTERFACE)
 target_compile_options(psplab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${PSPLAB_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# Batches of sources share one parse of the JSON, Eigen, GoogleTest and Beast headers and one
+# instantiation of their templates: the build takes a fraction of the time on two cores. A
+# file-local name must then be unique within its folder (the batch compiles as one file).
+set(CMAKE_UNITY_BUILD ${PSPLAB_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 add_subdirectory(engine)
 if(PSPLAB_FUZZ)

@@ -1,6 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The test bodies compile at -O1 in the release tree (a quarter less build time than -O3): the
+# code they test is the release libraries', built at -O3 as the binary is.
+add_compile_options($<$<CONFIG:Release>:-O1>)
+
 # One ctest test PREFIX.NAME per DIR/NAME.test.js (node --test, against the release binary);
 # extra arguments are test properties (e.g. RESOURCE_LOCK chromium). Without Node.js each test
 # fails loudly rather than being skipped (scripts/install-deps.sh installs it).
@@ -27,6 +31,7 @@ add_subdirectory(docker)  # the Docker runtime stage, staged and run as a non-ro
 file(GLOB_RECURSE PSPLAB_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
 add_executable(engine_tests ${PSPLAB_ENGINE_TESTS})
 target_link_libraries(engine_tests PRIVATE psplab_engine GTest::gtest_main psplab_warnings)
+set_target_properties(engine_tests PROPERTIES UNITY_BUILD OFF)  # its files share helper names
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
 # One test binary per server library, tests/server/<folder>/ (and tests/tools/bench_ws/), linking
@@ -42,6 +47,9 @@ gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 # that preset's own sanitized build (cli/, report/ and crosscheck/ then build too).
 set(PSPLAB_ALLOC_TEST ${CMAKE_CURRENT_SOURCE_DIR}/server/live/loop_core_alloc_test.cpp)
 set(PSPLAB_THREADED_LAYERS live store net classroom)
+# Suites whose files share file-local helper names (kPeriod, model(), run()): each file compiles
+# alone, not in a unity batch.
+set(PSPLAB_SEPARATE_TEST_FILES io batch cli)
 function(psplab_layer_tests name dir library)
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
   list(REMOVE_ITEM sources ${PSPLAB_ALLOC_TEST})
@@ -50,6 +58,9 @@ function(psplab_layer_tests name dir library)
   target_compile_definitions(${name} PRIVATE
     PSPLAB_BINARY="$<TARGET_FILE:psplab>" PSPLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   string(REGEX REPLACE "_tests$" "" layer ${name})
+  if(layer IN_LIST PSPLAB_SEPARATE_TEST_FILES)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
+  endif()
   if(layer IN_LIST PSPLAB_THREADED_LAYERS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "threaded")
   else()

@@ -10,8 +10,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kMm = 1e3;
-
 /// The ranking key of a score: (faulted, −fault time, RMS, max), compared lexicographically.
 std::tuple<bool, double, double, double> rank_key(const json& score) {
   const json& fault = score.at("fault");
@@ -38,7 +36,7 @@ void RunScore::add(const Sample& x) {
   ++samples_;
   sum_sq_tool_ += x.tool_error * x.tool_error;
   max_tool_ = std::max(max_tool_, x.tool_error);
-  itae_ += x.time * kMm * x.tool_error * dt;
+  itae_ += x.time * kMmPerM * x.tool_error * dt;
   effort_ += x.torque.squaredNorm() * dt;
   for (int j = 0; j < 3; ++j) saturation_per_motor_[j] += x.saturated[j] ? dt : 0.0;
   if (std::find(x.saturated.begin(), x.saturated.end(), true) != x.saturated.end()) saturation_any_ += dt;
@@ -68,8 +66,8 @@ json RunScore::score_json() const {
     recoveries.push_back({{"time", responses_[i].time}, {"recovery_time_s", t ? json(*t) : json(nullptr)}});
   }
   const double n = static_cast<double>(std::max(1L, samples_));
-  return {{"tool_error_rms_mm", kMm * std::sqrt(sum_sq_tool_ / n)},
-          {"tool_error_max_mm", kMm * max_tool_},
+  return {{"tool_error_rms_mm", kMmPerM * std::sqrt(sum_sq_tool_ / n)},
+          {"tool_error_max_mm", kMmPerM * max_tool_},
           {"itae", itae_},
           {"control_effort", effort_},
           {"saturation_time_s", saturation_any_},

@@ -27,6 +27,9 @@
 
 namespace psplab {
 
+/// Millimetres per metre: the scores' lengths are in mm.
+inline constexpr double kMmPerM = 1e3;
+
 /// What a score needs to know of its run besides the samples.
 struct ScoreSetup {
   double control_period = 1e-3;           ///< dt, the time each sample stands for [s]

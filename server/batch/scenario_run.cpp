@@ -15,8 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kMm = 1e3;
-
 /// Running statistics of one analysis window.
 struct WindowStats {
   const ReportWindow* window;
@@ -149,8 +147,8 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
                            {"from", w.window->from},
                            {"to", w.window->to},
                            {"samples", w.samples},
-                           {"tool_error_rms_mm", kMm * std::sqrt(w.sum_sq_tool / n)},
-                           {"tool_error_max_mm", kMm * w.max_tool},
+                           {"tool_error_rms_mm", kMmPerM * std::sqrt(w.sum_sq_tool / n)},
+                           {"tool_error_max_mm", kMmPerM * w.max_tool},
                            {"angle_error_rms_rad", to_json((w.sum_sq_angle / n).cwiseSqrt())}});
   }
   if (sim.fault()) score.set_fault(sim.fault_text(), sim.time());
@@ -166,9 +164,9 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
     const std::optional<double> recovery = score.recovery_time(i++);
     response_json.push_back({{"time", r.time},
                              {"action", tc.action.key},
-                             {"peak_error_mm", kMm * r.peak},
+                             {"peak_error_mm", kMmPerM * r.peak},
                              {"peak_time", r.peak_time},
-                             {"threshold_mm", kMm * s.recovery_threshold},
+                             {"threshold_mm", kMmPerM * s.recovery_threshold},
                              {"recovered", recovery.has_value()},
                              {"recovery_time_s", recovery ? json(*recovery) : json(nullptr)}});
   }
@@ -189,7 +187,7 @@ json run_scenario(const Scenario& s, const std::optional<std::filesystem::path>&
       {"completed", done == total_steps},
       {"fault", sim.fault() ? json(sim.fault_text()) : json(nullptr)},
       {"windows", window_json},
-      {"tool_error_max_mm", kMm * score.tool_error_max()},
+      {"tool_error_max_mm", kMmPerM * score.tool_error_max()},
       {"torque",
        {{"max_abs", to_json(max_torque)},
         {"limit", s.robot->params().torque_max},

@@ -26,7 +26,7 @@ struct RobotRows {
 };
 
 /// Wire encodings of state frames.
-enum class FrameFormat { binary, json };
+enum class FrameFormat { binary, json_text };
 
 /// Builds a state frame with sequence number `seq`.
 std::string encode_state_frame(FrameFormat format, std::uint64_t seq, std::span<const RobotRows> robots);

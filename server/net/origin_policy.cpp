@@ -15,13 +15,13 @@
 namespace psplab::net {
 
 using classroom::is_loopback_host;
-namespace {
-
-std::string lower(std::string_view s) {
+std::string ascii_lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
 }
+
+namespace {
 
 /// Every address of this machine's interfaces, as text ("192.168.1.20", "fe80::1").
 void add_interface_addresses(std::set<std::string>& names) {
@@ -35,7 +35,7 @@ void add_interface_addresses(std::set<std::string>& names) {
       if (::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text)) names.insert(text);
     } else if (a->ifa_addr->sa_family == AF_INET6) {
       const auto* in6 = reinterpret_cast<const sockaddr_in6*>(a->ifa_addr);
-      if (::inet_ntop(AF_INET6, &in6->sin6_addr, text, sizeof text)) names.insert(lower(text));
+      if (::inet_ntop(AF_INET6, &in6->sin6_addr, text, sizeof text)) names.insert(ascii_lower(text));
     }
   }
   ::freeifaddrs(list);
@@ -45,20 +45,20 @@ void add_interface_addresses(std::set<std::string>& names) {
 void add_host_names(std::set<std::string>& names) {
   char name[256] = {};
   if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return;
-  names.insert(lower(name));
-  names.insert(lower(name) + ".local");
+  names.insert(ascii_lower(name));
+  names.insert(ascii_lower(name) + ".local");
   addrinfo hints{};
   hints.ai_flags = AI_CANONNAME;
   addrinfo* info = nullptr;
   if (::getaddrinfo(name, nullptr, &hints, &info) == 0) {
-    if (info && info->ai_canonname) names.insert(lower(info->ai_canonname));
+    if (info && info->ai_canonname) names.insert(ascii_lower(info->ai_canonname));
     ::freeaddrinfo(info);
   }
 }
 
 /// Whether `content_type`'s media type (before any ';' parameters) is application/json or application/*+json.
 bool is_json_content(std::string_view content_type) {
-  std::string type = lower(content_type.substr(0, content_type.find(';')));
+  std::string type = ascii_lower(content_type.substr(0, content_type.find(';')));
   const auto first = type.find_first_not_of(" \t");
   if (first == std::string::npos) return false;
   type = type.substr(first, type.find_last_not_of(" \t") - first + 1);
@@ -70,12 +70,12 @@ bool is_json_content(std::string_view content_type) {
 std::string host_name_of(std::string_view host_header) {
   if (host_header.starts_with("[")) {
     const auto close = host_header.find(']');
-    return lower(host_header.substr(1, close == std::string_view::npos ? std::string_view::npos : close - 1));
+    return ascii_lower(host_header.substr(1, close == std::string_view::npos ? std::string_view::npos : close - 1));
   }
   const auto colon = host_header.find(':');
   if (colon != std::string_view::npos && host_header.find(':', colon + 1) == std::string_view::npos)
     host_header = host_header.substr(0, colon);  // one colon: name:port (more: a bare IPv6 address)
-  return lower(host_header);
+  return ascii_lower(host_header);
 }
 
 bool is_write(const HttpRequest& request) {
@@ -110,14 +110,15 @@ bool OriginPolicy::host_allowed(std::string_view host_header) const {
 }
 
 bool OriginPolicy::cross_origin_allowed(std::string_view origin) const {
-  const std::string o = lower(origin);
+  const std::string o = ascii_lower(origin);
   return std::any_of(allow_origins_.begin(), allow_origins_.end(),
-                     [&](const std::string& a) { return a == "*" || lower(a) == o; });
+                     [&](const std::string& a) { return a == "*" || ascii_lower(a) == o; });
 }
 
 bool OriginPolicy::origin_allowed(const HttpRequest& request) const {
   if (request.origin.empty()) return true;  // not sent by a browser page
-  if (request.origin != "null" && lower(request.origin) == request.scheme + "://" + lower(request.host)) return true;
+  if (request.origin != "null" && ascii_lower(request.origin) == request.scheme + "://" + ascii_lower(request.host))
+    return true;
   return cross_origin_allowed(request.origin);
 }
 

@@ -57,6 +57,9 @@ class OriginPolicy {
   std::vector<std::string> allow_origins_;
 };
 
+/// `s` with its ASCII letters in lower case (host names and header tokens compare so).
+std::string ascii_lower(std::string_view s);
+
 /// The name of a Host header value, lower case, without port or IPv6 brackets:
 /// "Example.org:8080" → "example.org", "[::1]:8080" → "::1".
 std::string host_name_of(std::string_view host_header);

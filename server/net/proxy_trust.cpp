@@ -3,9 +3,9 @@
 #include <arpa/inet.h>
 
 #include <algorithm>
-#include <cctype>
 
 #include "server/io/json_input.hpp"
+#include "server/net/origin_policy.hpp"
 
 namespace psplab::net {
 namespace {
@@ -27,12 +27,6 @@ std::vector<std::string_view> split_list(std::string_view header) {
   return out;
 }
 
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
 /// A node of Forwarded's for= or X-Forwarded-For without quotes and port: "[::1]:80" → "::1".
 std::string_view strip_node(std::string_view node) {
   if (node.size() >= 2 && node.front() == '"' && node.back() == '"') node = node.substr(1, node.size() - 2);
@@ -48,7 +42,7 @@ std::string_view forwarded_param(std::string_view element, std::string_view name
     const std::size_t semi = std::min(element.find(';'), element.size());
     const std::string_view pair = trim(element.substr(0, semi));
     const std::size_t eq = pair.find('=');
-    if (eq != std::string_view::npos && lower(trim(pair.substr(0, eq))) == name) return trim(pair.substr(eq + 1));
+    if (eq != std::string_view::npos && ascii_lower(trim(pair.substr(0, eq))) == name) return trim(pair.substr(eq + 1));
     element.remove_prefix(std::min(element.size(), semi + 1));
   }
   return {};
@@ -120,7 +114,7 @@ ProxyTrust::Client ProxyTrust::resolve(std::string_view peer, std::string_view f
     client.forwarded = true;
     if (!trusted(*it)) break;
   }
-  if (const std::string p = lower(trim(proto)); p == "https" || p == "http") client.scheme = p;
+  if (const std::string p = ascii_lower(trim(proto)); p == "https" || p == "http") client.scheme = p;
   return client;
 }
 

@@ -20,7 +20,7 @@ constexpr auto kMinTick = std::chrono::milliseconds(1);
 
 FrameFormat read_format(const std::string& text, const std::string& field) {
   if (text == "binary") return FrameFormat::binary;
-  if (text == "json") return FrameFormat::json;
+  if (text == "json") return FrameFormat::json_text;
   throw InputError(field, "must be binary or json, got \"" + text + "\"");
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 // The command line of `psplab bench-ws` (docs/load.md).
+#include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -20,7 +22,18 @@ struct BenchOptions {
   /// go to the main session and these in turn (client k to session k mod (sessions + 1)).
   int sessions = 0;
   std::string token;  ///< the teacher's token for creating them ("" on an open server)
+  /// --bind-from A.B.C.D/N: client k connects from the (k+1)-th address of that IPv4 block, so that
+  /// each is a student of its own address (loopback blocks such as 127.0.0.0/16 need no set-up).
+  struct AddressBlock {
+    std::uint32_t first = 0;  ///< the block's first address, host byte order
+    std::uint32_t size = 0;   ///< addresses in the block (2^(32−N))
+  };
+  std::optional<AddressBlock> bind_from;
 };
+
+/// The block of "A.B.C.D/N" (N in [8, 30]; host bits of A.B.C.D are ignored); throws InputError
+/// naming `option` otherwise.
+BenchOptions::AddressBlock parse_address_block(const std::string& text, const std::string& option);
 
 /// Reads the options after "bench-ws"; throws InputError naming a bad one.
 BenchOptions parse_bench_options(std::span<const std::string> args);

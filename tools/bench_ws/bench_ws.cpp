@@ -26,6 +26,7 @@
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
@@ -89,6 +90,28 @@ std::optional<std::string> http_get(const BenchOptions& o, const std::string& ta
   return http_call(o, http::verb::get, target);
 }
 
+/// Connects `stream` to the server: from the `index`-th address of --bind-from when it is given (a
+/// socket bound first, then one connect), else from wherever the kernel picks. `done(ec)` follows.
+template <class Handler>
+void connect_client(beast::tcp_stream& stream, const BenchOptions& options, int index,
+                    const tcp::resolver::results_type& endpoints, Handler done) {
+  stream.expires_after(std::chrono::seconds(10));
+  if (!options.bind_from) {
+    stream.async_connect(endpoints, [done](beast::error_code ec, const tcp::endpoint&) { done(ec); });
+    return;
+  }
+  const auto local = asio::ip::address_v4(options.bind_from->first + 1 + static_cast<std::uint32_t>(index));
+  beast::error_code ec;
+  stream.socket().open(tcp::v4(), ec);
+  if (!ec) stream.socket().set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) stream.socket().bind(tcp::endpoint(local, 0), ec);
+  if (ec) {
+    asio::post(stream.get_executor(), [done, ec] { done(ec); });
+    return;
+  }
+  stream.async_connect(endpoints.begin()->endpoint(), done);
+}
+
 // ---- the measured window -----------------------------------------------------------------
 
 /// The window all clients count in, shared by the single-threaded clients.
@@ -111,13 +134,12 @@ struct ClientStats {
 class WsClient : public std::enable_shared_from_this<WsClient> {
  public:
   /// `session`: a student session's id ("" for the main session).
-  WsClient(asio::io_context& ioc, const BenchOptions& options, const Window& window, std::string session)
-      : ws_(ioc), options_(options), window_(window), session_(std::move(session)) {}
+  WsClient(asio::io_context& ioc, const BenchOptions& options, const Window& window, std::string session, int index)
+      : ws_(ioc), options_(options), window_(window), session_(std::move(session)), index_(index) {}
 
   void start(const tcp::resolver::results_type& endpoints) {
-    beast::get_lowest_layer(ws_).expires_after(std::chrono::seconds(10));
-    beast::get_lowest_layer(ws_).async_connect(endpoints,
-                                               beast::bind_front_handler(&WsClient::on_connect, shared_from_this()));
+    connect_client(beast::get_lowest_layer(ws_), options_, index_, endpoints,
+                   [self = shared_from_this()](beast::error_code ec) { self->on_connect(ec); });
   }
 
   void close() {
@@ -142,7 +164,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
     state_ = State::closed;
   }
 
-  void on_connect(beast::error_code ec, const tcp::endpoint&) {
+  void on_connect(beast::error_code ec) {
     if (ec) return fail("connect", ec);
     beast::get_lowest_layer(ws_).expires_never();
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
@@ -175,7 +197,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   }
 
   void count(std::string_view message, std::size_t bytes, Clock::time_point now) {
-    const auto format = ws_.got_text() ? net::FrameFormat::json : net::FrameFormat::binary;
+    const auto format = ws_.got_text() ? net::FrameFormat::json_text : net::FrameFormat::binary;
     const std::optional<net::DecodedStateFrame> frame = net::decode_state_frame(format, message, layout_.row_size);
     if (!frame && ws_.got_text() && !is_state_message(message)) {
       ++stats_.events;
@@ -198,6 +220,7 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
   const BenchOptions& options_;
   const Window& window_;
   std::string session_;
+  int index_;
   State state_ = State::connecting;
   bool closing_ = false;  ///< close() was called: errors from here on are the end of the run
   bool hello_ = false;
@@ -209,15 +232,19 @@ class WsClient : public std::enable_shared_from_this<WsClient> {
 /// One keep-alive HTTP connection sending GET /api/v1/state back to back.
 class StateClient : public std::enable_shared_from_this<StateClient> {
  public:
-  StateClient(asio::io_context& ioc, const BenchOptions& options, const Window& window, const std::string&)
-      : stream_(ioc), window_(window), request_{http::verb::get, "/api/v1/state", 11} {
+  StateClient(asio::io_context& ioc, const BenchOptions& options, const Window& window, const std::string&, int index)
+      : stream_(ioc),
+        options_(options),
+        window_(window),
+        index_(index),
+        request_{http::verb::get, "/api/v1/state", 11} {
     request_.set(http::field::host, options.host + ":" + options.port);
     request_.keep_alive(true);
   }
 
   void start(const tcp::resolver::results_type& endpoints) {
-    stream_.expires_after(std::chrono::seconds(10));
-    stream_.async_connect(endpoints, beast::bind_front_handler(&StateClient::on_connect, shared_from_this()));
+    connect_client(stream_, options_, index_, endpoints,
+                   [self = shared_from_this()](beast::error_code ec) { self->on_connect(ec); });
   }
 
   void close() {
@@ -238,7 +265,7 @@ class StateClient : public std::enable_shared_from_this<StateClient> {
     done_ = true;
   }
 
-  void on_connect(beast::error_code ec, const tcp::endpoint&) {
+  void on_connect(beast::error_code ec) {
     if (ec) return fail("connect", ec);
     connected_ = true;
     send();
@@ -282,7 +309,9 @@ class StateClient : public std::enable_shared_from_this<StateClient> {
 
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
+  const BenchOptions& options_;
   const Window& window_;
+  int index_;
   http::request<http::empty_body> request_;
   http::response<http::string_body> response_;
   Clock::time_point sent_;
@@ -299,6 +328,11 @@ double own_cpu_seconds() {
     return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
   };
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+/// The server's resident set [bytes]; 0 without --server-pid or when it cannot be read.
+double server_rss(const BenchOptions& options) {
+  return options.server_pid ? read_process_rss(options.server_pid).value_or(0) : 0;
 }
 
 /// Runs the clients through connect → warm-up → window → close and builds the report.
@@ -351,10 +385,12 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   asio::io_context ioc;
   Window window;
   const auto endpoints = tcp::resolver(ioc).resolve(options.host, options.port);
+  const double rss_before = server_rss(options);
   const std::vector<std::string> sessions = create_sessions(options);
+  const double rss_made = server_rss(options);
   std::vector<std::shared_ptr<Client>> clients;
   for (int i = 0; i < options.clients; ++i) {
-    clients.push_back(std::make_shared<Client>(ioc, options, window, sessions[i % sessions.size()]));
+    clients.push_back(std::make_shared<Client>(ioc, options, window, sessions[i % sessions.size()], i));
     clients.back()->start(endpoints);
   }
   const auto run_until = [&](const std::function<bool()>& done, Clock::time_point deadline) {
@@ -387,6 +423,7 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   run_until([] { return false; }, window.end);
   const double measured = std::chrono::duration<double>(Clock::now() - window.start).count();
   const auto cpu_after = options.server_pid ? read_process_cpu(options.server_pid) : std::nullopt;
+  const double rss_full = server_rss(options);
   const double own_used = own_cpu_seconds() - own_before;
   const std::vector<MetricSamples> sessions_after = session_metrics(options, sessions);
   const MetricSamples& after = sessions_after.front();
@@ -472,13 +509,22 @@ json run_clients(const BenchOptions& options, std::ostream& err) {
   };
   report["loop"]["thread_cpu_percent"] = percent_of_window("psplab_loop_cpu_seconds_total");
   report["loop"]["spin_cpu_percent"] = percent_of_window("psplab_loop_spin_seconds_total");
-  if (cpu_before && cpu_after)
-    report["server_cpu_percent"] = 100.0 * (cpu_after->total() - cpu_before->total()) / measured;
+  const double server_cpu = cpu_before && cpu_after ? cpu_after->total() - cpu_before->total() : -1;  // [s]
+  if (server_cpu >= 0) report["server_cpu_percent"] = 100.0 * server_cpu / measured;
+  if (rss_full > 0) report["server_rss_mib"] = rss_full / (1 << 20);
   report["bench_cpu_percent"] = 100.0 * own_used / measured;
   if (options.sessions > 0) {
     const auto config = http_get(options, "/api/v1/config");
     const double period = config ? json::parse(*config)["simulation"].value("control_period", 1e-3) : 1e-3;
     report["sessions"] = sessions_report(sessions_before, sessions_after, period, measured);
+    // per student session: the RSS its creation added (idle) and at the end of the window (its
+    // rings and history full), and a share of the server's CPU (main session included)
+    const double n = options.sessions;
+    if (rss_before > 0 && rss_made > 0)
+      report["sessions"]["rss_made_mib_each"] = (rss_made - rss_before) / n / (1 << 20);
+    if (rss_before > 0 && rss_full > 0)
+      report["sessions"]["rss_full_mib_each"] = (rss_full - rss_before) / n / (1 << 20);
+    if (server_cpu >= 0) report["sessions"]["server_cpu_percent_each"] = 100.0 * server_cpu / measured / (n + 1);
   }
   return report;
 }

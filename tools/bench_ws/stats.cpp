@@ -61,6 +61,24 @@ std::optional<ProcessCpu> read_process_cpu(int pid) {
   return parse_proc_stat(text.str(), static_cast<double>(sysconf(_SC_CLK_TCK)));
 }
 
+std::optional<double> parse_proc_status_rss(std::string_view text) {
+  const auto at = text.find("VmRSS:");
+  if (at == std::string_view::npos) return std::nullopt;
+  std::istringstream line{std::string(text.substr(at + 6, 40))};
+  double kib = 0;
+  std::string unit;
+  if (!(line >> kib >> unit) || unit != "kB") return std::nullopt;
+  return kib * 1024;
+}
+
+std::optional<double> read_process_rss(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_proc_status_rss(text.str());
+}
+
 MetricSamples parse_prometheus(std::string_view text) {
   MetricSamples out;
   std::istringstream lines{std::string(text)};

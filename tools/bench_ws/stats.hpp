@@ -38,6 +38,11 @@ std::optional<ProcessCpu> parse_proc_stat(std::string_view text, double ticks_pe
 /// Reads /proc/<pid>/stat; nullopt when the process does not exist.
 std::optional<ProcessCpu> read_process_cpu(int pid);
 
+/// The resident set [bytes] in the text of /proc/<pid>/status (its "VmRSS: N kB" line).
+std::optional<double> parse_proc_status_rss(std::string_view text);
+/// Reads /proc/<pid>/status; nullopt when the process does not exist.
+std::optional<double> read_process_rss(int pid);
+
 /// A Prometheus text exposition: each sample line "name{labels} value" keyed by its full series
 /// text ("psplab_overruns_total", "psplab_period_seconds_bucket{le=\"0.0001\"}"). Comments and
 /// lines that do not parse are skipped.

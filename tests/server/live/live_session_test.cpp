@@ -337,7 +337,7 @@ TEST(LiveSession, RealTimeStepsAreTimedAgainstDeadlines) {
   LiveSession s(c);
   s.start();
   ok(s, Resume{});
-  while (s.state().step < 20) std::this_thread::yield();
+  ASSERT_TRUE(testing::reaches_step(s, 20));
   ok(s, Pause{});
   const LoopMetrics m = s.metrics();
   EXPECT_GE(m.jitter.count * kCatchUpSteps, 20u);  // one wake-up per real-time step, or per catch-up of a few

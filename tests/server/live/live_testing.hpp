@@ -3,6 +3,10 @@
 // comparison.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdint>
+#include <thread>
+
 #include <nlohmann/json.hpp>
 
 #include "server/live/command_json.hpp"
@@ -48,6 +52,17 @@ inline Reply ok(LiveSession& session, Command c) {
   Reply r = session.call(std::move(c));
   EXPECT_TRUE(r.ok) << r.error.field << ": " << r.error.message;
   return r;
+}
+
+/// Whether running `session` reaches `step` within 20 s (a test asserts it rather than hang on a
+/// session that stopped stepping).
+inline bool reaches_step(const LiveSession& session, std::int64_t step) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (session.state().step < step) {
+    if (std::chrono::steady_clock::now() > give_up) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return true;
 }
 
 using sample_expect::expect_same_sample;

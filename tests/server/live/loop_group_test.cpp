@@ -40,7 +40,7 @@ TEST(LoopGroup, SessionsThatStartApartStepInTheSamePasses) {
   std::this_thread::sleep_for(std::chrono::microseconds(2300));  // b's clock starts 2.3 periods later
   b.start();
   ok(b, Resume{});
-  while (b.state().step < 200) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(testing::reaches_step(b, 200));
   ok(a, Pause{});
   ok(b, Pause{});
   EXPECT_EQ(group.member_count(), 2u);
@@ -97,7 +97,7 @@ TEST(LoopGroup, MembersLeaveAndJoinWhileOthersRun) {
     auto s = std::make_unique<LiveSession>(member_config(group));
     s->start();
     ok(*s, Resume{});
-    while (s->state().step < 3) std::this_thread::yield();
+    ASSERT_TRUE(testing::reaches_step(*s, 3)) << "member " << k << " never stepped";
     EXPECT_EQ(group.member_count(), 2u);
     s.reset();  // leaves the group and is freed while the group's thread goes on
   }

@@ -49,7 +49,7 @@ TEST(FrameCodec, BinaryRowsAreTheTablesValues) {
 TEST(FrameCodec, JsonCarriesTheSameRows) {
   const std::vector<live::StampedSample> main{sample(10)};
   const std::vector<RobotRows> robots{{0, main}};
-  const auto j = nlohmann::json::parse(encode_state_frame(FrameFormat::json, 3, robots));
+  const auto j = nlohmann::json::parse(encode_state_frame(FrameFormat::json_text, 3, robots));
   EXPECT_EQ(j["type"], "state");
   EXPECT_EQ(j["seq"], 3);
   EXPECT_EQ(j["robots"][0]["robot"], 0);
@@ -62,7 +62,7 @@ TEST(FrameCodec, JsonCarriesTheSameRows) {
 TEST(FrameCodec, DecodesWhatItEncodesInBothFormats) {
   const std::vector<live::StampedSample> main{sample(10), sample(11)}, ghost{sample(11)};
   const std::vector<RobotRows> robots{{0, main}, {3, ghost}, {1, {}}};
-  for (FrameFormat format : {FrameFormat::binary, FrameFormat::json}) {
+  for (FrameFormat format : {FrameFormat::binary, FrameFormat::json_text}) {
     const auto decoded = decode_state_frame(format, encode_state_frame(format, 42, robots), kSampleFieldCount);
     ASSERT_TRUE(decoded);
     EXPECT_EQ(decoded->seq, 42u);
@@ -101,23 +101,23 @@ TEST(FrameCodec, DecodingRefusesWhatIsNotAFrameOfThatRowSize) {
   std::memcpy(bad_seq.data() + 8, &nan, sizeof nan);
   EXPECT_TRUE(refused(bad_seq));
 
-  const auto json = nlohmann::json::parse(encode_state_frame(FrameFormat::json, 1, robots));
-  const auto json_refused = [](const nlohmann::json& frame, std::size_t row_size = kSampleFieldCount) {
-    return !decode_state_frame(FrameFormat::json, frame.dump(), row_size);
+  const auto frame = nlohmann::json::parse(encode_state_frame(FrameFormat::json_text, 1, robots));
+  const auto json_refused = [](const nlohmann::json& message, std::size_t row_size = kSampleFieldCount) {
+    return !decode_state_frame(FrameFormat::json_text, message.dump(), row_size);
   };
-  EXPECT_FALSE(json_refused(json));
-  EXPECT_TRUE(json_refused(json, kSampleFieldCount + 1));
-  auto event = json;
+  EXPECT_FALSE(json_refused(frame));
+  EXPECT_TRUE(json_refused(frame, kSampleFieldCount + 1));
+  auto event = frame;
   event["type"] = "event";
   EXPECT_TRUE(json_refused(event));
-  auto text_cell = json;
+  auto text_cell = frame;
   text_cell["robots"][0]["rows"][0][0] = "7";
   EXPECT_TRUE(json_refused(text_cell));
-  auto no_robot = json;
+  auto no_robot = frame;
   no_robot["robots"][0].erase("robot");
   EXPECT_TRUE(json_refused(no_robot));
   EXPECT_TRUE(json_refused(nlohmann::json::array()));
-  EXPECT_FALSE(decode_state_frame(FrameFormat::json, "{not json", kSampleFieldCount));
+  EXPECT_FALSE(decode_state_frame(FrameFormat::json_text, "{not json", kSampleFieldCount));
 }
 
 }  // namespace

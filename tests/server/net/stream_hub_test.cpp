@@ -77,7 +77,7 @@ TEST(Subscription, ParsesAndRefuses) {
   const Subscription s = parse_subscription(std::map<std::string, std::string>{{"rate", "120"}, {"format", "json"}});
   EXPECT_EQ(s.rate, 120);
   EXPECT_EQ(s.decimation, 1);
-  EXPECT_EQ(s.format, FrameFormat::json);
+  EXPECT_EQ(s.format, FrameFormat::json_text);
   for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
            {"rate", "0"}, {"rate", "251"}, {"rate", "6x"}, {"decimation", "0"}, {"format", "xml"}}) {
     try {

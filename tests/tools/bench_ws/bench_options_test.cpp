@@ -51,8 +51,24 @@ TEST(BenchOptions, SessionsGiveOneClientEachUnlessTold) {
   EXPECT_EQ(b.token, "teacher");
   EXPECT_EQ(parse({"--sessions", "3", "--clients", "12"}).clients, 12);
   EXPECT_EQ(parse({}).sessions, 0);
-  EXPECT_EQ(refusal({"--sessions", "201"}), "--sessions: must be a whole number in [0, 200], got '201'");
+  EXPECT_EQ(parse({"--sessions", "200"}).clients, 201);
+  EXPECT_EQ(refusal({"--sessions", "1001"}), "--sessions: must be a whole number in [0, 1000], got '1001'");
   EXPECT_EQ(refusal({"--mode", "state", "--sessions", "2"}), "--sessions: needs --mode ws");
+}
+
+TEST(BenchOptions, BindFromGivesEachClientAnAddressOfTheBlock) {
+  EXPECT_FALSE(parse({}).bind_from);
+  const BenchOptions b = parse({"--bind-from", "127.0.3.9/16", "--clients", "300"});
+  ASSERT_TRUE(b.bind_from);
+  EXPECT_EQ(b.bind_from->first, 0x7f000000u) << "host bits are dropped";
+  EXPECT_EQ(b.bind_from->size, 65536u);
+  EXPECT_EQ(parse_address_block("10.1.2.3/30", "--x").size, 4u);
+  EXPECT_EQ(refusal({"--bind-from", "127.0.0.0/30", "--clients", "4"}),
+            "--bind-from: holds 3 client addresses, fewer than --clients 4");
+  for (const char* bad : {"127.0.0.1", "127.0.0.0/31", "127.0.0.0/7", "::1/64", "127.0.0.0/x", "127.0.0.0/016"})
+    EXPECT_EQ(refusal({"--bind-from", bad}), std::string("--bind-from: must be an IPv4 block A.B.C.D/N with N in "
+                                                         "[8, 30], got '") +
+                                                 bad + "'");
 }
 
 TEST(BenchOptions, RefusalsNameTheOptionAndTheLimit) {

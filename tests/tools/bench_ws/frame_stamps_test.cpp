@@ -48,7 +48,7 @@ TEST(FrameStamps, OldestAndNewestStampOfTheMainRobotsRows) {
   const std::vector<StampedSample> main = {stamped(0, 7'000'000'000), stamped(0, 8'000'000'000)};
   const std::vector<net::RobotRows> robots = {{1, ghost}, {0, main}};
   const RowLayout layout = server_layout();
-  for (net::FrameFormat format : {net::FrameFormat::binary, net::FrameFormat::json}) {
+  for (net::FrameFormat format : {net::FrameFormat::binary, net::FrameFormat::json_text}) {
     const std::string message = net::encode_state_frame(format, 9, robots);
     const auto stamps = main_robot_stamps(net::decode_state_frame(format, message, layout.row_size), layout);
     ASSERT_TRUE(stamps);

@@ -41,6 +41,16 @@ TEST(BenchStats, ProcStatSkipsACommandNameWithSpacesAndParentheses) {
   EXPECT_FALSE(parse_proc_stat("no parenthesis", 100.0));
 }
 
+TEST(BenchStats, ProcStatusGivesTheResidentSetInBytes) {
+  EXPECT_EQ(parse_proc_status_rss("Name:\tpsplab\nVmPeak:\t  9000 kB\nVmRSS:\t    2048 kB\nThreads: 4\n"),
+            2048.0 * 1024);
+  EXPECT_FALSE(parse_proc_status_rss("Name:\tpsplab\n"));
+  EXPECT_FALSE(parse_proc_status_rss("VmRSS:\t 12 MB\n"));
+  const auto own = read_process_rss(static_cast<int>(getpid()));
+  ASSERT_TRUE(own);
+  EXPECT_GT(*own, 1 << 20);
+}
+
 TEST(BenchStats, ReadsThisProcessCpu) {
   volatile double x = 0;
   for (int i = 0; i < 20'000'000; ++i) x = x + std::sqrt(static_cast<double>(i));  // burn a little CPU
