@@ -167,7 +167,11 @@ const char* const kServeUsage =
     "                                           threads off it; --no-mlock: do not lock memory (mlockall);\n"
     "                                           --data DIR (default ./psplab-data): the SQLite store that a\n"
     "                                           restart restores every session from; --checkpoint-interval S\n"
-    "                                           in [0.1, 60] (default 1): simulated s between checkpoints\n";
+    "                                           in [0.1, 60] (default 1): simulated s between checkpoints;\n"
+    "                                           --max-sessions N in [0, 5000] (default: 100 per core, within a\n"
+    "                                           quarter of the memory at 16 MiB each and --max-robots):\n"
+    "                                           student sessions; --threads N in [1, 64] (default: the cores):\n"
+    "                                           I/O threads\n";
 
 int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream& err) {
   std::vector<std::string> args(argv.begin(), argv.end());
@@ -231,7 +235,26 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   config.spin_ns = 1000 * opts.integer("spin-us", kDefaultSpinUs, 0, 900);
   config.loop_cpu = loop_cpu(opts.get("loop-cpu").value_or("auto"));
 
-  const auto max_sessions = static_cast<std::size_t>(opts.integer("max-sessions", 40, 0, 200));
+  // What the simulation thread steps in real time: a robot's period measured now, on this machine
+  const Scenario start_scenario = live::parse_live_scenario(config.scenario, {config.base_dir, config.loop_timing});
+  const double step_cost = live::measure_step_cost(make_simulation(start_scenario));
+  const double period = start_scenario.simulation.control_period;
+  const auto max_robots = static_cast<std::size_t>(opts.integer(
+      "max-robots", static_cast<std::int64_t>(std::min<std::size_t>(live::robots_within(period, step_cost), 10'000)), 1,
+      10'000));
+  log("a robot's control period costs " + json(std::round(step_cost * 1e8) / 100).dump() + " µs here: at most " +
+      std::to_string(max_robots) + " robots (--max-robots" +
+      (opts.get("max-robots") ? "" : ", the default: half of each " + json(period * 1e3).dump() + " ms period") + ")");
+  // Students the machine holds: by its cores, its memory and the robots (docs/load.md, "A class").
+  const unsigned cores = static_cast<unsigned>(live::allowed_cpus().size());
+  const std::uint64_t memory = live::usable_memory_bytes();
+  const auto max_sessions = static_cast<std::size_t>(opts.integer(
+      "max-sessions", static_cast<std::int64_t>(live::sessions_within(cores, memory, max_robots)), 0, 5000));
+  log("at most " + std::to_string(max_sessions) + " student sessions (--max-sessions" +
+      (opts.get("max-sessions")
+           ? ")"
+           : ", the default: " + std::to_string(live::kSessionsPerCore) + " per core of " + std::to_string(cores) +
+                 ", within a quarter of " + std::to_string(memory >> 20) + " MiB and the robots)"));
   net::ServerLimits limits;
   // A class behind one NAT or proxy address: every student's sockets, the teacher's and some viewers.
   limits.max_clients_per_address =
@@ -246,7 +269,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
       static_cast<std::size_t>(opts.integer("max-body", static_cast<std::int64_t>(limits.max_body), 64, 64 << 20));
   limits.idle_timeout = std::chrono::seconds(opts.integer("ws-idle-timeout", 30, 2, 3600));
   const double rate = opts.number("rate-limit", 50, 0, 1e6);  // commands/s per client; 0 = no limit
-  const int threads = static_cast<int>(opts.integer("threads", 1, 1, 16));
+  // I/O threads: one per core by default (the simulation thread has its own, pinned to the last)
+  const int threads = static_cast<int>(opts.integer("threads", std::max(1u, cores), 1, 64));
 
   const classroom::AccessPolicy access(token, open_writes);
   const std::optional<PublicUrl> public_url =
@@ -268,18 +292,8 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
   } catch (const store::StoreError& e) {
     throw InputError("--data", e.what());
   }
-  const Scenario start_scenario = live::parse_live_scenario(config.scenario, {config.base_dir, config.loop_timing});
   StoredClass stored = read_stored_class(*store, start_scenario.robot);
   store::StoreWriter writer(*store, log_line);
-  // What the simulation thread steps in real time: a robot's period measured now, on this machine
-  const double step_cost = live::measure_step_cost(make_simulation(start_scenario));
-  const double period = start_scenario.simulation.control_period;
-  const auto max_robots = static_cast<std::size_t>(opts.integer(
-      "max-robots", static_cast<std::int64_t>(std::min<std::size_t>(live::robots_within(period, step_cost), 10'000)), 1,
-      10'000));
-  log("a robot's control period costs " + json(std::round(step_cost * 1e8) / 100).dump() + " µs here: at most " +
-      std::to_string(max_robots) + " robots (--max-robots" +
-      (opts.get("max-robots") ? "" : ", the default: half of each " + json(period * 1e3).dump() + " ms period") + ")");
 
   // One simulation thread steps the main session and every student's, on one set of deadlines.
   live::LoopGroup loops({config.realtime_priority, config.spin_ns, config.loop_cpu, 1 + max_sessions});

@@ -24,11 +24,21 @@ TEST(RobotBudget, TheMeasuredCostIsAPeriodsCpuTimeAndLeavesTheSimulationAlone) {
       nlohmann::json::parse(R"({"duration": 1, "trajectory": {"kind": "circle"}, "controller": {"kind": "dgfnc"}})"),
       ".");
   const Simulation sim = make_simulation(scenario);
-  const double cost = measure_step_cost(sim, 3, 200);
+  const double cost = measure_step_cost(sim, 3, 200, 100);
   EXPECT_GT(cost, 1e-8);
   // a sanitized step takes many times as long (about 1.4 ms under ASan), the optimised one a few µs
   EXPECT_LT(cost, testing::kSanitized ? 1e-2 : 1e-3);
   EXPECT_EQ(sim.steps(), 0) << "a copy was stepped";
+}
+
+TEST(SessionBudget, AHundredStudentsPerCoreWithinAQuarterOfTheMemoryAndTheRobots) {
+  constexpr std::uint64_t kGiB = 1ull << 30;
+  EXPECT_EQ(sessions_within(2, 24 * kGiB, 250), 200u) << "this machine: the cores decide";
+  EXPECT_EQ(sessions_within(8, 24 * kGiB, 250), 249u) << "the robots decide: one is the teacher's";
+  EXPECT_EQ(sessions_within(4, 4 * kGiB, 10'000), 64u) << "a quarter of 4 GiB at 16 MiB";
+  EXPECT_EQ(sessions_within(0, 24 * kGiB, 250), 100u) << "an unknown core count counts as one";
+  EXPECT_EQ(sessions_within(2, 0, 250), 1u);
+  EXPECT_EQ(sessions_within(2, 24 * kGiB, 1), 1u);
 }
 
 }  // namespace
