@@ -158,6 +158,14 @@ class Classroom {
   std::vector<Member> all() const;
   /// The student sessions, in the order they were made.
   std::vector<Member> members() const;
+  /// An attached session: its attachment and what keeps it alive while it is used.
+  struct Attached {
+    Attachment* attachment = nullptr;
+    std::shared_ptr<const void> keep;
+  };
+  /// Every session's attachment that is set, the main one's first, the rest in no particular order:
+  /// what the stream timer walks a thousand times a second (no names copied, no sorting).
+  std::vector<Attached> attachments() const;
   std::size_t size() const;  ///< student sessions now
   /// Robots stepped now (every session's and their ghosts), with those of sessions under way.
   std::size_t robots() const;

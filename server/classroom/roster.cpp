@@ -87,6 +87,16 @@ std::vector<Member> Classroom::all() const {
   return out;
 }
 
+std::vector<Classroom::Attached> Classroom::attachments() const {
+  std::vector<Attached> out;
+  if (main_attachment_) out.push_back({main_attachment_.get(), main_attachment_});
+  const std::lock_guard lock(mutex_);
+  out.reserve(1 + entries_.size());
+  for (const auto& [id, e] : entries_)
+    if (e->attachment) out.push_back({e->attachment.get(), e});
+  return out;
+}
+
 std::size_t Classroom::size() const {
   const std::lock_guard lock(mutex_);
   return entries_.size();

@@ -169,7 +169,7 @@ const char* const kServeUsage =
     "                                           restart restores every session from; --checkpoint-interval S\n"
     "                                           in [0.1, 60] (default 1): simulated s between checkpoints;\n"
     "                                           --max-sessions N in [0, 5000] (default: 100 per core, within a\n"
-    "                                           quarter of the memory at 16 MiB each and --max-robots):\n"
+    "                                           half of the memory at 16 MiB each and --max-robots):\n"
     "                                           student sessions; --threads N in [1, 64] (default: the cores):\n"
     "                                           I/O threads\n";
 
@@ -254,7 +254,7 @@ int cmd_serve(std::span<const std::string> argv, std::ostream& out, std::ostream
       (opts.get("max-sessions")
            ? ")"
            : ", the default: " + std::to_string(live::kSessionsPerCore) + " per core of " + std::to_string(cores) +
-                 ", within a quarter of " + std::to_string(memory >> 20) + " MiB and the robots)"));
+                 ", within half of " + std::to_string(memory >> 20) + " MiB and the robots)"));
   net::ServerLimits limits;
   // A class behind one NAT or proxy address: every student's sockets, the teacher's and some viewers.
   limits.max_clients_per_address =

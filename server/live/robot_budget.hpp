@@ -34,8 +34,8 @@ inline constexpr std::size_t kSessionsPerCore = 100;
 /// Memory a student session may hold once its history and past are full (11.3 MiB measured,
 /// docs/load.md), with headroom for its sockets' buffers.
 inline constexpr std::uint64_t kSessionMemoryBytes = 16ull << 20;
-/// Share of the machine's memory the students' sessions may take.
-inline constexpr double kSessionMemoryShare = 0.25;
+/// Share of the machine's (or the container's) memory the students' sessions may take.
+inline constexpr double kSessionMemoryShare = 0.5;
 
 /// The default of --max-sessions: kSessionsPerCore per core, no more than kSessionMemoryShare of
 /// `memory_bytes` at kSessionMemoryBytes each, and no more than the robots allow (one each, the

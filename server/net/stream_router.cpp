@@ -121,11 +121,10 @@ void StreamRouter::send_class() {
 std::chrono::steady_clock::duration StreamRouter::tick() {
   send_class();
   std::chrono::steady_clock::duration next = kClassPeriod;
-  for (const classroom::Member& m : classroom_.all())
-    if (m.attachment) {
-      auto* endpoint = static_cast<SessionEndpoint*>(m.attachment);
-      next = std::min({next, endpoint->hub().tick(), endpoint->foxglove().tick()});
-    }
+  for (const classroom::Classroom::Attached& a : classroom_.attachments()) {
+    auto* endpoint = static_cast<SessionEndpoint*>(a.attachment);
+    next = std::min({next, endpoint->hub().tick(), endpoint->foxglove().tick()});
+  }
   return next;
 }
 

@@ -188,6 +188,11 @@ TEST_F(RosterTest, OnlyTheTeacherRemovesAStudentsSessionAndItsWatchersAreLetGo) 
   ASSERT_TRUE(attached.contains(ada.id));
   EXPECT_EQ(room_.get(ada.id).attachment, attached[ada.id].get());
   EXPECT_EQ(room_.describe(room_.get(ada.id))["clients"], 2) << "the attachment's watchers";
+  const std::vector<Classroom::Attached> walked = room_.attachments();
+  ASSERT_EQ(walked.size(), 2u);
+  EXPECT_EQ(walked[0].attachment, main_attachment.get()) << "the main session's first";
+  EXPECT_EQ(walked[1].attachment, attached[ada.id].get());
+  EXPECT_TRUE(walked[1].keep) << "keeps the session alive while the timer uses it";
 
   EXPECT_EQ(refusal_of([&] { room_.remove(bench_.caller_of(ada), ada.id); }).reason, Reason::forbidden);
   EXPECT_EQ(refusal_of([&] { room_.remove(Caller::anonymous(), ada.id); }).reason, Reason::unauthorized);
@@ -204,6 +209,7 @@ TEST_F(RosterTest, OnlyTheTeacherRemovesAStudentsSessionAndItsWatchersAreLetGo) 
   EXPECT_EQ(removed_, std::vector<std::string>{ada.id});
   EXPECT_EQ(attached[ada.id]->closed, std::vector<std::string>{"the session was removed"});
   EXPECT_TRUE(main_attachment->closed.empty());
+  EXPECT_EQ(room_.attachments().size(), 1u);
   EXPECT_EQ(kept.session->submit(live::Pause{}, {}), live::SubmitStatus::stopped) << "stopped, still there";
   const auto lines = bench_.lines();
   EXPECT_NE(std::find(lines.begin(), lines.end(), "session " + ada.id + " 'Ada' removed"), lines.end());

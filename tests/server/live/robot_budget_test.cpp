@@ -31,11 +31,11 @@ TEST(RobotBudget, TheMeasuredCostIsAPeriodsCpuTimeAndLeavesTheSimulationAlone) {
   EXPECT_EQ(sim.steps(), 0) << "a copy was stepped";
 }
 
-TEST(SessionBudget, AHundredStudentsPerCoreWithinAQuarterOfTheMemoryAndTheRobots) {
+TEST(SessionBudget, AHundredStudentsPerCoreWithinHalfTheMemoryAndTheRobots) {
   constexpr std::uint64_t kGiB = 1ull << 30;
   EXPECT_EQ(sessions_within(2, 24 * kGiB, 250), 200u) << "this machine: the cores decide";
   EXPECT_EQ(sessions_within(8, 24 * kGiB, 250), 249u) << "the robots decide: one is the teacher's";
-  EXPECT_EQ(sessions_within(4, 4 * kGiB, 10'000), 64u) << "a quarter of 4 GiB at 16 MiB";
+  EXPECT_EQ(sessions_within(4, 2 * kGiB, 10'000), 64u) << "half of a 2 GiB container at 16 MiB";
   EXPECT_EQ(sessions_within(0, 24 * kGiB, 250), 100u) << "an unknown core count counts as one";
   EXPECT_EQ(sessions_within(2, 0, 250), 1u);
   EXPECT_EQ(sessions_within(2, 24 * kGiB, 1), 1u);
