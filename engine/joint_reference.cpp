@@ -29,7 +29,7 @@ ReferenceGenerator::ReferenceGenerator(const RobotModel& model) : model_(&model)
 void ReferenceGenerator::seed(const Vec3& d) {
   last_.position = d;
   last_.angle = model_->screw_ratio() * d;
-  last_.tool.position = forward_kinematics(*model_, d).tool;
+  last_.tool = {forward_kinematics(*model_, d).tool, Vec3::Zero(), Vec3::Zero()};  // at rest
 }
 
 const JointReference& ReferenceGenerator::update(const ToolSample& tool) {

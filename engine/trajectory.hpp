@@ -20,9 +20,9 @@ namespace psplab {
 
 /// Desired tool-tip motion at one instant, base frame {B}.
 struct ToolSample {
-  Vec3 position;      ///< tool tip [m], {B}.
-  Vec3 velocity;      ///< tool-tip velocity [m/s], {B}.
-  Vec3 acceleration;  ///< tool-tip acceleration [m/s²], {B}.
+  Vec3 position = Vec3::Zero();      ///< tool tip [m], {B}.
+  Vec3 velocity = Vec3::Zero();      ///< tool-tip velocity [m/s], {B}.
+  Vec3 acceleration = Vec3::Zero();  ///< tool-tip acceleration [m/s²], {B}.
 };
 
 /// Thrown for an invalid trajectory parameter. what() reads

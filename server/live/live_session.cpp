@@ -116,7 +116,10 @@ void LiveSession::stop() {
 }
 
 SubmitStatus LiveSession::submit(Command command, ReplyHandler on_reply) {
-  return impl_->enqueue(std::move(command), std::move(on_reply));
+  const SubmitStatus s = impl_->enqueue(std::move(command), std::move(on_reply));
+  // a client's refusal; the worker's own requests (an anchor, an auto-reset) retry unseen
+  if (s == SubmitStatus::busy) impl_->counters().count_busy();
+  return s;
 }
 
 Reply LiveSession::call(Command command, std::chrono::milliseconds timeout) {

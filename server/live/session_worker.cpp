@@ -99,10 +99,7 @@ SubmitStatus LiveSession::Impl::enqueue(Command command, ReplyHandler on_reply) 
   p->handler = std::move(on_reply);
   const bool queued = inbox.try_push(p);
   submitting.fetch_sub(1);
-  if (!queued) {
-    counters().count_busy();
-    return SubmitStatus::busy;
-  }
+  if (!queued) return SubmitStatus::busy;
   group->wake();
   return SubmitStatus::accepted;
 }

@@ -28,6 +28,18 @@ TEST(JointReference, PositionsRatesAndAccelerationsAreConsistent) {
   }
 }
 
+TEST(JointReference, AGeneratorThatHasNotUpdatedHoldsTheHomePoseAtRest) {
+  // a checkpoint of a session that has not stepped writes this reference: every number finite
+  const RobotModel model;
+  const ReferenceGenerator generator(model);
+  const JointReference& r = generator.last();
+  EXPECT_TRUE(r.tool.position.allFinite());
+  EXPECT_EQ(r.tool.velocity, Vec3::Zero());
+  EXPECT_EQ(r.tool.acceleration, Vec3::Zero());
+  EXPECT_EQ(r.velocity, Vec3::Zero());
+  EXPECT_EQ(r.acceleration, Vec3::Zero());
+}
+
 TEST(JointReference, ARestoredGeneratorContinuesFromTheSameNewtonStart) {
   const RobotModel model;
   const Circle circle;
