@@ -26,12 +26,16 @@ std::string field_name(std::string_view kind, std::string_view name) {
   return std::string(kind) + "." + std::string(name);
 }
 
-/// A position or coordinate [m]: any finite value (reachability is checked elsewhere).
+/// Positions and coordinates lie within ±kMaxCoordinate [m] (reachability is checked elsewhere):
+/// far beyond any robot, near enough that a segment's derivatives stay finite.
+constexpr double kMaxCoordinate = 1000.0;
+
+/// A position or coordinate [m]: finite, within ±kMaxCoordinate.
 template <int N>
 void require_finite(const std::string& field, const Eigen::Matrix<double, N, 1>& value) {
-  if (value.allFinite()) return;
+  if (value.allFinite() && value.cwiseAbs().maxCoeff() <= kMaxCoordinate) return;
   std::ostringstream os;
-  os << "must be finite, got ";
+  os << "must be finite and within ±" << kMaxCoordinate << " m, got ";
   if (N > 1) os << "(";
   for (int i = 0; i < N; ++i) os << (i > 0 ? ", " : "") << value[i];
   os << (N > 1 ? ") m" : " m");
@@ -203,7 +207,8 @@ Waypoints::Waypoints(WaypointsParams params) : params_(std::move(params)) {
     const Waypoint& w = params_.points[k];
     const std::string prefix = "points[" + std::to_string(k) + "].";
     require_finite(field_name(kKind, prefix + "position"), w.position);
-    require_in(field_name(kKind, prefix + "duration"), w.duration, left_open(0.0, kMaxDuration, "s"));
+    // at least a control period: a segment's acceleration goes as its distance over duration²
+    require_in(field_name(kKind, prefix + "duration"), w.duration, closed(1e-3, kMaxDuration, "s"));
     require_in(field_name(kKind, prefix + "dwell"), w.dwell, closed(0.0, kMaxDuration, "s"));
     segment_starts_.push_back(t);
     t += w.duration + w.dwell;

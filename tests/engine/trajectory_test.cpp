@@ -532,6 +532,20 @@ TEST(TrajectoryErrors, BadParametersNameTheField) {
   expect_error(
       [&] {
         WaypointsParams p;
+        p.points[0].duration = 1e-300;  // shorter than a period: the acceleration would overflow
+        Waypoints{p};
+      },
+      "waypoints.points[0].duration");
+  expect_error(
+      [&] {
+        WaypointsParams p;
+        p.points[0].position.z() = 1e308;  // finite, but its segment's acceleration is not
+        Waypoints{p};
+      },
+      "waypoints.points[0].position");
+  expect_error(
+      [&] {
+        WaypointsParams p;
         p.points[3].duration = nan;
         Waypoints{p};
       },
