@@ -3,82 +3,67 @@
 namespace psplab {
 namespace {
 
-/// Kane's sums in the platform frame {T}, where R drops out (J_bᵀ M_b J_b is frame-invariant)
-/// and the platform inertia is diagonal. With the body Jacobians stacked, S = [J_P'; J_ω'; J_t']
-/// (9×3), and W = diag(m_p, I_p, m_t): M_bodies = Sᵀ·W·S, and the generalised force of the
-/// body-space forces f (rows: force at P, moment, force at the tool) is Sᵀ·f.
-void kane_sums(const RobotParams& p, double payload_mass, const PlatformJacobians& jac,
-               const Eigen::Matrix<double, 9, 1>& f, Mat3& mass, Vec3& force) {
-  Eigen::Matrix<double, 9, 3> S;
-  S << jac.centre, jac.angular, jac.tool;
-  Eigen::Matrix<double, 9, 4> WF;  // [W·S | f]
-  WF.block<3, 3>(0, 0) = p.platform_mass * jac.centre;
-  WF.block<3, 3>(3, 0) = p.platform_inertia.asDiagonal() * jac.angular;
-  WF.block<3, 3>(6, 0) = payload_mass * jac.tool;
-  WF.col(3) = f;
-  Eigen::Matrix<double, 3, 4> sums;
-  sums.noalias() = S.transpose() * WF;
-  // M is symmetric: keep the lower triangle, mirror it.
-  mass << sums(0, 0), sums(1, 0), sums(2, 0), sums(1, 0), sums(1, 1), sums(2, 1), sums(2, 0), sums(2, 1), sums(2, 2);
-  force = sums.col(3);
-}
-
-/// Body-space bias forces: m_p·a_P, I·α + ω × Iω, m_t·a_t (all from J̇·ḋ, in {T}).
-Eigen::Matrix<double, 9, 1> bias_forces(const RobotParams& p, double payload_mass, const PlatformAccelerationBias& ab) {
-  const Vec3& I = p.platform_inertia;
-  Eigen::Matrix<double, 9, 1> f;
-  f << p.platform_mass * ab.centre, I.cwiseProduct(ab.angular) + ab.omega.cross(I.cwiseProduct(ab.omega)),
-      payload_mass * ab.tool;
+/// Σ_b J_b'ᵀ·f_b: the generalised force [N] of body-space forces in {T}: a force at P, a moment on
+/// the platform, a force at the tool tip (Kane's sums are frame-invariant, so {T} serves).
+Vec3 generalised(const PlatformJacobians& jac, const Vec3& at_centre, const Vec3& moment, const Vec3& at_tool) {
+  Vec3 f;
+  f.noalias() = jac.centre.transpose() * at_centre;
+  f.noalias() += jac.angular.transpose() * moment;
+  f.noalias() += jac.tool.transpose() * at_tool;
   return f;
 }
 
-/// What forward and inverse dynamics need, without the {B} Jacobians: M, and the generalised
-/// forces C·q̇ + G − F_ext of everything except the drives and the stops, summed in {T}.
-struct Balance {
-  Mat3 mass;
-  Vec3 passive;
-};
-
-Balance balance(const RobotModel& model, const PlatformPose& pose, const Vec3& dd, const PlantInputs& in) {
+/// M = Σ_b J_b'ᵀ·M_b·J_b' + (m_s + J_m κ²)·I in {T}, where the platform inertia is diagonal;
+/// the lower triangle is summed and mirrored, so M is exactly symmetric.
+Mat3 mass_matrix(const RobotModel& model, double payload_mass, const PlatformJacobians& jac) {
   const RobotParams& p = model.params();
-  const PlatformJacobians jac = platform_jacobians(model, pose);
-  const PlatformAccelerationBias ab = platform_acceleration_bias(model, pose, jac, dd);
-  const Mat3& R = pose.rotation;
-  // Gravity −g·e_z enters like an upward acceleration g·Rᵀe_z of each mass; external forces
-  // are rotated into {T} (skipped when zero, which changes nothing).
-  const Vec3 up = p.gravity * R.row(2).transpose();
-  Eigen::Matrix<double, 9, 1> f = bias_forces(p, in.payload_mass, ab);
-  f.segment<3>(0) += p.platform_mass * up;
-  f.segment<3>(6) += in.payload_mass * up;
-  if ((in.platform_force.array() != 0.0).any()) f.segment<3>(0) -= R.transpose() * in.platform_force;
-  if ((in.platform_moment.array() != 0.0).any()) f.segment<3>(3) -= R.transpose() * in.platform_moment;
-  if ((in.tool_force.array() != 0.0).any()) f.segment<3>(6) -= R.transpose() * in.tool_force;
-  Balance b;
-  kane_sums(p, in.payload_mass, jac, f, b.mass, b.passive);
-  b.mass.diagonal().array() += model.actuator_mass();
-  b.passive.array() += p.gravity * p.carriage_mass;  // carriages lift their own weight directly
-  return b;
+  const Vec3& I = p.platform_inertia;
+  Mat3 mass;
+  for (int j = 0; j < 3; ++j)
+    for (int i = j; i < 3; ++i) {
+      double sum = 0.0;
+      for (int k = 0; k < 3; ++k)
+        sum += p.platform_mass * jac.centre(k, i) * jac.centre(k, j) + I[k] * jac.angular(k, i) * jac.angular(k, j) +
+               payload_mass * jac.tool(k, i) * jac.tool(k, j);
+      mass(i, j) = sum;
+      mass(j, i) = sum;
+    }
+  mass.diagonal().array() += model.actuator_mass();
+  return mass;
 }
 
-/// Solves M·x = b for symmetric positive definite 3×3 M by M = L·D·Lᵀ (no pivoting needed: M is
-/// SPD and dominated by the reflected rotor inertia on its diagonal). Uses the lower triangle.
-Vec3 solve_spd(const Mat3& m, const Vec3& b) {
-  const double inv0 = 1.0 / m(0, 0);
-  const double l10 = m(1, 0) * inv0, l20 = m(2, 0) * inv0;
-  const double d1 = m(1, 1) - l10 * m(1, 0);
-  const double inv1 = 1.0 / d1;
-  const double l21 = (m(2, 1) - l20 * m(1, 0)) * inv1;
-  const double d2 = m(2, 2) - l20 * m(2, 0) - l21 * l21 * d1;
-  const double y0 = b[0];
-  const double y1 = b[1] - l10 * y0;
-  const double y2 = b[2] - l20 * y0 - l21 * y1;
-  const double x2 = y2 / d2;
-  const double x1 = y1 * inv1 - l21 * x2;
-  const double x0 = y0 * inv0 - l10 * x1 - l20 * x2;
-  return Vec3(x0, x1, x2);
+/// C·q̇ [N]: the generalised body-space bias forces m_p·a_P, I·α + ω × Iω, m_t·a_t (all from J̇·ḋ, {T}).
+Vec3 bias_forces(const RobotParams& p, double payload_mass, const PlatformJacobians& jac,
+                 const PlatformAccelerationBias& ab) {
+  const Vec3& I = p.platform_inertia;
+  return generalised(jac, p.platform_mass * ab.centre,
+                     I.cwiseProduct(ab.angular) + ab.omega.cross(I.cwiseProduct(ab.omega)), payload_mass * ab.tool);
 }
 
 }  // namespace
+
+MassFactor::MassFactor(const Mat3& m) {
+  const double minor2 = m(0, 0) * m(1, 1) - m(1, 0) * m(1, 0);      // Δ₂
+  const double cofactor20 = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);  // of m₂₀
+  const double minor3 = minor2 * m(2, 2) + m(2, 0) * cofactor20 - m(0, 0) * m(2, 1) * m(2, 1) +
+                        m(1, 0) * m(2, 0) * m(2, 1);  // Δ₃ = det M
+  const double inverse_all = 1.0 / (m(0, 0) * minor2 * minor3);
+  inv0_ = minor2 * minor3 * inverse_all;             // 1/m₀₀
+  inv1_ = m(0, 0) * m(0, 0) * minor3 * inverse_all;  // m₀₀/Δ₂
+  inv2_ = minor2 * minor2 * m(0, 0) * inverse_all;   // Δ₂/Δ₃
+  l10_ = m(1, 0) * inv0_;
+  l20_ = m(2, 0) * inv0_;
+  l21_ = (m(2, 1) - l20_ * m(1, 0)) * inv1_;
+}
+
+Vec3 MassFactor::solve(const Vec3& b) const {
+  const double y1 = b[1] - l10_ * b[0];
+  const double y2 = b[2] - l20_ * b[0] - l21_ * y1;
+  const double x2 = y2 * inv2_;
+  const double x1 = y1 * inv1_ - l21_ * x2;
+  const double x0 = b[0] * inv0_ - l10_ * x1 - l20_ * x2;
+  return Vec3(x0, x1, x2);
+}
 
 PlantInputs nominal_inputs(const RobotModel& model) {
   PlantInputs in;
@@ -87,14 +72,70 @@ PlantInputs nominal_inputs(const RobotModel& model) {
   return in;
 }
 
+bool PositionTerms::hold_for(const PlantInputs& in) const {
+  return in.payload_mass == payload_mass && in.platform_force == platform_force &&
+         in.platform_moment == platform_moment && in.tool_force == tool_force;
+}
+
+namespace {
+
+/// Everything of `at` but the pose, from its pose, for the payload and wrench of `in`.
+void fill_position_terms(const RobotModel& model, const PlantInputs& in, PositionTerms& at) {
+  const RobotParams& p = model.params();
+  platform_jacobians(model, at.pose, at.jac);
+  at.mass = mass_matrix(model, in.payload_mass, at.jac);
+  at.factor = MassFactor(at.mass);
+  // Gravity −g·e_z enters like an upward acceleration g·Rᵀe_z of each mass; external forces are
+  // rotated into {T} (skipped when zero, which changes nothing).
+  const Mat3& R = at.pose.rotation;
+  const Vec3 up = p.gravity * R.row(2).transpose();
+  Vec3 at_centre = p.platform_mass * up;
+  Vec3 moment = Vec3::Zero();
+  Vec3 at_tool = in.payload_mass * up;
+  if ((in.platform_force.array() != 0.0).any()) at_centre -= R.transpose() * in.platform_force;
+  if ((in.platform_moment.array() != 0.0).any()) moment -= R.transpose() * in.platform_moment;
+  if ((in.tool_force.array() != 0.0).any()) at_tool -= R.transpose() * in.tool_force;
+  at.static_force = generalised(at.jac, at_centre, moment, at_tool);
+  at.static_force.array() += p.gravity * p.carriage_mass;  // carriages lift their own weight directly
+  at.payload_mass = in.payload_mass;
+  at.platform_force = in.platform_force;
+  at.platform_moment = in.platform_moment;
+  at.tool_force = in.tool_force;
+  at.remembered_velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
+}
+
+}  // namespace
+
+PositionTerms position_terms(const RobotModel& model, const PlatformPose& pose, const PlantInputs& in) {
+  PositionTerms at;
+  at.pose = pose;
+  fill_position_terms(model, in, at);
+  return at;
+}
+
+void position_terms(const RobotModel& model, const Vec3& d, const PlantInputs& in, PositionTerms& at) {
+  forward_kinematics(model, d, at.pose);
+  fill_position_terms(model, in, at);
+}
+
+Vec3 velocity_product_forces(const RobotModel& model, const PositionTerms& at, const Vec3& dd) {
+  if (dd == at.remembered_velocity) return at.remembered_velocity_product;
+  return bias_forces(model.params(), at.payload_mass, at.jac, platform_acceleration_bias(model, at.pose, at.jac, dd));
+}
+
+void remember_velocity_product(const RobotModel& model, PositionTerms& at, const Vec3& dd) {
+  at.remembered_velocity_product = velocity_product_forces(model, at, dd);
+  at.remembered_velocity = dd;
+}
+
 DynamicsEvaluation evaluate_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, double payload_mass) {
   const RobotParams& p = model.params();
   DynamicsEvaluation ev{forward_kinematics(model, d), {}, {}, {}};
   ev.jac = jacobians(model, ev.pose);
   ev.accel_bias = acceleration_bias(model, ev.pose, ev.jac, dd);
   DynamicsTerms& t = ev.terms;
-  kane_sums(p, payload_mass, ev.jac.local, bias_forces(p, payload_mass, ev.accel_bias.local), t.mass, t.coriolis);
-  t.mass.diagonal().array() += model.actuator_mass();
+  t.mass = mass_matrix(model, payload_mass, ev.jac.local);
+  t.coriolis = bias_forces(p, payload_mass, ev.jac.local, ev.accel_bias.local);
   // G = −Σ J_bᵀ m_b g with g = −g·e_z; carriages lift their own weight directly.
   t.gravity =
       p.gravity * (p.platform_mass * ev.jac.centre.row(2).transpose() + payload_mass * ev.jac.tool.row(2).transpose());
@@ -130,20 +171,26 @@ Vec3 stop_forces(const RobotModel& model, const Vec3& d, const Vec3& dd) {
   return f;
 }
 
+Vec3 forward_dynamics(const RobotModel& model, const PositionTerms& at, const Vec3& d, const Vec3& dd,
+                      const PlantInputs& in) {
+  const Vec3 rhs = actuator_forces(model, dd, in) + stop_forces(model, d, dd) - at.static_force -
+                   velocity_product_forces(model, at, dd);
+  return at.factor.solve(rhs);
+}
+
 Vec3 forward_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const PlantInputs& in) {
   return forward_dynamics(model, forward_kinematics(model, d), d, dd, in);
 }
 
 Vec3 forward_dynamics(const RobotModel& model, const PlatformPose& pose, const Vec3& d, const Vec3& dd,
                       const PlantInputs& in) {
-  const Balance b = balance(model, pose, dd, in);
-  const Vec3 rhs = actuator_forces(model, dd, in) + stop_forces(model, d, dd) - b.passive;
-  return solve_spd(b.mass, rhs);
+  return forward_dynamics(model, position_terms(model, pose, in), d, dd, in);
 }
 
 Vec3 inverse_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const Vec3& ddd, const PlantInputs& in) {
-  const Balance b = balance(model, forward_kinematics(model, d), dd, in);
-  const Vec3 required = b.mass * ddd + b.passive - stop_forces(model, d, dd);
+  const PositionTerms at = position_terms(model, forward_kinematics(model, d), in);
+  const Vec3 required =
+      at.mass * ddd + at.static_force + velocity_product_forces(model, at, dd) - stop_forces(model, d, dd);
   const double k = model.screw_ratio();
   Vec3 tau;
   for (int i = 0; i < 3; ++i)

@@ -105,14 +105,15 @@ void FuzzyNeuralController::control(const JointSignals& in, ControlOutput& out) 
       rule.firing = 0.0;  // a silent rule neither contributes nor adapts
       continue;
     }
-    const double firing = std::exp(-weighted / product);
+    const double inverse_product = 1.0 / product;  // 1/σ_0² = σ_1²/(σ_0²σ_1²), and so on: one division
+    const double firing = std::exp(-weighted * inverse_product);
     rule.firing = firing;
     u_fnn += rule.weight * firing;
     max_firing = std::max(max_firing, firing);
     const double centre_step = 2 * centre_rate * rule.weight * firing;  // pre-step ξ_k
     rule.weight += (weight_rate - leak_rate * rule.weight) * firing;
-    rule.centre[0] += centre_step * offset[0] / width_sq[0];  // ·(z_i − m_ik)/σ_ik²
-    rule.centre[1] += centre_step * offset[1] / width_sq[1];
+    rule.centre[0] += centre_step * offset[0] * (width_sq[1] * inverse_product);  // ·(z_i − m_ik)/σ_ik²
+    rule.centre[1] += centre_step * offset[1] * (width_sq[0] * inverse_product);
     project(rule, p);
   }
   out.u_fnn = u_fnn / p.h;

@@ -5,46 +5,59 @@
 namespace psplab {
 namespace {
 
-bool finite(const PlantInputs& in) {
-  return in.motor_torque.allFinite() && in.fault_factor.allFinite() && in.torque_disturbance.allFinite() &&
-         in.platform_force.allFinite() && in.platform_moment.allFinite() && in.tool_force.allFinite() &&
-         std::isfinite(in.payload_mass) && std::isfinite(in.friction.viscous) && std::isfinite(in.friction.coulomb) &&
-         std::isfinite(in.friction.smoothing);
+/// True when every number of the step is finite: 0·x is 0 for a finite x and NaN otherwise, so one
+/// sum of them tells (cheaper than a test per number, on every step; no sum of large x can overflow).
+bool finite_step(const RobotState& state, const PlantInputs& in, double h) {
+  const auto zeros = [](const Vec3& v) { return (0.0 * v).sum(); };
+  const double sum = zeros(in.motor_torque) + zeros(in.fault_factor) + zeros(in.torque_disturbance) +
+                     zeros(in.platform_force) + zeros(in.platform_moment) + zeros(in.tool_force) +
+                     zeros(state.position) + zeros(state.velocity) + 0.0 * in.payload_mass + 0.0 * in.friction.viscous +
+                     0.0 * in.friction.coulomb + 0.0 * in.friction.smoothing + 0.0 * h;
+  return sum == 0.0;
 }
 
-/// An RK4 step and its last stage's slopes (v₄, a₄), which the error estimate needs.
-struct Rk4Step {
+/// A step of the fourth-order Runge–Kutta–Nyström method and its last stage's slopes (v₄, a₄), which
+/// the error estimate needs.
+struct NystromStep {
   RobotState next;
   Vec3 v4, a4;
 };
 
-Rk4Step rk4(const RobotModel& model, const RobotState& s, const PlatformPose& pose, const PlantInputs& in, double h) {
-  const Vec3 a1 = forward_dynamics(model, pose, s.position, s.velocity, in);
-  const Vec3 v1 = s.velocity;
-  const Vec3 v2 = s.velocity + 0.5 * h * a1;
-  const Vec3 a2 = forward_dynamics(model, s.position + 0.5 * h * v1, v2, in);
-  const Vec3 v3 = s.velocity + 0.5 * h * a2;
-  const Vec3 a3 = forward_dynamics(model, s.position + 0.5 * h * v2, v3, in);
-  const Vec3 v4 = s.velocity + h * a3;
-  const Vec3 a4 = forward_dynamics(model, s.position + h * v3, v4, in);
-  Rk4Step step{{}, v4, a4};
-  step.next.position = s.position + (h / 6.0) * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-  step.next.velocity = s.velocity + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+/// RK4 in Nyström's form for q̈ = f(q, q̇) (Kreyszig, Advanced Engineering Mathematics, §21.3):
+/// RK4's velocity stages and weights, but stages 2 and 3 evaluated at one position,
+/// q + h/2·q̇ + h²/8·a₁ (the mean of RK4's two), and stage 4 at q + h·q̇ + h²/2·a₃. The new state
+/// is RK4's: q + h·q̇ + h²/6·(a₁ + a₂ + a₃), q̇ + h/6·(a₁ + 2a₂ + 2a₃ + a₄). Still fourth order, with
+/// three positions a step instead of four; `start` holds the position terms at s.position, `stage`
+/// is a buffer for the stages'.
+NystromStep nystrom(const RobotModel& model, const RobotState& s, const PositionTerms& start, const PlantInputs& in,
+                    double h, PositionTerms& stage) {
+  const Vec3& q = s.position;
+  const Vec3& v = s.velocity;
+  const Vec3 a1 = forward_dynamics(model, start, q, v, in);
+  PositionTerms& at = stage;  // the middle position's terms, then stage 4's
+  const Vec3 q_mid = q + 0.5 * h * v + (h * h / 8.0) * a1;
+  position_terms(model, q_mid, in, at);
+  const Vec3 a2 = forward_dynamics(model, at, q_mid, v + 0.5 * h * a1, in);
+  const Vec3 v3 = v + 0.5 * h * a2;
+  const Vec3 a3 = forward_dynamics(model, at, q_mid, v3, in);
+  const Vec3 q4 = q + h * v + (h * h / 2.0) * a3;
+  const Vec3 v4 = v + h * a3;
+  position_terms(model, q4, in, at);
+  const Vec3 a4 = forward_dynamics(model, at, q4, v4, in);
+  NystromStep step{{}, v4, a4};
+  step.next.position = q + h * v + (h * h / 6.0) * (a1 + a2 + a3);
+  step.next.velocity = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
   step.next.time = s.time + h;
   return step;
 }
 
-RobotState semi_implicit_euler(const RobotModel& model, const RobotState& s, const PlatformPose& pose,
+RobotState semi_implicit_euler(const RobotModel& model, const RobotState& s, const PositionTerms& start,
                                const PlantInputs& in, double h) {
   RobotState next;
-  next.velocity = s.velocity + h * forward_dynamics(model, pose, s.position, s.velocity, in);
+  next.velocity = s.velocity + h * forward_dynamics(model, start, s.position, s.velocity, in);
   next.position = s.position + h * next.velocity;
   next.time = s.time + h;
   return next;
-}
-
-bool finite_step(const RobotState& state, const PlantInputs& in, double h) {
-  return finite(in) && state.position.allFinite() && state.velocity.allFinite() && std::isfinite(h);
 }
 
 /// Stops and workspace limits at the new state `next`, whose pose is `pose`.
@@ -85,47 +98,52 @@ std::string fault_text(Fault fault, Reach limit) {
 }
 
 StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h, Integrator method) {
-  PlatformPose pose = forward_kinematics(model, state.position);
-  return integrate(model, state, pose, in, h, method);
+  PositionTerms terms = position_terms(model, forward_kinematics(model, state.position), in);
+  return integrate(model, state, terms, in, h, method);
 }
 
-StepReport integrate(const RobotModel& model, RobotState& state, PlatformPose& pose, const PlantInputs& in, double h,
+StepReport integrate(const RobotModel& model, RobotState& state, PositionTerms& terms, const PlantInputs& in, double h,
                      Integrator method) {
   StepReport report;
   if (!finite_step(state, in, h)) {
     report.fault = Fault::non_finite;
     return report;
   }
-  const RobotState next =
-      method == Integrator::rk4 ? rk4(model, state, pose, in, h).next : semi_implicit_euler(model, state, pose, in, h);
+  if (!terms.hold_for(in)) terms = position_terms(model, terms.pose, in);
+  PositionTerms end;
+  const RobotState next = method == Integrator::rk4 ? nystrom(model, state, terms, in, h, end).next
+                                                    : semi_implicit_euler(model, state, terms, in, h);
   if (!next.position.allFinite() || !next.velocity.allFinite()) {
     report.fault = Fault::non_finite;
     return report;
   }
-  PlatformPose next_pose = forward_kinematics(model, next.position);
-  report = check_step(model, next, next_pose);
+  position_terms(model, next.position, in, end);
+  report = check_step(model, next, end.pose);
   if (report.fault == Fault::none) {
     state = next;
-    pose = next_pose;
+    terms = end;
   }
   return report;
 }
 
-std::optional<StepReport> integrate_within(const RobotModel& model, RobotState& state, PlatformPose& pose,
+std::optional<StepReport> integrate_within(const RobotModel& model, RobotState& state, PositionTerms& terms,
                                            const PlantInputs& in, double h, const StepTolerance& tolerance) {
   if (!finite_step(state, in, h)) return std::nullopt;
-  const Rk4Step step = rk4(model, state, pose, in, h);
+  if (!terms.hold_for(in)) terms = position_terms(model, terms.pose, in);
+  PositionTerms end;
+  const NystromStep step = nystrom(model, state, terms, in, h, end);
   const RobotState& next = step.next;
   if (!next.position.allFinite() || !next.velocity.allFinite()) return std::nullopt;
-  PlatformPose next_pose = forward_kinematics(model, next.position);
-  const Vec3 a5 = forward_dynamics(model, next_pose, next.position, next.velocity, in);
+  position_terms(model, next.position, in, end);
+  const StepReport report = check_step(model, next, end.pose);
+  if (report.fault != Fault::none) return std::nullopt;
+  remember_velocity_product(model, end, next.velocity);  // the next step's first stage, too
+  const Vec3 a5 = forward_dynamics(model, end, next.position, next.velocity, in);
   const double position_error = (h / 6.0) * (step.v4 - next.velocity).lpNorm<Eigen::Infinity>();
   const double velocity_error = (h / 6.0) * (step.a4 - a5).lpNorm<Eigen::Infinity>();
   if (!(position_error <= tolerance.position && velocity_error <= tolerance.velocity)) return std::nullopt;
-  const StepReport report = check_step(model, next, next_pose);
-  if (report.fault != Fault::none) return std::nullopt;
   state = next;
-  pose = next_pose;
+  terms = end;
   return report;
 }
 

@@ -20,7 +20,7 @@ struct RobotState {
 RobotState state_at_rest(const Vec3& d);
 
 enum class Integrator {
-  rk4,                  ///< classic 4th-order Runge–Kutta (default)
+  rk4,                  ///< 4th-order Runge–Kutta in Nyström's form for q̈ = f(q, q̇) (default)
   semi_implicit_euler,  ///< symplectic Euler: v += a·h, then q += v·h (cheap)
 };
 
@@ -49,9 +49,9 @@ inline constexpr double kStopPenetrationLimit = 0.01;
 /// unchanged and the report says why.
 StepReport integrate(const RobotModel& model, RobotState& state, const PlantInputs& in, double h,
                      Integrator method = Integrator::rk4);
-/// The same from `pose` = forward_kinematics(model, state.position), which it keeps so: the
-/// workspace check's pose of the new state becomes the next step's first stage.
-StepReport integrate(const RobotModel& model, RobotState& state, PlatformPose& pose, const PlantInputs& in, double h,
+/// The same from `terms`, the position terms at state.position (recomputed first unless they hold for
+/// `in`), which it keeps so: the new state's terms serve the workspace check and the next step.
+StepReport integrate(const RobotModel& model, RobotState& state, PositionTerms& terms, const PlantInputs& in, double h,
                      Integrator method = Integrator::rk4);
 
 /// Bounds on the local error estimate of one RK4 step (integrate_within).
@@ -64,8 +64,8 @@ struct StepTolerance {
 /// state is finite and inside the workspace; otherwise nothing changes and it returns nullopt.
 /// The estimate is the gap to the embedded third-order solution that weights the slopes of the
 /// stages and of the end state (k₅, one more evaluation) by (1/6, 1/3, 1/3, 0, 1/6):
-/// h/6·(k₄ − k₅), larger than RK4's own error. `pose` as in integrate().
-std::optional<StepReport> integrate_within(const RobotModel& model, RobotState& state, PlatformPose& pose,
+/// h/6·(k₄ − k₅). `terms` as in integrate().
+std::optional<StepReport> integrate_within(const RobotModel& model, RobotState& state, PositionTerms& terms,
                                            const PlantInputs& in, double h, const StepTolerance& tolerance);
 
 }  // namespace psplab

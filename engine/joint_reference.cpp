@@ -27,13 +27,33 @@ ReferenceGenerator::ReferenceGenerator(const RobotModel& model) : model_(&model)
 }
 
 void ReferenceGenerator::seed(const Vec3& d) {
+  const PlatformPose pose = forward_kinematics(*model_, d);
   last_.position = d;
   last_.angle = model_->screw_ratio() * d;
-  last_.tool = {forward_kinematics(*model_, d).tool, Vec3::Zero(), Vec3::Zero()};  // at rest
+  last_.tool = {pose.tool, Vec3::Zero(), Vec3::Zero()};  // at rest
+  start_from(pose);
+}
+
+void ReferenceGenerator::restore(const JointReference& last, bool ok) {
+  last_ = last;
+  ok_ = ok;
+  start_from(forward_kinematics(*model_, last_.position));  // what update() kept: the same bits
+}
+
+void ReferenceGenerator::start_from(const PlatformPose& pose) {
+  keep(pose, platform_jacobians(*model_, pose).tool.inverse());
+}
+
+void ReferenceGenerator::keep(const PlatformPose& pose, const Mat3& inverse_local_tool_jacobian) {
+  tool_at_last_ = pose.tool;
+  inverse_tool_jacobian_.noalias() = inverse_local_tool_jacobian * pose.rotation.transpose();
 }
 
 const JointReference& ReferenceGenerator::update(const ToolSample& tool) {
-  const ToolIkResult ik = tool_inverse_kinematics(*model_, tool.position, last_.position);
+  // Newton's first step from the last solution needs no kinematics: its tool point and Jacobian are kept.
+  const Vec3 start = last_.position - inverse_tool_jacobian_ * (tool_at_last_ - tool.position);
+  ToolIkResult ik = tool_inverse_kinematics(*model_, tool.position, start);
+  if (ik.status != Reach::ok) ik = tool_inverse_kinematics(*model_, tool.position, last_.position);  // as before
   if (ik.status != Reach::ok) {
     ok_ = false;
     last_.velocity.setZero();
@@ -42,18 +62,22 @@ const JointReference& ReferenceGenerator::update(const ToolSample& tool) {
     last_.angular_acceleration.setZero();
     return last_;
   }
+  // In the platform frame: J_t = R·J_t' and J̇_t·ḋ = R·(J̇_t·ḋ)', so ḋ = J_t'⁻¹·Rᵀ·v and
+  // d̈ = J_t'⁻¹·(Rᵀ·a − (J̇_t·ḋ)').
   const PlatformPose& pose = ik.pose;
-  const Jacobians jac = jacobians(*model_, pose);
-  const auto lu = jac.tool.partialPivLu();
+  const PlatformJacobians jac = platform_jacobians(*model_, pose);
+  const Mat3 inverse_local = jac.tool.inverse();
+  const Mat3 rt = pose.rotation.transpose();
   const double k = model_->screw_ratio();
   last_.tool = tool;
   last_.position = ik.d;
-  last_.velocity = lu.solve(tool.velocity);
-  const Vec3 bias = acceleration_bias(*model_, pose, jac, last_.velocity).tool;
-  last_.acceleration = lu.solve(tool.acceleration - bias);
+  last_.velocity = inverse_local * (rt * tool.velocity);
+  const Vec3 bias = platform_acceleration_bias(*model_, pose, jac, last_.velocity).tool;
+  last_.acceleration = inverse_local * (rt * tool.acceleration - bias);
   last_.angle = k * last_.position;
   last_.rate = k * last_.velocity;
   last_.angular_acceleration = k * last_.acceleration;
+  keep(pose, inverse_local);
   return last_;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Joint references from a tool-space trajectory (docs/model.md §4): Θ_ref by tool IK (Newton from the
-// previous solution), Θ̇_ref and Θ̈_ref from the Jacobian and J̇ḋ — never finite differences.
+// previous solution, its first step taken with the Jacobian kept from there), Θ̇_ref and Θ̈_ref from
+// the Jacobian and J̇ḋ — never finite differences.
 #include <optional>
 
 #include "engine/kinematics.hpp"
@@ -34,7 +35,8 @@ inline constexpr long kMaxReachSamples = 200'000;
 /// kMaxReachSamples · step are sampled every coverage_time / kMaxReachSamples instead.
 std::optional<Unreachable> find_unreachable(const RobotModel& model, const Trajectory& trajectory, double step = 1e-3);
 
-/// Stateful reference generator: remembers the last IK solution as the next Newton start.
+/// Stateful reference generator: remembers the last IK solution, and the tool Jacobian there, for
+/// the next Newton start.
 class ReferenceGenerator {
  public:
   explicit ReferenceGenerator(const RobotModel& model);
@@ -47,16 +49,20 @@ class ReferenceGenerator {
   /// Restarts the Newton iteration from `d` (after a reset or a trajectory switch).
   void seed(const Vec3& d);
   /// Continues from another generator's last() and ok() (a checkpoint): the next update starts its
-  /// Newton iteration at last.position and holds `last` if IK fails.
-  void restore(const JointReference& last, bool ok) {
-    last_ = last;
-    ok_ = ok;
-  }
+  /// Newton iteration where that generator's would, from last.position, and holds `last` if IK fails.
+  void restore(const JointReference& last, bool ok);
 
  private:
+  /// Takes `pose` (forward kinematics of last_.position) as where the next Newton iteration starts.
+  void start_from(const PlatformPose& pose);
+  /// Keeps the tool point and J_t⁻¹ = J_t'⁻¹·Rᵀ at `pose`, given J_t'⁻¹ there.
+  void keep(const PlatformPose& pose, const Mat3& inverse_local_tool_jacobian);
+
   const RobotModel* model_;
   JointReference last_;
   bool ok_ = true;
+  Vec3 tool_at_last_ = Vec3::Zero();               ///< tool tip [m], {B}, at last_.position.
+  Mat3 inverse_tool_jacobian_ = Mat3::Identity();  ///< J_t⁻¹ [m/m], {B}, at last_.position.
 };
 
 }  // namespace psplab

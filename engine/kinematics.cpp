@@ -24,6 +24,11 @@ const char* to_string(Reach r) {
 
 PlatformPose forward_kinematics(const RobotModel& model, const Vec3& d) {
   PlatformPose pose;
+  forward_kinematics(model, d, pose);
+  return pose;
+}
+
+void forward_kinematics(const RobotModel& model, const Vec3& d, PlatformPose& pose) {
   for (int i = 0; i < 3; ++i) pose.joint[i] = model.base_point(i) + Vec3(0, 0, d[i]);
 
   // Platform normal: unit normal of the plane through the three joint centres, m/|m| with
@@ -68,7 +73,6 @@ PlatformPose forward_kinematics(const RobotModel& model, const Vec3& d) {
     pose.slide[i] = u.x() * (qx[i] - px) + u.y() * (qy[i] - py);
   }
   pose.tool = pose.centre + model.params().tool_offset * pose.normal;
-  return pose;
 }
 
 Vec3 platform_inverse_kinematics(const RobotModel& model, double z, double tilt, double azimuth) {
@@ -100,10 +104,7 @@ Reach check_workspace(const RobotModel& model, const Vec3& d, const PlatformPose
   return Reach::ok;
 }
 
-namespace {
-
-/// platform_jacobians, written in place (no copy of the result into Jacobians::local).
-void fill_platform_jacobians(const RobotModel& model, const PlatformPose& pose, PlatformJacobians& jac) {
+void platform_jacobians(const RobotModel& model, const PlatformPose& pose, PlatformJacobians& jac) {
   // Both blocks invert in closed form because the v_i are 120° apart: Σ v_i = 0, Σ v_i v_iᵀ = (3/2)·I₂.
   // With σ = Σ s_i, g = Σ s_i v_i, H = Σ s_i v_i v_iᵀ (2×2) and V = [v_1 v_2 v_3] (2×3):
   //  in-plane  [v_iᵀ, s_i]·x = l:      x_z = Σ l_i / σ,            x_xy = (2/3)(V l − g x_z);
@@ -155,17 +156,15 @@ void fill_platform_jacobians(const RobotModel& model, const PlatformPose& pose, 
   }
 }
 
-}  // namespace
-
 PlatformJacobians platform_jacobians(const RobotModel& model, const PlatformPose& pose) {
   PlatformJacobians jac;
-  fill_platform_jacobians(model, pose, jac);
+  platform_jacobians(model, pose, jac);
   return jac;
 }
 
 Jacobians jacobians(const RobotModel& model, const PlatformPose& pose) {
   Jacobians jac;
-  fill_platform_jacobians(model, pose, jac.local);
+  platform_jacobians(model, pose, jac.local);
   const Mat3& R = pose.rotation;
   jac.centre.noalias() = R * jac.local.centre;
   jac.angular.noalias() = R * jac.local.angular;
@@ -223,25 +222,25 @@ ToolIkResult newton_tool_ik(const RobotModel& model, const Vec3& target, const V
                             double tolerance) {
   ToolIkResult result;
   result.d = start;
-  PlatformPose pose = forward_kinematics(model, result.d);
+  PlatformPose& pose = result.pose;  // forward kinematics of result.d, kept in place
+  forward_kinematics(model, result.d, pose);
+  PlatformJacobians jac;
   for (;;) {
     const Vec3 residual = pose.tool - target;
     result.residual = residual.norm();
     if (!std::isfinite(result.residual) || pose.normal.z() < kCosTiltGuard) {  // θ > guard
       result.status = Reach::not_converged;
-      result.pose = pose;
       return result;
     }
     if (result.residual <= tolerance || result.iterations >= max_iterations) break;
     // J_t = R·J_t' so J_t⁻¹·r = J_t'⁻¹·(Rᵀ r): only the platform-frame tool Jacobian is needed.
-    const Mat3 jt = platform_jacobians(model, pose).tool;
-    const Vec3 step = jt.inverse() * (pose.rotation.transpose() * residual);
+    platform_jacobians(model, pose, jac);
+    const Vec3 step = jac.tool.inverse() * (pose.rotation.transpose() * residual);
     result.d -= step;
     ++result.iterations;
-    pose = forward_kinematics(model, result.d);
+    forward_kinematics(model, result.d, pose);
     if (step.norm() <= tolerance * 1e-3) break;  // converged to round-off
   }
-  result.pose = pose;
   if (result.residual > 1e-9) {
     result.status = Reach::not_converged;
     return result;

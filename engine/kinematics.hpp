@@ -26,6 +26,8 @@ struct PlatformPose {
 
 /// Closed-form forward kinematics d → pose (docs/model.md §1). Defined for any finite d.
 PlatformPose forward_kinematics(const RobotModel& model, const Vec3& d);
+/// The same, written into `pose` (the integrator's stages fill their buffers in place).
+void forward_kinematics(const RobotModel& model, const Vec3& d, PlatformPose& pose);
 
 /// Closed-form inverse kinematics of the platform: height z of P [m], tilt θ [rad] and
 /// azimuth φ [rad] → actuator positions d [m]. P_xy follows from the parasitic-motion relation.
@@ -84,6 +86,8 @@ struct Jacobians {
 
 /// Platform-frame Jacobians at `pose` (from forward_kinematics of the same d): the cheap part.
 PlatformJacobians platform_jacobians(const RobotModel& model, const PlatformPose& pose);
+/// The same, written into `jac`.
+void platform_jacobians(const RobotModel& model, const PlatformPose& pose, PlatformJacobians& jac);
 
 /// Jacobians at `pose` (from forward_kinematics of the same d).
 Jacobians jacobians(const RobotModel& model, const PlatformPose& pose);

@@ -39,7 +39,7 @@ void Simulation::place_at_trajectory_start() {
   const Vec3 start = trajectory_->sample(0.0).position;
   const ToolIkResult ik = tool_inverse_kinematics(*model_, start, Vec3::Constant(model_->params().home));
   state_ = state_at_rest(ik.d);  // reachable: checked with the trajectory
-  pose_ = forward_kinematics(*model_, state_.position);
+  terms_ = position_terms(*model_, ik.pose, plant_inputs(state_.time));
   references_.seed(ik.d);
   trajectory_origin_ = 0.0;
 }
@@ -108,7 +108,7 @@ bool Simulation::step_plant(double compute_time) {
     fault_limit_ = report.limit;
     return false;
   }
-  ++steps_;  // pose_ is the new state's: the integration kept it
+  ++steps_;  // terms_ are the new state's: the integration kept them
   return true;
 }
 
@@ -227,6 +227,7 @@ void Simulation::follow_disturbances(double t) {
 }
 
 bool Simulation::inputs_held(const PlantInputs& in) const {
+  if (disturbances_.empty()) return true;  // only disturbance profiles change inside a period
   const double h = config_.control_period / config_.substeps;
   double t = state_.time;
   for (int k = 1; k < config_.substeps; ++k) {
@@ -240,24 +241,24 @@ bool Simulation::inputs_held(const PlantInputs& in) const {
 }
 
 StepReport Simulation::integrate_period() {
-  const RobotState start = state_;
-  const PlatformPose start_pose = pose_;
   const double end = static_cast<double>(steps_ + 1) * config_.control_period;  // no drift from summing h
   const PlantInputs first = plant_inputs(state_.time);
   if (config_.integrator == Integrator::rk4 && config_.substeps > 1 && inputs_held(first))
-    if (const auto one = integrate_within(*model_, state_, pose_, first, config_.control_period, kPeriodTolerance)) {
+    if (const auto one = integrate_within(*model_, state_, terms_, first, config_.control_period, kPeriodTolerance)) {
       state_.time = end;
       return *one;
     }
+  const RobotState start = state_;  // a refused one-step changed neither
+  const PositionTerms start_terms = terms_;
   const double h = config_.control_period / config_.substeps;
   StepReport total;
   for (int k = 0; k < config_.substeps; ++k) {
     const PlantInputs in = k == 0 ? first : plant_inputs(state_.time);
-    const StepReport r = integrate(*model_, state_, pose_, in, h, config_.integrator);
+    const StepReport r = integrate(*model_, state_, terms_, in, h, config_.integrator);
     for (int i = 0; i < 3; ++i) total.at_stop[i] = total.at_stop[i] || r.at_stop[i];
     if (r.fault != Fault::none) {
       state_ = start;
-      pose_ = start_pose;
+      terms_ = start_terms;
       total.fault = r.fault;
       total.limit = r.limit;
       return total;
@@ -271,8 +272,8 @@ void Simulation::record(const JointReference& ref) {
   sample_.step = steps_;
   sample_.time = state_.time;
   sample_.tool_desired = ref.tool.position;
-  sample_.tool_actual = pose_.tool;
-  sample_.tool_error = (ref.tool.position - pose_.tool).norm();
+  sample_.tool_actual = terms_.pose.tool;
+  sample_.tool_error = (ref.tool.position - terms_.pose.tool).norm();
   sample_.angle_desired = ref.angle;
   sample_.angle_actual = motor_angles(*model_, state_.position);
   sample_.angle_error = ref.angle - sample_.angle_actual;

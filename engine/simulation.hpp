@@ -238,7 +238,7 @@ class Simulation {
   const RobotModel& model() const { return *model_; }
   const SimulationConfig& config() const { return config_; }
   const RobotState& state() const { return state_; }
-  const PlatformPose& pose() const { return pose_; }
+  const PlatformPose& pose() const { return terms_.pose; }
   /// What the reference follows now: the requested trajectory, or a Transition onto it.
   const Trajectory& trajectory() const { return *trajectory_; }
   /// The trajectory last requested (at construction or by SetTrajectory), where reset() starts.
@@ -286,7 +286,7 @@ class Simulation {
   std::array<CloningPtr<JointController>, 3> controllers_;  ///< copied by cloning
   ReferenceGenerator references_;
   RobotState state_;
-  PlatformPose pose_;
+  PositionTerms terms_;      ///< the dynamics' position terms at state_ (its pose among them), kept by the integration
   PlantConditions nominal_;  ///< the model's nominal conditions (flags compare against them)
   PlantConditions conditions_;
   std::vector<Disturbance> disturbances_;  ///< held: pending or active, in order of id, at most kMaxHeldDisturbances

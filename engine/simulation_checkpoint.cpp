@@ -109,7 +109,7 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Simulation
   require(fault_limit_ == Reach::ok || fault_ == Fault::out_of_workspace, "fault_limit",
           "must be ok unless the fault is out_of_workspace");
   require_compute_time(last_compute_time_, "last_compute_time");
-  pose_ = forward_kinematics(*model_, state_.position);
+  terms_ = position_terms(*model_, forward_kinematics(*model_, state_.position), plant_inputs(state_.time));
 }
 
 SimulationCheckpoint Simulation::checkpoint() const {

@@ -138,13 +138,14 @@ TEST(Integrator, OneStepWithinToleranceAgreesWithFineStepsAndKeepsThePose) {
   RobotState fine = tilted_moving_start();
   for (int k = 0; k < 64; ++k) ASSERT_EQ(integrate(model, fine, in, 1e-3 / 64).fault, Fault::none);
   RobotState s = tilted_moving_start();
-  PlatformPose pose = forward_kinematics(model, s.position);
+  PositionTerms terms = position_terms(model, forward_kinematics(model, s.position), in);
   const StepTolerance tolerance{.position = 1e-9, .velocity = 1e-6};
-  ASSERT_TRUE(integrate_within(model, s, pose, in, 1e-3, tolerance).has_value());
+  ASSERT_TRUE(integrate_within(model, s, terms, in, 1e-3, tolerance).has_value());
   EXPECT_LE((s.position - fine.position).lpNorm<Eigen::Infinity>(), tolerance.position);
   EXPECT_LE((s.velocity - fine.velocity).lpNorm<Eigen::Infinity>(), tolerance.velocity);
   EXPECT_DOUBLE_EQ(s.time, 1e-3);
-  EXPECT_EQ(pose.tool, forward_kinematics(model, s.position).tool);
+  EXPECT_EQ(terms.pose.tool, forward_kinematics(model, s.position).tool);
+  EXPECT_EQ(terms.mass, position_terms(model, forward_kinematics(model, s.position), in).mass);
 }
 
 TEST(Integrator, OneStepAboveToleranceChangesNothing) {
@@ -152,11 +153,11 @@ TEST(Integrator, OneStepAboveToleranceChangesNothing) {
   const PlantInputs in = nominal_inputs(model);
   RobotState s = tilted_moving_start();
   const RobotState before = s;
-  PlatformPose pose = forward_kinematics(model, s.position);
-  EXPECT_FALSE(integrate_within(model, s, pose, in, 1e-3, {.position = 0, .velocity = 0}).has_value());
+  PositionTerms terms = position_terms(model, forward_kinematics(model, s.position), in);
+  EXPECT_FALSE(integrate_within(model, s, terms, in, 1e-3, {.position = 0, .velocity = 0}).has_value());
   EXPECT_EQ(s.position, before.position);
   EXPECT_EQ(s.velocity, before.velocity);
-  EXPECT_EQ(pose.tool, forward_kinematics(model, before.position).tool);
+  EXPECT_EQ(terms.pose.tool, forward_kinematics(model, before.position).tool);
 }
 
 TEST(Integrator, OneStepIntoAStopIsRefusedAtTheSimulationsTolerance) {
@@ -164,9 +165,9 @@ TEST(Integrator, OneStepIntoAStopIsRefusedAtTheSimulationsTolerance) {
   const PlantInputs in = nominal_inputs(model);
   RobotState s = state_at_rest(Vec3::Constant(model.params().stroke_min + 5e-5));
   s.velocity = Vec3::Constant(-0.1);  // reaches the lower stops half-way through the step
-  PlatformPose pose = forward_kinematics(model, s.position);
+  PositionTerms terms = position_terms(model, forward_kinematics(model, s.position), in);
   const RobotState before = s;
-  EXPECT_FALSE(integrate_within(model, s, pose, in, 1e-3, {.position = 1e-12, .velocity = 1e-9}).has_value());
+  EXPECT_FALSE(integrate_within(model, s, terms, in, 1e-3, {.position = 1e-12, .velocity = 1e-9}).has_value());
   EXPECT_EQ(s.position, before.position);
 }
 
