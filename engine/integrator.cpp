@@ -126,6 +126,12 @@ StepReport integrate(const RobotModel& model, RobotState& state, PositionTerms& 
   return report;
 }
 
+bool in_friction_band(const RobotModel& model, const Vec3& dd, const MotorFriction& friction) {
+  if (friction.coulomb == 0.0) return false;
+  const double band = kFrictionBand * friction.smoothing / model.screw_ratio();  // in ḋ [m/s]
+  return (dd.array().abs() < band).any();
+}
+
 std::optional<StepReport> integrate_within(const RobotModel& model, RobotState& state, PositionTerms& terms,
                                            const PlantInputs& in, double h, const StepTolerance& tolerance) {
   if (!finite_step(state, in, h)) return std::nullopt;

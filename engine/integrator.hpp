@@ -60,6 +60,15 @@ struct StepTolerance {
   double velocity;  ///< [m/s] on ḋ.
 };
 
+/// Half-width of Coulomb friction's band, in ω_c: a motor rate within 2·ω_c of zero puts a period
+/// where τ_c·tanh(ω/ω_c) bends sharply. One step of a period that starts there is outside
+/// kPeriodTolerance (circle-dgfnc, 5000 periods: 272 of the 279 that start in the band, and of the
+/// others 79 of 4721), so the simulation goes to the substeps without trying it.
+inline constexpr double kFrictionBand = 2.0;
+
+/// True when some motor rate κ·ḋ_i [rad/s] is within kFrictionBand·ω_c of zero and τ_c ≠ 0.
+bool in_friction_band(const RobotModel& model, const Vec3& dd, const MotorFriction& friction);
+
 /// One RK4 step of h [s], kept only when its error estimate is within `tolerance` and the new
 /// state is finite and inside the workspace; otherwise nothing changes and it returns nullopt.
 /// The estimate is the gap to the embedded third-order solution that weights the slopes of the

@@ -190,5 +190,58 @@ TEST(Dynamics, FaultFactorScalesTheMotorTorque) {
   EXPECT_EQ(f[2], 0.0);
 }
 
+TEST(Dynamics, PositionTermsServeEveryVelocityAtTheirPosition) {
+  const RobotModel model;
+  StateSampler sampler{model};
+  const PlantInputs in = busy_inputs(model);
+  for (int k = 0; k < 100; ++k) {
+    const auto [d, dd] = sampler.next();
+    PositionTerms at;
+    position_terms(model, d, in, at);
+    EXPECT_TRUE(at.hold_for(in));
+    for (const Vec3& rate : {dd, Vec3(-dd), Vec3(0.5 * dd)}) {
+      // the terms and Newton–Euler's forces, both from the state alone, agree with each other
+      const Vec3 ddd = forward_dynamics(model, at, d, rate, in);
+      const Vec3 f = newton_euler_actuator_forces(model, d, rate, ddd, in);
+      const Vec3 drives = actuator_forces(model, rate, in) + stop_forces(model, d, rate);
+      ASSERT_LE((f - drives).norm(), 1e-9 * drives.norm()) << "state " << k;
+    }
+    remember_velocity_product(model, at, dd);
+    const Vec3 kept = velocity_product_forces(model, at, dd);
+    at.remembered_velocity.setConstant(std::nan(""));
+    EXPECT_EQ(kept, velocity_product_forces(model, at, dd)) << "the kept C·q̇ is the one computed there";
+  }
+}
+
+TEST(Dynamics, PositionTermsHoldOnlyForTheirPayloadAndWrench) {
+  const RobotModel model;
+  const PlantInputs in = busy_inputs(model);
+  const PositionTerms at = position_terms(model, forward_kinematics(model, Vec3::Constant(0.25)), in);
+  PlantInputs other = in;
+  other.motor_torque = Vec3(0.1, 0.1, 0.1);  // drives and friction are not position terms
+  other.friction.coulomb = 0.0;
+  EXPECT_TRUE(at.hold_for(other));
+  for (int change = 0; change < 4; ++change) {
+    other = in;
+    if (change == 0) other.payload_mass = 2.0;
+    if (change == 1) other.platform_force.x() += 1.0;
+    if (change == 2) other.platform_moment.z() += 0.1;
+    if (change == 3) other.tool_force.y() += 1.0;
+    EXPECT_FALSE(at.hold_for(other)) << "change " << change;
+  }
+}
+
+TEST(Dynamics, MassFactorSolvesTheMassMatrix) {
+  const RobotModel model;
+  StateSampler sampler{model};
+  for (int k = 0; k < 200; ++k) {
+    const auto [d, dd] = sampler.next();
+    const Mat3 M = evaluate_dynamics(model, d, dd, 1.5).terms.mass;
+    const Vec3 b(1.0 + k, -2.0, 0.5 * k);
+    const Vec3 x = MassFactor(M).solve(b);
+    ASSERT_LE((M * x - b).norm(), 1e-13 * b.norm() * M.norm()) << "state " << k;
+  }
+}
+
 }  // namespace
 }  // namespace psplab

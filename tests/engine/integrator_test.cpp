@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace psplab {
 namespace {
 
@@ -169,6 +172,76 @@ TEST(Integrator, OneStepIntoAStopIsRefusedAtTheSimulationsTolerance) {
   const RobotState before = s;
   EXPECT_FALSE(integrate_within(model, s, terms, in, 1e-3, {.position = 1e-12, .velocity = 1e-9}).has_value());
   EXPECT_EQ(s.position, before.position);
+}
+
+TEST(Integrator, NystromRk4IsFourthOrderWithVelocityDependentForces) {
+  // Friction (viscous and Coulomb's tanh) and C·q̇ make q̈ depend on q̇: the case Nyström's form must
+  // still integrate to fourth order. Over a fixed 8 ms, halving h divides the error by 2⁴.
+  const RobotModel model;
+  PlantInputs in = nominal_inputs(model);
+  in.friction.smoothing = 5.0;  // a band wide enough to be crossed smoothly at these steps
+  in.motor_torque = Vec3(0.02, -0.01, 0.015);
+  const auto run = [&](int steps) {
+    RobotState s = tilted_moving_start();
+    for (int k = 0; k < steps; ++k) EXPECT_EQ(integrate(model, s, in, 8e-3 / steps).fault, Fault::none);
+    return s;
+  };
+  const RobotState exact = run(512);
+  double last_error = 0.0;
+  for (int steps : {4, 8, 16}) {
+    const double error = (run(steps).position - exact.position).lpNorm<Eigen::Infinity>();
+    if (last_error > 0.0) {
+      EXPECT_NEAR(std::log2(last_error / error), 4.0, 0.3) << steps << " steps";
+    }
+    last_error = error;
+  }
+}
+
+TEST(Integrator, EveryNonFiniteInputChannelIsRefused) {
+  const RobotModel model;
+  for (int channel = 0; channel < 10; ++channel) {
+    PlantInputs in = nominal_inputs(model);
+    const double bad = channel % 2 == 0 ? std::nan("") : std::numeric_limits<double>::infinity();
+    switch (channel) {
+      case 0: in.motor_torque[2] = bad; break;
+      case 1: in.fault_factor[0] = bad; break;
+      case 2: in.torque_disturbance[1] = bad; break;
+      case 3: in.platform_force[0] = bad; break;
+      case 4: in.platform_moment[2] = bad; break;
+      case 5: in.tool_force[1] = bad; break;
+      case 6: in.payload_mass = bad; break;
+      case 7: in.friction.viscous = bad; break;
+      case 8: in.friction.coulomb = bad; break;
+      case 9: in.friction.smoothing = bad; break;
+    }
+    RobotState s = tilted_moving_start();
+    EXPECT_EQ(integrate(model, s, in, 0.25e-3).fault, Fault::non_finite) << "channel " << channel;
+    EXPECT_EQ(s.position, tilted_moving_start().position);
+  }
+}
+
+TEST(Integrator, LargeFiniteInputsAreNotTakenForNonFinite) {
+  // The finiteness test sums 0·x: finite numbers whose plain sum would overflow still pass it.
+  // Health factors of 1e308 on zero torques change nothing and overflow nothing.
+  const RobotModel model;
+  PlantInputs in = nominal_inputs(model);
+  in.fault_factor = Vec3::Constant(1e308);
+  RobotState s = tilted_moving_start();
+  RobotState reference = s;
+  EXPECT_EQ(integrate(model, s, in, 0.25e-3).fault, Fault::none);
+  EXPECT_EQ(integrate(model, reference, nominal_inputs(model), 0.25e-3).fault, Fault::none);
+  EXPECT_EQ(s.position, reference.position);
+}
+
+TEST(Integrator, FrictionBandIsTwoSmoothingRatesAroundRest) {
+  const RobotModel model;
+  const MotorFriction friction = default_friction(model);
+  const double edge = kFrictionBand * friction.smoothing / model.screw_ratio();  // ḋ [m/s]
+  EXPECT_TRUE(in_friction_band(model, Vec3(0.1, 0.9 * edge, -0.1), friction));
+  EXPECT_TRUE(in_friction_band(model, Vec3(0.1, 0.1, -0.9 * edge), friction));
+  EXPECT_FALSE(in_friction_band(model, Vec3(1.1 * edge, -1.1 * edge, 0.1), friction));
+  EXPECT_FALSE(in_friction_band(model, Vec3::Zero(), {friction.viscous, 0.0, friction.smoothing}))
+      << "without Coulomb friction there is no band";
 }
 
 }  // namespace

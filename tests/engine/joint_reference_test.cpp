@@ -56,6 +56,29 @@ TEST(JointReference, ARestoredGeneratorContinuesFromTheSameNewtonStart) {
   }
 }
 
+TEST(JointReference, NewtonStartedWithTheKeptJacobianFindsTheSameReference) {
+  // Each update's first Newton step uses the Jacobian kept from the last solution; the result is the
+  // IK solution from the last one, and the rates follow from the Jacobian at the new solution.
+  const RobotModel model;
+  const FigureEight eight;
+  ReferenceGenerator gen(model);
+  Vec3 last = gen.last().position;
+  for (int k = 0; k < 2000; ++k) {
+    const ToolSample target = eight.sample(1e-3 * k);
+    const JointReference& ref = gen.update(target);
+    ASSERT_TRUE(gen.ok());
+    const ToolIkResult ik = tool_inverse_kinematics(model, target.position, last);
+    ASSERT_EQ(ik.status, Reach::ok);
+    ASSERT_LE((ref.position - ik.d).lpNorm<Eigen::Infinity>(), 1e-14) << "step " << k;
+    const Jacobians jac = jacobians(model, ik.pose);
+    ASSERT_LE((jac.tool * ref.velocity - target.velocity).norm(), 1e-12 * (1.0 + target.velocity.norm()));
+    const Vec3 bias = acceleration_bias(model, ik.pose, jac, ref.velocity).tool;
+    ASSERT_LE((jac.tool * ref.acceleration + bias - target.acceleration).norm(),
+              1e-11 * (1.0 + target.acceleration.norm()));
+    last = ref.position;
+  }
+}
+
 TEST(JointReference, FindsTheFirstUnreachableSample) {
   const RobotModel model;
   EXPECT_FALSE(find_unreachable(model, Circle{}).has_value());
