@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "engine/simulation.hpp"
 
@@ -25,6 +26,17 @@ void BM_ClosedLoopCircleDgfnc(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()) * 1e-3, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedLoopCircleDgfnc);
+
+/// One reference update along the circle at 1 kHz: the trajectory sample, tool IK from the last
+/// solution (its first Newton step with the kept Jacobian), ḋ_ref and d̈_ref.
+void BM_ReferenceUpdateCircle(benchmark::State& state) {
+  const RobotModel model;
+  const Circle circle;
+  ReferenceGenerator generator(model);
+  std::int64_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(generator.update(circle.sample(1e-3 * static_cast<double>(k++))));
+}
+BENCHMARK(BM_ReferenceUpdateCircle);
 
 /// One DGFNC update with the rule set the circle run really learns (joint 3: R = 25, centres
 /// spread along ė by the start-up transient), fed steady-tracking inputs: the case the loop

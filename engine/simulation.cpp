@@ -243,7 +243,7 @@ bool Simulation::inputs_held(const PlantInputs& in) const {
 StepReport Simulation::integrate_period() {
   const double end = static_cast<double>(steps_ + 1) * config_.control_period;  // no drift from summing h
   const PlantInputs first = plant_inputs(state_.time);
-  if (config_.integrator == Integrator::rk4 && config_.substeps > 1 && inputs_held(first) &&
+  if (config_.one_step && config_.integrator == Integrator::rk4 && config_.substeps > 1 && inputs_held(first) &&
       !in_friction_band(*model_, state_.velocity, first.friction))
     if (const auto one = integrate_within(*model_, state_, terms_, first, config_.control_period, kPeriodTolerance)) {
       state_.time = end;

@@ -41,6 +41,7 @@ enum class LoopTiming {
 struct SimulationConfig {
   double control_period = 1e-3;  ///< [s], controller rate 1 kHz.
   int substeps = 4;              ///< RK4 substeps of a period whose one-step error is above kPeriodTolerance.
+  bool one_step = true;          ///< try each RK4 period as one step first (false: always `substeps`).
   Integrator integrator = Integrator::rk4;
   LoopTiming loop_timing = LoopTiming::modelled;
   double loop_time_base = 2e-6;        ///< modelled Δt at R = 0 [s].
@@ -49,8 +50,8 @@ struct SimulationConfig {
 };
 
 /// Error bounds under which a period's RK4 integration is one step of the whole period instead of
-/// `substeps` (docs/model.md §3): its estimated error stays at that of the 4 substeps (circle: tool
-/// within 2 pm of 16 substeps over 8 s, where 4 substeps are within 0.9 pm).
+/// `substeps` (docs/model.md §3): its estimated error stays at that of the 4 substeps (circle-dgfnc:
+/// the tool within 1.9 pm of 16 fixed substeps over 8 s, as 4 fixed substeps are).
 inline constexpr StepTolerance kPeriodTolerance{.position = 1e-12, .velocity = 1e-9};
 
 /// Bits of Sample::disturbances.

@@ -138,7 +138,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::optional<st
 
 SimulationConfig parse_simulation_config(const json& j, const std::string& path) {
   require_keys(j, path,
-               {"control_period", "substeps", "integrator", "loop_timing", "noise_seed", "loop_time_base",
+               {"control_period", "substeps", "one_step", "integrator", "loop_timing", "noise_seed", "loop_time_base",
                 "loop_time_per_rule"});
   SimulationConfig c;
   optional_field(j, "control_period", path,
@@ -146,6 +146,7 @@ SimulationConfig parse_simulation_config(const json& j, const std::string& path)
   optional_field(j, "substeps", path, [&](const json& v, const std::string& f) {
     c.substeps = static_cast<int>(read_integer(v, f, 1, 100));
   });
+  optional_field(j, "one_step", path, [&](const json& v, const std::string& f) { c.one_step = read_bool(v, f); });
   optional_field(j, "integrator", path, [&](const json& v, const std::string& f) {
     c.integrator = read_enum<Integrator>(v, f, kIntegratorNames);
   });
@@ -166,6 +167,7 @@ SimulationConfig parse_simulation_config(const json& j, const std::string& path)
 json simulation_config_json(const SimulationConfig& c) {
   return {{"control_period", c.control_period},
           {"substeps", c.substeps},
+          {"one_step", c.one_step},
           {"integrator", enum_name(c.integrator, kIntegratorNames)},
           {"loop_timing", enum_name(c.loop_timing, kLoopTimingNames)},
           {"noise_seed", c.noise_seed},

@@ -53,8 +53,9 @@ struct Scenario {
   double recovery_threshold = 2e-5;  ///< [m] tool error counted as "recovered" below it
 };
 
-/// The "simulation" object of a scenario: {"control_period", "substeps", "integrator", "loop_timing",
-/// "noise_seed", "loop_time_base", "loop_time_per_rule"}, each optional (SimulationConfig's default).
+/// The "simulation" object of a scenario: {"control_period", "substeps", "one_step", "integrator",
+/// "loop_timing", "noise_seed", "loop_time_base", "loop_time_per_rule"}, each optional
+/// (SimulationConfig's default).
 /// Throws InputError naming the field.
 SimulationConfig parse_simulation_config(const nlohmann::json& j, const std::string& path);
 /// Every field of `config` in that format.

@@ -317,5 +317,35 @@ TEST(Simulation, AControllerHalfThatFaultsLeavesNoPlantHalfToRun) {
   EXPECT_FALSE(sim.step_control());
 }
 
+/// The tool positions of circle-dgfnc's first `steps` periods (the ramped-in circle) under `config`.
+std::vector<Vec3> circle_tool_path(const SimulationConfig& config, int steps) {
+  auto ramped = std::make_shared<const RampIn>(std::make_unique<Circle>(), 0.5);
+  Simulation sim(default_model(), config, std::move(ramped), "dgfnc");
+  std::vector<Vec3> path;
+  for (int k = 0; k < steps; ++k) {
+    EXPECT_TRUE(sim.step());
+    path.push_back(sim.last_sample().tool_actual);
+  }
+  return path;
+}
+
+double largest_gap(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double gap = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) gap = std::max(gap, (a[k] - b[k]).norm());
+  return gap;
+}
+
+TEST(Simulation, OneStepPeriodsAreAsAccurateAsFourFixedSubsteps) {
+  // Against 16 fixed substeps, the default (one step where its estimate allows, else 4 substeps)
+  // and 4 fixed substeps stay within 1.9 pm over the ramp-in and the learning transient.
+  constexpr int kSteps = 3000;
+  const std::vector<Vec3> fine = circle_tool_path({.substeps = 16, .one_step = false}, kSteps);
+  const double fixed = largest_gap(circle_tool_path({.substeps = 4, .one_step = false}, kSteps), fine);
+  const double scheme = largest_gap(circle_tool_path({}, kSteps), fine);
+  EXPECT_LT(fixed, 3e-12);
+  EXPECT_LT(scheme, 3e-12);
+  EXPECT_GT(largest_gap(circle_tool_path({.substeps = 1}, kSteps), fine), 3e-11) << "the bound can fail";
+}
+
 }  // namespace
 }  // namespace psplab

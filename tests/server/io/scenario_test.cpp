@@ -27,6 +27,7 @@ std::string error_field(const json& j) {
 TEST(Scenario, SimulationConfigIsWrittenAsItIsRead) {
   const SimulationConfig config{.control_period = 2e-3,
                                 .substeps = 3,
+                                .one_step = false,
                                 .integrator = Integrator::semi_implicit_euler,
                                 .loop_timing = LoopTiming::measured,
                                 .loop_time_base = 1e-6,
@@ -37,6 +38,7 @@ TEST(Scenario, SimulationConfigIsWrittenAsItIsRead) {
   const SimulationConfig back = parse_simulation_config(json::parse(written.dump()), "simulation");
   EXPECT_EQ(simulation_config_json(back), written);
   EXPECT_EQ(back.noise_seed, config.noise_seed) << "a seed above 2^53 stays whole";
+  EXPECT_FALSE(back.one_step);
 }
 
 TEST(Scenario, EveryShippedScenarioParses) {
@@ -75,6 +77,7 @@ TEST(Scenario, BadFieldsAreNamed) {
   EXPECT_EQ(error_field(with(R"({"robot": {"platform_mass": -2}})")), "robot.platform_mass");
   EXPECT_EQ(error_field(with(R"({"robot": {"wheel": 1}})")), "robot.wheel");
   EXPECT_EQ(error_field(with(R"({"simulation": {"substeps": 2.5}})")), "simulation.substeps");
+  EXPECT_EQ(error_field(with(R"({"simulation": {"one_step": 1}})")), "simulation.one_step");
   EXPECT_EQ(error_field(with(R"({"typo": 1})")), "typo");
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 1, "payload": 50}]})")), "timeline[0].payload");
   EXPECT_EQ(error_field(with(R"({"timeline": [{"time": 9, "payload": 1}]})")), "timeline[0].time");
