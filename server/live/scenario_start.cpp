@@ -38,6 +38,11 @@ void check_posted(const Scenario& s, const Scenario& running) {
     throw InputError("simulation.control_period", "must be the live session's " +
                                                       text(running.simulation.control_period) + " s, got " +
                                                       text(s.simulation.control_period) + kRestart);
+  // The robot budget was measured with the server's integration: periods in one step where they can be
+  // (at most `substeps` times dearer otherwise), so a posted scenario may not turn that off.
+  if (s.simulation.one_step != running.simulation.one_step)
+    throw InputError("simulation.one_step", std::string("must be the live session's ") +
+                                                (running.simulation.one_step ? "true" : "false") + kRestart);
   if (s.warm_start.learn_for > kMaxPostedLearnFor)
     throw InputError("warm_start.learn_for", "a posted scenario may learn for at most " + text(kMaxPostedLearnFor) +
                                                  " s, got " + text(s.warm_start.learn_for));

@@ -33,6 +33,9 @@ TEST(ScenarioStart, APostedScenarioKeepsTheSessionsRobotAndControlRate) {
   EXPECT_EQ(refused_field(with("/robot", {{"payload_mass", 1.0}})), "robot.payload_mass");
   EXPECT_EQ(refused_field(with("/simulation/control_period", 0.002)), "simulation.control_period");
   EXPECT_EQ(refused_field(with("/simulation/substeps", 2)), "") << "the robots' own settings may change";
+  EXPECT_EQ(refused_field(with("/simulation/one_step", false)), "simulation.one_step")
+      << "every period in substeps would cost the loop up to `substeps` times what its robots were budgeted";
+  EXPECT_EQ(refused_field(with("/simulation/one_step", true)), "");
 }
 
 TEST(ScenarioStart, APostedScenarioReadsNoServerFileAndLearnsBriefly) {
