@@ -139,7 +139,7 @@ void LoopGroup::run() {
     spun = 0;
     follow_members(realtime || !soon);
     if (realtime) {  // members that want a pass soon get theirs at the next deadline (a slice each)
-      spun = wake_at(earliest, config_.spin_ns);
+      spun = wake_at(earliest, spin_within(config_.spin_ns, earliest - scheduled));
       scheduled = earliest;
     } else if (!soon) {
       wake_.wait(wake_seen);

@@ -5,6 +5,7 @@
 // steps every session that is due does the same work with one wake-up. A LiveSession joins a group
 // at start() (its own group, of one, unless LiveConfig::group names a shared one) and leaves it at
 // stop(); the group calls LoopMember::pass() for each member that is due, in the order they joined.
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -59,6 +60,17 @@ inline constexpr std::int64_t kSharedSliceNs = 200'000;
 /// A member whose deadline is this close after the pass's start is stepped in that pass [ns], so
 /// that members whose clocks started apart still share the group's wake-ups.
 inline constexpr std::int64_t kMergeWindowNs = 50'000;
+
+/// The spin before a deadline is at most this share of the interval between the group's deadlines:
+/// at 10x speed (100 µs periods) a full 100 µs spin would keep a SCHED_FIFO thread busy without a
+/// pause, and another real-time thread pinned to its CPU (a second server's) would never run.
+inline constexpr std::int64_t kSpinShareOfInterval = 4;
+
+/// The spin [ns] before a deadline `interval_ns` after the last one: `spin_ns`, within a
+/// kSpinShareOfInterval-th of the interval.
+constexpr std::int64_t spin_within(std::int64_t spin_ns, std::int64_t interval_ns) {
+  return std::max<std::int64_t>(0, std::min(spin_ns, interval_ns / kSpinShareOfInterval));
+}
 
 /// Most steps a real-time member makes in one pass when it is behind its deadlines (the due one and
 /// the missed ones): a stall of the thread (the host taking the CPU away for milliseconds) is caught

@@ -88,6 +88,26 @@ TEST(LoopGroup, AnUnlimitedMemberSharesTheThreadWithARealTimeOne) {
   EXPECT_GT(static_cast<double>(unlimited.state().step), rt_steps) << "the unlimited one steps in every pass's slice";
 }
 
+TEST(LoopGroup, SpinsAtMostAQuarterOfThePeriod) {
+  static_assert(spin_within(100'000, 1'000'000) == 100'000, "1 kHz: the whole window");
+  static_assert(spin_within(100'000, 100'000) == 25'000, "10 kHz: a quarter of the period");
+  static_assert(spin_within(100'000, -5) == 0, "a deadline already past: no spin");
+  // A member at 10x speed (100 µs periods) with a 100 µs window: without the cap the thread would
+  // poll the clock nearly all the time, and a real-time thread beside it on its CPU would not run.
+  LoopGroup group({false, 100'000, -1, 1});
+  LiveConfig fast = member_config(group);
+  fast.speed = 10.0;
+  LiveSession session(fast);
+  session.start();
+  const std::int64_t begin = now_ns();
+  ok(session, Resume{});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ok(session, Pause{});
+  const double elapsed_s = static_cast<double>(now_ns() - begin) / 1e9;
+  EXPECT_GT(session.state().step, 0);
+  EXPECT_LT(session.metrics().spin_s, 0.3 * elapsed_s) << "spun " << session.metrics().spin_s << " s of " << elapsed_s;
+}
+
 TEST(LoopGroup, MembersLeaveAndJoinWhileOthersRun) {
   LoopGroup group({false, 0, -1, 3});
   LiveSession steady(member_config(group));
