@@ -139,6 +139,9 @@ void LoopGroup::run() {
     spun = 0;
     follow_members(realtime || !soon);
     if (realtime) {  // members that want a pass soon get theirs at the next deadline (a slice each)
+      // Behind its deadlines the thread never sleeps: a thread of its priority on its CPU (a second
+      // server's loop) gets a turn here, where at SCHED_FIFO it would wait for this one to sleep.
+      if (fifo_now_ && earliest <= now_ns()) sched_yield();
       spun = wake_at(earliest, spin_within(config_.spin_ns, earliest - scheduled));
       scheduled = earliest;
     } else if (!soon) {

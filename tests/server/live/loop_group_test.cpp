@@ -1,8 +1,11 @@
 #include "server/live/loop_group.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <thread>
@@ -106,6 +109,45 @@ TEST(LoopGroup, SpinsAtMostAQuarterOfThePeriod) {
   const double elapsed_s = static_cast<double>(now_ns() - begin) / 1e9;
   EXPECT_GT(session.state().step, 0);
   EXPECT_LT(session.metrics().spin_s, 0.3 * elapsed_s) << "spun " << session.metrics().spin_s << " s of " << elapsed_s;
+}
+
+/// A member whose pass outlasts its period: the group's thread is always behind and never sleeps.
+class OverloadedMember final : public LoopMember {
+ public:
+  NextPass pass(std::int64_t, std::int64_t woke_ns, std::int64_t) override {
+    while (now_ns() < woke_ns + 200'000) {
+    }
+    return {NextPass::Kind::at_deadline, woke_ns + 100'000};
+  }
+  LoopCounters& loop_counters() override { return counters_; }
+
+ private:
+  LoopCounters counters_;
+};
+
+TEST(LoopGroup, ABehindThreadLetsAnotherRealTimeThreadOnItsCpuRun) {
+  const std::vector<int> cpus = allowed_cpus();
+  if (cpus.size() < 2) GTEST_SKIP() << "needs a CPU for the test's own thread";
+  const int cpu = cpus.back();
+  LoopGroup group({true, 100'000, cpu, 1});
+  if (!group.realtime_granted()) GTEST_SKIP() << group.setup_message();
+  OverloadedMember member;
+  group.join(member);
+  std::atomic<bool> ran{false};
+  std::thread neighbour([&] {  // SCHED_FIFO at the loop's priority first, then onto its CPU
+    sched_param param{};
+    param.sched_priority = std::max(1, sched_get_priority_max(SCHED_FIFO) / 2);
+    pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    EXPECT_EQ(pin_thread({cpu}), "");
+    ran.store(true);  // pin_thread returns once the thread runs on that CPU
+  });
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (!ran.load() && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const bool ran_beside = ran.load();
+  group.leave(member);
+  neighbour.join();
+  EXPECT_TRUE(ran_beside) << "the neighbour waited 2 s for the loop's CPU";
 }
 
 TEST(LoopGroup, MembersLeaveAndJoinWhileOthersRun) {
