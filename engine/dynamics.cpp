@@ -179,12 +179,7 @@ Vec3 forward_dynamics(const RobotModel& model, const PositionTerms& at, const Ve
 }
 
 Vec3 forward_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const PlantInputs& in) {
-  return forward_dynamics(model, forward_kinematics(model, d), d, dd, in);
-}
-
-Vec3 forward_dynamics(const RobotModel& model, const PlatformPose& pose, const Vec3& d, const Vec3& dd,
-                      const PlantInputs& in) {
-  return forward_dynamics(model, position_terms(model, pose, in), d, dd, in);
+  return forward_dynamics(model, position_terms(model, forward_kinematics(model, d), in), d, dd, in);
 }
 
 Vec3 inverse_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const Vec3& ddd, const PlantInputs& in) {

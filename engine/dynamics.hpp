@@ -106,9 +106,6 @@ Vec3 stop_forces(const RobotModel& model, const Vec3& d, const Vec3& dd);
 
 /// Forward dynamics: q̈ [m/s²] from state, inputs (stop forces included).
 Vec3 forward_dynamics(const RobotModel& model, const Vec3& d, const Vec3& dd, const PlantInputs& in);
-/// The same at a `pose` already known: forward_kinematics(model, d).
-Vec3 forward_dynamics(const RobotModel& model, const PlatformPose& pose, const Vec3& d, const Vec3& dd,
-                      const PlantInputs& in);
 
 /// Inverse dynamics: the commanded motor torques τ [N·m] (before saturation, fault factor
 /// applied) that produce accelerations ddd [m/s²] at (d, dd) under the other inputs.
